@@ -1,0 +1,24 @@
+# vtolstudy: reproduction of two VTOL flight-dynamics studies.
+# Entry point: config, validation, includes, rule all.  See docs/architecture.md.
+from snakemake.utils import validate, min_version
+
+min_version("9.0")
+
+configfile: "config/config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/data.smk"
+include: "workflow/rules/vertigo.smk"
+include: "workflow/rules/ducted.smk"
+include: "workflow/rules/modes.smk"
+include: "workflow/rules/report.smk"
+
+
+rule all:
+    input:
+        all_targets(),
+    default_target: True

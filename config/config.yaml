@@ -1,0 +1,73 @@
+# vtolstudy configuration. Every key is documented in config/README.md and
+# validated against workflow/schemas/config.schema.yaml before any job runs.
+# A physical parameter is a mapping {value, unit, source, ref|note}; source is
+# one of paper | assumed | identified | external. For `identified` entries,
+# `value` is only the initial guess of the fit; the fitted value is written to
+# results/ and reported.
+
+vehicles: [vertigo, ducted]
+
+vertigo:
+  params:
+    mass:          {value: 1.6,   unit: kg,     source: paper,   ref: "001 sec. 1.0"}
+    g:             {value: 9.81,  unit: m s-2,  source: assumed, note: "standard gravity"}
+    rho:           {value: 1.225, unit: kg m-3, source: assumed, note: "ISA sea level; the paper does not state the density"}
+    prop_diameter: {value: 0.5,   unit: m,      source: paper,   ref: "001 sec. 1.0 (500 mm propellers)"}
+    ref_length:    {value: 0.5,   unit: m,      source: paper,   ref: "001 sec. 2.0 (l = 0.5 m)"}
+    wing_area:     {value: 0.24,  unit: m2,     source: paper,   ref: "001 sec. 2.0"}
+    wingspan:      {value: 0.65,  unit: m,      source: paper,   ref: "001 sec. 1.0"}
+    x_cg:          {value: 0.145, unit: m,      source: paper,   ref: "001 sec. 1.0 / 2.1.3 (CG 145 mm behind the leading edge)"}
+    x_prop:        {value: 0.20,  unit: m,      source: assumed, note: "distance of the propeller disk ahead of the CG, arm of N_p (X_Np in Fig. 19); Fig. 2 is not in the text"}
+    elevon_limit:  {value: 30.0,  unit: degree, source: paper,   ref: "001 sec. 2.1.4 / 5.0"}
+
+  aero:
+    # which coefficient set feeds trim and everything after it: paper | external
+    coefficient_set: paper
+    # lift law of the equilibrium: linear (Fig. 19, C_L = C_La*alpha_w + C_Ldm*dm, C_La = K_p)
+    # or polhamus (eq. 1 plus C_Ldm*dm)
+    lift_law: linear
+    paper:
+      Kp:    {value: 2.6,   unit: rad-1, source: paper, ref: "001 eq. 1, sec. 2.1.1"}
+      Kv:    {value: 1.25,  unit: rad-1, source: paper, ref: "001 eq. 1, sec. 2.1.1"}
+      CD0:   {value: 0.054, unit: "1",   source: paper, ref: "001 eq. 2, sec. 2.1.2"}
+      Ki:    {value: 0.29,  unit: "1",   source: paper, ref: "001 eq. 2, sec. 2.1.2"}
+      xp:    {value: 0.25,  unit: "1",   source: paper, ref: "001 eq. 3, sec. 2.1.3"}
+      xe:    {value: 0.40,  unit: "1",   source: paper, ref: "001 eq. 3, sec. 2.1.3"}
+      CL_dm: {value: 1.1,   unit: rad-1, source: paper, ref: "001 sec. 2.1.4"}
+      Cm_dm: {value: -0.32, unit: rad-1, source: paper, ref: "001 sec. 2.1.4"}
+    # chord normalising Lamar's arms x_p, x_e: identified in calibrate from the
+    # stated fact that C_m(CG) vanishes near 15 deg (claim V001-CM-ZERO)
+    chord:   {value: 0.40, unit: m, source: identified, bounds: [0.15, 0.58], note: "initial guess; fitted to claim V001-CM-ZERO"}
+    external:
+      aspect_ratio: 1.75      # which digitized curve of data/external/low_ar_wings to fit
+      alpha_max_deg: 15.0     # fit range upper bound (pre-separation, as the paper fits)
+      alpha_min_deg: 0.0
+
+  propulsion:
+    # N_p = k_N * (T / 2w) * V sin(alpha): the in-plane momentum of the flow through
+    # the disk that the propeller removes (mass flow rho*A*V' = T/2w), k_N fitted
+    k_N:  {value: 0.5, unit: "1", source: identified, bounds: [0.0, 3.0], note: "initial guess; fitted to the maximum elevon deflection (claim V001-DM-MAX)"}
+    # electrical power P = T (V cos(alpha) + w) / eta
+    eta:  {value: 0.5, unit: "1", source: identified, bounds: [0.05, 1.0], note: "initial guess; fitted to the hover input power (claim V001-P-HOVER)"}
+
+  trim:
+    V_start: 0.1     # m s-1
+    V_stop: 13.0     # m s-1
+    V_step: 0.2      # m s-1
+    tol: 1.0e-10     # residual 2-norm required for a point to count as converged
+    max_iter: 200
+
+  dynamics:
+    # parameters of the nonlinear model that the equilibrium does not need;
+    # identified in `identify` from the 13 m/s eigenvalues (claims V001-EIG13-*)
+    Iy:   {value: 0.03, unit: kg m2, source: identified, bounds: [0.005, 0.5], note: "pitch inertia; initial guess m L^2/12 with L = 0.5 m"}
+    Cm_q: {value: -1.0, unit: rad-1, source: identified, bounds: [-50.0, 0.0], note: "pitch damping, M_q = rho A l^2 V_R Cm_q q / 4"}
+    fit_speed: 13.0          # m s-1, the trim point whose eigenvalues are fitted
+    starts: [[0.01, -0.1], [0.03, -1.0], [0.1, -5.0], [0.3, -20.0]]   # (Iy, Cm_q) multi-start, deterministic
+
+# ---- report (owner: report helper) ----
+report:
+  title: "vtolstudy: reproduction of two VTOL flight-dynamics studies"
+  # artifacts ("vehicle/name") the report may do without: if one is absent the report
+  # says it is missing instead of failing (all others are required)
+  optional_artifacts: [vertigo/sim_transition, ducted/audit, ducted/sim_pitch_pulse]

@@ -1,0 +1,17 @@
+import numpy as np
+import pytest
+
+from vtolstudy.aero import WingCoefficients
+from vtolstudy.trim import VertigoParams
+
+
+@pytest.fixture
+def coef():
+    """The paper's coefficient set with a chord close to the identified one."""
+    return WingCoefficients(Kp=2.6, Kv=1.25, CD0=0.054, Ki=0.29, xp=0.25, xe=0.4, chord=0.54, CL_dm=1.1, Cm_dm=-0.32)
+
+
+@pytest.fixture
+def params():
+    return VertigoParams(mass=1.6, g=9.81, rho=1.225, prop_diameter=0.5, ref_length=0.5, x_cg=0.145,
+                         x_prop=0.2, k_N=0.44, eta=0.57, lift_law="linear")

@@ -1,0 +1,158 @@
+"""Identification of Vertigo parameters the paper does not give (static part).
+
+k_N (propeller normal-force coefficient) from the maximum elevon deflection
+over the equilibrium sweep, and the efficiency eta from the hover input
+power. Each target is a `calibration` claim; the functions take the target
+value and its tolerance (used as the standard deviation of the target).
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .aero import WingCoefficients
+from .trim import VertigoParams, electrical_power, sweep, sweep_dataset
+
+
+def max_elevon(k_N, V_grid, p: VertigoParams, c: WingCoefficients, tol=1e-10):
+    """Maximum elevon deflection (deg) over the converged sweep points for a given k_N."""
+    pts = sweep(V_grid, replace(p, k_N=float(k_N)), c, tol)
+    dm = np.array([np.degrees(pt.z[8]) for pt in pts if pt.converged])
+    return float(dm.max()) if dm.size else float("nan")
+
+
+def fit_k_N(target_deg, sigma_deg, V_grid, p: VertigoParams, c: WingCoefficients, bounds, tol=1e-10):
+    """k_N such that max over the sweep of delta_m equals target_deg.
+
+    A scalar root (brentq on the bounds; the maximum elevon grows
+    monotonically with k_N because N_p's pitch-up moment is what the elevon
+    balances). stderr = sigma / |d max(dm) / d k_N|. Returns a dict.
+    """
+    lo, hi = bounds
+    f = lambda k: max_elevon(k, V_grid, p, c, tol) - target_deg
+    flo, fhi = f(lo), f(hi)
+    if not (np.isfinite(flo) and np.isfinite(fhi)) or flo * fhi > 0:
+        raise ValueError(
+            f"vertigo.propulsion.k_N.bounds {bounds}: max elevon goes from {flo + target_deg:.2f} to "
+            f"{fhi + target_deg:.2f} deg, which does not bracket the target {target_deg} deg")
+    k = brentq(f, lo, hi, xtol=1e-10)
+    h = 1e-4
+    slope = (f(k + h) - f(k - h)) / (2 * h)
+    return {"value": float(k), "stderr": float(sigma_deg / abs(slope)), "residual": float(f(k)),
+            "cost": 0.5 * float(f(k) / sigma_deg) ** 2, "sensitivity": float(slope)}
+
+
+def fit_eta(target_W, sigma_W, hover_point_z, V):
+    """eta such that the electrical power at the hover point equals target_W.
+
+    P = T (V cos a + w) / eta is linear in 1/eta: eta = P_ideal / P_target,
+    stderr = eta sigma / P_target.
+    """
+    T, a, w = hover_point_z[0], hover_point_z[1], hover_point_z[4]
+    P_ideal = float(electrical_power(T, w, V, a, 1.0))
+    eta = P_ideal / target_W
+    if not 0 < eta <= 1:
+        raise ValueError(f"hover power target {target_W} W implies eta = {eta:.3f}, outside (0, 1]")
+    return {"value": eta, "stderr": eta * sigma_W / target_W, "ideal_power": P_ideal, "residual": 0.0, "cost": 0.0}
+
+
+# ---------------------------------------------------------------------------
+# Dynamic parameters from published eigenvalues
+# ---------------------------------------------------------------------------
+
+def eigen_residuals(eigs, targets):
+    """Residuals between model eigenvalues and published targets, by class.
+
+    eigs : complex array of the model's eigenvalues.
+    targets : list of dicts {kind: 'real'|'complex', value: complex, sigma: float}
+    (sigma: absolute tolerance of the claim, rad s-1). A real target is
+    matched to the nearest real model eigenvalue (|Im| < 1e-8), a complex one
+    to the nearest model eigenvalue with Im > 0, giving a real and an
+    imaginary residual. Targets are matched in order without reuse. If the
+    class is empty, the nearest eigenvalue of any class is used (so the
+    residual stays finite and continuous). Returns (residuals, matched).
+    """
+    eigs = np.asarray(eigs, dtype=complex)
+    used = np.zeros(eigs.size, dtype=bool)
+    res, matched = [], []
+    for t in targets:
+        if t["kind"] == "real":
+            cls = (np.abs(eigs.imag) < 1e-8) & ~used
+        else:
+            cls = (eigs.imag > 1e-8) & ~used
+        cand = np.nonzero(cls)[0] if cls.any() else np.nonzero(~used)[0]
+        k = cand[np.argmin(np.abs(eigs[cand] - t["value"]))]
+        used[k] = True
+        if t["kind"] == "complex":
+            used[np.argmin(np.abs(eigs - np.conj(eigs[k])) + used * 1e300)] = True
+        lam = eigs[k]
+        matched.append(lam)
+        if t["kind"] == "real":
+            res.append((lam.real - t["value"].real) / t["sigma"])
+            if abs(lam.imag) > 1e-8:  # fell back to a complex eigenvalue
+                res.append(abs(lam.imag) / t["sigma"])
+            else:
+                res.append(0.0)
+        else:
+            res.append((lam.real - t["value"].real) / t["sigma"])
+            res.append((abs(lam.imag) - t["value"].imag) / t["sigma"])
+    return np.array(res), matched
+
+
+def fit_dynamics(system_of, targets, starts, bounds):
+    """Least squares of (Iy, Cm_q) against published eigenvalues.
+
+    system_of : callable(Iy, Cm_q) -> A (n x n) at the fitting point.
+    targets : see :func:`eigen_residuals`.
+    starts : list of (Iy, Cm_q) initial guesses (deterministic multi-start).
+    bounds : ((Iy_lo, Iy_hi), (Cmq_lo, Cmq_hi)) with Iy_lo > 0, Cmq_hi <= 0.
+    The fit runs in (log Iy, log(-Cm_q + 1e-6)) so both stay physical.
+    Returns dict: Iy, Cm_q, stderr of each, cost, residuals, jacobian rank and
+    singular values, matched eigenvalues, all eigenvalues at the optimum.
+    """
+    from scipy.optimize import least_squares
+
+    (ilo, ihi), (clo, chi) = bounds
+    if not (0 < ilo < ihi):
+        raise ValueError(f"vertigo.identify.Iy.bounds must satisfy 0 < lo < hi, got {bounds[0]}")
+    if not (clo < chi <= 0):
+        raise ValueError(f"vertigo.identify.Cm_q.bounds must satisfy lo < hi <= 0, got {bounds[1]}")
+    eps = 1e-6
+
+    def unpack(z):
+        return float(np.exp(z[0])), float(-(np.exp(z[1]) - eps))
+
+    def fun(z):
+        Iy, Cmq = unpack(z)
+        return eigen_residuals(np.linalg.eigvals(system_of(Iy, Cmq)), targets)[0]
+
+    lb = [np.log(ilo), np.log(-chi + eps)]
+    ub = [np.log(ihi), np.log(-clo + eps)]
+    lb, ub = [min(lb[0], ub[0]), min(lb[1], ub[1])], [max(lb[0], ub[0]), max(lb[1], ub[1])]
+    best = None
+    for Iy0, C0 in starts:
+        z0 = np.clip([np.log(Iy0), np.log(-C0 + eps)], np.array(lb) + 1e-9, np.array(ub) - 1e-9)
+        sol = least_squares(fun, z0, bounds=(lb, ub), x_scale=1.0, diff_step=1e-7, xtol=1e-13, ftol=1e-13, gtol=1e-13)
+        if best is None or sol.cost < best.cost - 1e-12:
+            best = sol
+    Iy, Cmq = unpack(best.x)
+    J = best.jac
+    sv = np.linalg.svd(J, compute_uv=False)
+    rank = int(np.sum(sv > sv[0] * 1e-8)) if sv.size and sv[0] > 0 else 0
+    # residuals are already divided by the claims' tolerances; the covariance is
+    # scaled by the reduced chi-square so that a misfit widens the errors
+    dof = max(J.shape[0] - J.shape[1], 1)
+    chi2_red = 2 * best.cost / dof
+    cov_log = np.linalg.pinv(J.T @ J) * max(chi2_red, 1.0)
+    se_log = np.sqrt(np.clip(np.diag(cov_log), 0, None))
+    eigs = np.linalg.eigvals(system_of(Iy, Cmq))
+    res, matched = eigen_residuals(eigs, targets)
+    return {
+        "Iy": Iy, "Cm_q": Cmq,
+        "Iy_stderr": Iy * se_log[0], "Cm_q_stderr": (-Cmq + eps) * se_log[1], "chi2_reduced": float(chi2_red),
+        "cost": float(best.cost), "residuals": res, "jac_rank": rank, "jac_singular_values": sv,
+        "n_params": 2, "n_residuals": int(res.size), "matched": matched, "eigenvalues": eigs,
+        "success": bool(best.success), "at_bound": bool(np.any(np.isclose(best.x, lb) | np.isclose(best.x, ub))),
+    }

@@ -1,0 +1,251 @@
+"""Vertigo longitudinal equilibrium: the 10-equation system of Fig. 19 (paper 001).
+
+Unknowns z (in this order, SI units, angles in rad):
+    T, alpha, CD, CL, w, alpha_s, w0, V_R, delta_m, alpha_w
+given the airspeed V. The propeller normal force N_p is the closed form of
+:func:`normal_force` (the paper's own empirical formula is not printed).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import xarray as xr
+from scipy.optimize import root
+
+from .aero import WingCoefficients, cm_total, drag_coefficient, lift_coefficient
+from .propeller import hover_induced_velocity, induced_velocity, slipstream
+
+UNKNOWNS = ("T", "alpha", "CD", "CL", "w", "alpha_s", "w0", "V_R", "delta_m", "alpha_w")
+
+
+@dataclass(frozen=True)
+class VertigoParams:
+    """Physical parameters of Vertigo (SI). disk_area = pi D^2/4 is the aerodynamic reference area S."""
+
+    mass: float
+    g: float
+    rho: float
+    prop_diameter: float
+    ref_length: float
+    x_cg: float
+    x_prop: float
+    k_N: float
+    eta: float = 1.0
+    lift_law: str = "linear"
+
+    def __post_init__(self):
+        for name in ("mass", "g", "rho", "prop_diameter", "ref_length"):
+            if not (np.isfinite(getattr(self, name)) and getattr(self, name) > 0):
+                raise ValueError(f"vertigo.params.{name} must be a finite number > 0, got {getattr(self, name)}")
+        if self.k_N < 0:
+            raise ValueError(f"vertigo.propulsion.k_N must be >= 0, got {self.k_N}")
+        if not 0 < self.eta <= 1:
+            raise ValueError(f"vertigo.propulsion.eta must lie in (0, 1], got {self.eta}")
+        if self.lift_law not in ("linear", "polhamus"):
+            raise ValueError(f"vertigo.aero.lift_law '{self.lift_law}' is not known; allowed: linear, polhamus")
+
+    @property
+    def disk_area(self) -> float:
+        return np.pi * self.prop_diameter**2 / 4.0
+
+
+def normal_force(T, w, V, alpha, k_N):
+    """Propeller normal ('side') force N_p (N), positive along the lift direction.
+
+    N_p = k_N * (T / 2w) * V sin(alpha): T/(2w) = rho A V' is the mass flow
+    through the disk (eq. 4) and V sin(alpha) the freestream component in the
+    disk plane; the blades remove a fraction k_N of that in-plane momentum.
+    This is the momentum ('ram drag') form of the in-plane force of a
+    propeller at incidence, valid from 0 to 90 deg, zero at hover and along
+    the axis, growing with the mass flow as Glauert's small-angle result
+    N_p ~ alpha T does. k_N is identified (see identify_propulsion).
+    """
+    return k_N * T / (2.0 * w) * V * np.sin(alpha)
+
+
+def electrical_power(T, w, V, alpha, eta):
+    """Electrical input power (W): ideal actuator-disk power T (V cos a + w) over one efficiency eta."""
+    return T * (V * np.cos(alpha) + w) / eta
+
+
+def residuals(z, V, p: VertigoParams, c: WingCoefficients):
+    """The 10 residuals of Fig. 19 (N, N, -, -, -, rad, m s-1, m s-1, N m, rad)."""
+    T, a, CD, CL, w, a_s, w0, VR, dm, aw = z
+    A = p.disk_area
+    q = 0.5 * p.rho * VR**2
+    wt = p.mass * p.g
+    Np = normal_force(T, w, V, a, p.k_N)
+    x = w / w0 if w0 != 0 else np.inf
+    v = V / w0 if w0 != 0 else np.inf
+    return np.array([
+        T - q * A * CD * np.cos(aw) + q * A * CL * np.sin(aw) - wt * np.sin(a),
+        wt * np.cos(a) - q * A * CD * np.sin(aw) - q * A * CL * np.cos(aw) - Np,
+        CD - drag_coefficient(CL, c),
+        CL - lift_coefficient(aw, dm, c, p.lift_law),
+        x**4 + 2 * x**3 * v * np.cos(a) + x**2 * v**2 - 1.0,
+        a_s - np.arcsin(np.clip(2 * w * np.sin(a) / VR, -1, 1)),
+        w0 - np.sqrt(max(T, 0.0) / (2 * p.rho * A)),
+        VR - np.sqrt((V + 2 * w * np.cos(a)) ** 2 + (2 * w * np.sin(a)) ** 2),
+        q * p.ref_length * A * cm_total(aw, dm, c, p.x_cg, p.ref_length) + p.x_prop * Np,
+        aw - a + a_s,
+    ])
+
+
+def complete_state(T, alpha, delta_m, V, p: VertigoParams, c: WingCoefficients):
+    """All 10 unknowns from (T, alpha, dm) by the explicit relations (for initial guesses)."""
+    A = p.disk_area
+    w0 = float(hover_induced_velocity(T, p.rho, A))
+    w = float(induced_velocity(T, V, alpha, p.rho, A))
+    VR, a_s = (float(t) for t in slipstream(V, w, alpha))
+    aw = alpha - a_s
+    CL = float(lift_coefficient(aw, delta_m, c, p.lift_law))
+    CD = float(drag_coefficient(CL, c))
+    return np.array([T, alpha, CD, CL, w, a_s, w0, VR, delta_m, aw])
+
+
+def hover_guess(V, p: VertigoParams, c: WingCoefficients):
+    """Initial guess near hover: alpha close to 90 deg, thrust = weight, no elevon."""
+    return complete_state(p.mass * p.g, np.radians(89.0), 0.0, V, p, c)
+
+
+@dataclass
+class TrimPoint:
+    V: float
+    z: np.ndarray
+    residual: float
+    converged: bool
+    message: str = ""
+    nfev: int = 0
+
+
+def solve_point(V, guess, p: VertigoParams, c: WingCoefficients, tol=1e-10, max_iter=200) -> TrimPoint:
+    """Solve Fig. 19 at airspeed V (m s-1) from ``guess`` (10 unknowns).
+
+    scipy's MINPACK hybrid Powell method, then Newton steps on the same
+    residual (finite-difference Jacobian) until ||F||_2 <= tol.
+    """
+    sol = root(residuals, guess, args=(V, p, c), method="hybr", options={"xtol": 1e-14, "maxfev": max_iter * 20})
+    z = sol.x
+    r = float(np.linalg.norm(residuals(z, V, p, c)))
+    nfev = int(sol.nfev)
+    for _ in range(5):  # Newton polish
+        if r <= tol or not np.all(np.isfinite(z)):
+            break
+        J = _jac(z, V, p, c)
+        try:
+            dz = np.linalg.solve(J, -residuals(z, V, p, c))
+        except np.linalg.LinAlgError:
+            break
+        z = z + dz
+        r = float(np.linalg.norm(residuals(z, V, p, c)))
+        nfev += 11
+    physical = np.all(np.isfinite(z)) and z[0] > 0 and z[4] > 0 and 0 <= z[1] <= np.pi / 2 + 1e-9
+    ok = bool(r <= tol and physical)
+    msg = "" if ok else (sol.message if r > tol else "non-physical root (T<=0, w<=0 or alpha outside 0-90 deg)")
+    return TrimPoint(float(V), z, r, ok, msg, nfev)
+
+
+def _jac(z, V, p, c, h=1e-7):
+    f0 = residuals(z, V, p, c)
+    J = np.empty((10, 10))
+    for j in range(10):
+        dz = np.zeros(10)
+        dz[j] = h * max(1.0, abs(z[j]))
+        J[:, j] = (residuals(z + dz, V, p, c) - residuals(z - dz, V, p, c)) / (2 * dz[j])
+    return J
+
+
+def speed_grid(V_start: float, V_stop: float, V_step: float) -> np.ndarray:
+    """Airspeeds V_start, V_start+V_step, ..., and V_stop itself (m s-1)."""
+    if not V_step > 0:
+        raise ValueError(f"vertigo.trim.V_step must be > 0 m s-1, got {V_step}")
+    if not 0 < V_start <= V_stop:
+        raise ValueError(f"vertigo.trim needs 0 < V_start <= V_stop, got V_start={V_start}, V_stop={V_stop}")
+    n = int(np.floor((V_stop - V_start) / V_step + 1e-9)) + 1
+    grid = np.round(V_start + V_step * np.arange(n), 10)
+    if V_stop - grid[-1] > 1e-9:  # the end of the range is always a point (the paper reports 13 m/s)
+        grid = np.append(grid, V_stop)
+    return grid
+
+
+def sweep(V_grid, p: VertigoParams, c: WingCoefficients, tol=1e-10, max_iter=200, progress=None):
+    """Equilibrium sweep by continuation from the lowest speed upward.
+
+    Each point starts from the previous converged one, linearly extrapolated
+    from the last two. A point that fails is retried from the hover guess;
+    if it still fails it is kept, flagged converged=False with its residual,
+    and continuation goes on from the last converged point.
+    ``progress`` is an optional callable(i, n, point) for logging.
+    Returns a list of TrimPoint, one per speed, in grid order.
+    """
+    V_grid = np.asarray(V_grid, dtype=float)
+    if np.any(np.diff(V_grid) <= 0):
+        raise ValueError("the speed grid must be strictly increasing")
+    out = []
+    good = []  # (V, z) of converged points
+    for i, V in enumerate(V_grid):
+        if len(good) >= 2:
+            (V1, z1), (V2, z2) = good[-2], good[-1]
+            guess = z2 + (z2 - z1) * (V - V2) / (V2 - V1)
+        elif good:
+            guess = good[-1][1]
+        else:
+            guess = hover_guess(V, p, c)
+        pt = solve_point(V, guess, p, c, tol, max_iter)
+        if not pt.converged and good:
+            pt2 = solve_point(V, good[-1][1], p, c, tol, max_iter)
+            if pt2.converged or pt2.residual < pt.residual:
+                pt = pt2
+        if not pt.converged:
+            pt2 = solve_point(V, hover_guess(V, p, c), p, c, tol, max_iter)
+            if pt2.converged or pt2.residual < pt.residual:
+                pt = pt2
+        if pt.converged:
+            good.append((V, pt.z))
+        out.append(pt)
+        if progress is not None:
+            progress(i, len(V_grid), pt)
+    return out
+
+
+def sweep_dataset(points, p: VertigoParams, c: WingCoefficients) -> xr.Dataset:
+    """Trim sweep as an xarray Dataset over V (see docs/architecture.md)."""
+    V = np.array([pt.V for pt in points])
+    Z = np.array([pt.z for pt in points])
+    T, a, CD, CL, w, a_s, w0, VR, dm, aw = Z.T
+    Np = normal_force(T, w, V, a, p.k_N)
+    P = electrical_power(T, w, V, a, p.eta)
+    deg = np.degrees
+
+    def var(x, units, long):
+        return ("V", np.asarray(x, dtype=float), {"units": units, "long_name": long})
+
+    ds = xr.Dataset(
+        {
+            "alpha": var(deg(a), "degree", "angle of attack of the thrust line (= pitch in level flight)"),
+            "alpha_w": var(deg(aw), "degree", "effective wing angle of attack alpha - alpha_s"),
+            "alpha_s": var(deg(a_s), "degree", "slipstream angle between V_R and the freestream"),
+            "thrust": var(T, "N", "total propeller thrust"),
+            "w_induced": var(w, "m s-1", "induced velocity at the disk (McCormick eq. 8)"),
+            "w0": var(w0, "m s-1", "static induced velocity for the same thrust (eq. 7)"),
+            "V_R": var(VR, "m s-1", "slipstream velocity seen by the wing"),
+            "delta_m": var(deg(dm), "degree", "elevon deflection (positive trailing edge down, nose-down moment)"),
+            "CL": var(CL, "1", "wing lift coefficient (disk-area reference)"),
+            "CD": var(CD, "1", "wing drag coefficient (disk-area reference)"),
+            "N_p": var(Np, "N", "propeller normal force"),
+            "power": var(P, "W", "electrical input power"),
+            "residual": var([pt.residual for pt in points], "1", "2-norm of the Fig. 19 residual vector (mixed SI units)"),
+            "converged": ("V", np.array([pt.converged for pt in points]), {"long_name": "point converged with residual <= tol", "units": "1"}),
+            "nfev": ("V", np.array([pt.nfev for pt in points], dtype=np.int64), {"long_name": "residual evaluations", "units": "1"}),
+        },
+        coords={"V": ("V", V, {"units": "m s-1", "long_name": "airspeed"})},
+    )
+    ds.attrs.update({
+        "rho": p.rho, "mass": p.mass, "g": p.g, "disk_area": p.disk_area, "reference_area": p.disk_area,
+        "reference_length": p.ref_length, "x_cg": p.x_cg, "x_prop": p.x_prop, "k_N": p.k_N, "eta": p.eta,
+        "lift_law": p.lift_law,
+        "unconverged_V": ",".join(f"{pt.V:g}" for pt in points if not pt.converged),
+        "solver": "scipy.optimize.root(method='hybr') + Newton polish, continuation in V",
+    })
+    return ds

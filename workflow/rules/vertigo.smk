@@ -1,0 +1,105 @@
+# Vertigo tail-sitter (paper 001): calibrate -> identify_propulsion -> trim -> identify -> linearize
+# (modes and lqr are the generic rules of modes.smk), simulate.
+
+VERTIGO_CLAIMS = "data/published/claims_vertigo.csv"
+
+
+rule calibrate:
+    input:
+        check="results/data_check.json",
+        wings="data/external/low_ar_wings/inverse_zimmerman_tidy.csv",
+        claims=VERTIGO_CLAIMS,
+    output:
+        "results/vertigo/aero.nc",
+    params:
+        params=lambda w: values_of(slice_of("vertigo", "params")),
+        paper=lambda w: values_of(slice_of("vertigo", "aero", "paper")),
+        chord=lambda w: slice_of("vertigo", "aero", "chord"),
+        external=lambda w: slice_of("vertigo", "aero", "external"),
+        selected=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+    log:
+        "logs/vertigo/calibrate.log",
+    benchmark:
+        "benchmarks/out/vertigo_calibrate.tsv"
+    script:
+        "../scripts/calibrate.py"
+
+
+rule identify_propulsion:
+    input:
+        aero="results/vertigo/aero.nc",
+        claims=VERTIGO_CLAIMS,
+    output:
+        "results/vertigo/propulsion.nc",
+    params:
+        params=lambda w: values_of(slice_of("vertigo", "params")),
+        propulsion=lambda w: slice_of("vertigo", "propulsion"),
+        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
+        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        trim=lambda w: slice_of("vertigo", "trim"),
+    log:
+        "logs/vertigo/identify_propulsion.log",
+    benchmark:
+        "benchmarks/out/vertigo_identify_propulsion.tsv"
+    script:
+        "../scripts/identify_propulsion.py"
+
+
+rule trim:
+    input:
+        aero="results/vertigo/aero.nc",
+        propulsion="results/vertigo/propulsion.nc",
+    output:
+        "results/vertigo/trim.nc",
+    params:
+        params=lambda w: values_of(slice_of("vertigo", "params")),
+        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
+        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        trim=lambda w: slice_of("vertigo", "trim"),
+    log:
+        "logs/vertigo/trim.log",
+    benchmark:
+        "benchmarks/out/vertigo_trim.tsv"
+    script:
+        "../scripts/trim.py"
+
+
+rule identify:
+    input:
+        trim="results/vertigo/trim.nc",
+        aero="results/vertigo/aero.nc",
+        propulsion="results/vertigo/propulsion.nc",
+        claims=VERTIGO_CLAIMS,
+    output:
+        "results/vertigo/identified.nc",
+    params:
+        params=lambda w: values_of(slice_of("vertigo", "params")),
+        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
+        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        dynamics=lambda w: slice_of("vertigo", "dynamics"),
+    log:
+        "logs/vertigo/identify.log",
+    benchmark:
+        "benchmarks/out/vertigo_identify.tsv"
+    script:
+        "../scripts/identify.py"
+
+
+rule linearize:
+    input:
+        trim="results/vertigo/trim.nc",
+        aero="results/vertigo/aero.nc",
+        propulsion="results/vertigo/propulsion.nc",
+        identified="results/vertigo/identified.nc",
+    output:
+        "results/vertigo/linear.nc",
+    params:
+        params=lambda w: values_of(slice_of("vertigo", "params")),
+        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
+        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+    log:
+        "logs/vertigo/linearize.log",
+    benchmark:
+        "benchmarks/out/vertigo_linearize.tsv"
+    script:
+        "../scripts/linearize.py"

@@ -1,0 +1,127 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: vtolstudy configuration (config/config.yaml). Every key is documented in config/README.md.
+type: object
+
+definitions:
+  param:
+    type: object
+    description: a physical parameter tagged with where it comes from
+    required: [value, source]
+    properties:
+      value: {type: number}
+      unit: {type: string}
+      source: {type: string, enum: [paper, assumed, identified, external]}
+      ref: {type: string}
+      note: {type: string}
+      bounds:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+    additionalProperties: false
+  positive_param:
+    allOf:
+      - $ref: "#/definitions/param"
+      - properties:
+          value: {type: number, exclusiveMinimum: 0}
+
+properties:
+  vehicles:
+    type: array
+    items: {type: string, enum: [vertigo, ducted]}
+    uniqueItems: true
+    minItems: 1
+
+  # ---- vertigo (owner: lead) ----
+  vertigo:
+    type: object
+    required: [params, aero, propulsion, trim]
+    properties:
+      params:
+        type: object
+        required: [mass, g, rho, prop_diameter, ref_length, wing_area, wingspan, x_cg, x_prop, elevon_limit]
+        properties:
+          mass: {$ref: "#/definitions/positive_param"}
+          g: {$ref: "#/definitions/positive_param"}
+          rho: {$ref: "#/definitions/positive_param"}
+          prop_diameter: {$ref: "#/definitions/positive_param"}
+          ref_length: {$ref: "#/definitions/positive_param"}
+          wing_area: {$ref: "#/definitions/positive_param"}
+          wingspan: {$ref: "#/definitions/positive_param"}
+          x_cg: {$ref: "#/definitions/param"}
+          x_prop: {$ref: "#/definitions/param"}
+          elevon_limit: {$ref: "#/definitions/positive_param"}
+        additionalProperties: false
+      aero:
+        type: object
+        required: [coefficient_set, lift_law, paper, chord, external]
+        properties:
+          coefficient_set: {type: string, enum: [paper, external]}
+          lift_law: {type: string, enum: [linear, polhamus]}
+          paper:
+            type: object
+            required: [Kp, Kv, CD0, Ki, xp, xe, CL_dm, Cm_dm]
+            additionalProperties: {$ref: "#/definitions/param"}
+          chord: {$ref: "#/definitions/positive_param"}
+          external:
+            type: object
+            required: [aspect_ratio, alpha_max_deg, alpha_min_deg]
+            properties:
+              aspect_ratio: {type: number, enum: [0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0]}
+              alpha_max_deg: {type: number, exclusiveMinimum: 0, maximum: 30}
+              alpha_min_deg: {type: number, minimum: -10, maximum: 10}
+            additionalProperties: false
+        additionalProperties: false
+      propulsion:
+        type: object
+        required: [k_N, eta]
+        properties:
+          k_N: {$ref: "#/definitions/param"}
+          eta: {$ref: "#/definitions/param"}
+        additionalProperties: false
+      trim:
+        type: object
+        required: [V_start, V_stop, V_step, tol, max_iter]
+        properties:
+          V_start: {type: number, exclusiveMinimum: 0}
+          V_stop: {type: number, exclusiveMinimum: 0}
+          V_step: {type: number, exclusiveMinimum: 0}
+          tol: {type: number, exclusiveMinimum: 0}
+          max_iter: {type: integer, minimum: 1}
+        additionalProperties: false
+      dynamics:
+        type: object
+        required: [Iy, Cm_q, fit_speed, starts]
+        properties:
+          Iy: {$ref: "#/definitions/positive_param"}
+          Cm_q: {$ref: "#/definitions/param"}
+          fit_speed: {type: number, exclusiveMinimum: 0}
+          starts:
+            type: array
+            minItems: 1
+            items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+        additionalProperties: false
+    additionalProperties: true
+
+  # ---- ducted (owner: ducted-fan helper) ----
+  ducted:
+    type: object
+
+  # ---- report (owner: report helper) ----
+  report:
+    type: object
+    properties:
+      title: {type: string, minLength: 1, description: "title of report/report.html and report.pdf"}
+      optional_artifacts:
+        type: array
+        description: "artifacts ('vehicle/name') the report may do without (it says they are missing)"
+        items:
+          type: string
+          enum: [vertigo/aero, vertigo/propulsion, vertigo/trim, vertigo/identified, vertigo/linear,
+                 vertigo/modes, vertigo/lqr, vertigo/sim_transition, ducted/bemt, ducted/trim_hover,
+                 ducted/linear, ducted/modes, ducted/lqr, ducted/audit, ducted/sim_pitch_pulse]
+        uniqueItems: true
+        default: []
+    additionalProperties: false
+
+required: [vehicles, vertigo]

@@ -1,0 +1,90 @@
+"""I/O helpers shared by the workflow scripts (files, hashes, git; no physics)."""
+from __future__ import annotations
+
+import hashlib
+import importlib.metadata
+import logging
+import subprocess
+import sys
+from pathlib import Path
+
+import xarray as xr
+
+from vtolstudy.provenance import PACKAGES, cf_attrs
+
+PAPERS = {
+    "vertigo": "001_bd6a073d72f04a84.txt: Bataille et al., Development of a VTOL mini UAV for multi-tasking missions (ISAE/ONERA)",
+    "ducted": "000_27c1057f1b7fbc65.txt: Longitudinal stability of a ducted-fan VTOL fixed-wing drone",
+}
+
+
+def sha256_file(path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def git_commit() -> str:
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True)
+        commit = out.stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True).stdout.strip()
+        return commit + ("+dirty" if dirty else "")
+    except Exception:
+        return "unknown"
+
+
+def versions() -> dict:
+    out = {}
+    for p in PACKAGES:
+        try:
+            out[p] = importlib.metadata.version(p)
+        except importlib.metadata.PackageNotFoundError:
+            out[p] = "not installed"
+    return out
+
+
+def setup_log(snakemake):
+    """Route logging to the rule's log file (if any) and stderr."""
+    handlers = [logging.StreamHandler(sys.stderr)]
+    if len(snakemake.log):
+        Path(snakemake.log[0]).parent.mkdir(parents=True, exist_ok=True)
+        handlers.append(logging.FileHandler(snakemake.log[0], mode="w"))
+    logging.basicConfig(level=logging.INFO, handlers=handlers, force=True,
+                        format="%(levelname)s %(name)s: %(message)s")
+    return logging.getLogger(snakemake.rule)
+
+
+def provenance(snakemake, title: str, vehicle: str, config_slice) -> dict:
+    """CF + provenance attributes for an artifact written by this rule."""
+    inputs = {str(p): sha256_file(p) for p in snakemake.input if Path(p).is_file()}
+    return cf_attrs(
+        title=title,
+        source=f"vtolstudy rule '{snakemake.rule}'",
+        references=PAPERS.get(vehicle, ""),
+        history=f"written by workflow rule {snakemake.rule}",
+        commit=git_commit(),
+        config_slice=config_slice,
+        input_hashes=inputs,
+        versions=versions(),
+    )
+
+
+def write_nc(ds: xr.Dataset, path, attrs: dict) -> None:
+    """Write a netCDF4 file (never the NETCDF3 fallback) atomically."""
+    ds = ds.copy()
+    ds.attrs.update(attrs)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp.nc")
+    ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4")
+    tmp.replace(path)
+
+
+def fail(message: str):
+    """Stop the job with a one-line message for the user (no traceback)."""
+    sys.stderr.write(f"ERROR: {message}\n")
+    sys.exit(1)

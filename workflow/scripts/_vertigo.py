@@ -1,0 +1,19 @@
+"""Load the Vertigo model objects from the artifacts a rule received (I/O only)."""
+import xarray as xr
+
+from vtolstudy.dynamics import DynamicParams
+from vtolstudy.vertigo import coefficients_from_aero, vertigo_params
+
+
+def load_model(inp, P):
+    """(VertigoParams, WingCoefficients, DynamicParams|None) from aero.nc, propulsion.nc[, identified.nc]."""
+    with xr.open_dataset(inp.aero, engine="netcdf4") as aero:
+        coef = coefficients_from_aero(aero, P.coefficient_set)
+    with xr.open_dataset(inp.propulsion, engine="netcdf4") as prop:
+        k_N, eta = float(prop["k_N"]), float(prop["eta"])
+    p = vertigo_params(P.params, P.lift_law, k_N, eta)
+    dyn = None
+    if "identified" in inp.keys():
+        with xr.open_dataset(inp.identified, engine="netcdf4") as idf:
+            dyn = DynamicParams(float(idf["Iy"]), float(idf["Cm_q"]))
+    return p, coef, dyn

@@ -1,0 +1,76 @@
+"""identify: pitch inertia and damping from the 13 m/s eigenvalues -> results/vertigo/identified.nc."""
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+import _common  # noqa: E402
+import _vertigo  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from vtolstudy.claims import calibration_target  # noqa: E402
+from vtolstudy.dynamics import DynamicParams, linearize, trim_state  # noqa: E402
+from vtolstudy.identify import fit_dynamics  # noqa: E402
+
+# the published 13 m/s eigenvalues, declared calibration in the claims table
+TARGETS = [("real", "V001-EIG13-1", None), ("real", "V001-EIG13-2", None),
+           ("complex", "V001-EIG13-3RE", "V001-EIG13-3IM"), ("real", "V001-EIG13-ZERO", None)]
+
+
+def main(snakemake):
+    log = _common.setup_log(snakemake)
+    P = snakemake.params
+    dcfg = P.dynamics
+    try:
+        claims = pd.read_csv(snakemake.input.claims)
+        targets = []
+        for kind, re_id, im_id in TARGETS:
+            re, s_re = calibration_target(claims, re_id)
+            if im_id:
+                im, s_im = calibration_target(claims, im_id)
+                targets.append({"kind": kind, "value": complex(re, abs(im)), "sigma": min(s_re, s_im), "claims": f"{re_id},{im_id}"})
+            else:
+                targets.append({"kind": kind, "value": complex(re, 0), "sigma": s_re, "claims": re_id})
+        p, coef, _ = _vertigo.load_model(snakemake.input, P)
+        DynamicParams(dcfg["Iy"]["value"], dcfg["Cm_q"]["value"])  # validates the initial guess
+        with xr.open_dataset(snakemake.input.trim, engine="netcdf4") as trim:
+            trim = trim.load()
+        i = int(np.argmin(np.abs(trim["V"].values - dcfg["fit_speed"])))
+        V = float(trim["V"][i])
+        if abs(V - dcfg["fit_speed"]) > 1e-6:
+            raise ValueError(f"vertigo.dynamics.fit_speed {dcfg['fit_speed']} m/s is not a trim point (nearest {V})")
+        if not bool(trim["converged"][i]):
+            raise ValueError(f"the trim point V = {V} m/s used for identification did not converge")
+        x0, u0 = trim_state(V, np.radians(float(trim["alpha"][i])), float(trim["thrust"][i]), np.radians(float(trim["delta_m"][i])))
+        system_of = lambda Iy, Cmq: linearize(x0, u0, p, coef, DynamicParams(Iy, Cmq))[0]
+        bounds = (tuple(dcfg["Iy"]["bounds"]), tuple(dcfg["Cm_q"]["bounds"]))
+        fit = fit_dynamics(system_of, targets, [tuple(s) for s in dcfg["starts"]], bounds)
+    except ValueError as exc:
+        _common.fail(str(exc))
+    log.info("Iy = %.5f +- %.5f kg m2, Cm_q = %.4f +- %.4f, cost %.4g, jacobian rank %d/2, eigenvalues %s",
+             fit["Iy"], fit["Iy_stderr"], fit["Cm_q"], fit["Cm_q_stderr"], fit["cost"], fit["jac_rank"],
+             np.round(fit["eigenvalues"], 4))
+    eig = np.sort_complex(fit["eigenvalues"])
+    ds = xr.Dataset({
+        "Iy": ((), fit["Iy"], {"units": "kg m2", "long_name": "pitch moment of inertia (identified)"}),
+        "Iy_stderr": ((), fit["Iy_stderr"], {"units": "kg m2", "long_name": "standard error of Iy"}),
+        "Cm_q": ((), fit["Cm_q"], {"units": "rad-1", "long_name": "pitch-damping coefficient (identified)"}),
+        "Cm_q_stderr": ((), fit["Cm_q_stderr"], {"units": "rad-1", "long_name": "standard error of Cm_q"}),
+        "cost": ((), fit["cost"], {"units": "1", "long_name": "0.5 * sum of squared tolerance-scaled residuals at the optimum"}),
+        "chi2_reduced": ((), fit["chi2_reduced"], {"units": "1", "long_name": "reduced chi-square (errors scaled by it when > 1)"}),
+        "residuals": ("residual", fit["residuals"], {"units": "1", "long_name": "tolerance-scaled residuals (real, imag per target)"}),
+        "jacobian_rank": ((), fit["jac_rank"], {"units": "1", "long_name": "numerical rank of the residual Jacobian (2 = well posed)"}),
+        "jacobian_singular_values": ("parameter", fit["jac_singular_values"], {"units": "1", "long_name": "singular values of the Jacobian (log-parameters)"}),
+        "fit_eig_real": ("mode", eig.real, {"units": "rad s-1", "long_name": "eigenvalues at the fit point, real part"}),
+        "fit_eig_imag": ("mode", eig.imag, {"units": "rad s-1", "long_name": "eigenvalues at the fit point, imaginary part"}),
+        "matched_real": ("target", np.array([m.real for m in fit["matched"]]), {"units": "rad s-1", "long_name": "model eigenvalue matched to each target, real part"}),
+        "matched_imag": ("target", np.array([abs(m.imag) for m in fit["matched"]]), {"units": "rad s-1", "long_name": "model eigenvalue matched to each target, |imaginary part|"}),
+    }, coords={"target": ("target", [t["claims"] for t in targets]), "parameter": ("parameter", ["log Iy", "log(-Cm_q)"])})
+    ds.attrs.update({"fit_speed": V, "success": int(fit["success"]), "at_bound": int(fit["at_bound"]),
+                     "well_posed": int(fit["jac_rank"] == 2 and not fit["at_bound"])})
+    cfg = {"params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set, "dynamics": dcfg}
+    _common.write_nc(ds, snakemake.output[0], _common.provenance(snakemake, "Vertigo identified dynamic parameters", "vertigo", cfg))
+
+
+main(snakemake)  # noqa: F821
