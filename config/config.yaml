@@ -66,6 +66,34 @@ vertigo:
     starts: [[0.01, -0.1], [0.03, -1.0], [0.1, -5.0], [0.3, -20.0]]   # (Iy, Cm_q) multi-start, deterministic
 
 # ---- report (owner: report helper) ----
+
+  lqr:
+    # one Q and one R for every design point (paper sec. 8); the paper does not print them.
+    # Bryson's rule: 1/(acceptable excursion)^2 with du = dw = 1 m/s, dq = 0.5 rad/s,
+    # dtheta = 0.1 rad, dT = 5 N, d(dm) = 0.5 rad; z gets a weak weight (time constant
+    # of tens of seconds) so every closed loop is strictly stable without holding altitude.
+    Q_diag: {u: 1.0, w: 1.0, q: 4.0, theta: 100.0, z: 1.0e-4}
+    R_diag: {delta_x: 0.04, delta_m: 4.0}
+    source: assumed
+    note: "Bryson's rule weights; the paper gives no Q, R"
+
+  simulate:
+    V_start: 13.0          # m s-1, the initial equilibrium
+    V_switch: 3.0          # m s-1, switch to the hover controller (paper sec. 9)
+    ramp_duration: 13.0    # s, ramp 13 -> 3 m/s (paper Fig. 32 text: 'from 0 to 13 s')
+    duration: 25.0         # s
+    shape: linear          # linear | cosine ('a linear non optimised open loop trajectory order')
+    max_power: {value: 300.0, unit: W, source: assumed, note: "electrical power limit of both motors; gives the thrust bound through eta"}
+    thrust_min: {value: 0.5, unit: N, source: assumed, note: "lowest thrust the motors hold (keeps the actuator-disk model defined)"}
+    actuator_tau: {value: 0.05, unit: s, source: assumed, note: "first-order lag of thrust and elevon (0 = none)"}
+    noise_std: {}          # per-state sensor noise, e.g. {q: 0.01, theta: 0.005} (rad s-1, rad); empty = none
+    noise_seed: 20081     # fixed seed of the sensor noise
+    sample_time: 0.02      # s, output step and noise hold
+    method: RK45
+    rtol: 1.0e-8
+    atol: 1.0e-10
+    max_step: 0.02         # s
+
 report:
   title: "vtolstudy: reproduction of two VTOL flight-dynamics studies"
   # artifacts ("vehicle/name") the report may do without: if one is absent the report

@@ -103,3 +103,25 @@ rule linearize:
         "benchmarks/out/vertigo_linearize.tsv"
     script:
         "../scripts/linearize.py"
+
+
+rule simulate:
+    input:
+        aero="results/vertigo/aero.nc",
+        propulsion="results/vertigo/propulsion.nc",
+        identified="results/vertigo/identified.nc",
+        linear="results/vertigo/linear.nc",
+        lqr="results/vertigo/lqr.nc",
+    output:
+        "results/vertigo/sim_transition.nc",
+    params:
+        params=lambda w: values_of(slice_of("vertigo", "params")),
+        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
+        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        simulate=lambda w: slice_of("vertigo", "simulate"),
+    log:
+        "logs/vertigo/simulate.log",
+    benchmark:
+        "benchmarks/out/vertigo_simulate.tsv"
+    script:
+        "../scripts/simulate.py"

@@ -101,7 +101,44 @@ properties:
             minItems: 1
             items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
         additionalProperties: false
-    additionalProperties: true
+      lqr:
+        type: object
+        description: "LQR weights, checked in full (symmetry, definiteness, names) by vtolstudy.control.weights_from_spec"
+        properties:
+          Q_diag: {type: [object, array]}
+          R_diag: {type: [object, array]}
+          Q: {type: object}
+          R: {type: object}
+          design_points: {type: array, items: {type: number}}
+          source: {type: string, enum: [paper, assumed, identified, external]}
+          ref: {type: string}
+          note: {type: string}
+        additionalProperties: false
+      simulate:
+        type: object
+        required: [V_start, V_switch, ramp_duration, duration, shape, max_power, thrust_min, actuator_tau,
+                   noise_std, noise_seed, sample_time, method, rtol, atol, max_step]
+        properties:
+          V_start: {type: number, exclusiveMinimum: 0}
+          V_switch: {type: number, exclusiveMinimum: 0}
+          ramp_duration: {type: number, exclusiveMinimum: 0}
+          duration: {type: number, exclusiveMinimum: 0}
+          shape: {type: string, enum: [linear, cosine]}
+          max_power: {$ref: "#/definitions/positive_param"}
+          thrust_min: {$ref: "#/definitions/positive_param"}
+          actuator_tau: {$ref: "#/definitions/param"}
+          noise_std:
+            type: object
+            propertyNames: {enum: [u, w, q, theta, z]}
+            additionalProperties: {type: number, minimum: 0}
+          noise_seed: {type: integer, minimum: 0}
+          sample_time: {type: number, exclusiveMinimum: 0}
+          method: {type: string, enum: [RK45, RK23, DOP853, Radau, BDF, LSODA]}
+          rtol: {type: number, exclusiveMinimum: 0}
+          atol: {type: number, exclusiveMinimum: 0}
+          max_step: {type: number, exclusiveMinimum: 0}
+        additionalProperties: false
+    additionalProperties: false
 
   # ---- ducted (owner: ducted-fan helper) ----
   ducted:

@@ -1,0 +1,50 @@
+"""simulate: nonlinear closed-loop transition of Vertigo -> results/vertigo/sim_transition.nc."""
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+import _common  # noqa: E402
+import _vertigo  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from vtolstudy.control import GainSchedule  # noqa: E402
+from vtolstudy.simulate import SimConfig, max_thrust, simulate_transition  # noqa: E402
+
+
+def main(snakemake):
+    log = _common.setup_log(snakemake)
+    P = snakemake.params
+    s = P.simulate
+    try:
+        p, coef, dyn = _vertigo.load_model(snakemake.input, P)
+        with xr.open_dataset(snakemake.input.lqr, engine="netcdf4") as lqr, \
+                xr.open_dataset(snakemake.input.linear, engine="netcdf4") as lin:
+            schedule = GainSchedule.from_dataset(lqr.load(), lin.load())
+        cfg = SimConfig(
+            V_start=s["V_start"], V_switch=s["V_switch"], ramp_duration=s["ramp_duration"], duration=s["duration"],
+            shape=s["shape"], elevon_limit=np.radians(P.params["elevon_limit"]),
+            thrust_min=s["thrust_min"]["value"],
+            thrust_max=max_thrust(p.eta, s["max_power"]["value"], p.rho, p.disk_area),
+            actuator_tau=s["actuator_tau"]["value"], noise_std=dict(s["noise_std"]), noise_seed=s["noise_seed"],
+            sample_time=s["sample_time"], method=s["method"], rtol=s["rtol"], atol=s["atol"], max_step=s["max_step"])
+    except ValueError as exc:
+        _common.fail(str(exc))
+    log.info("thrust bounds %.2f..%.2f N, elevon +-%.0f deg", cfg.thrust_min, cfg.thrust_max, np.degrees(cfg.elevon_limit))
+
+    def progress(mode, sol):
+        log.info("segment %d (%s): t = %.2f..%.2f s, %d steps, %s", mode, ("scheduled", "hover")[mode],
+                 sol.t[0] if sol.t.size else float("nan"), sol.t[-1] if sol.t.size else float("nan"), sol.t.size, sol.message)
+
+    try:
+        ds = simulate_transition(p, coef, dyn, schedule, cfg, progress)
+    except ValueError as exc:
+        _common.fail(str(exc))
+    if not ds.attrs["success"]:
+        log.warning("the integration stopped early: %s", ds.attrs["solver_messages"])
+    ds.attrs["thrust_max_from_power"] = cfg.thrust_max
+    cfgs = {"params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set, "simulate": s}
+    _common.write_nc(ds, snakemake.output[0], _common.provenance(snakemake, "Vertigo closed-loop transition", "vertigo", cfgs))
+
+
+main(snakemake)  # noqa: F821
