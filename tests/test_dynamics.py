@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, assume, given, settings, strategies as st
 
 from vtolstudy.dynamics import DynamicParams, linear_dataset, linearize, linearize_fd, state_derivative, trim_state
 from vtolstudy.trim import speed_grid, sweep, sweep_dataset
@@ -45,6 +45,8 @@ def test_complex_step_matches_central_differences(trim_ds, i, d):
     x = x0 + np.array(d[:5]) * np.array([1.0, 1.0, 0.5, 0.2, 1.0])
     u = u0 * (1 + 0.1 * np.array(d[5:]))
     u[0] = max(u[0], 0.5)
+    # the actuator-disk model is defined for a forward airspeed component (|alpha| < 90 deg)
+    assume(x[0] > 0.05)
     A, B = linearize(x, u, p, c, DYN)
     Af, Bf = linearize_fd(x, u, p, c, DYN)
     assert np.allclose(A, Af, rtol=1e-5, atol=1e-6)

@@ -5,6 +5,8 @@ freestream and the thrust line (rad, 0..pi/2), rho (kg m-3), A disk area (m2).
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -34,40 +36,61 @@ def induced_ratio_closed_form(v, alpha_deg: float):
     raise ValueError("closed forms exist only for alpha = 0 or 90 deg")
 
 
-def induced_ratio(v, alpha, iters: int = 60):
-    """Positive root x = w/w0 of eq. (8) for v = V/w0 >= 0 and alpha in [0, pi/2].
+def _root_scalar(v: float, c: float, iters: int) -> float:
+    """Newton from the 90-deg root (an upper bound) for one (v, cos alpha): monotone convergence."""
+    x = math.sqrt(2.0 / (math.sqrt(v**4 + 4.0) + v**2))
+    lo = 2.0 / (math.sqrt(v * v + 4.0) + v)  # the 0-deg root: a lower bound
+    for _ in range(iters):
+        f = x**4 + 2 * v * c * x**3 + v * v * x * x - 1.0
+        df = 4 * x**3 + 6 * v * c * x * x + 2 * v * v * x
+        xn = x - f / df
+        if xn < lo:  # cannot happen in exact arithmetic; guard against rounding
+            xn = 0.5 * (lo + x)
+        if abs(xn - x) <= 2e-16 * x:
+            return xn
+        x = xn
+    return x
 
-    f(x) = x^2 (x^2 + 2 v cos a x + v^2) - 1 is strictly increasing on x > 0
-    when cos a >= 0, with f(0) = -1 and f(1) >= 0, so the positive root is
-    unique and lies in (0, 1]; it is also <= the alpha=90 root and >= the
-    alpha=0 root... (both closed forms bracket it). Newton's method from
-    x0 = 1 (f convex increasing on the bracket's right, so the iterates stay
-    above the root and converge monotonically) is guarded by bisection.
-    Vectorised: v, alpha broadcast; returns an array of the broadcast shape.
+
+def induced_ratio(v, alpha, iters: int = 60):
+    """Positive root x = w/w0 of eq. (8) for v = V/w0 >= 0 and cos(alpha) >= 0.
+
+    f(x) = x^2 (x^2 + 2 v cos(a) x + v^2) - 1 is strictly increasing and
+    convex on x > 0 when cos a >= 0, with f(0) = -1, so the positive root is
+    unique. It lies between the alpha = 0 root (lower bound) and the
+    alpha = 90 deg root (upper bound, since f grows with cos a), both closed
+    forms (:func:`induced_ratio_closed_form`). Newton's method started at the
+    upper bound decreases monotonically to the root (convex increasing f)
+    and is guarded by the lower bound. Scalars take a pure-float path;
+    arrays are solved element by element with the same iteration, vectorised.
+    Returns a float for scalar input, else an array of the broadcast shape.
     """
+    if np.ndim(v) == 0 and np.ndim(alpha) == 0:
+        v, a = float(v), float(alpha)
+        if not (math.isfinite(v) and v >= 0):
+            raise ValueError("V/w0 must be finite and >= 0")
+        c = math.cos(a)
+        if c < -1e-12:
+            raise ValueError("alpha must lie in [-90, 90] deg for the actuator-disk model")
+        return _root_scalar(v, max(c, 0.0), iters)
     v, alpha = np.broadcast_arrays(np.asarray(v, dtype=float), np.asarray(alpha, dtype=float))
     if np.any(v < 0) or np.any(~np.isfinite(v)):
         raise ValueError("V/w0 must be finite and >= 0")
     c = np.cos(alpha)
     if np.any(c < -1e-12):
-        raise ValueError("alpha must lie in [0, 90] deg for the actuator-disk model")
+        raise ValueError("alpha must lie in [-90, 90] deg for the actuator-disk model")
     c = np.clip(c, 0.0, 1.0)
-    lo = 2.0 / (np.sqrt(v**2 + 4.0) + v) * 0.0  # 0 is a valid lower bound
-    hi = np.ones_like(v)
-    x = hi.copy()
+    lo = induced_ratio_closed_form(v, 0)
+    x = induced_ratio_closed_form(v, 90).astype(float)
     for _ in range(iters):
         f = x**4 + 2 * v * c * x**3 + v**2 * x**2 - 1.0
-        lo = np.where(f < 0, np.maximum(lo, x), lo)
-        hi = np.where(f >= 0, np.minimum(hi, x), hi)
         df = 4 * x**3 + 6 * v * c * x**2 + 2 * v**2 * x
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xn = x - f / df
-        bad = ~np.isfinite(xn) | (xn <= lo) | (xn >= hi)
-        xn = np.where(bad, 0.5 * (lo + hi), xn)
-        if np.all(np.abs(xn - x) <= 1e-15 * np.maximum(1.0, x)):
-            x = xn
-            break
+        xn = x - f / df
+        xn = np.where(xn < lo, 0.5 * (lo + x), xn)
+        done = np.all(np.abs(xn - x) <= 2e-16 * x)
         x = xn
+        if done:
+            break
     return x
 
 
