@@ -155,8 +155,10 @@ def test_claims_table_format(claims):
 
 def test_calibration_targets_are_the_lead_s(claims):
     cal = set(claims.loc[claims["role"] == "calibration", "claim_id"])
+    # fitted parameters' targets, plus the three simulation settings taken from the paper (inputs)
     assert cal == {"V001-CM-ZERO", "V001-DM-MAX", "V001-P-HOVER", "V001-EIG13-1", "V001-EIG13-2",
-                   "V001-EIG13-3RE", "V001-EIG13-3IM", "V001-EIG13-ZERO"}
+                   "V001-EIG13-3RE", "V001-EIG13-3IM", "V001-EIG13-ZERO",
+                   "V001-SIM-V0", "V001-SIM-VSWITCH", "V001-SIM-T-SWITCH"}
     row = claims.set_index("claim_id")
     assert row.loc["V001-CM-ZERO", "unit"] == "degree" and float(row.loc["V001-CM-ZERO", "value"]) == 15
     for cid in ("V001-EIG01-1", "V001-EIG01-2RE", "V001-EIG01-2IM", "V001-EIG01-3", "V001-EIG01-ZERO"):
