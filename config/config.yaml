@@ -99,3 +99,80 @@ report:
   # artifacts ("vehicle/name") the report may do without: if one is absent the report
   # says it is missing instead of failing (all others are required)
   optional_artifacts: [vertigo/sim_transition, ducted/audit, ducted/sim_pitch_pulse]
+
+# ---- ducted (owner: ducted-fan helper) ----
+ducted:
+  # the paper's tables as data (data/ducted/, provenance in data/sources.yaml)
+  data:
+    table1: data/ducted/table1_parameters.csv       # rotor geometry, Cla, hover eta
+    table2: data/ducted/table2_derivatives.csv      # hover stability derivatives (derivatives form)
+    table3: data/ducted/table3_transition_trim.csv  # audit only
+    table4: data/ducted/table4_transition_eigenvalues.csv  # audit only
+
+  params:
+    rho:    {value: 1.225, unit: kg m-3, source: assumed, note: "ISA sea level; the paper does not state the density"}
+    g:      {value: 9.81,  unit: m s-2,  source: assumed, note: "standard gravity (2 decimals, as the Vertigo block)"}
+    Iy:     {value: 0.85,  unit: kg m2,  source: paper,   ref: "000 Full-Vehicle Flight Dynamics Model: hover (theta_duct = 90 deg) Iy; held at every pitch of the sweep although the paper says Iy depends on theta_duct"}
+    l_duct: {value: 0.60,  unit: m,      source: assumed, note: "arm of the thrust duct behind the CG; only l_fan/l_duct is identified (trim_hover), l_fan = ratio * l_duct. Enters only the control matrix B"}
+
+  bemt:
+    r_c: {value: 0.6, unit: "1", source: paper, ref: "000 Introduction / BEMT: characteristic station r/R = 0.6"}
+    a:   {value: 1.0, unit: "1", source: paper, ref: "000 lower rotor: the duct prevents wake contraction, neck coefficient a = 1"}
+    # eta(V) piecewise linear in the axial freestream speed; the V = 0 point is Table 1's hover
+    # value, the points below are the breakpoints beyond hover (the paper gives none)
+    eta_fan:
+      - {V: 10.0, value: 1.0, unit: "1", source: assumed, note: "lip suction thrust assumed to vanish linearly by 10 m/s"}
+      - {V: 20.0, value: 1.0, unit: "1", source: assumed, note: "no lip effect at cruise speeds"}
+    eta_duct:
+      - {V: 10.0, value: 1.0, unit: "1", source: assumed, note: "lip suction thrust assumed to vanish linearly by 10 m/s"}
+      - {V: 20.0, value: 1.0, unit: "1", source: assumed, note: "no lip effect at cruise speeds"}
+    # rotor-speed grids of the thrust curves (rpm); their ends bound the hover rotor-speed solve
+    rpm_fan:  {start: 500.0,  stop: 6000.0,  step: 100.0}
+    rpm_duct: {start: 5000.0, stop: 100000.0, step: 1000.0}
+    V_axial: [0.0, 2.0, 5.0, 10.0]   # m s-1, axial freestream speeds of the thrust curves
+
+  hover:
+    theta_start: -5.0    # degree, pitch sweep of the paper's hover root locus (-5 to +10 deg)
+    theta_stop: 10.0     # degree
+    theta_step: 0.5      # degree
+    tol: 1.0e-10         # N, residual 2-norm for a converged hover point
+    theta_duct_min: {value: 0.0,   unit: degree, source: assumed, note: "duct thrust straight ahead"}
+    theta_duct_max: {value: 120.0, unit: degree, source: assumed, note: "the paper gives no deflection range; its own sweep to theta = -5 deg needs theta_duct = 113 deg (a nose-down hover needs the duct to push aft), so 90 deg would exclude every negative pitch"}
+    calibration_theta: 0.0   # degree, pitch of the published nominal hover (claims D000-HOV-*)
+    mass:      {value: 9.0, unit: kg,  source: identified, bounds: [0.5, 100.0], note: "initial guess; fitted to the nominal hover thrusts (claims D000-HOV-TFAN, -TDUCT, -THDUCT)"}
+    arm_ratio: {value: 0.3, unit: "1", source: identified, bounds: [0.01, 10.0], note: "l_fan/l_duct; initial guess; fitted with the mass"}
+
+  linear:
+    # control inputs of B: rotor speeds (rad s-1) and duct deflection (rad); control derivatives
+    # from the BEMT thrust slopes dT/dOmega at the hover rotor speeds and the hover balance
+    # (assumed: no CG shift with the deflection, fan thrust along -z, duct thrust along its axis)
+    inputs: [Omega_fan, Omega_duct, theta_duct]
+
+  lqr:
+    # Bryson's rule 1/(acceptable excursion)^2: du 1 m/s, dw 0.5 m/s, dq 0.35 rad/s (20 deg/s),
+    # dtheta 0.087 rad (5 deg); dOmega_fan 35 rad/s and dOmega_duct 700 rad/s (10 % of hover),
+    # dtheta_duct 0.175 rad (10 deg)
+    Q_diag: {u: 1.0, w: 4.0, q: 8.2, theta: 131.0}
+    R_diag: {Omega_fan: 8.2e-4, Omega_duct: 2.0e-6, theta_duct: 32.8}
+    source: assumed
+    note: "Bryson's rule weights; the paper gives no controller"
+
+  audit:
+    theta_transition: {value: 5.0,  unit: degree, source: paper,   ref: "000 Transition Equilibrium: pitch fixed at 5 deg"}
+    wing_area_min:    {value: 0.3,  unit: m2,     source: assumed, note: "plausible wing area of a 9.3 kg VTOL fixed-wing (wing loading 8-30 kg/m2)"}
+    wing_area_max:    {value: 1.2,  unit: m2,     source: assumed, note: "plausible wing area, generous upper end"}
+    CL_max:           {value: 1.5,  unit: "1",    source: assumed, note: "generous maximum lift coefficient of a small-UAV wing"}
+    CD_max:           {value: 0.15, unit: "1",    source: assumed, note: "generous wing-fuselage drag coefficient at 5 deg"}
+    LD_min:           {value: 3.0,  unit: "1",    source: assumed, note: "lowest credible lift-to-drag ratio of a wing at 5 deg"}
+    u_star:           {value: 10.0, unit: m s-1,  source: assumed, note: "trim state of the B-matrix check (any non-zero u*, w*, theta*)"}
+    w_star:           {value: 1.0,  unit: m s-1,  source: assumed, note: "trim state of the B-matrix check"}
+    theta_star:       {value: 5.0,  unit: degree, source: assumed, note: "trim state of the B-matrix check"}
+
+  sim:
+    theta_trim: 0.0      # degree, hover point of the pulse (a point of the hover sweep)
+    pulse_deg: {value: 2.0, unit: degree, source: paper, ref: "000 Hover Stability: 2 deg initial pitch perturbation of the tethered test"}
+    duration: 30.0       # s
+    dt: 0.02             # s, output step
+    method: DOP853       # scipy.integrate.solve_ivp method
+    rtol: 1.0e-9
+    atol: 1.0e-12

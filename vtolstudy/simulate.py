@@ -8,7 +8,7 @@ regulating to the hover equilibrium. Actuator limits (elevon, thrust), an
 optional first-order actuator lag and optional Gaussian sensor noise
 (fixed seed, zero-order hold at the sample time) are modelled. Integration:
 scipy.integrate.solve_ivp, one call per controller mode (the switch time is
-known in advance), with the method and tolerances of :class:`SimConfig`.
+the end of the ramp), with the method and tolerances of :class:`SimConfig`.
 """
 from __future__ import annotations
 
@@ -100,7 +100,6 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
     check_range(cfg, schedule)
     n = len(STATES)
     lag = cfg.actuator_tau > 0
-    t_switch = cfg.ramp_duration
     V_hover = float(np.min(schedule.grid))
     K_hover = schedule.gain(V_hover)
     x_hover, u_hover = schedule.trim(V_hover)
@@ -133,24 +132,24 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
     x0, u0 = schedule.trim(cfg.V_start)
     y0 = np.concatenate([x0, u0]) if lag else x0.copy()
     t_out = np.round(np.arange(0.0, cfg.duration + 1e-9, cfg.sample_time), 9)
-    segments = [(0, 0.0, t_switch), (1, t_switch, cfg.duration)]
+
+    t_switch = float(cfg.ramp_duration)
     T, Y, M, ok, msgs = [], [], [], True, []
-    for mode, ta, tb in segments:
-        te = t_out[(t_out >= ta) & (t_out <= tb)]
-        if mode == 1:
-            te = te[te > ta] if T else te
+    for mode, ta, tb in ((0, 0.0, t_switch), (1, t_switch, cfg.duration)):
+        # samples strictly before the switch belong to mode 0; the switch instant is mode 1's first
+        te = t_out[(t_out >= ta) & (t_out < tb)] if mode == 0 else np.concatenate([[ta], t_out[t_out > ta]])
         sol = solve_ivp(rhs, (ta, tb), y0, method=cfg.method, t_eval=te, rtol=cfg.rtol, atol=cfg.atol,
-                        max_step=cfg.max_step, args=(mode,))
+                        max_step=cfg.max_step, args=(mode,), dense_output=True)
         ok &= bool(sol.success)
         msgs.append(sol.message)
         T.append(sol.t)
         Y.append(sol.y.T)
         M.append(np.full(sol.t.size, mode))
-        y0 = sol.y[:, -1] if sol.y.size else y0
         if progress is not None:
             progress(mode, sol)
         if not sol.success:
             break
+        y0 = sol.sol(tb)
     t = np.concatenate(T)
     Y = np.concatenate(Y)
     mode = np.concatenate(M)
@@ -184,7 +183,7 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
         coords={"time": ("time", t, {"units": "s", "long_name": "time"})},
     )
     ds.attrs.update({
-        "switch_time": float(t_switch), "V_switch": cfg.V_switch, "V_start": cfg.V_start, "V_hover": V_hover,
+        "switch_time": float(t_switch), "airspeed_at_switch": float(V[mode == 1][0]) if np.any(mode == 1) else float("nan"), "V_switch": cfg.V_switch, "V_start": cfg.V_start, "V_hover": V_hover,
         "integrator": f"scipy.integrate.solve_ivp method={cfg.method} rtol={cfg.rtol} atol={cfg.atol} max_step={cfg.max_step}",
         "success": int(ok), "solver_messages": " | ".join(msgs),
         "actuator_tau": cfg.actuator_tau, "noise_seed": cfg.noise_seed,

@@ -143,6 +143,160 @@ properties:
   # ---- ducted (owner: ducted-fan helper) ----
   ducted:
     type: object
+    required: [data, params, bemt, hover, linear, lqr, audit, sim]
+    properties:
+      data:
+        type: object
+        required: [table1, table2, table3, table4]
+        properties:
+          table1: {type: string, pattern: "^data/.+\\.csv$"}
+          table2: {type: string, pattern: "^data/.+\\.csv$"}
+          table3: {type: string, pattern: "^data/.+\\.csv$"}
+          table4: {type: string, pattern: "^data/.+\\.csv$"}
+        additionalProperties: false
+      params:
+        type: object
+        required: [rho, g, Iy, l_duct]
+        properties:
+          rho: {$ref: "#/definitions/positive_param"}
+          g: {$ref: "#/definitions/positive_param"}
+          Iy: {$ref: "#/definitions/positive_param"}
+          l_duct: {$ref: "#/definitions/positive_param"}
+        additionalProperties: false
+      bemt:
+        type: object
+        required: [r_c, a, eta_fan, eta_duct, rpm_fan, rpm_duct, V_axial]
+        properties:
+          r_c:
+            allOf:
+              - $ref: "#/definitions/param"
+              - properties: {value: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}}
+          a:
+            allOf:
+              - $ref: "#/definitions/param"
+              - properties: {value: {type: number, exclusiveMinimum: 0, maximum: 1}}
+          eta_fan: {$ref: "#/properties/ducted/definitions/eta_points"}
+          eta_duct: {$ref: "#/properties/ducted/definitions/eta_points"}
+          rpm_fan: {$ref: "#/properties/ducted/definitions/rpm_grid"}
+          rpm_duct: {$ref: "#/properties/ducted/definitions/rpm_grid"}
+          V_axial:
+            type: array
+            items: {type: number, minimum: 0}
+            minItems: 1
+        additionalProperties: false
+      hover:
+        type: object
+        required: [theta_start, theta_stop, theta_step, tol, theta_duct_min, theta_duct_max, calibration_theta, mass, arm_ratio]
+        properties:
+          theta_start: {type: number, exclusiveMinimum: -90, exclusiveMaximum: 90}
+          theta_stop: {type: number, exclusiveMinimum: -90, exclusiveMaximum: 90}
+          theta_step: {type: number, exclusiveMinimum: 0}
+          tol: {type: number, exclusiveMinimum: 0}
+          theta_duct_min: {$ref: "#/definitions/param"}
+          theta_duct_max: {$ref: "#/definitions/param"}
+          calibration_theta: {type: number, exclusiveMinimum: -90, exclusiveMaximum: 90}
+          mass:
+            allOf:
+              - $ref: "#/definitions/positive_param"
+              - required: [bounds]
+          arm_ratio:
+            allOf:
+              - $ref: "#/definitions/positive_param"
+              - required: [bounds]
+        additionalProperties: false
+      linear:
+        type: object
+        required: [inputs]
+        properties:
+          inputs:
+            type: array
+            items: {type: string, enum: [Omega_fan, Omega_duct, theta_duct]}
+            uniqueItems: true
+            minItems: 1
+        additionalProperties: false
+      lqr:
+        type: object
+        description: "LQR weights, checked in full by vtolstudy.control.weights_from_spec"
+        properties:
+          Q_diag: {type: [object, array]}
+          R_diag: {type: [object, array]}
+          Q: {type: object}
+          R: {type: object}
+          design_points: {type: array, items: {type: number}}
+          source: {type: string, enum: [paper, assumed, identified, external]}
+          ref: {type: string}
+          note: {type: string}
+        additionalProperties: false
+      audit:
+        type: object
+        required: [theta_transition, wing_area_min, wing_area_max, CL_max, CD_max, LD_min, u_star, w_star, theta_star]
+        properties:
+          theta_transition: {$ref: "#/definitions/param"}
+          wing_area_min: {$ref: "#/definitions/positive_param"}
+          wing_area_max: {$ref: "#/definitions/positive_param"}
+          CL_max: {$ref: "#/definitions/positive_param"}
+          CD_max: {$ref: "#/definitions/positive_param"}
+          LD_min: {$ref: "#/definitions/positive_param"}
+          u_star: {$ref: "#/definitions/param"}
+          w_star: {$ref: "#/definitions/param"}
+          theta_star: {$ref: "#/definitions/param"}
+        additionalProperties: false
+      sim:
+        type: object
+        required: [theta_trim, pulse_deg, duration, dt, method, rtol, atol]
+        properties:
+          theta_trim: {type: number}
+          pulse_deg: {$ref: "#/definitions/param"}
+          duration: {type: number, exclusiveMinimum: 0}
+          dt: {type: number, exclusiveMinimum: 0}
+          method: {type: string, enum: [RK45, RK23, DOP853, Radau, BDF, LSODA]}
+          rtol: {type: number, exclusiveMinimum: 0}
+          atol: {type: number, exclusiveMinimum: 0}
+        additionalProperties: false
+    definitions:
+      eta_points:
+        type: array
+        description: "breakpoints of eta(V) beyond hover (V = 0 comes from Table 1), V strictly increasing"
+        items:
+          type: object
+          required: [V, value, source]
+          properties:
+            V: {type: number, exclusiveMinimum: 0}
+            value: {type: number, exclusiveMinimum: 0}
+            unit: {type: string}
+            source: {type: string, enum: [paper, assumed, identified, external]}
+            ref: {type: string}
+            note: {type: string}
+          additionalProperties: false
+      rpm_grid:
+        type: object
+        required: [start, stop, step]
+        properties:
+          start: {type: number, exclusiveMinimum: 0}
+          stop: {type: number, exclusiveMinimum: 0}
+          step: {type: number, exclusiveMinimum: 0}
+        additionalProperties: false
+    additionalProperties: false
+
+  generic_vehicles:
+    type: object
+    description: "generic linear vehicles (docs/generic_vehicles.md)"
+    propertyNames: {pattern: "^[A-Za-z0-9_]+$", not: {enum: [vertigo, ducted]}}
+    additionalProperties:
+      type: object
+      required: [kind, file, theta_trim]
+      properties:
+        kind: {type: string, enum: [derivatives, matrices]}
+        file: {type: string, pattern: "^data/.+\\.csv$"}
+        mass: {$ref: "#/definitions/positive_param"}
+        Iy: {$ref: "#/definitions/positive_param"}
+        u_trim: {$ref: "#/definitions/param"}
+        w_trim: {$ref: "#/definitions/param"}
+        theta_trim: {$ref: "#/definitions/param"}
+        g: {$ref: "#/definitions/positive_param"}
+      if: {properties: {kind: {const: derivatives}}}
+      then: {required: [mass, Iy, u_trim, w_trim, g]}
+      additionalProperties: false
 
   # ---- report (owner: report helper) ----
   report:

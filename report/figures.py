@@ -1,0 +1,401 @@
+"""Figures of the report: xarray Datasets in, matplotlib Figure out.
+
+Every function draws from the artifact contracts of docs/architecture.md and
+raises ``ValueError`` naming the artifact and the variable when something it
+needs is absent.  Styling comes from :mod:`report.style` only.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import xarray as xr
+from matplotlib.colors import Normalize
+
+from report import style
+
+
+# ----------------------------------------------------------------- helpers
+def _need(ds: xr.Dataset, name: str, artifact: str, *names: str) -> None:
+    missing = [n for n in (name, *names) if n not in ds.variables]
+    if missing:
+        raise ValueError(f"{artifact}: variable(s) {missing} required for the figure are absent "
+                         f"(has {sorted(ds.data_vars)})")
+
+
+def label(da: xr.DataArray, name: str | None = None) -> str:
+    """Axis label 'long name [units]' (units '1' shown as '-')."""
+    long = da.attrs.get("long_name") or name or da.name or ""
+    units = da.attrs.get("units", "")
+    units = "-" if units in ("1", "") else units
+    return f"{long} [{units}]"
+
+
+def short(da: xr.DataArray, name: str) -> str:
+    units = da.attrs.get("units", "")
+    units = "-" if units in ("1", "") else units
+    return f"{name} [{units}]"
+
+
+def sweep_dim(da: xr.DataArray) -> str:
+    """The sweep dimension of a (sweep, mode) array: the one that is not ``mode``."""
+    dims = [d for d in da.dims if d != "mode"]
+    if len(dims) != 1:
+        raise ValueError(f"cannot tell the sweep dimension of '{da.name}' from dims {da.dims}")
+    return dims[0]
+
+
+def _numeric(da: xr.DataArray) -> bool:
+    return np.issubdtype(da.dtype, np.number) or da.dtype == bool
+
+
+def _converged_mask(ds: xr.Dataset, dim: str) -> np.ndarray:
+    if "converged" in ds and ds["converged"].dims == (dim,):
+        return np.asarray(ds["converged"].values).astype(bool)
+    return np.ones(ds.sizes[dim], dtype=bool)
+
+
+# ----------------------------------------------------------------- aerodynamics
+@style.styled
+def aero_figure(aero: xr.Dataset):
+    """CL, CD, L/D and Cm(CG) against alpha: model curves of every coefficient set
+    (solid: Polhamus eq. 1 / eq. 2 / eq. 3; dashed: the linear lift law of Fig. 19
+    when present) and the digitized points of the external data (markers).
+    aero.nc contract: CL, CD, LD, Cm_cg (set, alpha); ext_alpha_CL, ext_CL,
+    ext_alpha_CD, ext_CD (or one shared ext_alpha)."""
+    _need(aero, "CL", "aero.nc", "CD", "alpha")
+    fig, axes = style.figure(2, 2, height=5.6)
+    sets = [str(s) for s in aero["set"].values] if "set" in aero.dims else [None]
+    alpha = aero["alpha"].values
+    panels = [("CL", "lift coefficient $C_L$"), ("CD", "drag coefficient $C_D$"),
+              ("LD", "lift-to-drag ratio $L/D$"), ("Cm_cg", "pitching moment $C_m$(CG)")]
+    for ax, (name, title) in zip(axes.ravel(), panels):
+        if name not in aero:
+            if name == "LD":
+                curve = aero["CL"] / aero["CD"]
+            else:
+                ax.text(0.5, 0.5, f"'{name}' not in aero.nc", ha="center", transform=ax.transAxes)
+                ax.set_title(title)
+                continue
+        else:
+            curve = aero[name]
+        for i, s in enumerate(sets):
+            y = curve.sel(set=s).values if s is not None else curve.values
+            ax.plot(alpha, y, color=style.COLORS[i], label=f"model, {s} set" if s else "model", **style.FIT_LINE)
+            if name == "CL" and "CL_linear" in aero:
+                yl = aero["CL_linear"].sel(set=s).values if s is not None else aero["CL_linear"].values
+                ax.plot(alpha, yl, color=style.COLORS[i], linestyle="--", linewidth=0.9,
+                        label=f"linear law, {s} set" if s else "linear law")
+        ext = _ext_points(aero, name)
+        if ext is not None:
+            ax.plot(ext[0], ext[1], color=style.COLORS[6], label="digitized data (external)", **style.DATA_MARKER)
+        if name == "CL":
+            top = np.nanmax(np.abs(curve.values))
+            ax.set_ylim(min(-0.2, float(np.nanmin(curve.values))) - 0.05, 1.15 * top if np.isfinite(top) else None)
+        if name == "LD":
+            ax.set_ylim(-2, 1.4 * max(1.0, float(np.nanmax(np.where(alpha[None, :] <= 30, curve.values, np.nan)))))
+        ax.set_title(title)
+        ax.set_xlabel(r"$\alpha$ [deg]")
+        ax.set_ylabel(name.replace("_cg", "(CG)"))
+        ax.axhline(0.0, color="0.5", linewidth=0.6)
+    axes.ravel()[0].legend(loc="best")
+    return fig
+
+
+def _ext_points(aero: xr.Dataset, name: str):
+    """(alpha, value) of the digitized points for a panel, or None."""
+    def pts(coef):
+        a_name = f"ext_alpha_{coef}" if f"ext_alpha_{coef}" in aero else "ext_alpha"
+        if a_name not in aero or f"ext_{coef}" not in aero:
+            return None
+        a = np.asarray(aero[a_name].values, dtype=float).ravel()
+        y = np.asarray(aero[f"ext_{coef}"].values, dtype=float).ravel()
+        return (a, y) if a.shape == y.shape else None
+
+    if name == "LD":
+        cl, cd = pts("CL"), pts("CD")
+        if cl is None or cd is None:
+            return None
+        order = np.argsort(cl[0])
+        inside = (cd[0] >= cl[0].min()) & (cd[0] <= cl[0].max()) & (cd[1] > 0)
+        a = cd[0][inside]
+        return a, np.interp(a, cl[0][order], cl[1][order]) / cd[1][inside]
+    if name in ("CL", "CD"):
+        return pts(name)
+    return pts(name) if f"ext_{name}" in aero else None
+
+
+def coefficient_table(aero: xr.Dataset) -> list[dict]:
+    """aero.nc coefficient table: rows {coefficient, <set>: 'value ± stderr'} (one per coefficient)."""
+    if "value" not in aero or "coefficient" not in aero.dims:
+        return []
+    sets = [str(s) for s in aero["set"].values] if "set" in aero.dims else [""]
+    rows = []
+    for c in aero["coefficient"].values:
+        row = {"coefficient": str(c)}
+        for s in sets:
+            sel = {"coefficient": c, **({"set": s} if s else {})}
+            v = float(aero["value"].sel(sel))
+            e = float(aero["stderr"].sel(sel)) if "stderr" in aero else math.nan
+            row[s] = f"{v:.4g} ± {e:.2g}" if math.isfinite(e) else f"{v:.4g}"
+        rows.append(row)
+    return rows
+
+
+# ----------------------------------------------------------------- trim
+@style.styled
+def trim_figure(trim: xr.Dataset):
+    """Equilibrium transition against the aircraft angle of attack (paper Figs 12, 20-24):
+    speed, effective wing AoA, elevon, slipstream velocity, power and propeller forces.
+    Unconverged points are marked with crosses.  trim.nc contract (dim V)."""
+    _need(trim, "alpha", "trim.nc", "alpha_w", "delta_m", "V_R", "power")
+    ok = _converged_mask(trim, "V")
+    a = trim["alpha"].values
+    V = trim["V"].values
+    fig, axes = style.figure(2, 3, height=5.0)
+    ax = axes.ravel()
+    series = [
+        (ax[0], [("V", V, "V")], "equilibrium speed (Fig. 20)", "V [m s-1]"),
+        (ax[1], [("alpha_w", trim["alpha_w"].values, r"$\alpha_w$")], r"effective wing AoA $\alpha_w$ (Fig. 21)", r"$\alpha_w$ [deg]"),
+        (ax[2], [("delta_m", trim["delta_m"].values, r"$\delta_m$")], r"elevon $\delta_m$ (Fig. 22)", r"$\delta_m$ [deg]"),
+        (ax[3], [("V_R", trim["V_R"].values, "$V_R$"), ("V", V, "V")], "slipstream velocity (Fig. 23)", "[m s-1]"),
+        (ax[4], [("power", trim["power"].values, "P")], "electrical power (Fig. 12)", "P [W]"),
+    ]
+    forces = [(n, trim[n].values, n) for n in ("thrust", "N_p") if n in trim]
+    series.append((ax[5], forces, "propeller forces", "[N]"))
+    for axis, lines, title, ylabel in series:
+        for i, (_, y, lab) in enumerate(lines):
+            axis.plot(a[ok], y[ok], color=style.COLORS[i], label=lab, marker=".", markersize=2.5)
+            if (~ok).any():
+                axis.plot(a[~ok], y[~ok], "x", color=style.COLORS[1], markersize=4,
+                          label="not converged" if i == 0 else None)
+        axis.set_title(title)
+        axis.set_xlabel(r"aircraft AoA $\alpha$ [deg]")
+        axis.set_ylabel(ylabel)
+        if len(lines) > 1:
+            axis.legend(loc="best")
+    return fig
+
+
+# ----------------------------------------------------------------- poles
+def _pole_arrays(ds: xr.Dataset, re: str, im: str):
+    da_re, da_im = ds[re], ds[im]
+    dim = sweep_dim(da_re)
+    s = ds[dim].values
+    R = np.asarray(da_re.transpose(dim, ...).values, dtype=float)
+    I = np.asarray(da_im.transpose(dim, ...).values, dtype=float)
+    S = np.broadcast_to(s[:, None], R.shape)
+    return dim, s, R, I, S
+
+
+@style.styled
+def pole_map_figure(ds: xr.Dataset, artifact: str = "modes.nc", re: str = "eig_real", im: str = "eig_imag",
+                    background: xr.Dataset | None = None, title: str = "poles"):
+    """Pole map over the sweep (colour = sweep value, like the paper's Fig. 25):
+    full view and a zoom on the slow poles near the imaginary axis.  ``background``
+    (an open-loop modes dataset) is drawn in light grey when given."""
+    _need(ds, re, artifact, im)
+    dim, s, R, I, S = _pole_arrays(ds, re, im)
+    units = ds[dim].attrs.get("units", "")
+    if not units and background is not None and dim in background.coords:
+        units = background[dim].attrs.get("units", "")
+    fig, axes = style.figure(1, 2, height=3.4)
+    norm = Normalize(vmin=float(np.nanmin(s)), vmax=float(np.nanmax(s)))
+    finite = np.isfinite(R) & np.isfinite(I)
+    mag = np.hypot(R, I)[finite]
+    zoom = float(np.nanpercentile(mag, 50)) * 1.5 if mag.size else 1.0
+    zoom = zoom if zoom > 0 else 1.0
+    bg = None
+    if background is not None and "eig_real" in background:
+        _, _, bR, bI, _ = _pole_arrays(background, "eig_real", "eig_imag")
+        bg = (bR.ravel(), bI.ravel())
+    sc = None
+    for k, ax in enumerate(axes):
+        if bg is not None:
+            ax.scatter(bg[0], bg[1], s=6, color="0.8", marker=".", label="open loop", zorder=1)
+        sc = ax.scatter(R[finite], I[finite], c=S[finite], cmap=style.SWEEP_CMAP, norm=norm, s=7, zorder=2)
+        for idx, col, lab in ((0, style.COLORS[0], f"{dim} = {s[0]:g} {units}"),
+                              (-1, style.COLORS[1], f"{dim} = {s[-1]:g} {units}")):
+            ax.scatter(R[idx], I[idx], s=36, facecolors="none", edgecolors=col, linewidths=1.0, label=lab, zorder=3)
+        ax.axvline(0.0, color="0.3", linewidth=0.7)
+        ax.axhline(0.0, color="0.3", linewidth=0.7)
+        ax.set_xlabel("real part [rad s-1]")
+        ax.set_ylabel("imaginary part [rad s-1]")
+        if k == 1:
+            ax.set_xlim(-zoom, zoom)
+            ax.set_ylim(-zoom, zoom)
+            ax.set_title(f"{title}: zoom |λ| ≤ {zoom:.3g} rad s-1")
+        else:
+            ax.set_title(f"{title}: all")
+            ax.legend(loc="best")
+    fig.colorbar(sc, ax=list(axes), label=f"{dim} [{units or '-'}]", shrink=0.9)
+    return fig
+
+
+def mode_table(modes: xr.Dataset, artifact: str = "modes.nc") -> list[dict]:
+    """Damping and frequency of every mode at both ends of the sweep.
+
+    Returns rows ``{sweep, mode, label, dominant_state, eig_real, eig_imag, wn,
+    zeta, period, t_double_half}`` (SI units as in modes.nc), first end first.
+    """
+    _need(modes, "eig_real", artifact, "eig_imag")
+    dim = sweep_dim(modes["eig_real"])
+    n = modes.sizes[dim]
+    ends = [0] if n == 1 else [0, n - 1]
+    rows = []
+    for i in ends:
+        pt = modes.isel({dim: i})
+        for m in range(pt.sizes.get("mode", 1)):
+            p = pt.isel(mode=m) if "mode" in pt.dims else pt
+            row = {"sweep": f"{dim} = {float(p[dim]):g} {modes[dim].attrs.get('units', '')}".strip(),
+                   "mode": str(p["mode"].values) if "mode" in p.coords else str(m)}
+            for k in ("label", "dominant_state"):
+                row[k] = str(p[k].values) if k in p else ""
+            for k in ("eig_real", "eig_imag", "wn", "zeta", "period", "t_double_half"):
+                row[k] = float(p[k].values) if k in p else math.nan
+            rows.append(row)
+    return rows
+
+
+# ----------------------------------------------------------------- time histories and sweeps
+#: series drawn in the panel of another one (reference and response together)
+OVERLAY = {"V_ref": "airspeed"}
+#: preferred panel order of the transition time histories
+TH_ORDER = ("airspeed", "theta", "alpha_w", "alpha", "altitude", "delta_m", "thrust", "q", "u", "w",
+            "controller_mode")
+
+
+@style.styled
+def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "time", max_lines: int = 8):
+    """Time histories: one panel per numeric variable over ``time``; a variable with
+    further dimensions (e.g. case, loop) gets one line per combination of their
+    labels.  ``V_ref`` is drawn with the airspeed; the ``switch_time`` attribute
+    (controller commutation), when present, as a dashed vertical line."""
+    if dim not in sim.dims:
+        raise ValueError(f"{artifact}: no '{dim}' dimension (dims {dict(sim.sizes)})")
+    names = [n for n in sim.data_vars if dim in sim[n].dims and _numeric(sim[n]) and sim[n].ndim <= 3]
+    if not names:
+        raise ValueError(f"{artifact}: no variable over '{dim}' to plot (has {sorted(sim.data_vars)})")
+    panels = [n for n in names if not (n in OVERLAY and OVERLAY[n] in names)]
+    panels = sorted(panels, key=lambda n: (TH_ORDER.index(n) if n in TH_ORDER else len(TH_ORDER), n))
+    ncols = 2 if len(panels) > 1 else 1
+    nrows = math.ceil(len(panels) / ncols)
+    fig, axes = style.figure(nrows, ncols, height=1.75 * nrows + 0.5)
+    axes = np.atleast_1d(axes).ravel()
+    t = sim[dim].values
+    switch = sim.attrs.get("switch_time")
+    for ax, n in zip(axes, panels):
+        series = [n] + [o for o, target in OVERLAY.items() if target == n and o in names]
+        k = 0
+        for name in series:
+            da = sim[name].transpose(dim, ...)
+            others = [d for d in da.dims if d != dim]
+            combos = list(np.ndindex(*[da.sizes[d] for d in others])) if others else [()]
+            for combo in combos[:max_lines]:
+                y = np.asarray(da.isel({d: c for d, c in zip(others, combo)}).values, dtype=float)
+                tag = ", ".join(str(sim[d].values[c]) if d in sim.coords else f"{d}={c}" for d, c in zip(others, combo))
+                lab = name if not tag else (tag if len(series) == 1 else f"{name}: {tag}")
+                style_kw = dict(color=style.COLORS[k % len(style.COLORS)], linewidth=1.1 if k == 0 else 1.0,
+                                linestyle="-" if name == n else "--")
+                if name == "controller_mode" or sim[name].dtype.kind in "iub":
+                    ax.step(t, y, where="post", label=lab, **style_kw)
+                else:
+                    ax.plot(t, y, label=lab, **style_kw)
+                k += 1
+        if switch is not None:
+            try:
+                ax.axvline(float(switch), color="0.4", linestyle=":", linewidth=0.9)
+            except (TypeError, ValueError):
+                pass
+        ax.set_title(sim[n].attrs.get("long_name", n), fontsize=8)
+        ax.set_ylabel(short(sim[n], n))
+        ax.set_xlabel(f"{dim} [{sim[dim].attrs.get('units', 's')}]")
+        if k > 1:
+            ax.legend(loc="best", fontsize=6.5)
+    for ax in axes[len(panels):]:
+        ax.set_visible(False)
+    return fig
+
+
+@style.styled
+def sweep_panels_figure(ds: xr.Dataset, dim: str, artifact: str, variables: list[str] | None = None,
+                        titles: dict | None = None):
+    """One panel per unit: every numeric 1-D variable over ``dim`` with that unit
+    (e.g. hover thrusts in N and the duct angle in degree against the pitch)."""
+    if dim not in ds.dims:
+        raise ValueError(f"{artifact}: dimension '{dim}' absent (dims {dict(ds.sizes)})")
+    names = variables or [n for n in sorted(ds.data_vars) if ds[n].dims == (dim,) and _numeric(ds[n])
+                          and ds[n].dtype != bool and n not in ("converged", "residual", "nfev")]
+    names = [n for n in names if n in ds]
+    if not names:
+        raise ValueError(f"{artifact}: no variable over '{dim}' to plot (has {sorted(ds.data_vars)})")
+    groups: dict[str, list[str]] = {}
+    for n in names:
+        groups.setdefault(ds[n].attrs.get("units", ""), []).append(n)
+    units = sorted(groups)
+    fig, axes = style.figure(1, len(units), height=3.0)
+    axes = np.atleast_1d(axes)
+    x = ds[dim].values
+    ok = _converged_mask(ds, dim)
+    for ax, u in zip(axes, units):
+        for i, n in enumerate(groups[u]):
+            y = np.asarray(ds[n].values, dtype=float)
+            ax.plot(x[ok], y[ok], color=style.COLORS[i % len(style.COLORS)], marker=".", markersize=3,
+                    label=n)
+            if (~ok).any():
+                ax.plot(x[~ok], y[~ok], "x", color=style.COLORS[1], markersize=4)
+        ax.set_xlabel(label(ds[dim], dim))
+        ax.set_ylabel(f"[{'-' if u in ('1', '') else u}]")
+        ax.set_title((titles or {}).get(u, ", ".join(groups[u])))
+        ax.legend(loc="best")
+    return fig
+
+
+@style.styled
+def bemt_figure(bemt: xr.Dataset, artifact: str = "bemt.nc"):
+    """Thrust against rotor speed for both propulsion units: one panel per thrust
+    variable (units N) over its rotor-speed dimension (name containing 'rpm' or
+    'omega'); one line per value of any other dimension (e.g. the axial speed)."""
+    thrusts = [n for n in sorted(bemt.data_vars) if bemt[n].attrs.get("units") == "N" and _numeric(bemt[n])
+               and any(("rpm" in d or "omega" in d.lower()) for d in bemt[n].dims) and bemt[n].ndim <= 2]
+    if not thrusts:
+        raise ValueError(f"{artifact}: no thrust variable (units 'N' over a rotor-speed dimension) to plot "
+                         f"(has {sorted(bemt.data_vars)})")
+    fig, axes = style.figure(1, len(thrusts), height=3.1)
+    axes = np.atleast_1d(axes)
+    for ax, n in zip(axes, thrusts):
+        da = bemt[n]
+        d = [x for x in da.dims if "rpm" in x or "omega" in x.lower()][0]
+        x = bemt[d].values if d in bemt.coords else np.arange(bemt.sizes[d])
+        others = [o for o in da.dims if o != d]
+        if others:
+            o = others[0]
+            ov = bemt[o].values if o in bemt.coords else np.arange(bemt.sizes[o])
+            pick = np.unique(np.linspace(0, ov.size - 1, min(ov.size, 6)).round().astype(int))
+            norm = Normalize(vmin=float(np.min(ov)), vmax=float(np.max(ov)) if ov.size > 1 else float(ov[0]) + 1)
+            cmap = matplotlib_cmap(style.SWEEP_CMAP)
+            ou = bemt[o].attrs.get("units", "") if o in bemt.coords else ""
+            for k in pick:
+                ax.plot(x, da.isel({o: int(k)}).transpose(d).values, color=cmap(norm(ov[k])),
+                        label=f"{o} = {ov[k]:g} {ou}".strip())
+        else:
+            ax.plot(x, da.values, color=style.COLORS[0], label=n)
+        hover = f"{d}_hover"
+        if hover in bemt and bemt[hover].ndim == 1:
+            hd = bemt[hover].dims[0]
+            hv = bemt[hd].values if hd in bemt.coords else np.arange(bemt.sizes[hd])
+            k = int(np.argmin(np.abs(hv))) if np.issubdtype(np.asarray(hv).dtype, np.number) else 0
+            val = float(bemt[hover].values[k])
+            if np.isfinite(val):
+                ax.axvline(val, color=style.COLORS[1], linestyle="--", linewidth=0.9,
+                           label=f"hover ({hd} = {hv[k]:g}): {val:.4g} {bemt[hover].attrs.get('units', '')}")
+        ax.set_xlabel(label(bemt[d], d) if d in bemt.coords else d)
+        ax.set_ylabel(f"{n} [N]")
+        ax.set_title(da.attrs.get("long_name", n), fontsize=8)
+        ax.legend(loc="best")
+    return fig
+
+
+def matplotlib_cmap(name):
+    import matplotlib
+    return matplotlib.colormaps[name]

@@ -1,0 +1,310 @@
+"""Join of computed quantities to the published-claims table (pure; no files).
+
+A *claims table* has one row per quantitative claim of a paper, with the columns
+``CLAIM_COLUMNS``.  An *extractor* maps the pipeline's artifacts to the value
+that corresponds to one claim::
+
+    extractor(artifacts: Mapping[str, xarray.Dataset]) -> (value: float | None, note: str)
+
+where the artifact keys are ``"<vehicle>/<name>"`` (e.g. ``"vertigo/trim"``).
+:func:`run_extractors` calls every extractor, recording which artifacts it read
+(that names the pipeline *stage* a claim belongs to) and turning a missing
+artifact into "no value" with a reason.  :func:`join` then compares each claim
+with its reproduced value and gives it a status:
+
+* ``pass``             |reproduced - published| <= tolerance (role validation or audit);
+* ``fail``             outside the tolerance;
+* ``not reproducible`` the pipeline yields no value (model limitation, missing
+  artifact, no extractor); the note says why;
+* ``fitted``           role calibration: a parameter was fitted to this value, so
+  agreement is by construction and never counts as a reproduction.
+
+Tolerances are absolute, in the claim's unit.
+"""
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, field
+
+import pandas as pd
+
+CLAIM_COLUMNS = ("claim_id", "paper", "location", "quantity", "condition", "value", "unit",
+                 "role", "tolerance", "tolerance_reason", "note")
+ERRATA_COLUMNS = ("erratum_id", "paper", "location", "printed", "corrected", "evidence")
+ROLES = ("calibration", "validation", "audit")
+STATUSES = ("pass", "fail", "not reproducible", "fitted")
+#: columns of results/validation.csv, in this order: the 14 of the contract, then
+#: the vehicle the claim belongs to and the pipeline stage its value comes from.
+VALIDATION_COLUMNS = ("claim_id", "paper", "location", "quantity", "condition", "unit",
+                      "published", "reproduced", "abs_error", "rel_error", "tolerance",
+                      "status", "role", "note", "vehicle", "stage")
+
+#: pipeline order of the artifacts; a claim's stage is the most downstream one it reads
+STAGE_ORDER = ("aero", "propulsion", "bemt", "trim", "trim_hover", "identified", "linear",
+               "modes", "lqr", "audit", "sim_transition", "sim_pitch_pulse")
+STAGE_LABELS = {
+    "aero": "calibrate (aerodynamics)",
+    "propulsion": "identify propulsion",
+    "bemt": "BEMT propulsion",
+    "trim": "trim (equilibrium)",
+    "trim_hover": "hover trim",
+    "identified": "identify (dynamics)",
+    "linear": "linearize",
+    "modes": "modes",
+    "lqr": "LQR (closed loop)",
+    "audit": "audit",
+    "sim_transition": "simulate (transition)",
+    "sim_pitch_pulse": "simulate (pitch pulse)",
+}
+NO_STAGE = "not computed by a stage"
+
+#: relative slack on the tolerance test so that a value exactly at the tolerance
+#: is not failed by floating-point rounding
+_TOL_SLACK = 1e-9
+
+Extractor = Callable[[Mapping], tuple]
+
+
+class MissingArtifact(KeyError):
+    """An extractor asked for an artifact that was not produced."""
+
+
+class _RecordingArtifacts(Mapping):
+    """Read-only view of the artifacts that records which keys were read."""
+
+    def __init__(self, artifacts: Mapping):
+        self._a = artifacts
+        self.read: set[str] = set()
+
+    def __getitem__(self, key):
+        self.read.add(key)
+        if key not in self._a or self._a[key] is None:
+            raise MissingArtifact(key)
+        return self._a[key]
+
+    def get(self, key, default=None):
+        self.read.add(key)
+        v = self._a.get(key)
+        return default if v is None else v
+
+    def __contains__(self, key):
+        return key in self._a and self._a[key] is not None
+
+    def __iter__(self):
+        return iter(sorted(k for k, v in self._a.items() if v is not None))
+
+    def __len__(self):
+        return sum(1 for v in self._a.values() if v is not None)
+
+
+@dataclass(frozen=True)
+class Extracted:
+    """What one extractor yielded: value (claim unit, or None), note, artifacts read."""
+    value: float | None
+    note: str
+    read: tuple[str, ...] = field(default_factory=tuple)
+
+
+def stage_of(read: Iterable[str]) -> str:
+    """Stage label of a claim from the artifact keys its extractor read
+    (``"vertigo/trim"`` -> ``"trim (equilibrium)"``); the most downstream wins."""
+    names = [k.split("/", 1)[-1] for k in read]
+    ranked = [n for n in STAGE_ORDER if n in names]
+    if ranked:
+        return STAGE_LABELS[ranked[-1]]
+    others = sorted(set(names))
+    return others[-1] if others else NO_STAGE
+
+
+def run_extractors(extractors: Mapping[str, Extractor], artifacts: Mapping) -> dict[str, Extracted]:
+    """Call every extractor on the artifacts.
+
+    A missing artifact (absent key or ``None``) gives ``value=None`` with a
+    "missing data" note; any other exception is re-raised as ``RuntimeError``
+    naming the claim.  Returns ``{claim_id: Extracted}`` in sorted claim order.
+    """
+    out: dict[str, Extracted] = {}
+    for cid in sorted(extractors):
+        view = _RecordingArtifacts(artifacts)
+        try:
+            res = extractors[cid](view)
+        except MissingArtifact as e:
+            key = e.args[0]
+            out[cid] = Extracted(None, f"missing data: artifact '{key}' was not produced",
+                                 tuple(sorted(view.read)))
+            continue
+        except Exception as e:  # a bug in an extractor: name the claim
+            raise RuntimeError(f"extractor for claim '{cid}' failed: {type(e).__name__}: {e}") from e
+        if not (isinstance(res, tuple) and len(res) == 2):
+            raise ValueError(f"extractor for claim '{cid}' must return (value | None, note), got {res!r}")
+        value, note = res
+        if value is not None:
+            try:
+                value = float(value)
+            except (TypeError, ValueError):
+                raise ValueError(f"extractor for claim '{cid}' returned a non-numeric value {value!r}") from None
+            if math.isnan(value):
+                value = None
+        out[cid] = Extracted(value, str(note or "").strip(), tuple(sorted(view.read)))
+    return out
+
+
+def check_claims(claims: pd.DataFrame, name: str = "claims") -> pd.DataFrame:
+    """Validate a claims table; return a copy with ``value`` and ``tolerance`` as float.
+
+    Raises ValueError naming the table, row (claim_id) and what is allowed.
+    """
+    missing = [c for c in CLAIM_COLUMNS if c not in claims.columns]
+    if missing:
+        raise ValueError(f"{name}: missing column(s) {missing}; required columns are {list(CLAIM_COLUMNS)}")
+    df = claims.copy()
+    ids = df["claim_id"].astype(str)
+    dup = sorted(set(ids[ids.duplicated()]))
+    if dup:
+        raise ValueError(f"{name}: duplicate claim_id(s) {dup}; each claim needs a unique id")
+    for i, row in df.iterrows():
+        cid = row["claim_id"]
+        if row["role"] not in ROLES:
+            raise ValueError(f"{name}: claim '{cid}' has role {row['role']!r}; allowed: {list(ROLES)}")
+        for col in ("value", "tolerance"):
+            try:
+                x = float(row[col])
+            except (TypeError, ValueError):
+                x = math.nan
+            if math.isnan(x):
+                raise ValueError(f"{name}: claim '{cid}' has non-numeric {col} {row[col]!r}; a number is required")
+            if col == "tolerance" and x < 0:
+                raise ValueError(f"{name}: claim '{cid}' has negative tolerance {x}; must be >= 0")
+            df.at[i, col] = x
+    df["value"] = df["value"].astype(float)
+    df["tolerance"] = df["tolerance"].astype(float)
+    return df
+
+
+def _text(x) -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return ""
+    return str(x).strip()
+
+
+def _mentions(text: str, ident: str) -> bool:
+    """``ident`` occurs in ``text`` as a whole id (not inside a longer id)."""
+    return re.search(rf"(?<![\w-]){re.escape(ident)}(?![\w-])", text) is not None
+
+
+def _errata_notes(errata: pd.DataFrame | None, claims: pd.DataFrame) -> dict[str, list[str]]:
+    """{claim_id: ["erratum E1 (sec. 2) bears on this claim", ...]} for every erratum that
+    names the claim (in printed/corrected/evidence) or that the claim's note names."""
+    notes: dict[str, list[str]] = {}
+    if errata is None or errata.empty:
+        return notes
+    missing = [c for c in ERRATA_COLUMNS if c not in errata.columns]
+    if missing:
+        raise ValueError(f"errata: missing column(s) {missing}; required columns are {list(ERRATA_COLUMNS)}")
+    for _, e in errata.sort_values("erratum_id").iterrows():
+        eid = _text(e["erratum_id"])
+        text = " ".join(_text(e[c]) for c in ("printed", "corrected", "evidence"))
+        for _, c in claims.iterrows():
+            cid = str(c["claim_id"])
+            if _mentions(text, cid) or _mentions(_text(c["note"]), eid):
+                notes.setdefault(cid, []).append(f"erratum {eid} ({_text(e['location'])}) bears on this claim")
+    return notes
+
+
+def _join_notes(*parts: str) -> str:
+    return "; ".join(p for p in (_text(p) for p in parts) if p)
+
+
+def join(claims: pd.DataFrame, extracted: Mapping[str, Extracted | tuple],
+         errata: pd.DataFrame | None = None,
+         vehicle_of: Mapping[str, str] | None = None) -> pd.DataFrame:
+    """Compare every claim with its reproduced value.
+
+    Parameters
+    ----------
+    claims : claims table (``CLAIM_COLUMNS``), one row per claim, any order kept.
+    extracted : ``{claim_id: Extracted}`` (from :func:`run_extractors`) or
+        ``{claim_id: (value | None, note)}``.  A claim without an entry is
+        ``not reproducible`` ("no extractor").
+    errata : optional errata table (``ERRATA_COLUMNS``); an erratum that names a
+        claim id (or that a claim's note names) is cited in that claim's note.
+    vehicle_of : optional ``{claim_id: vehicle}`` for the ``vehicle`` column.
+
+    Returns
+    -------
+    DataFrame with ``VALIDATION_COLUMNS``, one row per claim, claims order.
+    ``abs_error`` = |reproduced - published| (claim unit), ``rel_error`` =
+    abs_error / |published| (NaN when published is 0 or no value).
+    """
+    df = check_claims(claims)
+    ext_notes = _errata_notes(errata, df)
+    rows = []
+    for _, c in df.iterrows():
+        cid = str(c["claim_id"])
+        e = extracted.get(cid)
+        if e is not None and not isinstance(e, Extracted):
+            value, note = e
+            e = Extracted(None if value is None or (isinstance(value, float) and math.isnan(value))
+                          else float(value), _text(note))
+        published = float(c["value"])
+        tol = float(c["tolerance"])
+        role = c["role"]
+        erratum = "; ".join(ext_notes.get(cid, []))
+        claim_note = _text(c["note"])
+        abs_err = rel_err = math.nan
+        reproduced = math.nan
+        stage = stage_of(e.read) if e is not None else NO_STAGE
+        if e is None:
+            status = "not reproducible"
+            note = _join_notes("no extractor maps this claim to a computed quantity", erratum, claim_note)
+        elif e.value is None:
+            if not e.note:
+                raise ValueError(f"extractor for claim '{cid}' returned no value without saying why; "
+                                 "return (None, '<reason>')")
+            status = "not reproducible"
+            note = _join_notes(e.note or claim_note, erratum)
+        else:
+            reproduced = e.value
+            abs_err = abs(reproduced - published)
+            rel_err = abs_err / abs(published) if published != 0 else math.nan
+            if role == "calibration":
+                status = "fitted"
+                note = _join_notes("calibration target: a parameter was fitted to this value, "
+                                   "so agreement is by construction (not a reproduction)", e.note, erratum)
+            elif abs_err <= tol * (1 + _TOL_SLACK) + 1e-12 * max(1.0, abs(published)):
+                status = "pass"
+                note = _join_notes(e.note, erratum)
+            else:
+                status = "fail"
+                unit = "" if _text(c["unit"]) in ("", "1") else " " + _text(c["unit"])
+                note = _join_notes(f"misses by {abs_err:.4g}{unit} (tolerance {tol:.4g})",
+                                   e.note or claim_note, erratum)
+        rows.append({
+            "claim_id": cid, "paper": _text(c["paper"]), "location": _text(c["location"]),
+            "quantity": _text(c["quantity"]), "condition": _text(c["condition"]), "unit": _text(c["unit"]),
+            "published": published, "reproduced": reproduced, "abs_error": abs_err, "rel_error": rel_err,
+            "tolerance": tol, "status": status, "role": role, "note": note,
+            "vehicle": (vehicle_of or {}).get(cid, ""), "stage": stage,
+        })
+    return pd.DataFrame(rows, columns=list(VALIDATION_COLUMNS))
+
+
+def orphan_extractors(claims: pd.DataFrame, extractors: Iterable[str]) -> list[str]:
+    """Extractor ids that match no claim (sorted): a sign of a renamed claim."""
+    ids = set(claims["claim_id"].astype(str))
+    return sorted(set(extractors) - ids)
+
+
+def summary(validation: pd.DataFrame) -> dict:
+    """Counts per role and status: ``{"validation": {"n": 7, "pass": 5, "fail": 1,
+    "not reproducible": 1}, "calibration": {...}, "audit": {...}}``."""
+    out = {}
+    for role in ROLES:
+        sub = validation[validation["role"] == role]
+        d = {"n": int(len(sub))}
+        for s in STATUSES:
+            d[s] = int((sub["status"] == s).sum())
+        out[role] = d
+    return out

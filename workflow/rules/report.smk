@@ -1,0 +1,79 @@
+# validate (results/validation.csv) and report (report/report.html, report/report.pdf).
+
+#: artifacts each vehicle contributes to the validation and the report
+REPORT_ARTIFACTS = {
+    "vertigo": ["aero", "propulsion", "trim", "identified", "linear", "modes", "lqr", "sim_transition"],
+    "ducted": ["bemt", "trim_hover", "linear", "modes", "lqr", "audit", "sim_pitch_pulse"],
+}
+
+
+def report_vehicles():
+    """Enabled vehicles, in config order (each must be a kind the report knows)."""
+    unknown = [v for v in config["vehicles"] if v not in REPORT_ARTIFACTS]
+    if unknown:
+        raise ValueError(f"vehicles {unknown} have no report artifacts; allowed: {sorted(REPORT_ARTIFACTS)}")
+    return list(config["vehicles"])
+
+
+def report_artifacts():
+    """results/<vehicle>/<name>.nc of every enabled vehicle (all built before validate/report)."""
+    return [f"results/{v}/{a}.nc" for v in report_vehicles() for a in REPORT_ARTIFACTS[v]]
+
+
+def claims_files():
+    return [f"data/published/claims_{v}.csv" for v in report_vehicles()]
+
+
+def errata_files():
+    return [f"data/published/errata_{v}.csv" for v in report_vehicles()]
+
+
+def report_optional():
+    """Artifact names ('vehicle/name') the report may do without: it says they are missing."""
+    enabled = set(report_vehicles())
+    return sorted(n for n in config.get("report", {}).get("optional_artifacts", [])
+                  if n.split("/", 1)[0] in enabled)
+
+
+rule validate:
+    input:
+        claims=claims_files(),
+        errata=errata_files(),
+        artifacts=report_artifacts(),
+    output:
+        "results/validation.csv",
+    params:
+        vehicles=lambda w: report_vehicles(),
+    log:
+        "logs/validate.log",
+    benchmark:
+        "benchmarks/out/validate.tsv"
+    script:
+        "../scripts/validate.py"
+
+
+rule report:
+    input:
+        validation="results/validation.csv",
+        data_check="results/data_check.json",
+        claims=claims_files(),
+        errata=errata_files(),
+        artifacts=report_artifacts(),
+        template="report/templates/report.html.j2",
+        code=["report/build.py", "report/figures.py", "report/style.py"],
+    output:
+        html="report/report.html",
+        pdf="report/report.pdf",
+    params:
+        config=lambda w: config,
+        vehicles=lambda w: report_vehicles(),
+        optional=lambda w: report_optional(),
+        title=lambda w: config.get("report", {}).get("title", "vtolstudy report"),
+        benchmarks="benchmarks/out",
+        own_benchmark="benchmarks/out/report.tsv",
+    log:
+        "logs/report.log",
+    benchmark:
+        "benchmarks/out/report.tsv"
+    script:
+        "../scripts/report.py"

@@ -1,0 +1,89 @@
+"""validate: join the computed quantities to every published claim -> results/validation.csv.
+
+Inputs (named): claims (one CSV per enabled vehicle), errata (idem), artifacts (netCDF).
+Params: vehicles (enabled, in order).  The claim -> quantity mapping lives in
+vtolstudy.extract_<vehicle>.EXTRACTORS; the status logic in vtolstudy.validate.
+"""
+import importlib
+import os
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+import _common  # noqa: E402
+
+import pandas as pd  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from vtolstudy import validate as V  # noqa: E402
+
+
+def read_table(path, columns, what):
+    try:
+        df = pd.read_csv(path, dtype={"claim_id": str, "erratum_id": str}, keep_default_na=False,
+                         na_values=[""])
+    except Exception as e:  # unreadable CSV: say which file
+        _common.fail(f"{path}: cannot read the {what} table: {e}")
+    missing = [c for c in columns if c not in df.columns]
+    if missing:
+        _common.fail(f"{path}: missing column(s) {missing}; the {what} table needs {list(columns)}")
+    return df
+
+
+def main(snakemake):
+    log = _common.setup_log(snakemake)
+    vehicles = list(snakemake.params.vehicles)
+    claims_files = list(snakemake.input.claims)
+    errata_files = list(snakemake.input.errata)
+    if len(claims_files) != len(vehicles) or len(errata_files) != len(vehicles):
+        _common.fail(f"validate: expected one claims and one errata file per vehicle {vehicles}")
+
+    artifacts = {}
+    for p in sorted(snakemake.input.artifacts):
+        name = f"{Path(p).parent.name}/{Path(p).stem}"
+        if Path(p).is_file():
+            with xr.open_dataset(p, engine="netcdf4") as ds:
+                artifacts[name] = ds.load()
+        else:
+            log.warning("artifact %s (%s) is absent; claims that need it will be 'not reproducible'", name, p)
+            artifacts[name] = None
+
+    frames = []
+    for vehicle, cpath, epath in zip(vehicles, claims_files, errata_files):
+        claims = read_table(cpath, V.CLAIM_COLUMNS, "claims")
+        errata = read_table(epath, V.ERRATA_COLUMNS, "errata")
+        try:
+            module = importlib.import_module(f"vtolstudy.extract_{vehicle}")
+        except ImportError as e:
+            _common.fail(f"vtolstudy.extract_{vehicle} cannot be imported ({e}); it must define EXTRACTORS "
+                         f"for the claims of {cpath}")
+        extractors = getattr(module, "EXTRACTORS", None)
+        if not isinstance(extractors, dict):
+            _common.fail(f"vtolstudy.extract_{vehicle}.EXTRACTORS must be a dict {{claim_id: callable}}")
+        orphans = V.orphan_extractors(claims, extractors)
+        if orphans:
+            log.warning("%s: extractor(s) %s match no claim of %s", vehicle, orphans, cpath)
+        try:
+            extracted = V.run_extractors({k: f for k, f in extractors.items() if k not in orphans}, artifacts)
+            table = V.join(claims, extracted, errata=errata,
+                           vehicle_of={str(c): vehicle for c in claims["claim_id"]})
+        except (ValueError, RuntimeError) as e:
+            _common.fail(f"{cpath}: {e}")
+        counts = V.summary(table)
+        log.info("%s: validation %s; calibration %s; audit %s", vehicle, counts["validation"],
+                 counts["calibration"], counts["audit"])
+        frames.append(table)
+
+    out = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(V.VALIDATION_COLUMNS))
+    dup = out["claim_id"][out["claim_id"].duplicated()].tolist()
+    if dup:
+        _common.fail(f"claim id(s) {sorted(set(dup))} appear in more than one claims file; ids must be unique")
+    path = Path(snakemake.output[0])
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    out.to_csv(tmp, index=False, float_format="%.10g")
+    tmp.replace(path)
+    log.info("wrote %s (%d claims)", path, len(out))
+
+
+main(snakemake)  # noqa: F821
