@@ -91,6 +91,17 @@ def test_pipeline_builds_every_artifact(built):
             assert np.allclose(ev, stored, atol=1e-9)
 
 
+def test_every_variable_has_units_and_long_name(built):
+    missing = []
+    for f in sorted((built / "results").glob("*/*.nc")):
+        with xr.open_dataset(f) as ds:
+            for v in list(ds.variables):
+                if not {"units", "long_name"} <= set(ds[v].attrs):
+                    missing.append(f"{f.parent.name}/{f.name}:{v}")
+            assert ds.attrs.get("Conventions", "").startswith("CF"), f
+    assert not missing, missing
+
+
 def test_rerun_without_edit_does_nothing(built):
     assert planned_jobs(built) == set()
 

@@ -77,6 +77,11 @@ def write_nc(ds: xr.Dataset, path, attrs: dict) -> None:
     """Write a netCDF4 file (never the NETCDF3 fallback) atomically."""
     ds = ds.copy()
     ds.attrs.update(attrs)
+    for name in list(ds.variables):
+        var = ds[name]
+        if var.dtype.kind in "OSU":  # text labels (state names, cases): dimensionless by nature
+            var.attrs.setdefault("units", "1")
+            var.attrs.setdefault("long_name", f"{name} label")
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(".tmp.nc")

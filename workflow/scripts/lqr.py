@@ -36,7 +36,7 @@ def main(snakemake):
     except ValueError as e:
         _common.fail(f"{path} with config {vehicle}.lqr: {e}")
     attrs = {**out.attrs, **fp.attrs}
-    out = xr.merge([out, fp], combine_attrs="drop")
+    out = xr.merge([out, fp], combine_attrs="drop_conflicts")  # keeps every variable's units/long_name
     out.attrs.update(attrs)
     out.attrs["fp_model"] = "A, B interpolated linearly between the points of linear.nc"
     log.info("%s: min closed-loop damping %.4g, all design points stable: %s; frozen-point worst "
