@@ -287,6 +287,23 @@ FIGURES: dict[str, list[FigureSpec]] = {
                    _poles_caption("Open-loop", "the airspeed"), table=_mode_table),
         FigureSpec("lqr", ("lqr",), _pole_draw("lqr"), "Closed-loop poles", _cl_caption("the airspeed"),
                    uses=("modes",)),
+        FigureSpec("lift_law", ("trim", "trim_alt"),
+                   lambda a: figures.lift_law_figure(a["trim"], a["trim_alt"]),
+                   "Equilibrium with either lift law",
+                   lambda a: (f"The equilibrium sweep with the lift law of the study "
+                              f"('{a['trim'].attrs.get('lift_law', '')}', solid) and with the other one "
+                              f"('{a['trim_alt'].attrs.get('lift_law', '')}', dashed; same identified k_N and "
+                              f"eta): pitch, effective wing AoA, elevon and electrical power against V. The "
+                              f"validation table judges the solid one (config vertigo.aero.lift_law).")),
+        FigureSpec("schedule_check", ("schedule_check",),
+                   lambda a: figures.schedule_check_figure(a["schedule_check"]),
+                   "Stability between design points",
+                   lambda a: (f"Frozen-point closed loops A(V) - B(V) K(V) with the linearly interpolated gain "
+                              f"on a grid {int(a['schedule_check'].attrs.get('fp_refine', 10))} times finer "
+                              f"than the design grid, the plant linearised at its own equilibrium at every "
+                              f"fine speed (as the paper's Fig. 29): worst real part "
+                              f"{float(a['schedule_check']['fp_worst_max_real']):.4g} rad/s, smallest damping "
+                              f"{float(a['schedule_check']['fp_worst_min_zeta']):.3g}.")),
         FigureSpec("sim_transition", ("sim_transition",),
                    lambda a: figures.time_history_figure(a["sim_transition"], "sim_transition.nc"),
                    "Transition time histories",

@@ -399,3 +399,44 @@ def bemt_figure(bemt: xr.Dataset, artifact: str = "bemt.nc"):
 def matplotlib_cmap(name):
     import matplotlib
     return matplotlib.colormaps[name]
+
+
+# ----------------------------------------------------------------- lift-law comparison and schedule check
+def lift_law_figure(trim: xr.Dataset, alt: xr.Dataset):
+    """The equilibrium with both lift laws (Fig. 19 linear vs Polhamus eq. 1) against V:
+    pitch, effective wing AoA, elevon and power. trim.nc and trim_alt.nc contracts (dim V)."""
+    for ds, name in ((trim, "trim.nc"), (alt, "trim_alt.nc")):
+        _need(ds, "alpha", name, "alpha_w", "delta_m", "power")
+    fig, axes = style.figure(1, 4, height=2.6)
+    for i, (ds, lab) in enumerate(((trim, trim.attrs.get("lift_law", "main")),
+                                   (alt, alt.attrs.get("lift_law", "alternative")))):
+        ok = _converged_mask(ds, "V")
+        V = ds["V"].values
+        for ax, var, title in zip(axes.ravel(), ("alpha", "alpha_w", "delta_m", "power"),
+                                  (r"pitch $\alpha$ [deg]", r"$\alpha_w$ [deg]", r"$\delta_m$ [deg]", "P [W]")):
+            ax.plot(V[ok], ds[var].values[ok], color=style.COLORS[i], label=f"{lab} lift law"
+                    + (" (main)" if i == 0 else ""), linestyle="-" if i == 0 else "--")
+            ax.set_title(title)
+            ax.set_xlabel("V [m s-1]")
+    axes.ravel()[0].legend(loc="best")
+    return fig
+
+
+def schedule_check_figure(sc: xr.Dataset):
+    """Frozen-point closed loops between the design speeds (paper Fig. 29): largest real part
+    and smallest damping ratio over the fine grid, design points marked. schedule_check.nc."""
+    _need(sc, "fp_max_real", "schedule_check.nc", "fp_min_zeta", "on_design_grid")
+    dim = [d for d in sc["fp_max_real"].dims][0]
+    V = sc[dim].values
+    on = sc["on_design_grid"].values.astype(bool)
+    fig, axes = style.figure(1, 2, height=2.6)
+    for ax, var, title in ((axes[0], "fp_max_real", "largest real part [rad s-1]"),
+                           (axes[1], "fp_min_zeta", "smallest damping ratio")):
+        y = sc[var].values
+        ax.plot(V, y, color=style.COLORS[0], label="interpolated gain, plant at V")
+        ax.plot(V[on], y[on], "o", color="k", markersize=2.5, label="design points")
+        ax.set_title(title)
+        ax.set_xlabel(f"{dim.replace('_fine', '')} [{sc[dim].attrs.get('units', '')}]")
+    axes[0].axhline(0.0, color=style.COLORS[1], linewidth=0.8)
+    axes[0].legend(loc="best")
+    return fig

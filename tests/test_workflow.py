@@ -112,7 +112,8 @@ def test_trim_edit_reruns_trim_and_dependants_not_calibration(built):
         jobs = planned_jobs(built)
     finally:
         _edit(built, lambda c: c["vertigo"]["trim"].__setitem__("V_step", 0.5))
-    assert {"trim", "identify", "linearize", "modes", "lqr", "simulate", "validate", "report"} <= jobs
+    assert {"trim", "trim_alt", "identify", "linearize", "modes", "lqr", "schedule_check", "simulate", "validate",
+            "report"} <= jobs
     assert not jobs & {"check_data", "calibrate", "bemt", "trim_hover", "hover_linear", "ducted_audit"}
 
 
@@ -122,7 +123,7 @@ def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
         jobs = planned_jobs(built)
     finally:
         _edit(built, lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("theta", 100.0))
-    assert jobs == {"lqr", "simulate", "validate", "report"}
+    assert jobs == {"lqr", "schedule_check", "simulate", "validate", "report"}
     assert planned_jobs(built) == set()
 
 
@@ -167,3 +168,21 @@ def test_missing_data_file_is_named(built):
     proc = snakemake(folder, "-n", check=False)
     assert proc.returncode != 0
     assert "inverse_zimmerman_tidy.csv" in proc.stdout + proc.stderr
+
+
+def test_two_fresh_runs_give_identical_artifacts(built):
+    folder = built.parent / "second_run"
+    if folder.exists():
+        shutil.rmtree(folder)
+    _copy_project(folder)
+    _edit(folder, _small_config)
+    targets = ["results/vertigo/sim_transition.nc", "results/vertigo/modes.nc", "results/ducted/modes.nc",
+               "results/ducted/sim_pitch_pulse.nc"]
+    snakemake(folder, *targets)
+    compared = 0
+    for f in sorted((folder / "results").glob("*/*.nc")):
+        with xr.open_dataset(f) as a, xr.open_dataset(built / "results" / f.parent.name / f.name) as b:
+            xr.testing.assert_identical(a.load(), b.load())
+            assert a.attrs == b.attrs
+        compared += 1
+    assert compared >= 8

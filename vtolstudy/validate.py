@@ -42,18 +42,20 @@ VALIDATION_COLUMNS = ("claim_id", "paper", "location", "quantity", "condition", 
                       "status", "role", "note", "vehicle", "stage")
 
 #: pipeline order of the artifacts; a claim's stage is the most downstream one it reads
-STAGE_ORDER = ("aero", "propulsion", "bemt", "trim", "trim_hover", "identified", "linear",
-               "modes", "lqr", "audit", "sim_transition", "sim_pitch_pulse")
+STAGE_ORDER = ("aero", "propulsion", "bemt", "trim", "trim_alt", "trim_hover", "identified", "linear",
+               "modes", "lqr", "schedule_check", "audit", "sim_transition", "sim_pitch_pulse")
 STAGE_LABELS = {
     "aero": "calibrate (aerodynamics)",
     "propulsion": "identify propulsion",
     "bemt": "BEMT propulsion",
     "trim": "trim (equilibrium)",
+    "trim_alt": "trim (other lift law)",
     "trim_hover": "hover trim",
     "identified": "identify (dynamics)",
     "linear": "linearize",
     "modes": "modes",
     "lqr": "LQR (closed loop)",
+    "schedule_check": "LQR (schedule check)",
     "audit": "audit",
     "sim_transition": "simulate (transition)",
     "sim_pitch_pulse": "simulate (pitch pulse)",

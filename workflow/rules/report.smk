@@ -2,7 +2,8 @@
 
 #: artifacts each vehicle contributes to the validation and the report
 REPORT_ARTIFACTS = {
-    "vertigo": ["aero", "propulsion", "trim", "identified", "linear", "modes", "lqr", "sim_transition"],
+    "vertigo": ["aero", "propulsion", "trim", "trim_alt", "identified", "linear", "modes", "lqr",
+                "schedule_check", "sim_transition"],
     "ducted": ["bemt", "trim_hover", "linear", "modes", "lqr", "audit", "sim_pitch_pulse"],
 }
 

@@ -125,3 +125,45 @@ rule simulate:
         "benchmarks/out/vertigo_simulate.tsv"
     script:
         "../scripts/simulate.py"
+
+
+rule trim_alt:
+    input:
+        aero="results/vertigo/aero.nc",
+        propulsion="results/vertigo/propulsion.nc",
+    output:
+        "results/vertigo/trim_alt.nc",
+    params:
+        params=lambda w: values_of(slice_of("vertigo", "params")),
+        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
+        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        trim=lambda w: slice_of("vertigo", "trim"),
+    log:
+        "logs/vertigo/trim_alt.log",
+    benchmark:
+        "benchmarks/out/vertigo_trim_alt.tsv"
+    script:
+        "../scripts/trim_alt.py"
+
+
+rule schedule_check:
+    input:
+        aero="results/vertigo/aero.nc",
+        propulsion="results/vertigo/propulsion.nc",
+        identified="results/vertigo/identified.nc",
+        linear="results/vertigo/linear.nc",
+        lqr="results/vertigo/lqr.nc",
+    output:
+        "results/vertigo/schedule_check.nc",
+    params:
+        params=lambda w: values_of(slice_of("vertigo", "params")),
+        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
+        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        refine=10,
+        tol=lambda w: slice_of("vertigo", "trim", "tol"),
+    log:
+        "logs/vertigo/schedule_check.log",
+    benchmark:
+        "benchmarks/out/vertigo_schedule_check.tsv"
+    script:
+        "../scripts/schedule_check.py"

@@ -309,7 +309,7 @@ properties:
         items:
           type: string
           enum: [vertigo/aero, vertigo/propulsion, vertigo/trim, vertigo/identified, vertigo/linear,
-                 vertigo/modes, vertigo/lqr, vertigo/sim_transition, ducted/bemt, ducted/trim_hover,
+                 vertigo/modes, vertigo/lqr, vertigo/sim_transition, vertigo/trim_alt, vertigo/schedule_check, ducted/bemt, ducted/trim_hover,
                  ducted/linear, ducted/modes, ducted/lqr, ducted/audit, ducted/sim_pitch_pulse]
         uniqueItems: true
         default: []
