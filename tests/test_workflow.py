@@ -186,3 +186,19 @@ def test_two_fresh_runs_give_identical_artifacts(built):
             assert a.attrs == b.attrs
         compared += 1
     assert compared >= 8
+
+
+@pytest.mark.browser
+def test_pipeline_report_in_browser(built, tmp_path):
+    """The report the pipeline built, opened in headless Chromium: every image loads, a row per claim."""
+    import pandas as pd
+    from test_browser import CHROMIUM, check_in_browser
+    if CHROMIUM is None:
+        pytest.skip("chromium is not installed (CI installs it: apt-get install chromium)")
+    n_claims = sum(len(pd.read_csv(f)) for f in sorted((built / "data/published").glob("claims_*.csv")))
+    assert n_claims == len(pd.read_csv(built / "results/validation.csv"))
+    shot = built / "report" / "screenshot.png"
+    attrs = check_in_browser(built / "report/report.html", n_claims, shot, tmp_path)
+    assert int(attrs["data-images-total"]) >= 10
+    pdf = (built / "report/report.pdf").read_bytes()
+    assert pdf[:5] == b"%PDF-" and len(pdf) > 100_000  # pagination is checked in test_report.py
