@@ -7,7 +7,6 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-import xarray as xr
 
 from vtolstudy import ducted as d
 from vtolstudy.linear_vehicle import linear_from_derivatives

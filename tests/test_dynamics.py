@@ -59,7 +59,7 @@ def test_kinematic_rows(trim_ds):
     A, B = linearize(x0, u0, p, c, DYN)
     assert np.allclose(A[3], [0, 0, 1, 0, 0])  # theta_dot = q
     assert np.allclose(A[:, 4], 0)  # nothing depends on altitude -> one zero eigenvalue
-    V, a = float(ds.V[40]), np.radians(float(ds.alpha[40]))
+    V = float(ds.V[40])
     # z_dot = -u sin(theta) + w cos(theta): d/dtheta at level flight = -V
     assert A[4, 3] == pytest.approx(-V)
 

@@ -21,12 +21,13 @@ Pure functions: no file access, no printing.
 """
 from __future__ import annotations
 
-import functools
 import math
 from typing import Callable
 
 import numpy as np
 import xarray as xr
+
+from vtolstudy.extract_common import Unavailable, extractor, need, not_reproducible, variables
 
 from vtolstudy.ducted import match_eigenvalues
 
@@ -57,55 +58,22 @@ NOT_REPRODUCIBLE = {
 }
 
 
-class _Unavailable(Exception):
-    """The claim cannot be computed from the artifacts given (message = reason)."""
-
-
-def _extractor(fn: Callable) -> Callable:
-    @functools.wraps(fn)
-    def wrapper(artifacts) -> tuple:
-        try:
-            value, note = fn(artifacts)
-        except _Unavailable as exc:
-            return None, str(exc)
-        return (None if value is None else float(value)), note
-    return wrapper
-
-
-def _not_reproducible(reason: str) -> Callable:
-    def fn(artifacts) -> tuple:
-        return None, "not reproducible: " + reason
-    return fn
-
-
-def _need(artifacts, name: str) -> xr.Dataset:
-    ds = artifacts.get(name) if artifacts is not None else None
-    if ds is None:
-        raise _Unavailable(f"artifact {name} not built")
-    return ds
-
-
-def _vars(ds: xr.Dataset, name: str, *names: str):
-    missing = [n for n in names if n not in ds.variables]
-    if missing:
-        raise _Unavailable(f"artifact {name} has no variable {', '.join(missing)}")
-    return [ds[n] for n in names]
 
 
 def _at_theta(da: xr.DataArray, theta: float, name: str) -> xr.DataArray:
     th = np.asarray(da["theta"].values, dtype=float)
     i = int(np.argmin(np.abs(th - theta)))
     if abs(th[i] - theta) > THETA_MATCH_TOL:
-        raise _Unavailable(f"artifact {name} has no pitch point theta = {theta:g} deg (sweep {th.min():g}..{th.max():g})")
+        raise Unavailable(f"artifact {name} has no pitch point theta = {theta:g} deg (sweep {th.min():g}..{th.max():g})")
     return da.isel(theta=i)
 
 
 def _eigs_at(artifacts, theta: float) -> np.ndarray:
-    ds = _need(artifacts, MODES)
-    re, im = _vars(ds, MODES, "eig_real", "eig_imag")
+    ds = need(artifacts, MODES)
+    re, im = variables(ds, MODES, "eig_real", "eig_imag")
     e = _at_theta(re, theta, MODES).values + 1j * _at_theta(im, theta, MODES).values
     if not np.all(np.isfinite(e)):
-        raise _Unavailable(f"artifact {MODES}: point theta = {theta:g} deg was skipped (hover balance not converged)")
+        raise Unavailable(f"artifact {MODES}: point theta = {theta:g} deg was skipped (hover balance not converged)")
     return e
 
 
@@ -121,10 +89,10 @@ def _pairs(e: np.ndarray) -> np.ndarray:
 
 # ----------------------------------------------------------------------------- hover balance
 def _trim_value(var: str, unit: str):
-    @_extractor
+    @extractor
     def fn(artifacts):
-        ds = _need(artifacts, TRIM)
-        (da,) = _vars(ds, TRIM, var)
+        ds = need(artifacts, TRIM)
+        (da,) = variables(ds, TRIM, var)
         v = float(_at_theta(da, 0.0, TRIM))
         m, k = (float(ds[n]) for n in ("mass", "arm_ratio")) if "mass" in ds and "arm_ratio" in ds else (math.nan, math.nan)
         return v, (f"hover balance at theta = 0 with the identified m = {m:.5g} kg and l_fan/l_duct = {k:.5g} "
@@ -134,7 +102,7 @@ def _trim_value(var: str, unit: str):
 
 # ----------------------------------------------------------------------------- hover eigenvalues
 def _hover_eig(i: int, part: str):
-    @_extractor
+    @extractor
     def fn(artifacts):
         e = _eigs_at(artifacts, 0.0)
         ref = np.asarray(PAPER_NUMBERS["hover_eigs"][0], dtype=complex)
@@ -150,21 +118,21 @@ def _hover_eig(i: int, part: str):
     return fn
 
 
-@_extractor
+@extractor
 def _n_zero(artifacts):
     e = _eigs_at(artifacts, 0.0)
     n = int(np.sum(np.abs(e) <= ZERO_TOL))
     return n, f"eigenvalues with |lambda| <= {ZERO_TOL:g} rad/s at theta* = 0: {n} of {_fmt(e)}; the states [du, dw, dq, dtheta] hold no position or heading"
 
 
-@_extractor
+@extractor
 def _n_neg_real(artifacts):
     e = _eigs_at(artifacts, 0.0)
     n = int(np.sum((np.abs(e.imag) <= ZERO_TOL) & (e.real < -ZERO_TOL)))
     return n, f"negative real eigenvalues at theta* = 0 in {_fmt(e)}"
 
 
-@_extractor
+@extractor
 def _n_osc_stable_2(artifacts):
     e = _eigs_at(artifacts, 2.0)
     p = _pairs(e)
@@ -172,7 +140,7 @@ def _n_osc_stable_2(artifacts):
     return n, f"complex pairs with Re < 0 at theta* = 2 deg in {_fmt(e)}"
 
 
-@_extractor
+@extractor
 def _period_2(artifacts):
     e = _eigs_at(artifacts, 2.0)
     p = _pairs(e)
@@ -184,20 +152,20 @@ def _period_2(artifacts):
 
 
 def _sweep_eigs(artifacts):
-    ds = _need(artifacts, MODES)
-    re, im = _vars(ds, MODES, "eig_real", "eig_imag")
+    ds = need(artifacts, MODES)
+    re, im = variables(ds, MODES, "eig_real", "eig_imag")
     th = np.asarray(ds["theta"].values, dtype=float)
     e = re.transpose("theta", "mode").values + 1j * im.transpose("theta", "mode").values
     ok = np.all(np.isfinite(e), axis=1)
     return th, e, ok
 
 
-@_extractor
+@extractor
 def _neg_pitch_pair_unstable(artifacts):
     th, e, ok = _sweep_eigs(artifacts)
     sel = (th < 0) & ok
     if not np.any(sel):
-        raise _Unavailable(f"artifact {MODES} has no converged negative pitch point")
+        raise Unavailable(f"artifact {MODES} has no converged negative pitch point")
     unstable = [bool(np.any(_pairs(e[k]).real > ZERO_TOL)) for k in np.nonzero(sel)[0]]
     frac = float(np.mean(unstable))
     pr = [f"{th[k]:g}: {(_pairs(e[k]).real.max() if _pairs(e[k]).size else math.nan):.3g}" for k in np.nonzero(sel)[0][::2]]
@@ -205,12 +173,12 @@ def _neg_pitch_pair_unstable(artifacts):
                   f"max Re of the pair (theta deg: rad/s) {', '.join(pr)}")
 
 
-@_extractor
+@extractor
 def _nonzero_pitch_unstable(artifacts):
     th, e, ok = _sweep_eigs(artifacts)
     sel = (np.abs(th) > THETA_MATCH_TOL) & ok
     if not np.any(sel):
-        raise _Unavailable(f"artifact {MODES} has no converged non-zero pitch point")
+        raise Unavailable(f"artifact {MODES} has no converged non-zero pitch point")
     unst = np.array([bool(np.any(e[k].real > ZERO_TOL)) for k in range(th.size)])
     frac = float(np.mean(unst[sel]))
     where = th[sel & unst]
@@ -219,10 +187,10 @@ def _nonzero_pitch_unstable(artifacts):
                   f"unstable at {span} (a real divergence), stable elsewhere")
 
 
-@_extractor
+@extractor
 def _tether_grows(artifacts):
-    ds = _need(artifacts, SIM)
-    (th,) = _vars(ds, SIM, "theta")
+    ds = need(artifacts, SIM)
+    (th,) = variables(ds, SIM, "theta")
     x = th.sel(case="tethered", loop="open").values
     xf = th.sel(case="free", loop="open").values
     tail = x[int(0.9 * x.size):]
@@ -240,7 +208,7 @@ def _hover_pair(artifacts):
     return p[np.argmin(np.abs(p))], e
 
 
-@_extractor
+@extractor
 def _exp_period(artifacts):
     lam, e = _hover_pair(artifacts)
     if lam is None:
@@ -249,7 +217,7 @@ def _exp_period(artifacts):
                                     f"(free hover; a pitch-only tether leaves the roots 0 and M_q/I_y, no oscillation)")
 
 
-@_extractor
+@extractor
 def _calc_period(artifacts):
     lam, e = _hover_pair(artifacts)
     note = ""
@@ -262,7 +230,7 @@ def _calc_period(artifacts):
     return 2 * math.pi / lam.imag, f"period of the hover pair Table 2 implies ({lam.real:.4g}{lam.imag:+.4g}i)" + note
 
 
-@_extractor
+@extractor
 def _cited_imag(artifacts):
     lam, e = _hover_pair(artifacts)
     if lam is None:
@@ -273,10 +241,10 @@ def _cited_imag(artifacts):
 
 # ----------------------------------------------------------------------------- Table 3 / Table 4
 def _t3(V: float):
-    @_extractor
+    @extractor
     def fn(artifacts):
-        au = _need(artifacts, AUDIT)
-        _vars(au, AUDIT, "L_wing", "D_wing", "CL", "CD", "LD", "plausible", "L_wing_printed_eq")
+        au = need(artifacts, AUDIT)
+        variables(au, AUDIT, "L_wing", "D_wing", "CL", "CD", "LD", "plausible", "L_wing_printed_eq")
         r = au.sel(V_table3=V)
         S = au["wing_area"].values
         cl, cd = r["CL"].values, r["CD"].values
@@ -293,10 +261,10 @@ def _t3(V: float):
 
 
 def _t4(V: float):
-    @_extractor
+    @extractor
     def fn(artifacts):
-        au = _need(artifacts, AUDIT)
-        _vars(au, AUDIT, "pair_wn", "pair_zeta", "real_tau", "pair_tau")
+        au = need(artifacts, AUDIT)
+        variables(au, AUDIT, "pair_wn", "pair_zeta", "real_tau", "pair_tau")
         r = au.sel(V_table4=V)
         return None, (f"audit, not reproducible ({_NR_WING}); Table 4 at {V:g} m/s: pair |lambda| = {float(r['pair_wn']):.3g} rad/s, "
                       f"zeta = {float(r['pair_zeta']):.3g}, period {float(r['pair_period']):.3g} s; real-root time constant "
@@ -304,34 +272,34 @@ def _t4(V: float):
     return fn
 
 
-@_extractor
+@extractor
 def _n_states(artifacts):
-    au = _need(artifacts, AUDIT)
-    (n,) = _vars(au, AUDIT, "n_states")
+    au = need(artifacts, AUDIT)
+    (n,) = variables(au, AUDIT, "n_states")
     return int(n), f"a linear model with the 4 states X = [du, dw, dq, dtheta] has exactly {int(n)} eigenvalues"
 
 
-@_extractor
+@extractor
 def _t4_neig(artifacts):
     v, note = _n_states(artifacts)
     return v, note + "; Table 4 lists 3 per speed ('dominant'), the fourth is given nowhere"
 
 
 def _t4_low(artifacts):
-    au = _need(artifacts, AUDIT)
+    au = need(artifacts, AUDIT)
     names = ("n_real_unstable", "n_pair_unstable", "real_tau", "pair_tau")
-    _vars(au, AUDIT, *names)
+    variables(au, AUDIT, *names)
     V = au["V_table4"].values
     return au[list(names)].sel(V_table4=V[V < 5.0])
 
 
-@_extractor
+@extractor
 def _low_nrealpos(artifacts):
     r = _t4_low(artifacts)
     return int(r["n_real_unstable"].sum()), f"Table 4 speeds {r['V_table4'].values.tolist()} m/s: positive real roots"
 
 
-@_extractor
+@extractor
 def _low_npairpos(artifacts):
     r = _t4_low(artifacts)
     return int(r["n_pair_unstable"].sum()), f"Table 4 speeds {r['V_table4'].values.tolist()} m/s: complex pairs with Re > 0"
@@ -346,60 +314,60 @@ def _low_taus(artifacts):
         if int(r["n_pair_unstable"][k]):
             taus.append(float(r["pair_tau"][k]))
     if not taus:
-        raise _Unavailable("Table 4 has no unstable eigenvalue below 5 m/s")
+        raise Unavailable("Table 4 has no unstable eigenvalue below 5 m/s")
     return taus, r["V_table4"].values.tolist()
 
 
-@_extractor
+@extractor
 def _low_tau_min(artifacts):
     taus, V = _low_taus(artifacts)
     return min(taus), f"1/Re of the unstable eigenvalues of Table 4 at {V} m/s: {[round(t, 3) for t in taus]} s"
 
 
-@_extractor
+@extractor
 def _low_tau_max(artifacts):
     taus, V = _low_taus(artifacts)
     return max(taus), f"1/Re of the unstable eigenvalues of Table 4 at {V} m/s: {[round(t, 3) for t in taus]} s"
 
 
-@_extractor
+@extractor
 def _stable_from_5(artifacts):
-    au = _need(artifacts, AUDIT)
-    (n,) = _vars(au, AUDIT, "n_unstable")
+    au = need(artifacts, AUDIT)
+    (n,) = variables(au, AUDIT, "n_unstable")
     hi = n.where(n["V_table4"] >= 5.0, drop=True)
     return int(bool(np.all(hi.values == 0))), f"unstable eigenvalues listed in Table 4 at {hi['V_table4'].values.tolist()} m/s: {hi.values.tolist()}"
 
 
-@_extractor
+@extractor
 def _unstable_below_stable_above(artifacts):
-    au = _need(artifacts, AUDIT)
-    (n,) = _vars(au, AUDIT, "n_unstable")
+    au = need(artifacts, AUDIT)
+    (n,) = variables(au, AUDIT, "n_unstable")
     V = n["V_table4"].values
     ok = bool(np.all(n.values[V < 5] > 0) and np.all(n.values[V >= 5] == 0))
     return int(ok), f"unstable eigenvalues listed in Table 4 at {V.tolist()} m/s: {n.values.tolist()}"
 
 
 def _sp_wn(fn_agg):
-    @_extractor
+    @extractor
     def fn(artifacts):
-        au = _need(artifacts, AUDIT)
-        (wn,) = _vars(au, AUDIT, "pair_wn")
+        au = need(artifacts, AUDIT)
+        (wn,) = variables(au, AUDIT, "pair_wn")
         hi = wn.where(wn["V_table4"] >= 5.0, drop=True)
         return float(fn_agg(hi.values)), f"|lambda| of Table 4's pairs at {hi['V_table4'].values.tolist()} m/s: {np.round(hi.values, 3).tolist()} rad/s"
     return fn
 
 
-@_extractor
+@extractor
 def _phugoid(artifacts):
     return None, ("audit, not reproducible: Table 4 lists no second (phugoid) pair, a 4-state model with a real root and "
                   f"two pairs is impossible, and no transition model can be built ({_NR_WING})")
 
 
 def _zeta(V: float):
-    @_extractor
+    @extractor
     def fn(artifacts):
-        au = _need(artifacts, AUDIT)
-        (z,) = _vars(au, AUDIT, "pair_zeta")
+        au = need(artifacts, AUDIT)
+        (z,) = variables(au, AUDIT, "pair_zeta")
         return float(z.sel(V_table4=V)), (f"damping -Re/|lambda| of Table 4's {V:g} m/s pair; over 5-20 m/s Table 4 gives "
                                           f"{np.round(z.where(z['V_table4'] >= 5, drop=True).values, 3).tolist()}")
     return fn
@@ -412,10 +380,10 @@ def _bstate(au):
 
 
 def _B(name: str):
-    @_extractor
+    @extractor
     def fn(artifacts):
-        au = _need(artifacts, AUDIT)
-        (J,) = _vars(au, AUDIT, "B_gk_fd")
+        au = need(artifacts, AUDIT)
+        (J,) = variables(au, AUDIT, "B_gk_fd")
         J = J.transpose("state", "state_in").values
         m, g, u, w, th = _bstate(au)
         where = f"finite-difference linearisation at u* = {u:g} m/s, w* = {w:g} m/s, theta* = {math.degrees(th):g} deg"
@@ -435,7 +403,7 @@ def _B(name: str):
 
 # ----------------------------------------------------------------------------- registry
 def _build() -> dict:
-    ex = {cid: _not_reproducible(r) for cid, r in NOT_REPRODUCIBLE.items()}
+    ex = {cid: not_reproducible(r) for cid, r in NOT_REPRODUCIBLE.items()}
     ex["D000-HOV-TFAN"] = _trim_value("T_fan", "N")
     ex["D000-HOV-TDUCT"] = _trim_value("T_duct", "N")
     ex["D000-HOV-THDUCT"] = _trim_value("theta_duct", "degree")

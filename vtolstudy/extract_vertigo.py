@@ -26,12 +26,13 @@ Pure functions: no file access, no printing.
 """
 from __future__ import annotations
 
-import functools
 import math
 from typing import Callable
 
 import numpy as np
 import xarray as xr
+
+from vtolstudy.extract_common import Unavailable, extractor, need, not_reproducible, variables
 from scipy.optimize import linear_sum_assignment
 
 Artifacts = dict
@@ -93,59 +94,21 @@ NOT_REPRODUCIBLE = {
 }
 
 
-class _Unavailable(Exception):
-    """The claim cannot be computed from the artifacts given (message = reason)."""
-
-
-def _extractor(fn: Callable) -> Callable:
-    """Wrap fn(artifacts) -> (value, note): _Unavailable becomes (None, reason); values become float."""
-
-    @functools.wraps(fn)
-    def wrapper(artifacts: Artifacts) -> Result:
-        try:
-            value, note = fn(artifacts)
-        except _Unavailable as exc:
-            return None, str(exc)
-        return (None if value is None else float(value)), note
-
-    return wrapper
-
-
-def _not_reproducible(reason: str) -> Callable:
-    def fn(artifacts: Artifacts) -> Result:
-        return None, "not reproducible: " + reason
-    return fn
-
-
-# ----------------------------------------------------------------------------- access helpers
-
-def _need(artifacts: Artifacts, name: str) -> xr.Dataset:
-    ds = artifacts.get(name) if artifacts is not None else None
-    if ds is None:
-        raise _Unavailable(f"artifact {name} not built")
-    return ds
-
-
-def _vars(ds: xr.Dataset, name: str, *names: str):
-    missing = [n for n in names if n not in ds.variables]
-    if missing:
-        raise _Unavailable(f"artifact {name} has no variable {', '.join(missing)}")
-    return [ds[n] for n in names]
 
 
 def _attr(ds: xr.Dataset, name: str, key: str):
     if key not in ds.attrs:
-        raise _Unavailable(f"artifact {name} lacks attribute '{key}'")
+        raise Unavailable(f"artifact {name} lacks attribute '{key}'")
     return ds.attrs[key]
 
 
 def _nearest(values: np.ndarray, target: float, name: str, what: str = "V") -> int:
     values = np.asarray(values, dtype=float)
     if values.size == 0:
-        raise _Unavailable(f"artifact {name} has no {what} point")
+        raise Unavailable(f"artifact {name} has no {what} point")
     i = int(np.argmin(np.abs(values - target)))
     if abs(values[i] - target) > V_MATCH_TOL:
-        raise _Unavailable(
+        raise Unavailable(
             f"artifact {name} has no {what} point within {V_MATCH_TOL} m s-1 of {target:g} (nearest {values[i]:g})")
     return i
 
@@ -170,11 +133,11 @@ def _refine_extremum(x: np.ndarray, y: np.ndarray, i: int) -> tuple:
 
 def _curve(artifacts: Artifacts, var: str) -> tuple:
     """(alpha in degree ascending, values, set name) of curve `var` of the selected set."""
-    ds = _need(artifacts, AERO)
-    (da,) = _vars(ds, AERO, var)
+    ds = need(artifacts, AERO)
+    (da,) = variables(ds, AERO, var)
     sel = _attr(ds, AERO, "selected_set")
     if "set" not in da.dims or sel not in list(np.asarray(ds["set"].values).astype(str)):
-        raise _Unavailable(f"artifact {AERO}: set '{sel}' not found in variable {var}")
+        raise Unavailable(f"artifact {AERO}: set '{sel}' not found in variable {var}")
     da = da.sel(set=sel)
     a = np.asarray(da["alpha"].values, dtype=float)
     y = np.asarray(da.values, dtype=float)
@@ -182,23 +145,23 @@ def _curve(artifacts: Artifacts, var: str) -> tuple:
     order = np.argsort(a[ok])
     a, y = a[ok][order], y[ok][order]
     if a.size < 3:
-        raise _Unavailable(f"artifact {AERO}: curve {var} of set '{sel}' has fewer than 3 finite points")
+        raise Unavailable(f"artifact {AERO}: curve {var} of set '{sel}' has fewer than 3 finite points")
     return a, y, sel
 
 
 def _in_range(a: np.ndarray, lo: float, hi: float, what: str):
     if a[0] > lo or a[-1] < hi:
-        raise _Unavailable(f"artifact {AERO}: {what} needs alpha over [{lo:g}, {hi:g}] deg, curve spans [{a[0]:g}, {a[-1]:g}]")
+        raise Unavailable(f"artifact {AERO}: {what} needs alpha over [{lo:g}, {hi:g}] deg, curve spans [{a[0]:g}, {a[-1]:g}]")
 
 
-@_extractor
+@extractor
 def cl_zero(artifacts):
     a, cl, s = _curve(artifacts, "CL")
     _in_range(a, 0.0, 0.0, "C_L(0)")
     return float(np.interp(0.0, a, cl)), f"C_L at alpha = 0 of the model curve, set '{s}'"
 
 
-@_extractor
+@extractor
 def cd_min_alpha(artifacts):
     a, cd, s = _curve(artifacts, "CD")
     x, y = _refine_extremum(a, cd, int(np.argmin(cd)))
@@ -214,19 +177,19 @@ def _ld_max(artifacts):
     return x, y, s
 
 
-@_extractor
+@extractor
 def ld_max(artifacts):
     x, y, s = _ld_max(artifacts)
     return y, f"max of model L/D over 0-20 deg, set '{s}': {y:.4g} at {x:.3g} deg"
 
 
-@_extractor
+@extractor
 def ld_max_alpha(artifacts):
     x, y, s = _ld_max(artifacts)
     return x, f"argmax of model L/D over 0-20 deg, set '{s}': {y:.4g} at {x:.3g} deg"
 
 
-@_extractor
+@extractor
 def cm_ac_ahead(artifacts):
     a, cm, s = _curve(artifacts, "Cm_cg")
     _in_range(a, -5.0, 5.0, "small-alpha Cm slope")
@@ -241,7 +204,7 @@ def _positive_alpha(artifacts):
     return a[m], cm[m], s
 
 
-@_extractor
+@extractor
 def cm_slope_negative(artifacts):
     a, cm, s = _positive_alpha(artifacts)
     d = np.diff(cm)
@@ -261,7 +224,7 @@ def _interp_zero(a, y, i):
     return a[i] - y[i] * (a[i + 1] - a[i]) / (y[i + 1] - y[i])
 
 
-@_extractor
+@extractor
 def cm_zero(artifacts):
     a, cm, s = _positive_alpha(artifacts)
     idx = [i for i in _zero_crossings(a, cm) if cm[i] > 0]
@@ -271,7 +234,7 @@ def cm_zero(artifacts):
     return x, f"first downward zero crossing of model Cm_cg for alpha > 0, set '{s}', at {x:.4g} deg"
 
 
-@_extractor
+@extractor
 def cm_zero_stable(artifacts):
     a, cm, s = _positive_alpha(artifacts)
     idx = _zero_crossings(a, cm)
@@ -284,17 +247,17 @@ def cm_zero_stable(artifacts):
 
 
 def _external_coefficient(name: str) -> Callable:
-    @_extractor
+    @extractor
     def fn(artifacts):
-        ds = _need(artifacts, AERO)
-        (val,) = _vars(ds, AERO, "value")
+        ds = need(artifacts, AERO)
+        (val,) = variables(ds, AERO, "value")
         sets = list(np.asarray(ds["set"].values).astype(str))
         coefs = list(np.asarray(ds["coefficient"].values).astype(str))
         if "external" not in sets or name not in coefs:
-            raise _Unavailable(f"artifact {AERO} has no coefficient {name} of set 'external'")
+            raise Unavailable(f"artifact {AERO} has no coefficient {name} of set 'external'")
         v = float(val.sel(set="external", coefficient=name))
         if not np.isfinite(v):
-            raise _Unavailable(f"artifact {AERO}: coefficient {name} was not fitted in set 'external'")
+            raise Unavailable(f"artifact {AERO}: coefficient {name} was not fitted in set 'external'")
         err = ""
         if "stderr" in ds.variables:
             e = float(ds["stderr"].sel(set="external", coefficient=name))
@@ -312,11 +275,11 @@ _TRIM_VARS = ("alpha", "alpha_w", "thrust", "delta_m", "N_p", "power", "V_R", "c
 
 def _trim(artifacts, *names) -> xr.Dataset:
     """Converged points of the trim sweep, sorted by V."""
-    ds = _need(artifacts, TRIM)
-    _vars(ds, TRIM, "converged", *names)
+    ds = need(artifacts, TRIM)
+    variables(ds, TRIM, "converged", *names)
     conv = np.asarray(ds["converged"].values).astype(bool)
     if not conv.any():
-        raise _Unavailable(f"artifact {TRIM} has no converged point")
+        raise Unavailable(f"artifact {TRIM} has no converged point")
     return ds.isel(V=np.flatnonzero(conv)).sortby("V")
 
 
@@ -344,7 +307,7 @@ def _trim_at(artifacts, V, var):
 
 
 def _alpha_at(V_claim: float) -> Callable:
-    @_extractor
+    @extractor
     def fn(artifacts):
         v, where = _trim_at(artifacts, V_claim, "alpha")
         return v, f"trim alpha at {where}"
@@ -363,31 +326,31 @@ def _argext(artifacts, var, kind):
     return Vs, ys, a, ds
 
 
-@_extractor
+@extractor
 def power_min(artifacts):
     V, P, a, _ = _argext(artifacts, "power", "min")
     return P, f"min trim power {P:.4g} W at V = {V:.3g} m s-1, alpha = {a:.3g} deg"
 
 
-@_extractor
+@extractor
 def power_min_V(artifacts):
     V, P, a, _ = _argext(artifacts, "power", "min")
     return V, f"argmin over V of trim power ({P:.4g} W) at V = {V:.3g} m s-1"
 
 
-@_extractor
+@extractor
 def power_min_alpha(artifacts):
     V, P, a, _ = _argext(artifacts, "power", "min")
     return a, f"trim alpha at the argmin of power (V = {V:.3g} m s-1): {a:.3g} deg"
 
 
-@_extractor
+@extractor
 def power_hover(artifacts):
     v, where = _trim_at(artifacts, 0.1, "power")
     return v, f"trim power at {where} (the tunnel's hover is 0 m s-1)"
 
 
-@_extractor
+@extractor
 def power_max_at_hover(artifacts):
     ds = _trim(artifacts, "power")
     i = int(np.argmax(ds["power"].values))
@@ -395,7 +358,7 @@ def power_max_at_hover(artifacts):
     return float(i == 0), f"argmax of trim power at V = {V[i]:g} m s-1; lowest converged speed {V[0]:g} m s-1"
 
 
-@_extractor
+@extractor
 def power_13(artifacts):
     v, where = _trim_at(artifacts, 13.0, "power")
     return v, f"trim power at {where}"
@@ -414,89 +377,89 @@ def _weight(ds):
     return float(_attr(ds, TRIM, "mass")) * float(_attr(ds, TRIM, "g"))
 
 
-@_extractor
+@extractor
 def prop_half_40(artifacts):
     ds, Fz, _ = _prop_forces(artifacts)
     a = ds["alpha"].values.astype(float)
     order = np.argsort(a)
     if not (a.min() <= 40.0 <= a.max()):
-        raise _Unavailable(f"artifact {TRIM}: converged alpha spans [{a.min():.3g}, {a.max():.3g}] deg, not 40 deg")
+        raise Unavailable(f"artifact {TRIM}: converged alpha spans [{a.min():.3g}, {a.max():.3g}] deg, not 40 deg")
     mono = bool(np.all(np.diff(a) < 0) or np.all(np.diff(a) > 0))
     frac = float(np.interp(40.0, a[order], (Fz / _weight(ds))[order]))
     return frac, ("(T sin alpha + N_p cos alpha)/(m g) interpolated at alpha = 40 deg"
                   + ("" if mono else "; alpha is not monotonic in V over the sweep"))
 
 
-@_extractor
+@extractor
 def prop_hover_gt_weight(artifacts):
     ds = _trim(artifacts, "thrust")
     T0, W = float(ds["thrust"].values[0]), _weight(ds)
     return float(T0 > W), f"trim thrust {T0:.4g} N at V = {float(ds['V'].values[0]):g} m s-1 vs weight {W:.4g} N"
 
 
-@_extractor
+@extractor
 def dm_positive(artifacts):
     ds = _trim(artifacts, "delta_m", "alpha")
     m = ds["alpha"].values <= 50.0
     if not m.any():
-        raise _Unavailable(f"artifact {TRIM} has no converged point with alpha <= 50 deg")
+        raise Unavailable(f"artifact {TRIM} has no converged point with alpha <= 50 deg")
     dm = ds["delta_m"].values[m]
     n_bad = int(np.sum(dm <= 0))
     return float(n_bad == 0), f"{n_bad} of {dm.size} converged points with alpha <= 50 deg have delta_m <= 0 (min {dm.min():.3g} deg)"
 
 
-@_extractor
+@extractor
 def trim_converged(artifacts):
-    ds = _need(artifacts, TRIM)
-    (conv,) = _vars(ds, TRIM, "converged")
+    ds = need(artifacts, TRIM)
+    (conv,) = variables(ds, TRIM, "converged")
     c = np.asarray(conv.values).astype(bool)
     V = ds["V"].values
     return float(c.mean()), f"{int(c.sum())} of {c.size} sweep points converged, V from {V.min():g} to {V.max():g} m s-1"
 
 
-@_extractor
+@extractor
 def trim_relerr(artifacts):
-    ds = _need(artifacts, TRIM)
-    conv, res = _vars(ds, TRIM, "converged", "residual")
+    ds = need(artifacts, TRIM)
+    conv, res = variables(ds, TRIM, "converged", "residual")
     c = np.asarray(conv.values).astype(bool)
     r = float(np.nanmax(np.asarray(res.values, dtype=float)))
     ok = bool(c.all() and r < 1e-6)
     return float(ok), f"max residual 2-norm {r:.2g} (absolute, mixed SI units) over {c.size} points, all converged: {bool(c.all())}"
 
 
-@_extractor
+@extractor
 def aw_max(artifacts):
     V, y, a, _ = _argext(artifacts, "alpha_w", "max")
     return y, f"max trim alpha_w {y:.4g} deg at V = {V:.3g} m s-1, alpha = {a:.3g} deg"
 
 
-@_extractor
+@extractor
 def aw_max_alpha(artifacts):
     V, y, a, _ = _argext(artifacts, "alpha_w", "max")
     return a, f"trim alpha at the max of alpha_w ({y:.3g} deg, V = {V:.3g} m s-1)"
 
 
-@_extractor
+@extractor
 def aw_nostall(artifacts):
     ds = _trim(artifacts, "alpha_w")
     m = float(ds["alpha_w"].max())
     return float(m < PAPER_NUMBERS["stall_alpha"][0]), f"max trim alpha_w {m:.4g} deg vs stall angle 23 deg"
 
 
-@_extractor
+@extractor
 def dm_max(artifacts):
     V, y, a, ds = _argext(artifacts, "delta_m", "max")
     return y, f"max trim delta_m {y:.4g} deg at V = {V:.3g} m s-1 (min {float(ds['delta_m'].min()):.3g} deg)"
 
 
-@_extractor
+@extractor
 def dm_within_30(artifacts):
     ds = _trim(artifacts, "delta_m")
     m = float(np.abs(ds["delta_m"].values).max())
     return float(m <= 30.0), f"max |delta_m| {m:.4g} deg over the converged sweep"
 
 
-@_extractor
+@extractor
 def dm_slope_inversion(artifacts):
     ds = _trim(artifacts, "delta_m")
     y = ds["delta_m"].values
@@ -504,19 +467,19 @@ def dm_slope_inversion(artifacts):
     return float(0 < i < y.size - 1), f"argmax of trim delta_m at V = {float(ds['V'].values[i]):g} m s-1 (index {i} of {y.size})"
 
 
-@_extractor
+@extractor
 def vr_min_V(artifacts):
     V, y, a, _ = _argext(artifacts, "V_R", "min")
     return V, f"argmin over V of trim V_R ({y:.4g} m s-1) at V = {V:.3g} m s-1"
 
 
-@_extractor
+@extractor
 def vr_min_alpha(artifacts):
     V, y, a, _ = _argext(artifacts, "V_R", "min")
     return a, f"trim alpha at the argmin of V_R (V = {V:.3g} m s-1): {a:.3g} deg"
 
 
-@_extractor
+@extractor
 def propx_max_alpha(artifacts):
     ds, _, Fx = _prop_forces(artifacts)
     V = ds["V"].values.astype(float)
@@ -526,7 +489,7 @@ def propx_max_alpha(artifacts):
     return a, f"max of T cos alpha - N_p sin alpha ({F:.4g} N) at V = {Vs:.3g} m s-1, alpha = {a:.3g} deg"
 
 
-@_extractor
+@extractor
 def propz_increasing(artifacts):
     ds, Fz, _ = _prop_forces(artifacts)
     a = ds["alpha"].values.astype(float)
@@ -540,8 +503,8 @@ def propz_increasing(artifacts):
 # ----------------------------------------------------------------------------- modes
 
 def _eigs_at(artifacts, name, V, re_var, im_var):
-    ds = _need(artifacts, name)
-    re, im = _vars(ds, name, re_var, im_var)
+    ds = need(artifacts, name)
+    re, im = variables(ds, name, re_var, im_var)
     i = _nearest(ds["V"].values, V, name)
     lam = np.asarray(re.isel(V=i).values, dtype=float) + 1j * np.asarray(im.isel(V=i).values, dtype=float)
     lam = lam[np.isfinite(lam)]
@@ -559,7 +522,7 @@ def _fmt(lam):
 def _eig_real(V: float, target: float) -> Callable:
     """Nearest real eigenvalue of the open-loop model at the sweep point nearest V."""
 
-    @_extractor
+    @extractor
     def fn(artifacts):
         lam, Vm = _eigs_at(artifacts, MODES, V, "eig_real", "eig_imag")
         real = lam[_is_real(lam)].real
@@ -575,7 +538,7 @@ def _eig_real(V: float, target: float) -> Callable:
 def _eig_complex(V: float, target: complex, part: str) -> Callable:
     """Real or imaginary part of the complex eigenvalue (imag > 0) nearest `target` at V."""
 
-    @_extractor
+    @extractor
     def fn(artifacts):
         lam, Vm = _eigs_at(artifacts, MODES, V, "eig_real", "eig_imag")
         cand = lam[(~_is_real(lam)) & (lam.imag > 0)]
@@ -591,17 +554,17 @@ def _eig_complex(V: float, target: complex, part: str) -> Callable:
 
 
 def _all_eigs(artifacts, name, re_var, im_var):
-    ds = _need(artifacts, name)
-    re, im = _vars(ds, name, re_var, im_var)
+    ds = need(artifacts, name)
+    re, im = variables(ds, name, re_var, im_var)
     ds = ds.sortby("V")
     lam = np.asarray(ds[re_var].transpose("V", ...).values, dtype=float) + 1j * np.asarray(
         ds[im_var].transpose("V", ...).values, dtype=float)
     if lam.ndim != 2 or lam.shape[0] == 0:
-        raise _Unavailable(f"artifact {name}: {re_var} is not a non-empty (V, mode) array")
+        raise Unavailable(f"artifact {name}: {re_var} is not a non-empty (V, mode) array")
     return ds["V"].values.astype(float), lam
 
 
-@_extractor
+@extractor
 def eig_count(artifacts):
     V, lam = _all_eigs(artifacts, MODES, "eig_real", "eig_imag")
     n = np.isfinite(lam).sum(axis=1)
@@ -610,7 +573,7 @@ def eig_count(artifacts):
     return float(n[0]), f"{n[0]} finite eigenvalues at each of {V.size} speeds"
 
 
-@_extractor
+@extractor
 def ol_unstable_all(artifacts):
     V, lam = _all_eigs(artifacts, MODES, "eig_real", "eig_imag")
     unstable = np.array([np.any(row[np.isfinite(row)].real > UNSTABLE_TOL) for row in lam])
@@ -619,11 +582,11 @@ def ol_unstable_all(artifacts):
                                     f"{UNSTABLE_TOL:g} rad s-1" + (f"; stable at V = {stable_V[:5].tolist()}" if stable_V.size else ""))
 
 
-@_extractor
+@extractor
 def poles_smooth(artifacts):
     V, lam = _all_eigs(artifacts, MODES, "eig_real", "eig_imag")
     if V.size < 2:
-        raise _Unavailable(f"artifact {MODES} has fewer than 2 speeds")
+        raise Unavailable(f"artifact {MODES} has fewer than 2 speeds")
     scale = float(np.nanmax(np.abs(lam)))
     worst, at = 0.0, V[0]
     for k in range(V.size - 1):
@@ -640,7 +603,7 @@ def poles_smooth(artifacts):
                        f"limit {SMOOTH_FRACTION:g} x max |lambda| = {SMOOTH_FRACTION * scale:.3g} rad s-1")
 
 
-@_extractor
+@extractor
 def cl_stable_all(artifacts):
     V, lam = _all_eigs(artifacts, LQR, "cl_eig_real", "cl_eig_imag")
     stable = np.array([np.all(row[np.isfinite(row)].real < 0) and np.isfinite(row).any() for row in lam])
@@ -651,11 +614,11 @@ def cl_stable_all(artifacts):
 # ----------------------------------------------------------------------------- simulation
 
 def _sim(artifacts, *names):
-    ds = _need(artifacts, SIM)
-    _vars(ds, SIM, *names)
+    ds = need(artifacts, SIM)
+    variables(ds, SIM, *names)
     t = np.asarray(ds["time"].values, dtype=float)
     if t.size < 2:
-        raise _Unavailable(f"artifact {SIM} has fewer than 2 time samples")
+        raise Unavailable(f"artifact {SIM} has fewer than 2 time samples")
     return ds, t
 
 
@@ -667,11 +630,11 @@ def _switch_time(ds, t):
         idx = np.flatnonzero(m == 1)
         if idx.size:
             return float(t[idx[0]])
-    raise _Unavailable(f"artifact {SIM} lacks attribute 'switch_time' and no controller switch is recorded")
+    raise Unavailable(f"artifact {SIM} lacks attribute 'switch_time' and no controller switch is recorded")
 
 
 def _sim_first(var, label):
-    @_extractor
+    @extractor
     def fn(artifacts):
         ds, t = _sim(artifacts, var)
         return float(ds[var].values[0]), f"{label} at t = {t[0]:g} s"
@@ -680,7 +643,7 @@ def _sim_first(var, label):
 
 
 def _sim_at_switch(var, label):
-    @_extractor
+    @extractor
     def fn(artifacts):
         ds, t = _sim(artifacts, var)
         ts = _switch_time(ds, t)
@@ -689,7 +652,7 @@ def _sim_at_switch(var, label):
     return fn
 
 
-@_extractor
+@extractor
 def sim_modes(artifacts):
     ds, t = _sim(artifacts, "controller_mode")
     ts = _switch_time(ds, t)
@@ -698,38 +661,38 @@ def sim_modes(artifacts):
     return float(ok), f"controller_mode 0 before and 1 from t = {ts:.4g} s: {ok}"
 
 
-@_extractor
+@extractor
 def sim_theta_smooth(artifacts):
     ds, t = _sim(artifacts, "theta")
     ts = _switch_time(ds, t)
     th = ds["theta"].values.astype(float)[t < ts]
     if th.size == 0:
-        raise _Unavailable(f"artifact {SIM} has no sample before the switch")
+        raise Unavailable(f"artifact {SIM} has no sample before the switch")
     drop = float(np.max(np.maximum.accumulate(th) - th))
     return float(drop <= THETA_DROP_TOL), f"largest drop of theta below its running max before the switch: {drop:.3g} deg (limit {THETA_DROP_TOL:g})"
 
 
-@_extractor
+@extractor
 def sim_aw_max_lt20(artifacts):
     ds, t = _sim(artifacts, "alpha_w")
     m = float(np.nanmax(ds["alpha_w"].values))
     return float(m < 20.0), f"max alpha_w over the simulation {m:.4g} deg"
 
 
-@_extractor
+@extractor
 def sim_aw0_minus_theta0(artifacts):
     ds, t = _sim(artifacts, "alpha_w", "theta")
     d = float(ds["alpha_w"].values[0] - ds["theta"].values[0])
     return d, f"alpha_w(0) - theta(0) = {float(ds['alpha_w'].values[0]):.4g} - {float(ds['theta'].values[0]):.4g} deg"
 
 
-@_extractor
+@extractor
 def sim_aw_end(artifacts):
     ds, t = _sim(artifacts, "alpha_w")
     return float(ds["alpha_w"].values[-1]), f"alpha_w at the last sample, t = {t[-1]:g} s"
 
 
-@_extractor
+@extractor
 def sim_t_hover(artifacts):
     ds, t = _sim(artifacts, "airspeed")
     v = np.abs(ds["airspeed"].values.astype(float))
@@ -741,21 +704,21 @@ def sim_t_hover(artifacts):
     return float(t[above[-1] + 1]), f"first time after which the airspeed stays below {HOVER_SPEED} m s-1"
 
 
-@_extractor
+@extractor
 def sim_t_switch(artifacts):
     ds, t = _sim(artifacts)
     ts = _switch_time(ds, t)
     return ts, f"switch to the hover controller at t = {ts:.4g} s"
 
 
-@_extractor
+@extractor
 def sim_osc_damped(artifacts):
     ds, t = _sim(artifacts, "theta")
     ts = _switch_time(ds, t)
     m = t >= ts
     th, tt = ds["theta"].values.astype(float)[m], t[m]
     if th.size < 8:
-        raise _Unavailable(f"artifact {SIM} has fewer than 8 samples after the switch")
+        raise Unavailable(f"artifact {SIM} has fewer than 8 samples after the switch")
     e = np.abs(th - th[-1])
     q = (tt - tt[0]) / (tt[-1] - tt[0])
     first, last = float(e[q <= 0.25].max()), float(e[q >= 0.75].max())
@@ -763,7 +726,7 @@ def sim_osc_damped(artifacts):
     return float(ok), f"max |theta - theta_end| after the switch: {first:.3g} deg in the first quarter, {last:.3g} deg in the last"
 
 
-@_extractor
+@extractor
 def sim_alt_var(artifacts):
     ds, t = _sim(artifacts, "altitude")
     z = ds["altitude"].values.astype(float)
@@ -776,37 +739,37 @@ def _disk_area():
     return math.pi * PAPER_NUMBERS["prop_diameter"][0] ** 2 / 4.0
 
 
-@_extractor
+@extractor
 def audit_refarea(artifacts):
     r = PAPER_NUMBERS["wing_area"][0] / _disk_area()
     return r, f"audit: 0.24 m2 / (pi 0.25^2 m2) = {r:.4f}"
 
 
-@_extractor
+@extractor
 def audit_kv_gt_pi(artifacts):
     kv = PAPER_NUMBERS["Kv"][0]
     return float(kv > math.pi), f"audit: printed K_v = {kv:g} vs pi = {math.pi:.4f}"
 
 
-@_extractor
+@extractor
 def audit_kv_wingref(artifacts):
     kv = PAPER_NUMBERS["Kv"][0] * _disk_area() / PAPER_NUMBERS["wing_area"][0]
     return kv, f"audit: K_v on the wing area = 1.25 * {_disk_area():.5f} / 0.24 = {kv:.4f}"
 
 
-@_extractor
+@extractor
 def audit_stall_gap(artifacts):
     g = PAPER_NUMBERS["stall_alpha"][0] - PAPER_NUMBERS["cm_zero_alpha"][0]
     return g, "audit: stall angle 23 deg - Cm zero 15 deg"
 
 
-@_extractor
+@extractor
 def audit_weight(artifacts):
     w = PAPER_NUMBERS["mass"][0] * STANDARD_GRAVITY / 10.0
     return w, f"audit: m g = 1.6 kg * {STANDARD_GRAVITY} m s-2 = {w:.4g} daN"
 
 
-@_extractor
+@extractor
 def audit_nstates(artifacts):
     groups = PAPER_NUMBERS["control_state_groups"][0]
     return float(sum(groups)), f"audit: printed lists count {'+'.join(map(str, groups))} = {sum(groups)} (erratum E001-QUAT-5)"
@@ -891,5 +854,5 @@ EXTRACTORS: dict = {
     "V001-SIM-OSC-DAMPED": sim_osc_damped,
     "V001-SIM-ALT-VAR": sim_alt_var,
 }
-EXTRACTORS.update({cid: _not_reproducible(reason) for cid, reason in NOT_REPRODUCIBLE.items()})
+EXTRACTORS.update({cid: not_reproducible(reason) for cid, reason in NOT_REPRODUCIBLE.items()})
 EXTRACTORS = dict(sorted(EXTRACTORS.items()))

@@ -13,7 +13,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .aero import WingCoefficients
-from .trim import VertigoParams, electrical_power, sweep, sweep_dataset
+from .trim import VertigoParams, electrical_power, sweep
 
 
 def max_elevon(k_N, V_grid, p: VertigoParams, c: WingCoefficients, tol=1e-10):

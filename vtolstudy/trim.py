@@ -7,7 +7,7 @@ given the airspeed V. The propeller normal force N_p is the closed form of
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
@@ -147,7 +147,6 @@ def solve_point(V, guess, p: VertigoParams, c: WingCoefficients, tol=1e-10, max_
 
 
 def _jac(z, V, p, c, h=1e-7):
-    f0 = residuals(z, V, p, c)
     J = np.empty((10, 10))
     for j in range(10):
         dz = np.zeros(10)

@@ -4,7 +4,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
-import numpy as np  # noqa: E402
+
 import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
