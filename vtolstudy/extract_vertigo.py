@@ -856,3 +856,58 @@ EXTRACTORS: dict = {
 }
 EXTRACTORS.update({cid: not_reproducible(reason) for cid, reason in NOT_REPRODUCIBLE.items()})
 EXTRACTORS = dict(sorted(EXTRACTORS.items()))
+
+
+# ----------------------------------------------------------------------------- analysed causes of misses
+_LOW_ALPHA = ("the equilibrium pitch is lower than the paper's at every speed: the elevon deflection that "
+              "trims the pitch-up moment of N_p also adds lift C_Ldm*dm (C_Ldm = 1.1 per rad), so less "
+              "alpha is needed; the N_p law is ours (the paper's empirical formula is not printed) and its "
+              "coefficient k_N is fitted to the 14 deg elevon maximum (see the trim_alt comparison and "
+              "vertigo.propulsion.k_N)")
+_POWER = ("one constant efficiency eta (fitted at hover) times the ideal actuator-disk power; the paper's "
+          "fixed small-pitch propeller loses efficiency at high advance ratio (sec. 3.1: 'power increases "
+          "sharply toward fast flight'), which the model does not have")
+_HOVER_EIG = ("the two dynamic parameters (Iy, Cm_q) are fitted to the 13 m/s eigenvalues only (2 parameters "
+              "for 4 numbers: cost and reduced chi-square in identified.nc) and nothing else of the hover "
+              "dynamics is given by the paper; the unstable oscillatory pair at hover is reproduced "
+              "qualitatively")
+CAUSES = {
+    "V001-KP": "the compared value is the external inverse-Zimmerman wing fitted on the disk reference: a flat plate "
+               "without fuselage at Re ~1e5, not Vertigo itself",
+    "V001-KV": "the external wing's vortex lift (K_v = 2.75 on its own area, close to pi) is far above the printed "
+               "1.25 (see erratum E001-KV-PI)",
+    "V001-CD0": "the external wing has no fuselage: the paper attributes its high CD0 to the base and nose drag of "
+                "the cylindrical fuselage",
+    "V001-KI": "different wing and Reynolds number (external data), see V001-KP",
+    "V001-LDMAX-ALPHA": "the polar CD0 + Ki CL^2 with the printed coefficients peaks where CL^2 = CD0/Ki (CL = 0.43, "
+                        "alpha = 9.1 deg); the printed 8 deg is read off the measured curve",
+    "V001-CM-SLOPE-NEG": "with the printed x_p, x_e and any chord, Lamar's eq. 3 moved to the CG peaks near 7.5 deg; "
+                         "the measured slope change at 15 deg is separation, which eq. 3 does not model",
+    "V001-REG-ALPHA13": _LOW_ALPHA,
+    "V001-REG-ALPHA9": _LOW_ALPHA,
+    "V001-REG-ALPHA4": _LOW_ALPHA,
+    "V001-AW-MAX": "follows the lower equilibrium pitch: " + _LOW_ALPHA,
+    "V001-AW-MAX-ALPHA": "follows the lower equilibrium pitch: " + _LOW_ALPHA,
+    "V001-VR-MIN-V": "follows the lower equilibrium pitch: " + _LOW_ALPHA,
+    "V001-VR-MIN-ALPHA": "follows the lower equilibrium pitch: " + _LOW_ALPHA,
+    "V001-PROPX-MAX-ALPHA": "follows the lower equilibrium pitch: " + _LOW_ALPHA,
+    "V001-P-13": _POWER,
+    "V001-P-MIN-V": _POWER,
+    "V001-P-MIN-ALPHA": _POWER + "; and the lower equilibrium pitch (see V001-REG-ALPHA13)",
+    "V001-EIG01-1": _HOVER_EIG,
+    "V001-EIG01-2RE": _HOVER_EIG,
+    "V001-EIG01-2IM": _HOVER_EIG,
+    "V001-EIG01-3": _HOVER_EIG + "; this real root is the heave mode (vertical speed, i.e. body u at hover, and altitude): it is near zero because the "
+                    "input delta_x is the thrust itself, so thrust does not fall with climb speed as a "
+                    "fixed-throttle propeller's does (that dependence is what damps heave)",
+    "V001-SIM-THETA-SWITCH": "the pitch at the switch is our equilibrium pitch near 3 m/s (about 45 deg), lower than "
+                             "the paper's: " + _LOW_ALPHA,
+    "V001-SIM-AW-MAX-LT20": "the maximum is the transient at the controller switch (the hover LQR takes the step from "
+                            "about 3 m/s to the hover reference); before the switch alpha_w stays below 18 deg. The "
+                            "paper's axis-by-axis hover loops and switching method are not published",
+    "V001-SIM-T-HOVER": "our hover LQR settles within about a second of the switch; the paper's hover controller is "
+                        "not published",
+    "V001-SIM-ALT-VAR": "the gain-scheduled LQR regulates w and theta to their trim values, which keeps the path "
+                        "nearly level although altitude has only a weak weight; the paper's Q, R and controller "
+                        "are not published",
+}

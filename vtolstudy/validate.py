@@ -221,7 +221,8 @@ def _join_notes(*parts: str) -> str:
 
 def join(claims: pd.DataFrame, extracted: Mapping[str, Extracted | tuple],
          errata: pd.DataFrame | None = None,
-         vehicle_of: Mapping[str, str] | None = None) -> pd.DataFrame:
+         vehicle_of: Mapping[str, str] | None = None,
+         causes: Mapping[str, str] | None = None) -> pd.DataFrame:
     """Compare every claim with its reproduced value.
 
     Parameters
@@ -233,6 +234,8 @@ def join(claims: pd.DataFrame, extracted: Mapping[str, Extracted | tuple],
     errata : optional errata table (``ERRATA_COLUMNS``); an erratum that names a
         claim id (or that a claim's note names) is cited in that claim's note.
     vehicle_of : optional ``{claim_id: vehicle}`` for the ``vehicle`` column.
+    causes : optional ``{claim_id: text}``, the analysed cause of a miss, appended
+        ("cause: ...") to the note of a claim that does not pass.
 
     Returns
     -------
@@ -283,6 +286,8 @@ def join(claims: pd.DataFrame, extracted: Mapping[str, Extracted | tuple],
                 unit = "" if _text(c["unit"]) in ("", "1") else " " + _text(c["unit"])
                 note = _join_notes(f"misses by {abs_err:.4g}{unit} (tolerance {tol:.4g})",
                                    e.note or claim_note, erratum)
+        if status in ("fail", "not reproducible") and (causes or {}).get(cid):
+            note = _join_notes(note, "cause: " + causes[cid])
         rows.append({
             "claim_id": cid, "paper": _text(c["paper"]), "location": _text(c["location"]),
             "quantity": _text(c["quantity"]), "condition": _text(c["condition"]), "unit": _text(c["unit"]),

@@ -66,7 +66,8 @@ def main(snakemake):
         try:
             extracted = V.run_extractors({k: f for k, f in extractors.items() if k not in orphans}, artifacts)
             table = V.join(claims, extracted, errata=errata,
-                           vehicle_of={str(c): vehicle for c in claims["claim_id"]})
+                           vehicle_of={str(c): vehicle for c in claims["claim_id"]},
+                           causes=getattr(module, "CAUSES", None))
         except (ValueError, RuntimeError) as e:
             _common.fail(f"{cpath}: {e}")
         counts = V.summary(table)
