@@ -203,3 +203,22 @@ def test_validate_script_bad_claims_fail_with_one_line(tmp_path, monkeypatch, ca
     err = capsys.readouterr().err
     assert "T-PASS" in err and "role" in err and "Traceback" not in err
     assert not (tmp_path / "validation.csv").exists()
+
+
+def test_causes_are_appended_to_misses_only():
+    extracted = {"T-PASS": (172.5, ""), "T-FAIL": (20.0, "computed"), "T-NR": (None, "no data"),
+                 "T-CAL": (15.0, "fitted")}
+    causes = {"T-PASS": "never shown", "T-FAIL": "elevon lift lowers alpha", "T-NR": "tunnel data only",
+              "T-CAL": "never shown either"}
+    s = V.join(claims_table(), extracted, causes=causes).set_index("claim_id")
+    assert s.loc["T-FAIL", "note"].endswith("cause: elevon lift lowers alpha")
+    assert s.loc["T-NR", "note"].endswith("cause: tunnel data only")
+    assert "cause" not in s.loc["T-PASS", "note"] and "cause" not in s.loc["T-CAL", "note"]
+
+
+def test_every_vertigo_cause_names_a_claim():
+    import pandas as pd
+    from pathlib import Path
+    from vtolstudy.extract_vertigo import CAUSES
+    ids = set(pd.read_csv(Path(__file__).resolve().parents[1] / "data/published/claims_vertigo.csv")["claim_id"])
+    assert set(CAUSES) <= ids
