@@ -422,6 +422,13 @@ def config_assumptions(config: Mapping) -> list[dict]:
                                  "note": node.get("note", node.get("ref", "")),
                                  "bounds": node.get("bounds", "")})
                 return
+            if "source" in node and node["source"] != "paper" and isinstance(node["source"], str):
+                # a tagged block (e.g. LQR weights): its settings, compactly
+                body = {k: v for k, v in node.items() if k not in ("source", "note", "ref")}
+                rows.append({"key": ".".join(path), "value": json.dumps(body, sort_keys=True),
+                             "unit": "", "source": node["source"],
+                             "note": node.get("note", node.get("ref", "")), "bounds": ""})
+                return
             for k in sorted(node, key=str):
                 walk(node[k], path + [str(k)])
         elif isinstance(node, list):
