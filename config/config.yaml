@@ -63,6 +63,9 @@ vertigo:
     Iy:   {value: 0.03, unit: kg m2, source: identified, bounds: [0.005, 0.5], note: "pitch inertia; initial guess m L^2/12 with L = 0.5 m"}
     Cm_q: {value: -1.0, unit: rad-1, source: identified, bounds: [-50.0, 0.0], note: "pitch damping, M_q = rho A l^2 V_R Cm_q q / 4"}
     fit_speed: 13.0          # m s-1, the trim point whose eigenvalues are fitted
+    # what the command delta_x is: thrust (N, the thrust itself, as Fig. 19 writes it) or
+    # power (W: the thrust then falls with the axial inflow, as a fixed-throttle propeller's does)
+    thrust_input: thrust
     starts: [[0.01, -0.1], [0.03, -1.0], [0.1, -5.0], [0.3, -20.0]]   # (Iy, Cm_q) multi-start, deterministic
 
 # ---- report (owner: report helper) ----

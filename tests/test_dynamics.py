@@ -80,3 +80,44 @@ def test_dynamic_params_physical_range():
         DynamicParams(Iy=-0.1, Cm_q=-1.0)
     with pytest.raises(ValueError, match="Cm_q must be <= 0"):
         DynamicParams(Iy=0.1, Cm_q=2.0)
+
+
+POWER = DynamicParams(Iy=0.05, Cm_q=-0.5, thrust_input="power")
+
+
+def test_power_input_round_trip_and_equilibrium(trim_ds):
+    from vtolstudy.dynamics import thrust_of
+    ds, p, c = trim_ds
+    for i in (0, 30, 65):
+        x0, u0 = trim_state(float(ds.V[i]), np.radians(float(ds.alpha[i])), float(ds.thrust[i]),
+                            np.radians(float(ds.delta_m[i])), p, POWER)
+        # the power command is the trim's electrical power, and it gives back the trim thrust
+        assert u0[0] == pytest.approx(float(ds.power[i]), rel=1e-9)
+        assert thrust_of(x0, u0, p, POWER) == pytest.approx(float(ds.thrust[i]), rel=1e-10)
+        assert np.max(np.abs(state_derivative(x0, u0, p, c, POWER))) < 1e-9
+
+
+def test_power_input_complex_step_matches_central_differences(trim_ds):
+    ds, p, c = trim_ds
+    for i in (0, 20, 65):
+        x0, u0 = trim_state(float(ds.V[i]), np.radians(float(ds.alpha[i])), float(ds.thrust[i]),
+                            np.radians(float(ds.delta_m[i])), p, POWER)
+        x = x0 + np.array([0.1, -0.05, 0.02, 0.01, 0.0])
+        A, B = linearize(x, u0, p, c, POWER)
+        Af, Bf = linearize_fd(x, u0, p, c, POWER)
+        assert np.allclose(A, Af, rtol=1e-5, atol=1e-6) and np.allclose(B, Bf, rtol=1e-5, atol=1e-6)
+
+
+def test_power_input_damps_heave_at_hover(trim_ds):
+    # with a power command, thrust falls with climb speed: dX/du < 0 at hover, unlike a thrust command
+    ds, p, c = trim_ds
+    xa, ua = trim_state(float(ds.V[0]), np.radians(float(ds.alpha[0])), float(ds.thrust[0]),
+                        np.radians(float(ds.delta_m[0])), p, DYN)
+    xb, ub = trim_state(float(ds.V[0]), np.radians(float(ds.alpha[0])), float(ds.thrust[0]),
+                        np.radians(float(ds.delta_m[0])), p, POWER)
+    assert linearize(xb, ub, p, c, POWER)[0][0, 0] < linearize(xa, ua, p, c, DYN)[0][0, 0] - 0.1
+
+
+def test_unknown_thrust_input():
+    with pytest.raises(ValueError, match="thrust_input 'rpm' is not known"):
+        DynamicParams(Iy=0.1, Cm_q=-1.0, thrust_input="rpm")

@@ -2,8 +2,12 @@
 
 State x = [u, w, q, theta, z] (body-axis velocities m s-1, pitch rate rad s-1,
 pitch rad, altitude coordinate z m positive DOWN, as the paper's Delta z);
-input c = [delta_x, delta_m] with delta_x the thrust command (N, the thrust
-itself: a motor lag is a simulation option) and delta_m the elevon (rad).
+input c = [delta_x, delta_m] with delta_m the elevon (rad) and delta_x the
+thrust command, in one of two forms (``DynamicParams.thrust_input``):
+``thrust`` (default): delta_x is the thrust itself (N); ``power``: delta_x is
+the electrical power (W) and the thrust follows from P = T (V cos a + w)/eta,
+so that it falls with the axial inflow as a fixed-throttle propeller's does.
+A motor lag is a simulation option.
 The paper orders its states [du, dw, dtheta, q, dz]; linear.nc uses the
 order u, w, q, theta, z and names every row and column.
 
@@ -36,12 +40,16 @@ INPUT_UNITS = {"delta_x": "N", "delta_m": "rad"}
 
 @dataclass(frozen=True)
 class DynamicParams:
-    """Parameters the equilibrium does not need. Iy: pitch inertia (kg m2, > 0); Cm_q: pitch damping (per rad, <= 0)."""
+    """Parameters the equilibrium does not need. Iy: pitch inertia (kg m2, > 0); Cm_q: pitch damping
+    (per rad, <= 0); thrust_input: "thrust" (delta_x in N) or "power" (delta_x in W)."""
 
     Iy: float
     Cm_q: float
+    thrust_input: str = "thrust"
 
     def __post_init__(self):
+        if self.thrust_input not in ("thrust", "power"):
+            raise ValueError(f"vertigo.dynamics.thrust_input '{self.thrust_input}' is not known; allowed: thrust, power")
         if not (np.isfinite(self.Iy) and self.Iy > 0):
             raise ValueError(f"pitch inertia Iy must be > 0 kg m2, got {self.Iy}")
         if not (np.isfinite(self.Cm_q) and self.Cm_q <= 0):
@@ -65,13 +73,63 @@ def _induced_ratio_cs(v, alpha):
     return x0 - f / df
 
 
+def _power_residual(T, u, V, alpha, P, p: VertigoParams):
+    """T (u + w_i(T)) - eta P, with u = V cos(alpha) the axial inflow (complex-safe in V, alpha, P)."""
+    w0 = np.sqrt(T / (2 * p.rho * p.disk_area))
+    return T * (u + w0 * _induced_ratio_cs(V / w0, alpha)) - p.eta * P
+
+
+def thrust_of(x, c_in, p: VertigoParams, dyn: DynamicParams | None = None):
+    """Thrust (N) for the state x and input c_in: delta_x itself, or solved from the power.
+
+    With thrust_input = "power" the thrust solves T (u + w_i(T)) = eta P by
+    Newton's method in real arithmetic, then one Newton step with the complex
+    arguments carries complex-step derivatives exactly (implicit function).
+    """
+    if dyn is None or dyn.thrust_input == "thrust":
+        return c_in[0]
+    u, w = x[0], x[1]
+    V = np.sqrt(u**2 + w**2)
+    alpha = _atan2_cs(w, u) if np.iscomplexobj(V) else np.arctan2(w, u)
+    P = c_in[0]
+    ur, Vr, ar, Pr = (float(np.real(t)) for t in (u, V, alpha, P))
+    if not Pr > 0:
+        raise ValueError(f"power command must be > 0 W, got {Pr}")
+    # start from the momentum-theory thrust at the static induced velocity, then Newton
+    T = max((p.eta * Pr) ** (2.0 / 3.0) * (2 * p.rho * p.disk_area) ** (1.0 / 3.0), 1e-6)
+    for _ in range(50):
+        f = _power_residual(T, ur, Vr, ar, Pr, p)
+        h = 1e-7 * T
+        df = (_power_residual(T + h, ur, Vr, ar, Pr, p) - _power_residual(T - h, ur, Vr, ar, Pr, p)) / (2 * h)
+        Tn = max(T - f / df, 0.5 * T)
+        if abs(Tn - T) <= 1e-14 * T:
+            T = Tn
+            break
+        T = Tn
+    if not np.iscomplexobj(V) and not np.iscomplexobj(P):
+        return T
+    h = 1e-7 * T
+    df = (_power_residual(T + h, ur, Vr, ar, Pr, p) - _power_residual(T - h, ur, Vr, ar, Pr, p)) / (2 * h)
+    return T - _power_residual(T, u, V, alpha, P, p) / df
+
+
+def input_of_trim(V, alpha, T, delta_m, p: VertigoParams, dyn: DynamicParams | None = None):
+    """Input vector [delta_x, delta_m] of a trim point in the model's input form."""
+    if dyn is None or dyn.thrust_input == "thrust":
+        return np.array([T, delta_m])
+    from .propeller import induced_velocity
+    w = float(induced_velocity(T, V, alpha, p.rho, p.disk_area))
+    return np.array([T * (V * np.cos(alpha) + w) / p.eta, delta_m])
+
+
 def forces(x, c_in, p: VertigoParams, coef: WingCoefficients, dyn: DynamicParams | None = None):
     """Body-axis forces X, Z (N) and pitching moment M (N m) about the CG, and the flow quantities.
 
-    Returns dict with X, Z, M, V, alpha, w_i, V_R, alpha_s, alpha_w, N_p, CL, CD (rad, SI).
+    Returns dict with X, Z, M, T, V, alpha, w_i, V_R, alpha_s, alpha_w, N_p, CL, CD (rad, SI).
     """
     u, w, q, theta, _z = x
-    T, dm = c_in
+    T = thrust_of(x, c_in, p, dyn)
+    dm = c_in[1]
     A = p.disk_area
     V = np.sqrt(u**2 + w**2)
     alpha = np.arctan2(np.real(w), np.real(u)) + 0 * u if not np.iscomplexobj(V) else _atan2_cs(w, u)
@@ -93,7 +151,7 @@ def forces(x, c_in, p: VertigoParams, coef: WingCoefficients, dyn: DynamicParams
     M = qd * p.ref_length * A * cm_total(alpha_w, dm, coef, p.x_cg, p.ref_length) + p.x_prop * Np
     if dyn is not None:
         M = M + 0.25 * p.rho * A * p.ref_length**2 * VR * dyn.Cm_q * q
-    return {"X": X, "Z": Z, "M": M, "V": V, "alpha": alpha, "w_i": wi, "V_R": VR, "alpha_s": alpha_s,
+    return {"X": X, "Z": Z, "M": M, "T": T, "V": V, "alpha": alpha, "w_i": wi, "V_R": VR, "alpha_s": alpha_s,
             "alpha_w": alpha_w, "N_p": Np, "CL": CL, "CD": CD}
 
 
@@ -119,9 +177,13 @@ def state_derivative(x, c_in, p: VertigoParams, coef: WingCoefficients, dyn: Dyn
     ])
 
 
-def trim_state(V, alpha, T, delta_m):
-    """(x_trim, u_trim) of a level-flight trim point: u = V cos a, w = V sin a, theta = a."""
-    return np.array([V * np.cos(alpha), V * np.sin(alpha), 0.0, alpha, 0.0]), np.array([T, delta_m])
+def trim_state(V, alpha, T, delta_m, p: VertigoParams | None = None, dyn: DynamicParams | None = None):
+    """(x_trim, u_trim) of a level-flight trim point: u = V cos a, w = V sin a, theta = a;
+    u_trim in the input form of ``dyn`` (thrust in N by default, power in W)."""
+    x = np.array([V * np.cos(alpha), V * np.sin(alpha), 0.0, alpha, 0.0])
+    if dyn is None or dyn.thrust_input == "thrust":
+        return x, np.array([T, delta_m])
+    return x, input_of_trim(V, alpha, T, delta_m, p, dyn)
 
 
 def linearize(x0, u0, p, coef, dyn, h=1e-30):
@@ -173,7 +235,8 @@ def linear_dataset(trim: xr.Dataset, p, coef, dyn) -> xr.Dataset:
     for i in range(n):
         if not valid[i]:
             continue
-        x0, u0 = trim_state(V[i], np.radians(float(trim["alpha"][i])), float(trim["thrust"][i]), np.radians(float(trim["delta_m"][i])))
+        x0, u0 = trim_state(V[i], np.radians(float(trim["alpha"][i])), float(trim["thrust"][i]),
+                            np.radians(float(trim["delta_m"][i])), p, dyn)
         A[i], B[i] = linearize(x0, u0, p, coef, dyn)
         xt[i], ut[i] = x0, u0
     ds = xr.Dataset(
@@ -192,7 +255,8 @@ def linear_dataset(trim: xr.Dataset, p, coef, dyn) -> xr.Dataset:
         },
     )
     ds.attrs["state_units"] = str(STATE_UNITS)
-    ds.attrs["input_units"] = str(INPUT_UNITS)
+    ds.attrs["input_units"] = str({**INPUT_UNITS, "delta_x": "W" if dyn.thrust_input == "power" else "N"})
+    ds.attrs["thrust_input"] = dyn.thrust_input
     ds.attrs["method"] = "complex-step differentiation, h = 1e-30"
     ds.attrs["skipped_points"] = ",".join(f"{v:g}" for v, ok in zip(V, valid) if not ok)
     return ds

@@ -899,7 +899,7 @@ CAUSES = {
     "V001-EIG01-2IM": _HOVER_EIG,
     "V001-EIG01-3": _HOVER_EIG + "; this real root is the heave mode (vertical speed, i.e. body u at hover, and altitude): it is near zero because the "
                     "input delta_x is the thrust itself, so thrust does not fall with climb speed as a "
-                    "fixed-throttle propeller's does (that dependence is what damps heave)",
+                    "fixed-throttle propeller's does (that dependence is what damps heave; the option vertigo.dynamics.thrust_input: power models it)",
     "V001-SIM-THETA-SWITCH": "the pitch at the switch is our equilibrium pitch near 3 m/s (about 45 deg), lower than "
                              "the paper's: " + _LOW_ALPHA,
     "V001-SIM-AW-MAX-LT20": "the maximum is the transient at the controller switch (the hover LQR takes the step from "

@@ -29,7 +29,7 @@ def nonlinear_frozen_check(p, coef, dyn: DynamicParams, schedule: GainSchedule, 
     for pt in pts:
         if pt.converged:
             T, a, dm = pt.z[0], pt.z[1], pt.z[8]
-            x0, u0 = trim_state(pt.V, a, T, dm)
+            x0, u0 = trim_state(pt.V, a, T, dm, p, dyn)
             mats[round(pt.V, 9)] = linearize(x0, u0, p, coef, dyn)
     n, m = len(schedule.state_names), len(schedule.input_names)
 

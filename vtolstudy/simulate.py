@@ -32,7 +32,8 @@ class SimConfig:
     ramp_duration : s, time of the ramp from V_start to V_switch
     duration : s, total simulated time
     shape : "linear" or "cosine" (smooth start and end) ramp
-    elevon_limit : rad; thrust_min, thrust_max : N
+    elevon_limit : rad; dx_min, dx_max : bounds of the command delta_x, in its unit
+        (N for the thrust input, W for the power input; see :func:`command_bounds`)
     actuator_tau : s, first-order lag of both actuators (0: none)
     noise_std : per-state standard deviations of the sensor noise (dict; empty: none)
     noise_seed : int; sample_time : s (noise hold and output step)
@@ -45,8 +46,8 @@ class SimConfig:
     duration: float
     shape: str = "linear"
     elevon_limit: float = np.radians(30.0)
-    thrust_min: float = 0.5
-    thrust_max: float = 25.0
+    dx_min: float = 0.5
+    dx_max: float = 25.0
     actuator_tau: float = 0.0
     noise_std: dict = field(default_factory=dict)
     noise_seed: int = 0
@@ -63,8 +64,8 @@ class SimConfig:
             raise ValueError(f"vertigo.simulate needs V_start > V_switch > 0, got {self.V_start}, {self.V_switch}")
         if not 0 < self.ramp_duration < self.duration:
             raise ValueError(f"vertigo.simulate needs 0 < ramp_duration < duration, got {self.ramp_duration}, {self.duration}")
-        if not 0 < self.thrust_min < self.thrust_max:
-            raise ValueError(f"vertigo.simulate thrust bounds must satisfy 0 < min < max, got {self.thrust_min}, {self.thrust_max}")
+        if not 0 < self.dx_min < self.dx_max:
+            raise ValueError(f"vertigo.simulate command bounds must satisfy 0 < min < max, got {self.dx_min}, {self.dx_max}")
         if self.actuator_tau < 0:
             raise ValueError(f"vertigo.simulate.actuator_tau must be >= 0 s, got {self.actuator_tau}")
         unknown = sorted(set(self.noise_std) - set(STATES))
@@ -95,6 +96,14 @@ def max_thrust(eta, max_power, rho, disk_area):
     return float((eta * max_power * np.sqrt(2 * rho * disk_area)) ** (2.0 / 3.0))
 
 
+def command_bounds(p, dyn: DynamicParams, thrust_min: float, max_power: float) -> tuple[float, float]:
+    """Bounds of delta_x: [thrust_min, static thrust at max_power] (N) for the thrust input,
+    [static power at thrust_min, max_power] (W) for the power input."""
+    if dyn.thrust_input == "power":
+        return float(thrust_min**1.5 / np.sqrt(2 * p.rho * p.disk_area) / p.eta), float(max_power)
+    return float(thrust_min), max_thrust(p.eta, max_power, p.rho, p.disk_area)
+
+
 def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg: SimConfig, progress=None):
     """Integrate the closed-loop transition. Returns an xarray Dataset over ``time`` (s)."""
     check_range(cfg, schedule)
@@ -117,13 +126,13 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
             u = schedule.control(float(speed_reference(t, cfg)), xm)
         else:
             u = u_hover - K_hover @ (xm - x_hover)
-        return np.array([np.clip(u[0], cfg.thrust_min, cfg.thrust_max),
+        return np.array([np.clip(u[0], cfg.dx_min, cfg.dx_max),
                          np.clip(u[1], -cfg.elevon_limit, cfg.elevon_limit)])
 
     def rhs(t, y, mode):
         x = y[:n]
         uc = command(t, x, mode)
-        u = np.array([max(y[n], cfg.thrust_min), y[n + 1]]) if lag else uc
+        u = np.array([max(y[n], cfg.dx_min), y[n + 1]]) if lag else uc
         dx = state_derivative(x, u, p, coef, dyn)
         if lag:
             dx = np.concatenate([dx, (uc - y[n:]) / cfg.actuator_tau])
@@ -154,7 +163,7 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
     Y = np.concatenate(Y)
     mode = np.concatenate(M)
     X = Y[:, :n]
-    U = np.array([command(ti, xi, mi) if not lag else np.array([max(yi[n], cfg.thrust_min), yi[n + 1]])
+    U = np.array([command(ti, xi, mi) if not lag else np.array([max(yi[n], cfg.dx_min), yi[n + 1]])
                   for ti, xi, mi, yi in zip(t, X, mode, Y)])
     flow = [forces(xi, ui, p, coef, dyn) for xi, ui in zip(X, U)]
     aw = np.degrees([f["alpha_w"] for f in flow])
@@ -176,7 +185,9 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
             "alpha_w": var(aw, "degree", "effective wing angle of attack"),
             "altitude": var(-(X[:, 4] - X[0, 4]), "m", "altitude change from the start (up positive)"),
             "delta_m": var(np.degrees(U[:, 1]), "degree", "elevon deflection applied"),
-            "thrust": var(U[:, 0], "N", "thrust applied"),
+            "thrust": var([f["T"] for f in flow], "N", "thrust applied"),
+            "delta_x": var(U[:, 0], "W" if dyn.thrust_input == "power" else "N",
+                           f"command delta_x applied ({dyn.thrust_input})"),
             "controller_mode": ("time", mode.astype(np.int32), {"units": "1", "long_name": "controller in force: 0 gain-scheduled LQR, 1 hover LQR",
                                                              "flag_values": "0 1", "flag_meanings": "gain_scheduled_lqr hover_lqr"}),
         },
@@ -188,6 +199,6 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
         "success": int(ok), "solver_messages": " | ".join(msgs),
         "actuator_tau": cfg.actuator_tau, "noise_seed": cfg.noise_seed,
         "noise_std": str(dict(sorted(cfg.noise_std.items()))),
-        "thrust_limits": f"{cfg.thrust_min} {cfg.thrust_max}", "elevon_limit_deg": float(np.degrees(cfg.elevon_limit)),
+        "command_limits": f"{cfg.dx_min:.6g} {cfg.dx_max:.6g}", "thrust_input": dyn.thrust_input, "elevon_limit_deg": float(np.degrees(cfg.elevon_limit)),
     })
     return ds

@@ -91,11 +91,12 @@ properties:
         additionalProperties: false
       dynamics:
         type: object
-        required: [Iy, Cm_q, fit_speed, starts]
+        required: [Iy, Cm_q, fit_speed, starts, thrust_input]
         properties:
           Iy: {$ref: "#/definitions/positive_param"}
           Cm_q: {$ref: "#/definitions/param"}
           fit_speed: {type: number, exclusiveMinimum: 0}
+          thrust_input: {type: string, enum: [thrust, power]}
           starts:
             type: array
             minItems: 1

@@ -15,5 +15,5 @@ def load_model(inp, P):
     dyn = None
     if "identified" in inp.keys():
         with xr.open_dataset(inp.identified, engine="netcdf4") as idf:
-            dyn = DynamicParams(float(idf["Iy"]), float(idf["Cm_q"]))
+            dyn = DynamicParams(float(idf["Iy"]), float(idf["Cm_q"]), idf.attrs.get("thrust_input", "thrust"))
     return p, coef, dyn

@@ -33,7 +33,8 @@ def main(snakemake):
             else:
                 targets.append({"kind": kind, "value": complex(re, 0), "sigma": s_re, "claims": re_id})
         p, coef, _ = _vertigo.load_model(snakemake.input, P)
-        DynamicParams(dcfg["Iy"]["value"], dcfg["Cm_q"]["value"])  # validates the initial guess
+        mode = dcfg["thrust_input"]
+        DynamicParams(dcfg["Iy"]["value"], dcfg["Cm_q"]["value"], mode)  # validates the initial guess
         with xr.open_dataset(snakemake.input.trim, engine="netcdf4") as trim:
             trim = trim.load()
         i = int(np.argmin(np.abs(trim["V"].values - dcfg["fit_speed"])))
@@ -42,8 +43,9 @@ def main(snakemake):
             raise ValueError(f"vertigo.dynamics.fit_speed {dcfg['fit_speed']} m/s is not a trim point (nearest {V})")
         if not bool(trim["converged"][i]):
             raise ValueError(f"the trim point V = {V} m/s used for identification did not converge")
-        x0, u0 = trim_state(V, np.radians(float(trim["alpha"][i])), float(trim["thrust"][i]), np.radians(float(trim["delta_m"][i])))
-        system_of = lambda Iy, Cmq: linearize(x0, u0, p, coef, DynamicParams(Iy, Cmq))[0]
+        x0, u0 = trim_state(V, np.radians(float(trim["alpha"][i])), float(trim["thrust"][i]),
+                            np.radians(float(trim["delta_m"][i])), p, DynamicParams(1.0, 0.0, mode))
+        system_of = lambda Iy, Cmq: linearize(x0, u0, p, coef, DynamicParams(Iy, Cmq, mode))[0]
         bounds = (tuple(dcfg["Iy"]["bounds"]), tuple(dcfg["Cm_q"]["bounds"]))
         fit = fit_dynamics(system_of, targets, [tuple(s) for s in dcfg["starts"]], bounds)
     except ValueError as exc:
@@ -67,7 +69,7 @@ def main(snakemake):
         "matched_real": ("target", np.array([m.real for m in fit["matched"]]), {"units": "rad s-1", "long_name": "model eigenvalue matched to each target, real part"}),
         "matched_imag": ("target", np.array([abs(m.imag) for m in fit["matched"]]), {"units": "rad s-1", "long_name": "model eigenvalue matched to each target, |imaginary part|"}),
     }, coords={"target": ("target", [t["claims"] for t in targets]), "parameter": ("parameter", ["log Iy", "log(-Cm_q)"])})
-    ds.attrs.update({"fit_speed": V, "success": int(fit["success"]), "at_bound": int(fit["at_bound"]),
+    ds.attrs.update({"fit_speed": V, "thrust_input": mode, "success": int(fit["success"]), "at_bound": int(fit["at_bound"]),
                      "well_posed": int(fit["jac_rank"] == 2 and not fit["at_bound"])})
     cfg = {"params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set, "dynamics": dcfg}
     _common.write_nc(ds, snakemake.output[0], _common.provenance(snakemake, "Vertigo identified dynamic parameters", "vertigo", cfg))

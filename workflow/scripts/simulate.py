@@ -9,7 +9,7 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from vtolstudy.control import GainSchedule  # noqa: E402
-from vtolstudy.simulate import SimConfig, max_thrust, simulate_transition  # noqa: E402
+from vtolstudy.simulate import SimConfig, command_bounds, simulate_transition  # noqa: E402
 
 
 def main(snakemake):
@@ -21,16 +21,17 @@ def main(snakemake):
         with xr.open_dataset(snakemake.input.lqr, engine="netcdf4") as lqr, \
                 xr.open_dataset(snakemake.input.linear, engine="netcdf4") as lin:
             schedule = GainSchedule.from_dataset(lqr.load(), lin.load())
+        dx_min, dx_max = command_bounds(p, dyn, s["thrust_min"]["value"], s["max_power"]["value"])
         cfg = SimConfig(
             V_start=s["V_start"], V_switch=s["V_switch"], ramp_duration=s["ramp_duration"], duration=s["duration"],
             shape=s["shape"], elevon_limit=np.radians(P.params["elevon_limit"]),
-            thrust_min=s["thrust_min"]["value"],
-            thrust_max=max_thrust(p.eta, s["max_power"]["value"], p.rho, p.disk_area),
+            dx_min=dx_min, dx_max=dx_max,
             actuator_tau=s["actuator_tau"]["value"], noise_std=dict(s["noise_std"]), noise_seed=s["noise_seed"],
             sample_time=s["sample_time"], method=s["method"], rtol=s["rtol"], atol=s["atol"], max_step=s["max_step"])
     except ValueError as exc:
         _common.fail(str(exc))
-    log.info("thrust bounds %.2f..%.2f N, elevon +-%.0f deg", cfg.thrust_min, cfg.thrust_max, np.degrees(cfg.elevon_limit))
+    log.info("command delta_x (%s) bounds %.2f..%.2f, elevon +-%.0f deg", dyn.thrust_input, cfg.dx_min, cfg.dx_max,
+             np.degrees(cfg.elevon_limit))
 
     def progress(mode, sol):
         log.info("segment %d (%s): t = %.2f..%.2f s, %d steps, %s", mode, ("scheduled", "hover")[mode],
@@ -42,7 +43,7 @@ def main(snakemake):
         _common.fail(str(exc))
     if not ds.attrs["success"]:
         log.warning("the integration stopped early: %s", ds.attrs["solver_messages"])
-    ds.attrs["thrust_max_from_power"] = cfg.thrust_max
+    ds.attrs["command_max_from_power"] = cfg.dx_max
     cfgs = {"params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set, "simulate": s}
     _common.write_nc(ds, snakemake.output[0], _common.provenance(snakemake, "Vertigo closed-loop transition", "vertigo", cfgs))
 
