@@ -46,3 +46,11 @@ def test_external_fit_reference_conversion():
     assert e["values"]["CD0"] == pytest.approx(0.024) and e["values"]["Ki"] == pytest.approx(0.5 / 1.2)
     with pytest.raises(ValueError, match="aspect_ratio = 9"):
         external_fit(t, 9.0, 0.0, 15.0, 1.2)
+
+
+def test_wing_to_disk_area_ratio():
+    # the paper's '22 % bigger': 0.24 / (pi 0.25^2) = 1.2223
+    from vtolstudy.calibrate import wing_to_disk_area_ratio
+    assert wing_to_disk_area_ratio(0.24, 0.5) == pytest.approx(0.24 / (np.pi * 0.0625))
+    with pytest.raises(ValueError, match="must be > 0"):
+        wing_to_disk_area_ratio(-0.24, 0.5)

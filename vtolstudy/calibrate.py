@@ -22,6 +22,13 @@ from .aero import WingCoefficients, cm_cg, drag_coefficient, lift_to_drag, polha
 COEFFICIENTS = ("Kp", "Kv", "CD0", "Ki", "xp", "xe", "chord", "CL_dm", "Cm_dm")
 
 
+def wing_to_disk_area_ratio(wing_area: float, prop_diameter: float) -> float:
+    """S_wing / A_disk with A_disk = pi D^2 / 4: converts wing-area coefficients to the disk reference."""
+    if not (wing_area > 0 and prop_diameter > 0):
+        raise ValueError(f"wing_area and prop_diameter must be > 0, got {wing_area}, {prop_diameter}")
+    return float(wing_area / (np.pi * prop_diameter**2 / 4.0))
+
+
 def printed_precision(value: float) -> float:
     """Half a unit of the last printed digit of ``value`` (as written in config)."""
     text = repr(float(value)).rstrip("0")

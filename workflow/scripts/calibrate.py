@@ -4,11 +4,12 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
-import numpy as np  # noqa: E402
+
 import pandas as pd  # noqa: E402
 
 from vtolstudy.aero import WingCoefficients  # noqa: E402
-from vtolstudy.calibrate import aero_dataset, external_fit, fit_chord, printed_precision  # noqa: E402
+from vtolstudy.calibrate import (aero_dataset, external_fit, fit_chord, printed_precision,  # noqa: E402
+                                 wing_to_disk_area_ratio)
 from vtolstudy.claims import calibration_target  # noqa: E402
 
 CM_ZERO = "V001-CM-ZERO"
@@ -24,8 +25,7 @@ def main(snakemake):
         claims = pd.read_csv(snakemake.input.claims)
         a0, sigma = calibration_target(claims, CM_ZERO)
         table = pd.read_csv(snakemake.input.wings)
-        disk = np.pi * prm["prop_diameter"] ** 2 / 4
-        ratio = prm["wing_area"] / disk
+        ratio = wing_to_disk_area_ratio(prm["wing_area"], prm["prop_diameter"])
         ext = external_fit(table, ext_cfg["aspect_ratio"], ext_cfg["alpha_min_deg"], ext_cfg["alpha_max_deg"], ratio)
         sets, errs, fits = {}, {}, {}
         base = {k: float(v) for k, v in paper.items()}
