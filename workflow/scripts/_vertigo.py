@@ -1,6 +1,7 @@
 """Load the Vertigo model objects from the artifacts a rule received (I/O only)."""
 import xarray as xr
 
+from vtolstudy.control import GainSchedule
 from vtolstudy.dynamics import DynamicParams
 from vtolstudy.vertigo import coefficients_from_aero, vertigo_params
 
@@ -17,3 +18,9 @@ def load_model(inp, P):
         with xr.open_dataset(inp.identified, engine="netcdf4") as idf:
             dyn = DynamicParams(float(idf["Iy"]), float(idf["Cm_q"]), idf.attrs.get("thrust_input", "thrust"))
     return p, coef, dyn
+
+
+def load_schedule(inp):
+    """The gain schedule of lqr.nc with the trim tables of linear.nc."""
+    with xr.open_dataset(inp.lqr, engine="netcdf4") as lqr, xr.open_dataset(inp.linear, engine="netcdf4") as lin:
+        return GainSchedule.from_dataset(lqr.load(), lin.load())

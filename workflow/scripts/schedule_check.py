@@ -5,9 +5,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 import _vertigo  # noqa: E402
-import xarray as xr  # noqa: E402
 
-from vtolstudy.control import GainSchedule  # noqa: E402
 from vtolstudy.schedule_check import nonlinear_frozen_check  # noqa: E402
 
 
@@ -16,9 +14,7 @@ def main(snakemake):
     P = snakemake.params
     try:
         p, coef, dyn = _vertigo.load_model(snakemake.input, P)
-        with xr.open_dataset(snakemake.input.lqr, engine="netcdf4") as lqr, \
-                xr.open_dataset(snakemake.input.linear, engine="netcdf4") as lin:
-            schedule = GainSchedule.from_dataset(lqr.load(), lin.load())
+        schedule = _vertigo.load_schedule(snakemake.input)
         ds = nonlinear_frozen_check(p, coef, dyn, schedule, refine=P.refine, tol=P.tol)
     except ValueError as exc:
         _common.fail(str(exc))

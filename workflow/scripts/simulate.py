@@ -6,9 +6,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 import _vertigo  # noqa: E402
 import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
 
-from vtolstudy.control import GainSchedule  # noqa: E402
 from vtolstudy.simulate import SimConfig, command_bounds, simulate_transition  # noqa: E402
 
 
@@ -18,9 +16,7 @@ def main(snakemake):
     s = P.simulate
     try:
         p, coef, dyn = _vertigo.load_model(snakemake.input, P)
-        with xr.open_dataset(snakemake.input.lqr, engine="netcdf4") as lqr, \
-                xr.open_dataset(snakemake.input.linear, engine="netcdf4") as lin:
-            schedule = GainSchedule.from_dataset(lqr.load(), lin.load())
+        schedule = _vertigo.load_schedule(snakemake.input)
         dx_min, dx_max = command_bounds(p, dyn, s["thrust_min"]["value"], s["max_power"]["value"])
         cfg = SimConfig(
             V_start=s["V_start"], V_switch=s["V_switch"], ramp_duration=s["ramp_duration"], duration=s["duration"],
