@@ -9,8 +9,10 @@ import time
 import numpy as np
 import xarray as xr
 
-from vtolstudy.control import GainSchedule, frozen_point_check, lqr_sweep
-from vtolstudy.modes import modal_analysis
+from vtolstudy.linear.lqr import lqr_sweep
+
+from vtolstudy.linear.schedule import GainSchedule, frozen_point_check
+from vtolstudy.linear.modes import modal_analysis
 
 N_POINTS, N_STATE, N_INPUT, REPEATS = 65, 5, 2, 5
 

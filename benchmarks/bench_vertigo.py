@@ -17,12 +17,13 @@ from pathlib import Path
 
 import numpy as np
 
-from vtolstudy.aero import WingCoefficients
-from vtolstudy.control import GainSchedule, lqr_sweep
-from vtolstudy.dynamics import DynamicParams, linear_dataset
-from vtolstudy.modes import modal_analysis
-from vtolstudy.simulate import SimConfig, simulate_transition
-from vtolstudy.trim import VertigoParams, speed_grid, sweep, sweep_dataset
+from vtolstudy.vertigo.aero import WingCoefficients
+from vtolstudy.linear.lqr import lqr_sweep
+from vtolstudy.linear.schedule import GainSchedule
+from vtolstudy.vertigo.dynamics import DynamicParams, linear_dataset
+from vtolstudy.linear.modes import modal_analysis
+from vtolstudy.vertigo.simulate import SimConfig, simulate_transition
+from vtolstudy.vertigo.trim import VertigoParams, speed_grid, sweep, sweep_dataset
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -25,8 +25,8 @@ import xarray as xr
 import yaml
 
 from report import figures, style
-from vtolstudy import validate as V
-from vtolstudy.provenance import config_hash
+from vtolstudy.claims import verdict as V
+from vtolstudy.claims.provenance import config_hash
 
 TEMPLATES = Path(__file__).parent / "templates"
 TEMPLATE = "report.html.j2"

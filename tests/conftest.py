@@ -1,7 +1,7 @@
 import pytest
 
-from vtolstudy.aero import WingCoefficients
-from vtolstudy.trim import VertigoParams
+from vtolstudy.vertigo.aero import WingCoefficients
+from vtolstudy.vertigo.trim import VertigoParams
 
 
 @pytest.fixture

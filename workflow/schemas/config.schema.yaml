@@ -104,7 +104,7 @@ properties:
         additionalProperties: false
       lqr:
         type: object
-        description: "LQR weights, checked in full (symmetry, definiteness, names) by vtolstudy.control.weights_from_spec"
+        description: "LQR weights, checked in full (symmetry, definiteness, names) by vtolstudy.linear.lqr.weights_from_spec"
         properties:
           Q_diag: {type: [object, array]}
           R_diag: {type: [object, array]}
@@ -217,7 +217,7 @@ properties:
         additionalProperties: false
       lqr:
         type: object
-        description: "LQR weights, checked in full by vtolstudy.control.weights_from_spec"
+        description: "LQR weights, checked in full by vtolstudy.linear.lqr.weights_from_spec"
         properties:
           Q_diag: {type: [object, array]}
           R_diag: {type: [object, array]}

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import xarray as xr
 
-from vtolstudy.provenance import PACKAGES, cf_attrs
+from vtolstudy.claims.provenance import PACKAGES, cf_attrs
 
 PAPERS = {
     "vertigo": "001_bd6a073d72f04a84.txt: Bataille et al., Development of a VTOL mini UAV for multi-tasking missions (ISAE/ONERA)",

@@ -1,9 +1,9 @@
 """Load the Vertigo model objects from the artifacts a rule received (I/O only)."""
 import xarray as xr
 
-from vtolstudy.control import GainSchedule
-from vtolstudy.dynamics import DynamicParams
-from vtolstudy.vertigo import coefficients_from_aero, vertigo_params
+from vtolstudy.linear.schedule import GainSchedule
+from vtolstudy.vertigo.dynamics import DynamicParams
+from vtolstudy.vertigo.params import coefficients_from_aero, vertigo_params
 
 
 def load_model(inp, P):

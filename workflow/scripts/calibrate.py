@@ -7,10 +7,11 @@ import _common  # noqa: E402
 
 import pandas as pd  # noqa: E402
 
-from vtolstudy.aero import WingCoefficients  # noqa: E402
-from vtolstudy.calibrate import (aero_dataset, external_fit, fit_chord, printed_precision,  # noqa: E402
-                                 wing_to_disk_area_ratio)
-from vtolstudy.claims import calibration_target  # noqa: E402
+from vtolstudy.vertigo.aero import WingCoefficients  # noqa: E402
+from vtolstudy.vertigo.calibrate import (  # noqa: E402
+    aero_dataset, external_fit, fit_chord, printed_precision, wing_to_disk_area_ratio
+)
+from vtolstudy.claims.table import calibration_target  # noqa: E402
 
 CM_ZERO = "V001-CM-ZERO"
 

@@ -8,7 +8,7 @@ import _common  # noqa: E402
 import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy.ducted import audit_dataset  # noqa: E402
+from vtolstudy.ducted.audit import audit_dataset  # noqa: E402
 
 
 def main(snakemake):

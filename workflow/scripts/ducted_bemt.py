@@ -10,7 +10,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy.ducted import bemt_dataset, eta_schedule, hover_rotor_speeds, units_from_table1  # noqa: E402
+from vtolstudy.ducted.bemt import bemt_dataset, eta_schedule, hover_rotor_speeds, units_from_table1  # noqa: E402
 
 
 def grid(spec, what):

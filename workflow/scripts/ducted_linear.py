@@ -9,8 +9,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy.ducted import hover_control_derivatives  # noqa: E402
-from vtolstudy.linear_vehicle import linear_from_derivatives  # noqa: E402
+from vtolstudy.ducted.linear import hover_control_derivatives  # noqa: E402
+from vtolstudy.linear.vehicle import linear_from_derivatives  # noqa: E402
 
 INPUT_UNITS = {"Omega_fan": "rad s-1", "Omega_duct": "rad s-1", "theta_duct": "rad"}
 

@@ -7,7 +7,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from vtolstudy.linear_vehicle import generic_linear  # noqa: E402
+from vtolstudy.linear.vehicle import generic_linear  # noqa: E402
 
 
 def main(snakemake):

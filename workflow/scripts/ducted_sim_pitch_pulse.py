@@ -8,8 +8,8 @@ import _common  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy.control import GainSchedule  # noqa: E402
-from vtolstudy.ducted import pitch_pulse_response  # noqa: E402
+from vtolstudy.linear.schedule import GainSchedule  # noqa: E402
+from vtolstudy.ducted.pitch_pulse import pitch_pulse_response  # noqa: E402
 
 
 def main(snakemake):

@@ -9,8 +9,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy.claims import calibration_target  # noqa: E402
-from vtolstudy.ducted import identify_mass_ratio, pitch_grid, solve_hover_sweep  # noqa: E402
+from vtolstudy.claims.table import calibration_target  # noqa: E402
+from vtolstudy.ducted.hover import identify_mass_ratio, pitch_grid, solve_hover_sweep  # noqa: E402
 
 TARGETS = {"T_fan": "D000-HOV-TFAN", "T_duct": "D000-HOV-TDUCT", "theta_duct": "D000-HOV-THDUCT"}
 

@@ -9,9 +9,9 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy.claims import calibration_target  # noqa: E402
-from vtolstudy.dynamics import DynamicParams, linearize, trim_state  # noqa: E402
-from vtolstudy.identify import fit_dynamics  # noqa: E402
+from vtolstudy.claims.table import calibration_target  # noqa: E402
+from vtolstudy.vertigo.dynamics import DynamicParams, linearize, trim_state  # noqa: E402
+from vtolstudy.vertigo.identify import fit_dynamics  # noqa: E402
 
 # the published 13 m/s eigenvalues, declared calibration in the claims table
 TARGETS = [("real", "V001-EIG13-1", None), ("real", "V001-EIG13-2", None),

@@ -8,10 +8,10 @@ import _common  # noqa: E402
 import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy.claims import calibration_target  # noqa: E402
-from vtolstudy.identify import fit_eta, fit_k_N  # noqa: E402
-from vtolstudy.trim import solve_point, speed_grid, hover_guess  # noqa: E402
-from vtolstudy.vertigo import coefficients_from_aero, vertigo_params  # noqa: E402
+from vtolstudy.claims.table import calibration_target  # noqa: E402
+from vtolstudy.vertigo.identify import fit_eta, fit_k_N  # noqa: E402
+from vtolstudy.vertigo.trim import solve_point, speed_grid, hover_guess  # noqa: E402
+from vtolstudy.vertigo.params import coefficients_from_aero, vertigo_params  # noqa: E402
 
 DM_MAX, P_HOVER = "V001-DM-MAX", "V001-P-HOVER"
 

@@ -8,7 +8,7 @@ import _vertigo  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy.dynamics import linear_dataset  # noqa: E402
+from vtolstudy.vertigo.dynamics import linear_dataset  # noqa: E402
 
 
 def main(snakemake):

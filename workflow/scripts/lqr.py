@@ -9,7 +9,9 @@ sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy.control import GainSchedule, frozen_point_check, lqr_sweep, weights_from_spec  # noqa: E402
+from vtolstudy.linear.lqr import lqr_sweep, weights_from_spec  # noqa: E402
+
+from vtolstudy.linear.schedule import GainSchedule, frozen_point_check  # noqa: E402
 
 
 def main(snakemake):

@@ -6,7 +6,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy.modes import modal_analysis  # noqa: E402
+from vtolstudy.linear.modes import modal_analysis  # noqa: E402
 
 MODES_KEYS = ("state_scale", "source", "ref", "note")
 

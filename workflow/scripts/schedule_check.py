@@ -6,7 +6,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 import _vertigo  # noqa: E402
 
-from vtolstudy.schedule_check import nonlinear_frozen_check  # noqa: E402
+from vtolstudy.vertigo.schedule_check import nonlinear_frozen_check  # noqa: E402
 
 
 def main(snakemake):

@@ -7,7 +7,7 @@ import _common  # noqa: E402
 import _vertigo  # noqa: E402
 import numpy as np  # noqa: E402
 
-from vtolstudy.simulate import SimConfig, command_bounds, simulate_transition  # noqa: E402
+from vtolstudy.vertigo.simulate import SimConfig, command_bounds, simulate_transition  # noqa: E402
 
 
 def main(snakemake):

@@ -6,8 +6,8 @@ sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy.trim import speed_grid, sweep, sweep_dataset  # noqa: E402
-from vtolstudy.vertigo import coefficients_from_aero, vertigo_params  # noqa: E402
+from vtolstudy.vertigo.trim import speed_grid, sweep, sweep_dataset  # noqa: E402
+from vtolstudy.vertigo.params import coefficients_from_aero, vertigo_params  # noqa: E402
 
 
 def main(snakemake):

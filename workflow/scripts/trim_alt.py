@@ -6,7 +6,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 import _vertigo  # noqa: E402
 
-from vtolstudy.trim import speed_grid, sweep, sweep_dataset  # noqa: E402
+from vtolstudy.vertigo.trim import speed_grid, sweep, sweep_dataset  # noqa: E402
 
 OTHER = {"linear": "polhamus", "polhamus": "linear"}
 

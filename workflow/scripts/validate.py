@@ -2,7 +2,7 @@
 
 Inputs (named): claims (one CSV per enabled vehicle), errata (idem), artifacts (netCDF).
 Params: vehicles (enabled, in order).  The claim -> quantity mapping lives in
-vtolstudy.extract_<vehicle>.EXTRACTORS; the status logic in vtolstudy.validate.
+vtolstudy.<vehicle>.extract.EXTRACTORS; the status logic in vtolstudy.claims.verdict.
 """
 import importlib
 import os
@@ -15,7 +15,7 @@ import _common  # noqa: E402
 import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy import validate as V  # noqa: E402
+from vtolstudy.claims import verdict as V  # noqa: E402
 
 
 def read_table(path, columns, what):
@@ -53,13 +53,13 @@ def main(snakemake):
         claims = read_table(cpath, V.CLAIM_COLUMNS, "claims")
         errata = read_table(epath, V.ERRATA_COLUMNS, "errata")
         try:
-            module = importlib.import_module(f"vtolstudy.extract_{vehicle}")
+            module = importlib.import_module(f"vtolstudy.{vehicle}.extract")
         except ImportError as e:
-            _common.fail(f"vtolstudy.extract_{vehicle} cannot be imported ({e}); it must define EXTRACTORS "
+            _common.fail(f"vtolstudy.{vehicle}.extract cannot be imported ({e}); it must define EXTRACTORS "
                          f"for the claims of {cpath}")
         extractors = getattr(module, "EXTRACTORS", None)
         if not isinstance(extractors, dict):
-            _common.fail(f"vtolstudy.extract_{vehicle}.EXTRACTORS must be a dict {{claim_id: callable}}")
+            _common.fail(f"vtolstudy.{vehicle}.extract.EXTRACTORS must be a dict {{claim_id: callable}}")
         orphans = V.orphan_extractors(claims, extractors)
         if orphans:
             log.warning("%s: extractor(s) %s match no claim of %s", vehicle, orphans, cpath)

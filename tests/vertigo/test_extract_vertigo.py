@@ -1,0 +1,418 @@
+"""Tests of the Vertigo claims table and of vtolstudy.vertigo.extract.
+
+Synthetic artifacts with closed-form answers; no pipeline run needed.
+"""
+from __future__ import annotations
+
+import math
+from decimal import Decimal
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+
+from vtolstudy.vertigo import extract as ev
+
+ROOT = Path(__file__).resolve().parents[2]
+CLAIMS = ROOT / "data" / "published" / "claims_vertigo.csv"
+ERRATA = ROOT / "data" / "published" / "errata_vertigo.csv"
+COLUMNS = ["claim_id", "paper", "location", "quantity", "condition", "value", "unit", "role",
+           "tolerance", "tolerance_reason", "note"]
+PAPER = "001_bd6a073d72f04a84.txt"
+
+
+@pytest.fixture(scope="module")
+def claims():
+    return pd.read_csv(CLAIMS, dtype=str, keep_default_na=False)
+
+
+# ----------------------------------------------------------------------------- synthetic artifacts
+
+ALPHA = np.arange(-10.0, 90.0 + 1e-9, 0.5)
+KP, CD0, KI = 2.6, 0.05, 0.3
+A0 = 15.0  # deg, zero of the synthetic Cm_cg
+
+
+def aero_ds(selected="paper", ki_fitted=True):
+    a = np.radians(ALPHA)
+    CL = KP * a                           # linear lift law
+    CD = CD0 + KI * CL**2
+    LD = CL / CD
+    # Cm = sin a (cos a - cot a0 sin a): zero at a0 (downward), maximum at a0/2 (closed form)
+    Cm = 0.02 * np.sin(a) * (np.cos(a) - np.sin(a) / np.tan(np.radians(A0)))
+    curves = {k: (("set", "alpha"), np.vstack([v, v])) for k, v in
+              {"CL": CL, "CD": CD, "LD": LD, "Cm_cg": Cm}.items()}
+    coefs = ["Kp", "Kv", "CD0", "Ki"]
+    value = np.array([[2.6, 1.25, 0.054, 0.29], [2.4, 0.9, 0.03, 0.25 if ki_fitted else np.nan]])
+    ds = xr.Dataset(
+        {**curves, "value": (("set", "coefficient"), value), "stderr": (("set", "coefficient"), 0.01 * np.ones((2, 4)))},
+        coords={"set": ["paper", "external"], "coefficient": coefs, "alpha": ALPHA})
+    if selected is not None:
+        ds.attrs["selected_set"] = selected
+    return ds
+
+
+V = np.round(0.1 + 0.2 * np.arange(65), 10)  # 0.1 ... 12.9, the config grid
+MASS, G = 1.6, 9.81
+W = MASS * G
+BAD = 30  # an unconverged point carrying garbage that must be ignored
+
+
+def trim_ds():
+    alpha = 90.0 - 6.5 * V                   # linear in V, so quadratics in alpha stay quadratics in V
+    a = np.radians(alpha)
+    Fz = W * (0.5 + (alpha - 40.0) / 100.0)  # propeller vertical force: half the weight at 40 deg
+    Fx = 3.0 - ((alpha - 40.0) / 10.0) ** 2  # propeller horizontal force: maximum at 40 deg
+    T = Fz * np.sin(a) + Fx * np.cos(a)      # invert Fz = T sin a + N cos a, Fx = T cos a - N sin a
+    N = Fz * np.cos(a) - Fx * np.sin(a)
+    data = {
+        "alpha": alpha,
+        "alpha_w": 18.0 - (alpha - 30.0) ** 2 / 50.0,
+        "thrust": T,
+        "N_p": N,
+        "delta_m": 12.0 - (V - 6.0) ** 2 / 4.0,
+        "power": 90.0 + (V - 8.0) ** 2,
+        "V_R": 5.0 + (V - 5.5) ** 2,
+        "residual": np.full(V.size, 1e-12),
+    }
+    for k in ("alpha_w", "power", "delta_m", "V_R"):
+        data[k][BAD] = {"alpha_w": 80.0, "power": -1e3, "delta_m": 90.0, "V_R": -5.0}[k]
+    data["residual"][BAD] = 1.0
+    conv = np.ones(V.size, dtype=bool)
+    conv[BAD] = False
+    ds = xr.Dataset({k: ("V", v) for k, v in data.items()}, coords={"V": V})
+    ds["converged"] = ("V", conv)
+    ds.attrs.update(mass=MASS, g=G)
+    return ds
+
+
+def modes_ds(eigs_by_V: dict):
+    Vs = sorted(eigs_by_V)
+    lam = np.array([eigs_by_V[v] for v in Vs], dtype=complex)
+    return xr.Dataset({"eig_real": (("V", "mode"), lam.real), "eig_imag": (("V", "mode"), lam.imag)},
+                      coords={"V": Vs, "mode": np.arange(lam.shape[1])})
+
+
+def smooth_modes():
+    s = V - 0.1
+    lam = np.stack([-5.38 - 0.35 * s, (1.2 - 0.1 * s) + 1j * (2.03 - 0.05 * s),
+                    (1.2 - 0.1 * s) - 1j * (2.03 - 0.05 * s), -1.46 + 0.01 * s, 0.0 * s], axis=1)
+    return modes_ds({v: lam[i] for i, v in enumerate(V)})
+
+
+T_SIM = np.round(np.arange(0.0, 20.0 + 1e-9, 0.01), 10)
+TS = 13.0
+
+
+def sim_ds(with_attr=True):
+    t = T_SIM
+    post = t >= TS
+    airspeed = np.where(post, 3.0 * np.exp(-(t - TS) / 0.4), 13.0 - 10.0 * t / TS)
+    theta = np.where(post, 80.0 - 10.0 * np.exp(-(t - TS)) * np.cos(3.0 * (t - TS)), 10.0 + 60.0 * t / TS)
+    alpha_w = np.where(post, 0.3, 9.0 + 5.0 * t / TS)
+    altitude = 100.0 + 3.0 * (1.0 - np.cos(np.pi * t / 20.0))
+    ds = xr.Dataset({"airspeed": ("time", airspeed), "theta": ("time", theta), "alpha_w": ("time", alpha_w),
+                     "altitude": ("time", altitude), "controller_mode": ("time", post.astype(np.int8))},
+                    coords={"time": t})
+    if with_attr:
+        ds.attrs["switch_time"] = TS
+    return ds
+
+
+def lqr_ds(unstable_at=None):
+    lam = np.tile(np.array([-1.0, -2.0 + 1.0j, -2.0 - 1.0j, -3.0, -0.5]), (V.size, 1))
+    if unstable_at is not None:
+        lam[unstable_at, 0] = 0.2
+    return xr.Dataset({"cl_eig_real": (("V", "mode"), lam.real), "cl_eig_imag": (("V", "mode"), lam.imag)},
+                      coords={"V": V, "mode": np.arange(5)})
+
+
+def full_artifacts():
+    return {"vertigo/aero": aero_ds(), "vertigo/trim": trim_ds(), "vertigo/modes": smooth_modes(),
+            "vertigo/lqr": lqr_ds(), "vertigo/sim_transition": sim_ds()}
+
+
+def run(cid, arts):
+    return ev.EXTRACTORS[cid](arts)
+
+
+# ----------------------------------------------------------------------------- claims table
+
+def test_claims_table_format(claims):
+    assert list(claims.columns) == COLUMNS
+    assert claims["claim_id"].is_unique
+    assert (claims["paper"] == PAPER).all()
+    assert claims["claim_id"].str.fullmatch(r"V001-[A-Z0-9-]+").all()
+    assert set(claims["role"]) <= {"calibration", "validation", "audit"}
+    for col in ("location", "quantity", "unit", "tolerance_reason", "note"):
+        assert (claims[col].str.strip() != "").all(), col
+    tol = claims["tolerance"].astype(float)
+    val = claims["value"].astype(float)
+    assert np.isfinite(val).all() and (tol >= 0).all()
+
+
+def test_calibration_targets_are_the_lead_s(claims):
+    cal = set(claims.loc[claims["role"] == "calibration", "claim_id"])
+    # fitted parameters' targets, plus the three simulation settings taken from the paper (inputs)
+    assert cal == {"V001-CM-ZERO", "V001-DM-MAX", "V001-P-HOVER", "V001-EIG13-1", "V001-EIG13-2",
+                   "V001-EIG13-3RE", "V001-EIG13-3IM", "V001-EIG13-ZERO",
+                   "V001-SIM-V0", "V001-SIM-VSWITCH", "V001-SIM-T-SWITCH"}
+    row = claims.set_index("claim_id")
+    assert row.loc["V001-CM-ZERO", "unit"] == "degree" and float(row.loc["V001-CM-ZERO", "value"]) == 15
+    for cid in ("V001-EIG01-1", "V001-EIG01-2RE", "V001-EIG01-2IM", "V001-EIG01-3", "V001-EIG01-ZERO"):
+        assert row.loc[cid, "role"] == "validation"
+
+
+def _half_unit_of_last_digit(text: str) -> float:
+    exp = Decimal(text.lstrip("-")).as_tuple().exponent
+    return 0.5 * 10.0 ** exp
+
+
+def test_tolerance_policy(claims):
+    """Each tolerance follows the rule its reason names (data/published/README.md)."""
+    for _, r in claims.iterrows():
+        rule = r["tolerance_reason"].split(":")[0]
+        tol, val = float(r["tolerance"]), float(r["value"])
+        if rule == "P":
+            assert tol == pytest.approx(_half_unit_of_last_digit(r["value"])), r["claim_id"]
+        elif rule == "A":
+            expected = 2.0 if r["unit"] == "degree" else 0.1 * abs(val)
+            assert tol == pytest.approx(expected), r["claim_id"]
+        elif rule == "Z":
+            assert val == 0 and tol in (1e-6, 0.01), r["claim_id"]
+        elif rule == "B":
+            assert tol == 0 and val == int(val), r["claim_id"]
+        else:
+            pytest.fail(f"{r['claim_id']}: tolerance_reason must start with P:, A:, Z: or B:, got {rule!r}")
+        assert tol > 0 or rule == "B", r["claim_id"]
+
+
+def test_every_claim_has_an_extractor_and_back(claims):
+    ids = set(claims["claim_id"])
+    assert set(ev.EXTRACTORS) == ids
+    assert set(ev.NOT_REPRODUCIBLE) <= ids
+    for cid, reason in ev.NOT_REPRODUCIBLE.items():
+        value, note = run(cid, full_artifacts())
+        assert value is None and reason in note
+        assert "not reproducible" in claims.set_index("claim_id").loc[cid, "note"]
+
+
+def test_every_extractor_returns_value_and_note_on_full_artifacts():
+    arts = full_artifacts()
+    for cid, fn in ev.EXTRACTORS.items():
+        value, note = fn(arts)
+        assert value is None or isinstance(value, float), cid
+        assert isinstance(note, str) and note, cid
+        if cid not in ev.NOT_REPRODUCIBLE:
+            assert value is not None, (cid, note)
+
+
+def test_errata_table():
+    er = pd.read_csv(ERRATA, dtype=str, keep_default_na=False)
+    assert list(er.columns) == ["erratum_id", "paper", "location", "printed", "corrected", "evidence"]
+    assert er["erratum_id"].is_unique and (er["paper"] == PAPER).all()
+    assert er["erratum_id"].str.fullmatch(r"E001-[A-Z0-9-]+").all()
+    for col in ("location", "printed", "corrected", "evidence"):
+        assert (er[col].str.strip() != "").all(), col
+
+
+# ----------------------------------------------------------------------------- missing artifacts
+
+@pytest.mark.parametrize("cid, name", [
+    ("V001-CM-ZERO", "vertigo/aero"), ("V001-P-MIN", "vertigo/trim"), ("V001-EIG13-2", "vertigo/modes"),
+    ("V001-CL-STABLE-ALL", "vertigo/lqr"), ("V001-SIM-ALT-VAR", "vertigo/sim_transition"),
+])
+def test_missing_artifact(cid, name):
+    arts = full_artifacts()
+    del arts[name]
+    assert run(cid, arts) == (None, f"artifact {name} not built")
+    assert run(cid, {})[0] is None
+
+
+def test_missing_variable_and_attribute():
+    arts = full_artifacts()
+    arts["vertigo/trim"] = arts["vertigo/trim"].drop_vars("power")
+    value, note = run("V001-P-MIN", arts)
+    assert value is None and "power" in note
+    value, note = run("V001-CM-ZERO", {"vertigo/aero": aero_ds(selected=None)})
+    assert value is None and "selected_set" in note
+
+
+# ----------------------------------------------------------------------------- aero
+
+def test_aero_curves_closed_forms():
+    arts = {"vertigo/aero": aero_ds()}
+    assert run("V001-CL-ZERO", arts)[0] == pytest.approx(0.0, abs=1e-15)
+    assert run("V001-CDMIN-ALPHA", arts)[0] == pytest.approx(0.0, abs=1e-9)
+    cl_star = math.sqrt(CD0 / KI)
+    assert run("V001-LDMAX", arts)[0] == pytest.approx(1 / (2 * math.sqrt(CD0 * KI)), rel=1e-4)
+    assert run("V001-LDMAX-ALPHA", arts)[0] == pytest.approx(math.degrees(cl_star / KP), abs=0.05)
+    assert run("V001-CM-ZERO", arts)[0] == pytest.approx(A0, abs=0.01)
+    assert run("V001-CM-ZERO-STABLE", arts)[0] == 1.0
+    assert run("V001-CM-SLOPE-NEG", arts)[0] == pytest.approx(A0 / 2, abs=0.02)  # tan 2a = tan a0
+    assert run("V001-CM-AC-AHEAD", arts)[0] == 1.0
+
+
+def test_cm_without_zero_is_nan():
+    ds = aero_ds()
+    ds["Cm_cg"] = ds["Cm_cg"] * 0 + 0.01 * np.sin(np.radians(ALPHA))  # positive for alpha > 0, no zero
+    value, note = run("V001-CM-ZERO", {"vertigo/aero": ds})
+    assert math.isnan(value) and "no downward zero crossing" in note
+
+
+def test_selected_set_is_used():
+    ds = aero_ds(selected="external")
+    ds["CL"].loc[{"set": "external"}] = ds["CL"].sel(set="external") + 0.1
+    assert run("V001-CL-ZERO", {"vertigo/aero": ds})[0] == pytest.approx(0.1)
+    assert run("V001-CL-ZERO", {"vertigo/aero": aero_ds()})[0] == pytest.approx(0.0)
+
+
+def test_external_coefficients():
+    arts = {"vertigo/aero": aero_ds()}
+    assert run("V001-KP", arts)[0] == 2.4 and run("V001-KV", arts)[0] == 0.9
+    assert run("V001-KI", arts)[0] == 0.25
+    value, note = run("V001-KI", {"vertigo/aero": aero_ds(ki_fitted=False)})  # NaN: not fitted
+    assert value is None and "not fitted" in note
+
+
+# ----------------------------------------------------------------------------- trim
+
+def test_trim_extrema_and_filtering():
+    arts = {"vertigo/trim": trim_ds()}
+    assert run("V001-P-MIN", arts)[0] == pytest.approx(90.0, abs=1e-9)
+    assert run("V001-P-MIN-V", arts)[0] == pytest.approx(8.0, abs=1e-9)
+    assert run("V001-P-MIN-ALPHA", arts)[0] == pytest.approx(90.0 - 6.5 * 8.0, abs=1e-9)
+    assert run("V001-P-HOVER", arts)[0] == pytest.approx(90.0 + 7.9**2)
+    value, note = run("V001-P-13", arts)
+    assert value == pytest.approx(90.0 + 4.9**2) and "12.9" in note  # nearest point of the 0.1/0.2 grid
+    assert run("V001-P-MAX-AT-HOVER", arts)[0] == 1.0
+    assert run("V001-AW-MAX", arts)[0] == pytest.approx(18.0, abs=1e-9)
+    assert run("V001-AW-MAX-ALPHA", arts)[0] == pytest.approx(30.0, abs=1e-9)
+    assert run("V001-AW-NOSTALL", arts)[0] == 1.0  # the 80 deg of the unconverged point is ignored
+    assert run("V001-DM-MAX", arts)[0] == pytest.approx(12.0, abs=1e-9)
+    assert run("V001-DM-WITHIN-30", arts)[0] == 1.0
+    assert run("V001-DM-SLOPE-INVERSION", arts)[0] == 1.0
+    assert run("V001-DM-POSITIVE", arts)[0] == 1.0
+    assert run("V001-VR-MIN-V", arts)[0] == pytest.approx(5.5, abs=1e-9)
+    assert run("V001-VR-MIN-ALPHA", arts)[0] == pytest.approx(90.0 - 6.5 * 5.5, abs=1e-9)
+    assert run("V001-REG-ALPHA9", arts)[0] == pytest.approx(90.0 - 6.5 * 9.0)  # interpolated, 9 is off the grid
+    value, note = run("V001-REG-ALPHA13", arts)
+    assert value == pytest.approx(90.0 - 6.5 * 12.9) and "nearest" in note
+    assert run("V001-TRIM-CONVERGED", arts)[0] == pytest.approx(64 / 65)
+    assert run("V001-TRIM-RELERR", arts)[0] == 0.0
+
+
+def test_propeller_force_decomposition():
+    arts = {"vertigo/trim": trim_ds()}
+    assert run("V001-PROP-HALF40", arts)[0] == pytest.approx(0.5, abs=1e-9)
+    assert run("V001-PROPX-MAX-ALPHA", arts)[0] == pytest.approx(40.0, abs=1e-9)
+    assert run("V001-PROPZ-INCREASING", arts)[0] == 1.0
+    ds = trim_ds()
+    ds["thrust"][0] = 1.01 * W  # hover point: thrust above the weight
+    assert run("V001-PROP-HOVER-GT-W", {"vertigo/trim": ds})[0] == 1.0
+    ds["thrust"][0] = 0.99 * W
+    assert run("V001-PROP-HOVER-GT-W", {"vertigo/trim": ds})[0] == 0.0
+
+
+def test_speed_without_sweep_point():
+    ds = trim_ds().sel(V=slice(None, 6.0))
+    value, note = run("V001-REG-ALPHA13", {"vertigo/trim": ds})
+    assert value is None and "within" in note
+
+
+# ----------------------------------------------------------------------------- modes
+
+def test_eigenvalue_matching_respects_class():
+    # decoy: a complex pair nearer to the real claim -1.46 than the real eigenvalue -1.0
+    row = [-5.38, -1.45 + 0.01j, -1.45 - 0.01j, -1.0, 0.0]
+    arts = {"vertigo/modes": modes_ds({0.1: row, 0.3: row})}
+    value, note = run("V001-EIG01-3", arts)
+    assert value == -1.0 and "-1" in note and "V = 0.1" in note
+    assert run("V001-EIG01-1", arts)[0] == -5.38
+    assert run("V001-EIG01-ZERO", arts)[0] == 0.0
+    # the complex claim 1.2 + 2.03i can only match the pair, and the member with imag > 0
+    assert run("V001-EIG01-2RE", arts)[0] == -1.45
+    assert run("V001-EIG01-2IM", arts)[0] == 0.01
+    # no sweep point near 13 m/s: no search across the sweep
+    value, note = run("V001-EIG13-2", arts)
+    assert value is None and "13" in note
+
+
+def test_eigenvalue_class_absent_is_nan():
+    arts = {"vertigo/modes": modes_ds({0.1: [-5.0, -2.0, -1.0, -0.5, 0.0]})}
+    value, note = run("V001-EIG01-2IM", arts)
+    assert math.isnan(value) and "no complex eigenvalue" in note
+
+
+def test_eigenvalues_at_13_use_nearest_grid_point():
+    arts = {"vertigo/modes": smooth_modes()}
+    value, note = run("V001-EIG13-1", arts)
+    assert value == pytest.approx(-5.38 - 0.35 * 12.8) and "12.9" in note
+    assert run("V001-EIG01-2IM", arts)[0] == pytest.approx(2.03)
+
+
+def test_mode_sweep_statements():
+    arts = {"vertigo/modes": smooth_modes()}
+    assert run("V001-EIG-COUNT", arts)[0] == 5.0
+    # Re(pair) = 1.2 - 0.1 (V - 0.1) > 1e-6 for V <= 11.9 m/s: 60 of the 65 speeds are unstable
+    assert run("V001-OL-UNSTABLE-ALL", arts)[0] == pytest.approx(60 / 65)
+    assert run("V001-POLES-SMOOTH", arts)[0] == 1.0
+    ds = smooth_modes()
+    ds["eig_real"][20, 0] = -40.0  # a jump
+    assert run("V001-POLES-SMOOTH", {"vertigo/modes": ds})[0] == 0.0
+
+
+def test_unstable_fraction_counts_speeds():
+    stable = [-1.0, -2.0 + 1j, -2.0 - 1j, -3.0, 0.0]
+    unstable = [-1.0, 0.5 + 1j, 0.5 - 1j, -3.0, 0.0]
+    arts = {"vertigo/modes": modes_ds({0.1: unstable, 0.3: unstable, 0.5: stable, 0.7: unstable})}
+    assert run("V001-OL-UNSTABLE-ALL", arts)[0] == pytest.approx(0.75)  # the zero eigenvalue never counts
+
+
+def test_closed_loop_stability_fraction():
+    assert run("V001-CL-STABLE-ALL", {"vertigo/lqr": lqr_ds()})[0] == 1.0
+    assert run("V001-CL-STABLE-ALL", {"vertigo/lqr": lqr_ds(unstable_at=3)})[0] == pytest.approx(64 / 65)
+
+
+# ----------------------------------------------------------------------------- simulation
+
+def test_simulation_features():
+    arts = {"vertigo/sim_transition": sim_ds()}
+    assert run("V001-SIM-V0", arts)[0] == 13.0
+    assert run("V001-SIM-VSWITCH", arts)[0] == pytest.approx(3.0)
+    assert run("V001-SIM-MODES", arts)[0] == 1.0
+    assert run("V001-SIM-THETA0", arts)[0] == 10.0
+    assert run("V001-SIM-THETA-SWITCH", arts)[0] == pytest.approx(70.0)
+    assert run("V001-SIM-THETA-SMOOTH", arts)[0] == 1.0
+    assert run("V001-SIM-AW-MAX-LT20", arts)[0] == 1.0
+    assert run("V001-SIM-AW0-EQ-THETA0", arts)[0] == pytest.approx(-1.0)
+    assert run("V001-SIM-AW-END", arts)[0] == pytest.approx(0.3)
+    assert run("V001-SIM-T-HOVER", arts)[0] == pytest.approx(TS + 0.4 * math.log(6.0), abs=0.011)
+    assert run("V001-SIM-T-SWITCH", arts)[0] == TS
+    assert run("V001-SIM-OSC-DAMPED", arts)[0] == 1.0
+    assert run("V001-SIM-ALT-VAR", arts)[0] == pytest.approx(6.0)
+
+
+def test_switch_time_from_controller_mode_and_undamped():
+    ds = sim_ds(with_attr=False)
+    assert run("V001-SIM-T-SWITCH", {"vertigo/sim_transition": ds})[0] == TS
+    t = T_SIM
+    ds["theta"] = ("time", np.where(t >= TS, 80.0 - 10.0 * np.cos(3.0 * (t - TS)), 10.0 + 60.0 * t / TS))
+    assert run("V001-SIM-OSC-DAMPED", {"vertigo/sim_transition": ds})[0] == 0.0
+    ds["airspeed"] = ds["airspeed"] * 0 + 2.0
+    value, note = run("V001-SIM-T-HOVER", {"vertigo/sim_transition": ds})
+    assert math.isnan(value) and "not reached" in note
+
+
+# ----------------------------------------------------------------------------- audits
+
+def test_audits_closed_forms():
+    disk = math.pi * 0.25**2
+    assert run("V001-REFAREA-RATIO", {})[0] == pytest.approx(0.24 / disk)
+    assert run("V001-KV-GT-PI", {})[0] == 0.0
+    assert run("V001-KV-WINGREF", {})[0] == pytest.approx(1.25 * disk / 0.24)
+    assert run("V001-CM-STALL-GAP", {})[0] == 8.0
+    assert run("V001-FZ-WEIGHT", {})[0] == pytest.approx(1.6 * 9.80665 / 10)
+    assert run("V001-NSTATES-13", {})[0] == 14.0

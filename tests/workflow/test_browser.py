@@ -1,0 +1,90 @@
+"""Open the report in headless Chromium: every image loads, the table has a row per claim.
+
+Uses the report's own load script, which sets data-images-total / -loaded / -ok
+and data-claim-rows on <body>; read back through --dump-dom.  Skipped only when
+Chromium is absent.
+"""
+import html as htmllib
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))   # sibling test modules (pytest runs with --import-mode=importlib)
+from test_report import make, synthetic_validation  # noqa: E402
+
+pytestmark = pytest.mark.browser
+
+CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
+needs_chromium = pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed (CI installs it: apt-get install chromium)")
+ROOT = Path(__file__).resolve().parents[2]
+
+FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         "--disable-extensions", "--hide-scrollbars", "--mute-audio"]
+
+
+def chromium(args, profile: Path, timeout=90) -> subprocess.CompletedProcess:
+    profile.mkdir(parents=True, exist_ok=True)
+    cmd = [CHROMIUM, *FLAGS, f"--user-data-dir={profile}", *args]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+
+
+def body_attrs(dom: str) -> dict:
+    m = re.search(r"<body([^>]*)>", dom)
+    assert m, "no <body> in the dumped DOM"
+    return {k: htmllib.unescape(v) for k, v in re.findall(r'([\w-]+)="([^"]*)"', m.group(1))}
+
+
+def check_in_browser(report: Path, n_claims: int, screenshot: Path, tmp: Path) -> dict:
+    url = report.resolve().as_uri()
+    res = chromium(["--virtual-time-budget=15000", "--dump-dom", url], tmp / "profile-dom")
+    assert res.returncode == 0, res.stderr[-2000:]
+    attrs = body_attrs(res.stdout)
+    assert attrs.get("data-images-ok") == "yes", (
+        f"images loaded {attrs.get('data-images-loaded')} of {attrs.get('data-images-total')}")
+    n_img = len(re.findall(r"<img\b", report.read_text()))
+    assert int(attrs["data-images-total"]) == n_img > 0
+    assert int(attrs["data-images-loaded"]) == n_img
+    assert int(attrs["data-claim-rows"]) == n_claims
+    rows = re.findall(r'<tr id="claim-[^"]+" class="claim-row', res.stdout)
+    assert len(rows) == n_claims
+    shot = chromium(["--window-size=1280,2400", f"--screenshot={screenshot}", url], tmp / "profile-shot")
+    assert shot.returncode == 0, shot.stderr[-2000:]
+    assert screenshot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert screenshot.stat().st_size > 20_000        # a rendered page, not a blank one
+    return attrs
+
+
+@needs_chromium
+def test_synthetic_report_in_browser(tmp_path):
+    _, html_path, _ = make(tmp_path, pdf=False)
+    attrs = check_in_browser(html_path, len(synthetic_validation()), tmp_path / "screenshot.png", tmp_path)
+    assert int(attrs["data-images-total"]) == 10
+
+
+@needs_chromium
+def test_missing_image_is_detected(tmp_path):
+    """The check can fail: a broken image is reported as not loaded."""
+    page = tmp_path / "broken.html"
+    page.write_text((ROOT / "report/templates/report.html.j2").read_text().split("<body", 1)[0]
+                    + '<body><img src="data:image/png;base64,AAAA"><table><tr class="claim-row"></tr></table>'
+                    + re.search(r"<script>.*?</script>", (ROOT / "report/templates/report.html.j2").read_text(),
+                                re.S).group(0) + "</body></html>")
+    res = chromium(["--virtual-time-budget=5000", "--dump-dom", page.as_uri()], tmp_path / "profile")
+    attrs = body_attrs(res.stdout)
+    assert attrs["data-images-ok"] == "no" and attrs["data-images-loaded"] == "0"
+
+
+@needs_chromium
+def test_built_report_in_browser(tmp_path):
+    """The pipeline's report (when `snakemake` has built it): saves report/screenshot.png."""
+    report, table = ROOT / "report/report.html", ROOT / "results/validation.csv"
+    if not (report.exists() and table.exists()):
+        pytest.skip("report/report.html has not been built yet (run `snakemake --cores 2`)")
+    n = len(pd.read_csv(table))
+    check_in_browser(report, n, ROOT / "report/screenshot.png", tmp_path)

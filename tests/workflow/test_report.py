@@ -1,0 +1,437 @@
+"""The report (report/build.py, figures, template) on synthetic artifacts in tmp_path."""
+import base64
+import hashlib
+import re
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+
+from report import build as build_mod
+from report import figures, style
+from vtolstudy.claims import verdict as V
+
+VERTIGO = ["aero", "propulsion", "trim", "identified", "linear", "modes", "lqr", "sim_transition"]
+DUCTED = ["bemt", "trim_hover", "linear", "modes", "lqr", "audit", "sim_pitch_pulse"]
+EXPECTED = [f"vertigo/{n}" for n in VERTIGO] + [f"ducted/{n}" for n in DUCTED]
+OPTIONAL = ["vertigo/sim_transition", "ducted/audit", "ducted/sim_pitch_pulse"]
+
+
+def _v(dims, x, units, long):
+    return (dims, np.asarray(x, dtype=float), {"units": units, "long_name": long})
+
+
+def _modes(dim, s, units, shift):
+    """Two complex pairs whose real parts move with the sweep (hand-made)."""
+    n = len(s)
+    re_ = np.stack([shift + 0.05 * s, shift + 0.05 * s, -2.0 - 0.1 * s, -2.0 - 0.1 * s], axis=1)
+    im_ = np.stack([0.5 + 0 * s, -0.5 + 0 * s, 3.0 + 0.1 * s, -3.0 - 0.1 * s], axis=1)
+    wn = np.hypot(re_, im_)
+    with np.errstate(divide="ignore"):
+        t2 = np.log(2) / re_
+    return xr.Dataset(
+        {"eig_real": _v((dim, "mode"), re_, "rad s-1", "real part"),
+         "eig_imag": _v((dim, "mode"), im_, "rad s-1", "imaginary part"),
+         "wn": _v((dim, "mode"), wn, "rad s-1", "natural frequency"),
+         "zeta": _v((dim, "mode"), -re_ / wn, "1", "damping ratio"),
+         "period": _v((dim, "mode"), 2 * np.pi / np.abs(im_), "s", "period"),
+         "t_double_half": _v((dim, "mode"), t2, "s", "time to double (+) or half (-)"),
+         "label": ((dim, "mode"), np.array([["phugoid", "phugoid", "short period", "short period"]] * n))},
+        coords={dim: (dim, np.asarray(s, float), {"units": units, "long_name": dim}), "mode": np.arange(4)})
+
+
+def synthetic_artifacts():
+    """Small hand-made datasets following the artifact contracts of docs/architecture.md."""
+    a = np.linspace(0.0, 30.0, 31)
+    ar = np.radians(a)
+    CL = np.stack([2.6 * np.sin(ar) * np.cos(ar) ** 2 + 1.25 * np.sin(ar) ** 2 * np.cos(ar),
+                   2.4 * np.sin(ar) * np.cos(ar) ** 2 + 1.4 * np.sin(ar) ** 2 * np.cos(ar)])
+    CD = 0.054 + 0.29 * CL ** 2
+    ea = np.arange(0.0, 30.0, 3.0)
+    coefs = ["Kp", "Kv", "CD0", "Ki", "chord"]
+    aero = xr.Dataset(
+        {"value": (("set", "coefficient"), [[2.6, 1.25, 0.054, 0.29, 0.41], [2.4, 1.4, 0.03, 0.3, 0.41]],
+                   {"units": "1", "long_name": "coefficient value"}),
+         "stderr": (("set", "coefficient"), [[0.05, 0.005, 0.0005, 0.005, 0.02], [0.1, 0.1, 0.002, 0.01, 0.02]],
+                    {"units": "1", "long_name": "standard error"}),
+         "CL": _v(("set", "alpha"), CL, "1", "lift coefficient"),
+         "CL_linear": _v(("set", "alpha"), np.stack([2.6 * ar, 2.4 * ar]), "1", "linear lift law"),
+         "CD": _v(("set", "alpha"), CD, "1", "drag coefficient"),
+         "LD": _v(("set", "alpha"), CL / CD, "1", "lift-to-drag ratio"),
+         "Cm_cg": _v(("set", "alpha"), -0.1 * (CL - 0.8), "1", "pitching moment at the CG"),
+         "ext_alpha_CL": _v(("ext_cl_point",), ea, "degree", "digitized alpha (lift)"),
+         "ext_CL": _v(("ext_cl_point",), np.interp(ea, a, CL[1]) + 0.01, "1", "digitized CL"),
+         "ext_alpha_CD": _v(("ext_cd_point",), ea[1:] + 0.5, "degree", "digitized alpha (drag)"),
+         "ext_CD": _v(("ext_cd_point",), np.interp(ea[1:] + 0.5, a, CD[1]), "1", "digitized CD")},
+        coords={"set": ["paper", "external"], "coefficient": coefs,
+                "alpha": ("alpha", a, {"units": "degree", "long_name": "angle of attack"})},
+        attrs={"selected_set": "paper"})
+    prop = xr.Dataset({"k_N": ((), 0.8, {"units": "1", "long_name": "normal-force factor"}),
+                       "k_N_stderr": ((), 0.05, {"units": "1", "long_name": "std error"}),
+                       "eta": ((), 0.55, {"units": "1", "long_name": "propulsive efficiency"}),
+                       "eta_stderr": ((), 0.01, {"units": "1", "long_name": "std error"})})
+    V_ = np.linspace(0.1, 13.0, 14)
+    alpha = 90.0 - 6.0 * V_
+    conv = np.ones(V_.size, bool)
+    conv[3] = False
+    trim = xr.Dataset(
+        {"alpha": _v("V", alpha, "degree", "angle of attack"),
+         "alpha_w": _v("V", 20 * np.sin(np.radians(alpha)), "degree", "effective wing AoA"),
+         "delta_m": _v("V", 10 * np.cos(V_ / 3), "degree", "elevon"),
+         "V_R": _v("V", 10 + 0.2 * (V_ - 4.5) ** 2, "m s-1", "slipstream velocity"),
+         "power": _v("V", 170 - 10 * V_ + 0.6 * V_ ** 2, "W", "electrical power"),
+         "thrust": _v("V", 16 - V_, "N", "thrust"),
+         "N_p": _v("V", np.sin(V_ / 4), "N", "normal force"),
+         "converged": ("V", conv, {"units": "1", "long_name": "converged"})},
+        coords={"V": ("V", V_, {"units": "m s-1", "long_name": "airspeed"})})
+    ident = xr.Dataset({"Iy": ((), 0.031, {"units": "kg m2", "long_name": "pitch inertia"}),
+                        "Iy_stderr": ((), 0.002, {"units": "kg m2", "long_name": "std error"}),
+                        "Cm_q": ((), -4.2, {"units": "rad-1", "long_name": "pitch damping"})})
+    st = ["u", "w", "q", "theta"]
+    lin = xr.Dataset({"A": (("V", "state", "state_in"), np.zeros((V_.size, 4, 4)))},
+                     coords={"V": V_, "state": st, "state_in": st})
+    modes_v = _modes("V", V_, "m s-1", 0.3)
+    lqr_v = xr.Dataset({"cl_eig_real": _v(("V", "mode"), -np.abs(modes_v["eig_real"].values) - 0.5, "rad s-1", "re"),
+                        "cl_eig_imag": _v(("V", "mode"), modes_v["eig_imag"].values, "rad s-1", "im")},
+                       coords={"V": modes_v["V"], "mode": np.arange(4)})
+    t = np.linspace(0, 20, 201)
+    sim = xr.Dataset({"airspeed": _v("time", np.clip(t * 0.6, 0, 12), "m s-1", "airspeed"),
+                      "theta": _v("time", 90 - 4 * t, "degree", "pitch"),
+                      "altitude": _v("time", 10 + 0.01 * np.sin(t), "m", "altitude"),
+                      "controller_mode": ("time", (t > 10).astype(np.int32), {"units": "1", "long_name": "mode"})},
+                     coords={"time": ("time", t, {"units": "s", "long_name": "time"})})
+    rpm_f, rpm_d, Vax = np.linspace(2000, 9000, 15), np.linspace(5000, 30000, 11), np.array([0.0, 5.0, 10.0])
+    bemt = xr.Dataset({"T_fan": _v(("V_axial", "rpm_fan"), 1e-6 * rpm_f[None, :] ** 2 * (1 - 0.03 * Vax[:, None]),
+                                   "N", "lift fan thrust"),
+                       "T_duct": _v(("V_axial", "rpm_duct"), 3e-8 * rpm_d[None, :] ** 2 * (1 - 0.02 * Vax[:, None]),
+                                    "N", "thrust duct thrust"),
+                       "eta_fan": _v(("V_axial",), [1.12, 1.1, 1.05], "1", "lip factor")},
+                      coords={"rpm_fan": ("rpm_fan", rpm_f, {"units": "rpm", "long_name": "lift-fan rotor speed"}),
+                              "rpm_duct": ("rpm_duct", rpm_d, {"units": "rpm", "long_name": "duct rotor speed"}),
+                              "V_axial": ("V_axial", Vax, {"units": "m s-1", "long_name": "axial speed"})})
+    th = np.linspace(-5, 10, 16)
+    hover = xr.Dataset({"T_fan": _v("theta", 72 - 0.1 * th ** 2, "N", "fan thrust"),
+                        "T_duct": _v("theta", 18.7 + 0.5 * th, "N", "duct thrust"),
+                        "theta_duct": _v("theta", 90 - 2 * th, "degree", "duct deflection"),
+                        "mass": ((), 9.3, {"units": "kg", "long_name": "mass implied by the hover balance"}),
+                        "mass_stderr": ((), 0.1, {"units": "kg", "long_name": "std error"}),
+                        "ratio": ((), 0.26, {"units": "1", "long_name": "l_fan / l_duct"})},
+                       coords={"theta": ("theta", th, {"units": "degree", "long_name": "pitch"})})
+    modes_d = _modes("theta", th, "degree", -0.1)
+    lqr_d = xr.Dataset({"cl_eig_real": _v(("theta", "mode"), -np.abs(modes_d["eig_real"].values) - 1, "rad s-1", "re"),
+                        "cl_eig_imag": _v(("theta", "mode"), modes_d["eig_imag"].values, "rad s-1", "im")},
+                       coords={"theta": modes_d["theta"], "mode": np.arange(4)})
+    audit = xr.Dataset({"weight_implied": ((), 91.0, {"units": "N", "long_name": "T_fan + T_duct at hover"})})
+    pulse = xr.Dataset({"theta": _v("time", 2 * np.exp(-t / 3) * np.cos(t), "degree", "pitch")},
+                       coords={"time": ("time", t, {"units": "s", "long_name": "time"})})
+    return {
+        "vertigo/aero": aero, "vertigo/propulsion": prop, "vertigo/trim": trim, "vertigo/identified": ident,
+        "vertigo/linear": lin, "vertigo/modes": modes_v, "vertigo/lqr": lqr_v, "vertigo/sim_transition": sim,
+        "ducted/bemt": bemt, "ducted/trim_hover": hover, "ducted/linear": lin.rename(V="theta"),
+        "ducted/modes": modes_d, "ducted/lqr": lqr_d, "ducted/audit": audit, "ducted/sim_pitch_pulse": pulse,
+    }
+
+
+def synthetic_validation():
+    c = pd.DataFrame([
+        ("V001-P-HOVER", "001_bd6a073d72f04a84.txt", "sec. 3.2", "hover power", "V = 0", 170.0, "W", "calibration", 10, "r", ""),
+        ("V001-DM-MAX", "001_bd6a073d72f04a84.txt", "sec. 5.0", "max elevon", "transition", 14.0, "degree", "validation", 2, "r", ""),
+        ("V001-VR-MIN", "001_bd6a073d72f04a84.txt", "sec. 5.0", "min V_R speed", "", 4.5, "m s-1", "validation", 0.5, "r", ""),
+        ("V001-CL-DAMP", "001_bd6a073d72f04a84.txt", "sec. 8.0", "closed-loop damping", "", 0.5, "1", "validation", 0.1, "r", "Fig. 26 not in text"),
+        ("D000-HOVER-SUM", "000_27c1057f1b7fbc65.txt", "Balance and Stability Analysis", "T_fan + T_duct", "θ = 0", 91.0, "N", "audit", 0.5, "r", ""),
+        ("D000-T3-TFAN2", "000_27c1057f1b7fbc65.txt", "Table 3", "T_fan", "V = 2 m/s", 65.2, "N", "validation", 1, "r", ""),
+    ], columns=list(V.CLAIM_COLUMNS))
+    ex = {
+        "V001-P-HOVER": lambda a: (float(a["vertigo/trim"]["power"][0]), "eta fitted"),
+        "V001-DM-MAX": lambda a: (float(abs(a["vertigo/trim"]["delta_m"]).max()), ""),
+        "V001-VR-MIN": lambda a: (float(a["vertigo/trim"]["V"][int(np.argmin(a["vertigo/trim"]["V_R"].values))]), ""),
+        "V001-CL-DAMP": lambda a: (None, "model limitation: the paper's Fig. 26 values are not in the text"),
+        "D000-HOVER-SUM": lambda a: (float(a["ducted/audit"]["weight_implied"]), "72.3 + 18.7"),
+        "D000-T3-TFAN2": lambda a: (float(a["ducted/trim_hover"]["T_fan"][0]), "hover model only"),
+    }
+    arts = synthetic_artifacts()
+    got = V.run_extractors(ex, arts)
+    vehicle_of = {cid: ("vertigo" if cid.startswith("V") else "ducted") for cid in c["claim_id"]}
+    return V.join(c, got, vehicle_of=vehicle_of)
+
+
+CONFIG = {
+    "vehicles": ["vertigo", "ducted"],
+    "vertigo": {"params": {"mass": {"value": 1.6, "unit": "kg", "source": "paper", "ref": "001 sec. 1.0"},
+                           "rho": {"value": 1.225, "unit": "kg m-3", "source": "assumed", "note": "ISA sea level"}},
+                "propulsion": {"eta": {"value": 0.5, "unit": "1", "source": "identified", "bounds": [0.05, 1.0],
+                                       "note": "initial guess"}}},
+    "ducted": {"wing": {"CLa": {"value": 4.0, "unit": "rad-1", "source": "external", "note": "thin airfoil"}}},
+    "report": {"title": "synthetic report"},
+}
+ERRATA = {"ducted": pd.DataFrame([("E-D1", "000_27c1057f1b7fbc65.txt", "Balance and Stability Analysis", "T l", "T l sin", "units")],
+                                 columns=list(V.ERRATA_COLUMNS))}
+PROV = {"git_commit": "abc123", "built_utc": "2025-01-01 00:00:00",
+        "data_check": {"resources": [{"path": "data/x.csv", "expected_sha256": "e" * 64, "actual_sha256": "e" * 64,
+                                      "hash_ok": True, "schema_ok": True}]},
+        "input_sha256": {"results/validation.csv": "f" * 64},
+        "versions": {"numpy": "2.0"}, "benchmarks": []}
+
+
+def make(tmp_path, artifacts=None, pdf=True, **kw):
+    arts = synthetic_artifacts() if artifacts is None else artifacts
+    out_html, out_pdf = tmp_path / "report.html", tmp_path / "report.pdf"
+    ctx = build_mod.build_report(arts, synthetic_validation(), CONFIG, PROV, out_html,
+                                 out_pdf if pdf else None, optional=kw.pop("optional", OPTIONAL),
+                                 expected=kw.pop("expected", EXPECTED), errata=ERRATA, **kw)
+    return ctx, out_html, out_pdf
+
+
+@pytest.fixture(scope="module")
+def full_report(tmp_path_factory):
+    """The report of the synthetic artifacts, HTML and PDF, built once for this module."""
+    return make(tmp_path_factory.mktemp("report"))
+
+
+# ----------------------------------------------------------------- tests
+def test_full_report_html_is_self_contained(full_report):
+    ctx, html_path, pdf_path = full_report
+    html = html_path.read_text()
+    assert pdf_path.exists()
+    # every figure embedded as a PNG data URI, nothing fetched from elsewhere
+    imgs = re.findall(r'<img src="([^"]+)"', html)
+    assert len(imgs) == 10
+    assert all(s.startswith("data:image/png;base64,") for s in imgs)
+    assert base64.b64decode(imgs[0].split(",", 1)[1])[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not re.search(r'(src|href)="(https?:|file:|//)', html)
+    assert "<link" not in html
+    # one table row per claim, with an anchor, and a citation naming the seed and the location
+    val = synthetic_validation()
+    assert len(re.findall(r'<tr id="claim-[^"]+" class="claim-row', html)) == len(val)
+    assert 'href="#loc-vertigo-001-sec-5-0"' in html and 'id="loc-vertigo-001-sec-5-0"' in html
+    assert ">001 sec. 5.0</a>" in html and "001_bd6a073d72f04a84.txt" in html
+    # misses highlighted
+    assert 'class="claim-row status-nr" data-claim-id="V001-CL-DAMP"' in html
+    assert 'data-claim-id="V001-P-HOVER" data-status="fitted"' in html
+    # summary counts the held-out claims only
+    s = {x["vehicle"]: x for x in ctx["sections"]}
+    assert s["vertigo"]["counts"]["validation"]["n"] == 3
+    assert s["vertigo"]["counts"]["calibration"]["fitted"] == 1
+    assert "of 3 held-out" in html
+    # audit shown separately
+    assert 'id="ducted-audit-claims"' in html and "D000-HOVER-SUM" in html
+    # errata, assumptions, identified values, provenance
+    assert "E-D1" in html
+    assert "vertigo.params.rho" in html and "ducted.wing.CLa" in html and "vertigo.params.mass" not in html
+    names = {(r["artifact"], r["name"]) for r in ctx["identified"]}
+    assert {("vertigo/propulsion", "k_N"), ("vertigo/propulsion", "eta"), ("vertigo/aero", "chord"),
+            ("vertigo/identified", "Iy"), ("vertigo/identified", "Cm_q"), ("ducted/trim_hover", "mass"),
+            ("ducted/trim_hover", "ratio")} <= names
+    assert ctx["prov"]["config_sha256"] in html and "abc123" in html and "data/x.csv" in html
+    # figures are grouped per vehicle with captions
+    assert 'id="fig-vertigo-modes"' in html and 'id="fig-ducted-trim_hover"' in html
+    assert 'id="fig-vertigo-modes-table"' in html
+    assert "Figure 1.1. Aerodynamic coefficients." in html and "Figure 2.3. Hover root locus over pitch." in html
+
+
+def test_config_edit_changes_the_report():
+    import copy
+    cfg = copy.deepcopy(CONFIG)
+    cfg["vehicles"] = []          # no vehicle section: only the provenance and assumptions
+    empty = synthetic_validation().iloc[0:0]
+    html1 = build_mod.render_html(build_mod.context({}, empty, cfg, PROV, expected=[]))
+    cfg["vertigo"]["params"]["rho"]["value"] = 1.2
+    html2 = build_mod.render_html(build_mod.context({}, empty, cfg, PROV, expected=[]))
+    sha = lambda h: re.search(r"config sha256</th><td class=\"hash\">([0-9a-f]{64})", h).group(1)
+    assert sha(html1) != sha(html2)
+    assert "value: 1.2\n" in html2 and "value: 1.225" in html1
+
+
+def test_missing_optional_artifact_is_reported(tmp_path):
+    arts = synthetic_artifacts()
+    arts["vertigo/sim_transition"] = None
+    del arts["ducted/audit"]
+    ctx, html_path, _ = make(tmp_path, artifacts=arts, pdf=False)
+    html = html_path.read_text()
+    assert "Missing optional artifact(s)" in html
+    assert "results/vertigo/sim_transition.nc" in html
+    assert re.search(r'<figure id="fig-vertigo-sim_transition" class="missing"', html)
+    assert "is missing: the optional artifact(s)" in html
+    assert "results/ducted/audit.nc</code> is missing" in html
+    assert ctx["missing_optional"] == ["ducted/audit", "vertigo/sim_transition"]
+    assert len(re.findall(r"<img ", html)) == 9
+
+
+def test_missing_required_artifact_fails_without_writing(tmp_path):
+    arts = synthetic_artifacts()
+    del arts["vertigo/trim"]
+    (tmp_path / "report.html").write_text("old report")
+    with pytest.raises(build_mod.ReportError, match=r"required artifact 'vertigo/trim'.*results/vertigo/trim.nc"):
+        make(tmp_path, artifacts=arts)
+    assert (tmp_path / "report.html").read_text() == "old report"   # untouched
+    assert not (tmp_path / "report.pdf").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["report.html"]  # no temp file left
+
+
+def test_failure_while_rendering_leaves_nothing(tmp_path, monkeypatch):
+    def boom(html):
+        raise RuntimeError("pdf engine failed")
+    monkeypatch.setattr(build_mod, "render_pdf", boom)
+    with pytest.raises(RuntimeError):
+        make(tmp_path)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_load_artifacts_required_and_optional(tmp_path):
+    ds = xr.Dataset({"x": ((), 1.0)})
+    ds.to_netcdf(tmp_path / "trim.nc", engine="netcdf4")
+    paths = {"vertigo/trim": tmp_path / "trim.nc", "vertigo/sim_transition": tmp_path / "absent.nc"}
+    got = build_mod.load_artifacts(paths, optional=["vertigo/sim_transition"])
+    assert got["vertigo/sim_transition"] is None and float(got["vertigo/trim"]["x"]) == 1.0
+    with pytest.raises(build_mod.ReportError, match="vertigo/sim_transition.*absent.nc"):
+        build_mod.load_artifacts(paths)
+    assert build_mod.artifact_name("results/ducted/trim_hover.nc") == "ducted/trim_hover"
+
+
+def test_malformed_artifact_is_named(tmp_path):
+    arts = synthetic_artifacts()
+    arts["vertigo/trim"] = arts["vertigo/trim"].drop_vars("delta_m")
+    with pytest.raises(build_mod.ReportError, match="trim.nc.*delta_m"):
+        make(tmp_path, artifacts=arts, pdf=False)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_figures_are_deterministic():
+    arts = synthetic_artifacts()
+    a = style.png_bytes(figures.trim_figure(arts["vertigo/trim"]))
+    b = style.png_bytes(figures.trim_figure(arts["vertigo/trim"]))
+    assert hashlib.sha256(a).hexdigest() == hashlib.sha256(b).hexdigest()
+    assert b"Software" not in a[:400] and b"matplotlib" not in a
+
+
+def test_mode_table_at_both_ends():
+    m = synthetic_artifacts()["vertigo/modes"]
+    rows = figures.mode_table(m)
+    assert len(rows) == 8 and rows[0]["sweep"].startswith("V = 0.1") and rows[-1]["sweep"].startswith("V = 13")
+    assert rows[0]["eig_real"] == pytest.approx(0.3 + 0.05 * 0.1)
+    assert rows[0]["label"] == "phugoid"
+
+
+def test_findings_from_artifacts():
+    arts = synthetic_artifacts()
+    a = {k.split("/")[1]: v for k, v in arts.items() if k.startswith("vertigo/")}
+    val = synthetic_validation()
+    f = build_mod.findings("vertigo", a, val[val["vehicle"] == "vertigo"])
+    assert f[0].startswith("0 of 3 held-out claims") or f[0].startswith("1 of 3") or "of 3 held-out" in f[0]
+    assert any("13 of 14 speeds" in x for x in f)                     # one unconverged point
+    assert any(x.startswith("Open loop: unstable at every V") for x in f)  # re = 0.3 + 0.05 V > 0
+    assert any(x.startswith("Closed loop (LQR): no pole with positive real part") for x in f)
+
+
+def test_benchmarks_and_data_check(tmp_path):
+    p = tmp_path / "vertigo_trim.tsv"
+    p.write_text("s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
+                 "12.5\t0:00:12\t150.2\t300\t100\t110\t0.1\t0.2\t95.0\t11.9\n")
+    rows = build_mod.load_benchmarks([p])
+    assert rows[0]["rule"] == "vertigo_trim" and rows[0]["s"] == 12.5 and rows[0]["finished_utc"]
+    assert build_mod.data_check_rows({"resources": [{"path": "b", "expected_sha256": "1", "actual_sha256": "1",
+                                                      "hash_ok": True}]})[0]["hash_ok"] is True
+
+
+def test_pdf_is_written_and_paginated(full_report):
+    from weasyprint import HTML
+    ctx, html_path, pdf_path = full_report
+    data = pdf_path.read_bytes()
+    assert data[:5] == b"%PDF-"
+    doc = HTML(filename=str(html_path)).render()
+    assert len(doc.pages) >= 4
+    text = []
+
+    def walk(box):
+        if hasattr(box, "text") and box.text:
+            text.append(box.text)
+        for child in getattr(box, "children", []):
+            walk(child)
+    for page in doc.pages:
+        walk(page._page_box)
+    joined = " ".join(text)
+    for cid in synthetic_validation()["claim_id"]:
+        assert cid in joined
+    assert "Provenance" in joined
+    # images are in the PDF too
+    assert data.count(b"/Subtype /Image") >= 10 or data.count(b"/Image") >= 10
+
+
+# ----------------------------------------------------------------- the workflow script (thin adapter)
+class _Files(list):
+    """A list of paths with named attributes, like snakemake.input / output."""
+
+    def __init__(self, positional=(), **named):
+        items = list(positional)
+        for v in named.values():
+            items.extend(v if isinstance(v, list) else [v])
+        super().__init__(str(x) for x in items)
+        for k, v in named.items():
+            setattr(self, k, [str(x) for x in v] if isinstance(v, list) else str(v))
+
+
+class _Params:
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+
+def _fake_snakemake(tmp_path, artifacts, optional):
+    import json
+    res = tmp_path / "results"
+    paths = []
+    for name, ds in sorted(artifacts.items()):
+        p = res / f"{name}.nc"
+        p.parent.mkdir(parents=True, exist_ok=True)
+        ds.to_netcdf(p, engine="netcdf4")
+        paths.append(p)
+    val = res / "validation.csv"
+    synthetic_validation().to_csv(val, index=False)
+    check = res / "data_check.json"
+    check.write_text(json.dumps(PROV["data_check"]))
+    pub = tmp_path / "data/published"
+    pub.mkdir(parents=True)
+    claims, errata = [], []
+    for v in ("vertigo", "ducted"):
+        (pub / f"claims_{v}.csv").write_text(",".join(V.CLAIM_COLUMNS) + "\n")
+        ERRATA.get(v, pd.DataFrame(columns=list(V.ERRATA_COLUMNS))).to_csv(pub / f"errata_{v}.csv", index=False)
+        claims.append(pub / f"claims_{v}.csv")
+        errata.append(pub / f"errata_{v}.csv")
+    (tmp_path / "benchmarks").mkdir()
+    (tmp_path / "benchmarks/validate.tsv").write_text("s\th:m:s\tmax_rss\n1.5\t0:00:01\t100\n")
+    sm = _Params(
+        input=_Files(validation=val, data_check=check, claims=claims, errata=errata, artifacts=paths),
+        output=_Files(html=tmp_path / "out/report.html", pdf=tmp_path / "out/report.pdf"),
+        params=_Params(config=CONFIG, vehicles=["vertigo", "ducted"], optional=optional, title="script test",
+                       benchmarks=str(tmp_path / "benchmarks"), own_benchmark=str(tmp_path / "benchmarks/report.tsv")),
+        log=_Files([tmp_path / "logs/report.log"]), rule="report")
+    return sm, paths
+
+
+def _run_script(sm):
+    import runpy
+    runpy.run_path(str(build_mod.Path(__file__).resolve().parents[2] / "workflow/scripts/report.py"),
+                   init_globals={"snakemake": sm}, run_name="__snakemake__")
+
+
+def test_report_script_end_to_end(tmp_path):
+    arts = {k: v for k, v in synthetic_artifacts().items() if k != "vertigo/sim_transition"}
+    sm, paths = _fake_snakemake(tmp_path, arts, optional=OPTIONAL)
+    sm.input.artifacts.append(str(tmp_path / "results/vertigo/sim_transition.nc"))   # listed, not produced
+    _run_script(sm)
+    html = (tmp_path / "out/report.html").read_text()
+    assert (tmp_path / "out/report.pdf").read_bytes()[:5] == b"%PDF-"
+    assert "script test" in html and "results/vertigo/sim_transition.nc" in html and "is missing" in html
+    assert "validate" in html and "1.5" in html                        # the benchmark table
+    assert "data/published/claims_vertigo.csv" in html                 # input hashes
+
+
+def test_report_script_fails_cleanly_without_a_required_artifact(tmp_path, capsys):
+    sm, paths = _fake_snakemake(tmp_path, synthetic_artifacts(), optional=OPTIONAL)
+    (tmp_path / "results/vertigo/modes.nc").unlink()
+    with pytest.raises(SystemExit) as e:
+        _run_script(sm)
+    assert e.value.code == 1
+    err = capsys.readouterr().err
+    assert "ERROR: required artifact 'vertigo/modes'" in err and "Traceback" not in err
+    assert not (tmp_path / "out").exists() or list((tmp_path / "out").iterdir()) == []

@@ -1,0 +1,205 @@
+"""Workflow tests: Snakemake on a small config in a temporary folder."""
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import xarray as xr
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+ITEMS = ("Snakefile", "config", "data", "workflow", "report", "vtolstudy")
+
+pytestmark = pytest.mark.workflow
+
+
+def _copy_project(dst: Path):
+    dst.mkdir(parents=True, exist_ok=True)
+    for item in ITEMS:
+        src = ROOT / item
+        if src.is_dir():
+            shutil.copytree(src, dst / item, ignore=shutil.ignore_patterns("report.html", "report.pdf",
+                                                                          "screenshot*.png", "__pycache__"))
+        else:
+            shutil.copy(src, dst / item)
+
+
+def _small_config(cfg: dict) -> dict:
+    cfg["vertigo"]["trim"]["V_step"] = 0.5          # 27 points instead of 66
+    cfg["vertigo"]["simulate"]["duration"] = 16.0
+    cfg["vertigo"]["simulate"]["rtol"] = 1e-6
+    cfg["vertigo"]["simulate"]["atol"] = 1e-8
+    cfg["ducted"]["hover"]["theta_step"] = 1.0
+    return cfg
+
+
+def _edit(folder: Path, fn):
+    path = folder / "config" / "config.yaml"
+    cfg = yaml.safe_load(path.read_text())
+    fn(cfg)
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+
+
+def snakemake(folder: Path, *args, check=True):
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "2", *args], cwd=folder,
+                          capture_output=True, text=True)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+    return proc
+
+
+def planned_jobs(folder: Path) -> set:
+    """Rules a dry run would execute (from Snakemake's job-stats table)."""
+    out = snakemake(folder, "-n").stdout
+    if "Nothing to be done" in out:
+        return set()
+    table = out.split("Job stats:", 1)[1].split("total", 1)[0]
+    return {m.group(1) for m in re.finditer(r"^(\w+)\s+\d+\s*$", table, re.M)} - {"all"}
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("study")
+    _copy_project(folder)
+    _edit(folder, _small_config)
+    snakemake(folder)
+    return folder
+
+
+def test_pipeline_builds_every_artifact(built):
+    for f in ("results/data_check.json", "results/vertigo/aero.nc", "results/vertigo/trim.nc",
+              "results/vertigo/identified.nc", "results/vertigo/linear.nc", "results/vertigo/modes.nc",
+              "results/vertigo/lqr.nc", "results/vertigo/sim_transition.nc", "results/ducted/bemt.nc",
+              "results/ducted/trim_hover.nc", "results/ducted/modes.nc", "results/validation.csv",
+              "report/report.html", "report/report.pdf"):
+        assert (built / f).is_file(), f
+    with xr.open_dataset(built / "results/vertigo/trim.nc") as trim:
+        assert trim.sizes["V"] == 27 and float(trim.V[-1]) == 13.0
+        assert trim["V"].attrs["units"] == "m s-1"
+        assert bool(trim["converged"].all()) and float(trim["residual"].max()) <= 1e-10
+        for key in ("rho", "mass", "g", "disk_area", "reference_area", "git_commit", "config_sha256",
+                    "input_sha256", "package_versions", "Conventions"):
+            assert key in trim.attrs
+    with xr.open_dataset(built / "results/vertigo/modes.nc") as modes, \
+            xr.open_dataset(built / "results/vertigo/linear.nc") as lin:
+        import numpy as np
+        for i in range(lin.sizes["V"]):
+            ev = np.sort_complex(np.linalg.eigvals(lin["A"].values[i]))
+            stored = np.sort_complex(modes["eig_real"].values[i] + 1j * modes["eig_imag"].values[i])
+            assert np.allclose(ev, stored, atol=1e-9)
+
+
+def test_every_variable_has_units_and_long_name(built):
+    missing = []
+    for f in sorted((built / "results").glob("*/*.nc")):
+        with xr.open_dataset(f) as ds:
+            for v in list(ds.variables):
+                if not {"units", "long_name"} <= set(ds[v].attrs):
+                    missing.append(f"{f.parent.name}/{f.name}:{v}")
+            assert ds.attrs.get("Conventions", "").startswith("CF"), f
+    assert not missing, missing
+
+
+def test_rerun_without_edit_does_nothing(built):
+    assert planned_jobs(built) == set()
+
+
+def test_trim_edit_reruns_trim_and_dependants_not_calibration(built):
+    _edit(built, lambda c: c["vertigo"]["trim"].__setitem__("V_step", 0.4))
+    try:
+        jobs = planned_jobs(built)
+    finally:
+        _edit(built, lambda c: c["vertigo"]["trim"].__setitem__("V_step", 0.5))
+    assert {"trim", "trim_alt", "identify", "linearize", "modes", "lqr", "schedule_check", "simulate", "validate",
+            "report"} <= jobs
+    assert not jobs & {"check_data", "calibrate", "bemt", "trim_hover", "hover_linear", "ducted_audit"}
+
+
+def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
+    _edit(built, lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("theta", 50.0))
+    try:
+        jobs = planned_jobs(built)
+    finally:
+        _edit(built, lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("theta", 100.0))
+    assert jobs == {"lqr", "schedule_check", "simulate", "validate", "report"}
+    assert planned_jobs(built) == set()
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda c: c["vertigo"]["params"]["mass"].__setitem__("value", -1.6), "mass"),
+    (lambda c: c["vertigo"]["trim"].__setitem__("V_step", 0.0), "V_step"),
+    (lambda c: c["vertigo"]["aero"].__setitem__("coefficient_set", "wind_tunnel"), "coefficient_set"),
+])
+def test_bad_config_stops_before_any_job(built, edit, message):
+    folder = built.parent / f"bad_{message}"
+    if folder.exists():
+        shutil.rmtree(folder)
+    _copy_project(folder)
+    _edit(folder, _small_config)
+    _edit(folder, edit)
+    proc = snakemake(folder, "-n", check=False)
+    text = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert message in text and "Traceback" not in text
+    assert not (folder / "results").exists()
+
+
+def test_changed_data_file_names_file_and_hashes(built):
+    folder = built.parent / "bad_data"
+    if folder.exists():
+        shutil.rmtree(folder)
+    _copy_project(folder)
+    target = folder / "data/external/low_ar_wings/inverse_zimmerman_tidy.csv"
+    target.write_text(target.read_text().replace("0.5,CD,", "0.5,CD,", 1) + "2.0,CL,30.0,1.0\n")
+    proc = snakemake(folder, "results/data_check.json", check=False)
+    text = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "inverse_zimmerman_tidy.csv changed: expected sha256" in text
+
+
+def test_missing_data_file_is_named(built):
+    folder = built.parent / "missing_data"
+    if folder.exists():
+        shutil.rmtree(folder)
+    _copy_project(folder)
+    (folder / "data/external/low_ar_wings/inverse_zimmerman_tidy.csv").unlink()
+    proc = snakemake(folder, "-n", check=False)
+    assert proc.returncode != 0
+    assert "inverse_zimmerman_tidy.csv" in proc.stdout + proc.stderr
+
+
+def test_two_fresh_runs_give_identical_artifacts(built):
+    folder = built.parent / "second_run"
+    if folder.exists():
+        shutil.rmtree(folder)
+    _copy_project(folder)
+    _edit(folder, _small_config)
+    targets = ["results/vertigo/sim_transition.nc", "results/vertigo/modes.nc", "results/ducted/modes.nc",
+               "results/ducted/sim_pitch_pulse.nc"]
+    snakemake(folder, *targets)
+    compared = 0
+    for f in sorted((folder / "results").glob("*/*.nc")):
+        with xr.open_dataset(f) as a, xr.open_dataset(built / "results" / f.parent.name / f.name) as b:
+            xr.testing.assert_identical(a.load(), b.load())
+            assert a.attrs == b.attrs
+        compared += 1
+    assert compared >= 8
+
+
+@pytest.mark.browser
+def test_pipeline_report_in_browser(built, tmp_path):
+    """The report the pipeline built, opened in headless Chromium: every image loads, a row per claim."""
+    import pandas as pd
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_browser import CHROMIUM, check_in_browser
+    if CHROMIUM is None:
+        pytest.skip("chromium is not installed (CI installs it: apt-get install chromium)")
+    n_claims = sum(len(pd.read_csv(f)) for f in sorted((built / "data/published").glob("claims_*.csv")))
+    assert n_claims == len(pd.read_csv(built / "results/validation.csv"))
+    shot = built / "report" / "screenshot.png"
+    attrs = check_in_browser(built / "report/report.html", n_claims, shot, tmp_path)
+    assert int(attrs["data-images-total"]) >= 10
+    pdf = (built / "report/report.pdf").read_bytes()
+    assert pdf[:5] == b"%PDF-" and len(pdf) > 100_000  # pagination is checked in test_report.py

@@ -1,0 +1,195 @@
+"""Claim-to-artifact extractors for the Vertigo paper (seed 001): the registry and the analysed causes.
+
+The extractors live in the submodules by stage: ``aero`` (wind-tunnel coefficient curves), ``trim``
+(equilibrium sweep), ``modes`` (open- and closed-loop eigenvalues), ``sim`` (closed-loop transition) and
+``audits`` (the paper's printed numbers); ``base`` holds the artifact names, constants and helpers.
+This package may import vtolstudy.claims; nothing here imports a workflow script.
+
+``EXTRACTORS[claim_id](artifacts) -> (reproduced_value, note)`` for every row
+of data/published/claims_vertigo.csv. ``artifacts`` is a ``dict[str,
+xarray.Dataset]`` keyed by artifact name (``"vertigo/aero"``,
+``"vertigo/trim"``, ``"vertigo/modes"``, ``"vertigo/lqr"``,
+``"vertigo/sim_transition"``; contents in docs/architecture.md).
+
+Return values
+-------------
+- a float: the quantity computed by the pipeline, in the claim's unit
+  (angles in degree, eigenvalues in rad s-1, power in W, ...);
+- ``float('nan')``: the pipeline was evaluated but has no value of the claimed
+  kind (no complex eigenvalue, no zero crossing, hover never reached): a
+  failed reproduction, which compares as a failure;
+- ``None``: the claim cannot be computed from these artifacts: the artifact or
+  one of its variables is missing, or the claim is not reproducible at all
+  (``NOT_REPRODUCIBLE`` gives the reason).
+The note always says what was computed (e.g. which eigenvalue was matched and
+at which sweep speed).
+
+Audit claims are computed from the paper's own printed numbers
+(``PAPER_NUMBERS``), never from config, and need no artifact.
+
+Pure functions: no file access, no printing.
+
+"""
+from __future__ import annotations
+
+
+
+from vtolstudy.claims.extract import not_reproducible
+from vtolstudy.vertigo.extract.aero import (
+    _external_coefficient, cd_min_alpha, cl_zero, cm_ac_ahead, cm_slope_negative, cm_zero, cm_zero_stable,
+    ld_max, ld_max_alpha
+)
+from vtolstudy.vertigo.extract.audits import (
+    audit_kv_gt_pi, audit_kv_wingref, audit_nstates, audit_refarea, audit_stall_gap, audit_weight
+)
+from vtolstudy.vertigo.extract.base import NOT_REPRODUCIBLE
+from vtolstudy.vertigo.extract.modes import (
+    _eig_complex, _eig_real, cl_stable_all, eig_count, ol_unstable_all, poles_smooth
+)
+from vtolstudy.vertigo.extract.sim import (
+    _sim_at_switch, _sim_first, sim_alt_var, sim_aw0_minus_theta0, sim_aw_end, sim_aw_max_lt20, sim_modes,
+    sim_osc_damped, sim_t_hover, sim_t_switch, sim_theta_smooth
+)
+from vtolstudy.vertigo.extract.trim import (
+    _alpha_at, aw_max, aw_max_alpha, aw_nostall, dm_max, dm_positive, dm_slope_inversion, dm_within_30,
+    power_13, power_hover, power_max_at_hover, power_min, power_min_V, power_min_alpha, prop_half_40,
+    prop_hover_gt_weight, propx_max_alpha, propz_increasing, trim_converged, trim_relerr, vr_min_V,
+    vr_min_alpha
+)
+
+# ----------------------------------------------------------------------------- registry
+
+EXTRACTORS: dict = {
+    # audits
+    "V001-REFAREA-RATIO": audit_refarea,
+    "V001-KV-GT-PI": audit_kv_gt_pi,
+    "V001-KV-WINGREF": audit_kv_wingref,
+    "V001-CM-STALL-GAP": audit_stall_gap,
+    "V001-FZ-WEIGHT": audit_weight,
+    "V001-NSTATES-13": audit_nstates,
+    # aerodynamics
+    "V001-CL-ZERO": cl_zero,
+    "V001-KP": _external_coefficient("Kp"),
+    "V001-KV": _external_coefficient("Kv"),
+    "V001-CD0": _external_coefficient("CD0"),
+    "V001-KI": _external_coefficient("Ki"),
+    "V001-CDMIN-ALPHA": cd_min_alpha,
+    "V001-LDMAX": ld_max,
+    "V001-LDMAX-ALPHA": ld_max_alpha,
+    "V001-CM-AC-AHEAD": cm_ac_ahead,
+    "V001-CM-SLOPE-NEG": cm_slope_negative,
+    "V001-CM-ZERO": cm_zero,
+    "V001-CM-ZERO-STABLE": cm_zero_stable,
+    # powered equilibrium (trim)
+    "V001-REG-ALPHA13": _alpha_at(13.0),
+    "V001-REG-ALPHA9": _alpha_at(9.0),
+    "V001-REG-ALPHA4": _alpha_at(4.0),
+    "V001-P-MIN": power_min,
+    "V001-P-MIN-V": power_min_V,
+    "V001-P-MIN-ALPHA": power_min_alpha,
+    "V001-P-HOVER": power_hover,
+    "V001-P-MAX-AT-HOVER": power_max_at_hover,
+    "V001-P-13": power_13,
+    "V001-PROP-HALF40": prop_half_40,
+    "V001-PROP-HOVER-GT-W": prop_hover_gt_weight,
+    "V001-DM-POSITIVE": dm_positive,
+    "V001-TRIM-CONVERGED": trim_converged,
+    "V001-TRIM-RELERR": trim_relerr,
+    "V001-AW-MAX": aw_max,
+    "V001-AW-MAX-ALPHA": aw_max_alpha,
+    "V001-AW-NOSTALL": aw_nostall,
+    "V001-DM-MAX": dm_max,
+    "V001-DM-WITHIN-30": dm_within_30,
+    "V001-DM-SLOPE-INVERSION": dm_slope_inversion,
+    "V001-VR-MIN-V": vr_min_V,
+    "V001-VR-MIN-ALPHA": vr_min_alpha,
+    "V001-PROPX-MAX-ALPHA": propx_max_alpha,
+    "V001-PROPZ-INCREASING": propz_increasing,
+    # open-loop modes
+    "V001-EIG01-1": _eig_real(0.1, -5.38),
+    "V001-EIG01-2RE": _eig_complex(0.1, 1.2 + 2.03j, "real"),
+    "V001-EIG01-2IM": _eig_complex(0.1, 1.2 + 2.03j, "imag"),
+    "V001-EIG01-3": _eig_real(0.1, -1.46),
+    "V001-EIG01-ZERO": _eig_real(0.1, 0.0),
+    "V001-EIG13-1": _eig_real(13.0, -9.9),
+    "V001-EIG13-2": _eig_real(13.0, 5.98),
+    "V001-EIG13-3RE": _eig_complex(13.0, -0.46 + 1.13j, "real"),
+    "V001-EIG13-3IM": _eig_complex(13.0, -0.46 + 1.13j, "imag"),
+    "V001-EIG13-ZERO": _eig_real(13.0, 0.0),
+    "V001-EIG-COUNT": eig_count,
+    "V001-OL-UNSTABLE-ALL": ol_unstable_all,
+    "V001-POLES-SMOOTH": poles_smooth,
+    # closed loop
+    "V001-CL-STABLE-ALL": cl_stable_all,
+    # simulation
+    "V001-SIM-V0": _sim_first("airspeed", "airspeed"),
+    "V001-SIM-VSWITCH": _sim_at_switch("airspeed", "airspeed"),
+    "V001-SIM-MODES": sim_modes,
+    "V001-SIM-THETA0": _sim_first("theta", "pitch"),
+    "V001-SIM-THETA-SWITCH": _sim_at_switch("theta", "pitch"),
+    "V001-SIM-THETA-SMOOTH": sim_theta_smooth,
+    "V001-SIM-AW-MAX-LT20": sim_aw_max_lt20,
+    "V001-SIM-AW0-EQ-THETA0": sim_aw0_minus_theta0,
+    "V001-SIM-AW-END": sim_aw_end,
+    "V001-SIM-T-HOVER": sim_t_hover,
+    "V001-SIM-T-SWITCH": sim_t_switch,
+    "V001-SIM-OSC-DAMPED": sim_osc_damped,
+    "V001-SIM-ALT-VAR": sim_alt_var,
+}
+EXTRACTORS.update({cid: not_reproducible(reason) for cid, reason in NOT_REPRODUCIBLE.items()})
+EXTRACTORS = dict(sorted(EXTRACTORS.items()))
+
+
+# ----------------------------------------------------------------------------- analysed causes of misses
+_LOW_ALPHA = ("the equilibrium pitch is lower than the paper's at every speed: the elevon deflection that "
+              "trims the pitch-up moment of N_p also adds lift C_Ldm*dm (C_Ldm = 1.1 per rad), so less "
+              "alpha is needed; the N_p law is ours (the paper's empirical formula is not printed) and its "
+              "coefficient k_N is fitted to the 14 deg elevon maximum (see the trim_alt comparison and "
+              "vertigo.propulsion.k_N)")
+_POWER = ("one constant efficiency eta (fitted at hover) times the ideal actuator-disk power; the paper's "
+          "fixed small-pitch propeller loses efficiency at high advance ratio (sec. 3.1: 'power increases "
+          "sharply toward fast flight'), which the model does not have")
+_HOVER_EIG = ("the two dynamic parameters (Iy, Cm_q) are fitted to the 13 m/s eigenvalues only (2 parameters "
+              "for 4 numbers: cost and reduced chi-square in identified.nc) and nothing else of the hover "
+              "dynamics is given by the paper; the unstable oscillatory pair at hover is reproduced "
+              "qualitatively")
+CAUSES = {
+    "V001-KP": "the compared value is the external inverse-Zimmerman wing fitted on the disk reference: a flat plate "
+               "without fuselage at Re ~1e5, not Vertigo itself",
+    "V001-KV": "the external wing's vortex lift (K_v = 2.75 on its own area, close to pi) is far above the printed "
+               "1.25 (see erratum E001-KV-PI)",
+    "V001-CD0": "the external wing has no fuselage: the paper attributes its high CD0 to the base and nose drag of "
+                "the cylindrical fuselage",
+    "V001-KI": "different wing and Reynolds number (external data), see V001-KP",
+    "V001-LDMAX-ALPHA": "the polar CD0 + Ki CL^2 with the printed coefficients peaks where CL^2 = CD0/Ki (CL = 0.43, "
+                        "alpha = 9.1 deg); the printed 8 deg is read off the measured curve",
+    "V001-CM-SLOPE-NEG": "with the printed x_p, x_e and any chord, Lamar's eq. 3 moved to the CG peaks near 7.5 deg; "
+                         "the measured slope change at 15 deg is separation, which eq. 3 does not model",
+    "V001-REG-ALPHA13": _LOW_ALPHA,
+    "V001-REG-ALPHA9": _LOW_ALPHA,
+    "V001-REG-ALPHA4": _LOW_ALPHA,
+    "V001-AW-MAX": "follows the lower equilibrium pitch: " + _LOW_ALPHA,
+    "V001-AW-MAX-ALPHA": "follows the lower equilibrium pitch: " + _LOW_ALPHA,
+    "V001-VR-MIN-V": "follows the lower equilibrium pitch: " + _LOW_ALPHA,
+    "V001-VR-MIN-ALPHA": "follows the lower equilibrium pitch: " + _LOW_ALPHA,
+    "V001-PROPX-MAX-ALPHA": "follows the lower equilibrium pitch: " + _LOW_ALPHA,
+    "V001-P-13": _POWER,
+    "V001-P-MIN-V": _POWER,
+    "V001-P-MIN-ALPHA": _POWER + "; and the lower equilibrium pitch (see V001-REG-ALPHA13)",
+    "V001-EIG01-1": _HOVER_EIG,
+    "V001-EIG01-2RE": _HOVER_EIG,
+    "V001-EIG01-2IM": _HOVER_EIG,
+    "V001-EIG01-3": _HOVER_EIG + "; this real root is the heave mode (vertical speed, i.e. body u at hover, and altitude): it is near zero because the "
+                    "input delta_x is the thrust itself, so thrust does not fall with climb speed as a "
+                    "fixed-throttle propeller's does (that dependence is what damps heave; the option vertigo.dynamics.thrust_input: power models it)",
+    "V001-SIM-THETA-SWITCH": "the pitch at the switch is our equilibrium pitch near 3 m/s (about 45 deg), lower than "
+                             "the paper's: " + _LOW_ALPHA,
+    "V001-SIM-AW-MAX-LT20": "the maximum is the transient at the controller switch (the hover LQR takes the step from "
+                            "about 3 m/s to the hover reference); before the switch alpha_w stays below 18 deg. The "
+                            "paper's axis-by-axis hover loops and switching method are not published",
+    "V001-SIM-T-HOVER": "our hover LQR settles within about a second of the switch; the paper's hover controller is "
+                        "not published",
+    "V001-SIM-ALT-VAR": "the gain-scheduled LQR regulates w and theta to their trim values, which keeps the path "
+                        "nearly level although altitude has only a weak weight; the paper's Q, R and controller "
+                        "are not published",
+}

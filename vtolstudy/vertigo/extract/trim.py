@@ -1,0 +1,244 @@
+"""Vertigo extractors of the equilibrium sweep (trim.nc).
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+import xarray as xr
+
+from vtolstudy.claims.extract import Unavailable, extractor, need, variables
+from vtolstudy.vertigo.extract.base import PAPER_NUMBERS, TRIM, _attr, _nearest, _refine_extremum
+
+# ----------------------------------------------------------------------------- trim
+
+_TRIM_VARS = ("alpha", "alpha_w", "thrust", "delta_m", "N_p", "power", "V_R", "converged")
+
+
+def _trim(artifacts, *names) -> xr.Dataset:
+    """Converged points of the trim sweep, sorted by V."""
+    ds = need(artifacts, TRIM)
+    variables(ds, TRIM, "converged", *names)
+    conv = np.asarray(ds["converged"].values).astype(bool)
+    if not conv.any():
+        raise Unavailable(f"artifact {TRIM} has no converged point")
+    return ds.isel(V=np.flatnonzero(conv)).sortby("V")
+
+
+#: largest gap (m s-1) between the two converged points a trim quantity is interpolated between
+V_INTERP_GAP = 0.5
+
+
+def _trim_at(artifacts, V, var):
+    """Trim `var` at airspeed V: the sweep point itself, else linear interpolation between
+    the converged points bracketing V (gap <= V_INTERP_GAP), else the end point within
+    V_MATCH_TOL (e.g. 12.9 for 13 m s-1). Returns (value, description of the point used)."""
+    ds = _trim(artifacts, var)
+    Vs = ds["V"].values.astype(float)
+    y = ds[var].values.astype(float)
+    j = int(np.argmin(np.abs(Vs - V)))
+    if abs(Vs[j] - V) <= 1e-9:
+        return float(y[j]), f"V = {Vs[j]:g} m s-1"
+    if Vs[0] < V < Vs[-1]:
+        k = int(np.searchsorted(Vs, V))
+        if Vs[k] - Vs[k - 1] <= V_INTERP_GAP:
+            return float(np.interp(V, Vs[k - 1:k + 1], y[k - 1:k + 1])), (
+                f"V = {V:g} m s-1 (interpolated between {Vs[k - 1]:g} and {Vs[k]:g})")
+    i = _nearest(Vs, V, TRIM + " (converged)")
+    return float(y[i]), f"V = {Vs[i]:g} m s-1 (nearest converged point to {V:g})"
+
+
+def _alpha_at(V_claim: float) -> Callable:
+    @extractor
+    def fn(artifacts):
+        v, where = _trim_at(artifacts, V_claim, "alpha")
+        return v, f"trim alpha at {where}"
+    fn.__name__ = f"alpha_at_{V_claim:g}"
+    return fn
+
+
+def _argext(artifacts, var, kind):
+    """(V*, value*, alpha*, ds) at the min or max over V of `var`, parabolic refinement."""
+    ds = _trim(artifacts, var, "alpha")
+    V = ds["V"].values.astype(float)
+    y = ds[var].values.astype(float)
+    i = int(np.argmin(y) if kind == "min" else np.argmax(y))
+    Vs, ys = _refine_extremum(V, y, i)
+    a = float(np.interp(Vs, V, ds["alpha"].values.astype(float)))
+    return Vs, ys, a, ds
+
+
+@extractor
+def power_min(artifacts):
+    V, P, a, _ = _argext(artifacts, "power", "min")
+    return P, f"min trim power {P:.4g} W at V = {V:.3g} m s-1, alpha = {a:.3g} deg"
+
+
+@extractor
+def power_min_V(artifacts):
+    V, P, a, _ = _argext(artifacts, "power", "min")
+    return V, f"argmin over V of trim power ({P:.4g} W) at V = {V:.3g} m s-1"
+
+
+@extractor
+def power_min_alpha(artifacts):
+    V, P, a, _ = _argext(artifacts, "power", "min")
+    return a, f"trim alpha at the argmin of power (V = {V:.3g} m s-1): {a:.3g} deg"
+
+
+@extractor
+def power_hover(artifacts):
+    v, where = _trim_at(artifacts, 0.1, "power")
+    return v, f"trim power at {where} (the tunnel's hover is 0 m s-1)"
+
+
+@extractor
+def power_max_at_hover(artifacts):
+    ds = _trim(artifacts, "power")
+    i = int(np.argmax(ds["power"].values))
+    V = ds["V"].values
+    return float(i == 0), f"argmax of trim power at V = {V[i]:g} m s-1; lowest converged speed {V[0]:g} m s-1"
+
+
+@extractor
+def power_13(artifacts):
+    v, where = _trim_at(artifacts, 13.0, "power")
+    return v, f"trim power at {where}"
+
+
+def _prop_forces(artifacts):
+    """(ds, F_vertical, F_horizontal) of the propellers (N) over the converged sweep."""
+    ds = _trim(artifacts, "thrust", "N_p", "alpha")
+    a = np.radians(ds["alpha"].values.astype(float))
+    T = ds["thrust"].values.astype(float)
+    N = ds["N_p"].values.astype(float)
+    return ds, T * np.sin(a) + N * np.cos(a), T * np.cos(a) - N * np.sin(a)
+
+
+def _weight(ds):
+    return float(_attr(ds, TRIM, "mass")) * float(_attr(ds, TRIM, "g"))
+
+
+@extractor
+def prop_half_40(artifacts):
+    ds, Fz, _ = _prop_forces(artifacts)
+    a = ds["alpha"].values.astype(float)
+    order = np.argsort(a)
+    if not (a.min() <= 40.0 <= a.max()):
+        raise Unavailable(f"artifact {TRIM}: converged alpha spans [{a.min():.3g}, {a.max():.3g}] deg, not 40 deg")
+    mono = bool(np.all(np.diff(a) < 0) or np.all(np.diff(a) > 0))
+    frac = float(np.interp(40.0, a[order], (Fz / _weight(ds))[order]))
+    return frac, ("(T sin alpha + N_p cos alpha)/(m g) interpolated at alpha = 40 deg"
+                  + ("" if mono else "; alpha is not monotonic in V over the sweep"))
+
+
+@extractor
+def prop_hover_gt_weight(artifacts):
+    ds = _trim(artifacts, "thrust")
+    T0, W = float(ds["thrust"].values[0]), _weight(ds)
+    return float(T0 > W), f"trim thrust {T0:.4g} N at V = {float(ds['V'].values[0]):g} m s-1 vs weight {W:.4g} N"
+
+
+@extractor
+def dm_positive(artifacts):
+    ds = _trim(artifacts, "delta_m", "alpha")
+    m = ds["alpha"].values <= 50.0
+    if not m.any():
+        raise Unavailable(f"artifact {TRIM} has no converged point with alpha <= 50 deg")
+    dm = ds["delta_m"].values[m]
+    n_bad = int(np.sum(dm <= 0))
+    return float(n_bad == 0), f"{n_bad} of {dm.size} converged points with alpha <= 50 deg have delta_m <= 0 (min {dm.min():.3g} deg)"
+
+
+@extractor
+def trim_converged(artifacts):
+    ds = need(artifacts, TRIM)
+    (conv,) = variables(ds, TRIM, "converged")
+    c = np.asarray(conv.values).astype(bool)
+    V = ds["V"].values
+    return float(c.mean()), f"{int(c.sum())} of {c.size} sweep points converged, V from {V.min():g} to {V.max():g} m s-1"
+
+
+@extractor
+def trim_relerr(artifacts):
+    ds = need(artifacts, TRIM)
+    conv, res = variables(ds, TRIM, "converged", "residual")
+    c = np.asarray(conv.values).astype(bool)
+    r = float(np.nanmax(np.asarray(res.values, dtype=float)))
+    ok = bool(c.all() and r < 1e-6)
+    return float(ok), f"max residual 2-norm {r:.2g} (absolute, mixed SI units) over {c.size} points, all converged: {bool(c.all())}"
+
+
+@extractor
+def aw_max(artifacts):
+    V, y, a, _ = _argext(artifacts, "alpha_w", "max")
+    return y, f"max trim alpha_w {y:.4g} deg at V = {V:.3g} m s-1, alpha = {a:.3g} deg"
+
+
+@extractor
+def aw_max_alpha(artifacts):
+    V, y, a, _ = _argext(artifacts, "alpha_w", "max")
+    return a, f"trim alpha at the max of alpha_w ({y:.3g} deg, V = {V:.3g} m s-1)"
+
+
+@extractor
+def aw_nostall(artifacts):
+    ds = _trim(artifacts, "alpha_w")
+    m = float(ds["alpha_w"].max())
+    return float(m < PAPER_NUMBERS["stall_alpha"][0]), f"max trim alpha_w {m:.4g} deg vs stall angle 23 deg"
+
+
+@extractor
+def dm_max(artifacts):
+    V, y, a, ds = _argext(artifacts, "delta_m", "max")
+    return y, f"max trim delta_m {y:.4g} deg at V = {V:.3g} m s-1 (min {float(ds['delta_m'].min()):.3g} deg)"
+
+
+@extractor
+def dm_within_30(artifacts):
+    ds = _trim(artifacts, "delta_m")
+    m = float(np.abs(ds["delta_m"].values).max())
+    return float(m <= 30.0), f"max |delta_m| {m:.4g} deg over the converged sweep"
+
+
+@extractor
+def dm_slope_inversion(artifacts):
+    ds = _trim(artifacts, "delta_m")
+    y = ds["delta_m"].values
+    i = int(np.argmax(y))
+    return float(0 < i < y.size - 1), f"argmax of trim delta_m at V = {float(ds['V'].values[i]):g} m s-1 (index {i} of {y.size})"
+
+
+@extractor
+def vr_min_V(artifacts):
+    V, y, a, _ = _argext(artifacts, "V_R", "min")
+    return V, f"argmin over V of trim V_R ({y:.4g} m s-1) at V = {V:.3g} m s-1"
+
+
+@extractor
+def vr_min_alpha(artifacts):
+    V, y, a, _ = _argext(artifacts, "V_R", "min")
+    return a, f"trim alpha at the argmin of V_R (V = {V:.3g} m s-1): {a:.3g} deg"
+
+
+@extractor
+def propx_max_alpha(artifacts):
+    ds, _, Fx = _prop_forces(artifacts)
+    V = ds["V"].values.astype(float)
+    i = int(np.argmax(Fx))
+    Vs, F = _refine_extremum(V, Fx, i)
+    a = float(np.interp(Vs, V, ds["alpha"].values.astype(float)))
+    return a, f"max of T cos alpha - N_p sin alpha ({F:.4g} N) at V = {Vs:.3g} m s-1, alpha = {a:.3g} deg"
+
+
+@extractor
+def propz_increasing(artifacts):
+    ds, Fz, _ = _prop_forces(artifacts)
+    a = ds["alpha"].values.astype(float)
+    order = np.argsort(a)
+    d = np.diff(Fz[order])
+    tol = 1e-9 * max(1.0, float(np.abs(Fz).max()))
+    n_bad = int(np.sum(d < -tol))
+    return float(n_bad == 0), f"propeller vertical force decreases with alpha at {n_bad} of {d.size} steps"
+
+
