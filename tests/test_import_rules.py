@@ -121,3 +121,15 @@ def test_module_sizes():
         if n > 500:
             doc = ast.get_docstring(ast.parse(path.read_text())) or ""
             assert "longer than 500 lines because" in doc, f"{path.relative_to(PKG)} has {n} lines"
+
+
+def test_control_is_loaded_only_by_lqr():
+    """Importing every vtolstudy module except linear.lqr never loads python-control (1.4 s)."""
+    import subprocess
+    import sys
+    mods = sorted(module_name(p) for p in PKG.rglob("*.py") if module_name(p) != "vtolstudy.linear.lqr")
+    code = ("import importlib, sys\n"
+            f"for m in {mods!r}: importlib.import_module(m)\n"
+            "print(sorted(m for m in sys.modules if m == 'control' or m.startswith('control.')))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
+    assert out == "[]", out

@@ -31,6 +31,7 @@ import numpy as np
 import xarray as xr
 
 from vtolstudy.linear import modes as _modes
+from vtolstudy.linear.modes import STAB_RTOL, _stab_lim, is_stable
 
 
 SOURCES = ("paper", "assumed", "identified", "external")
@@ -40,7 +41,6 @@ SPEC_KEYS = ("Q_diag", "Q", "R_diag", "R", "design_points", "source", "ref", "no
 SYM_RTOL = 1e-10
 DEF_RTOL = 1e-12
 PBH_RTOL = 1e-10
-STAB_RTOL = 1e-9
 RICCATI_RTOL = 1e-6
 
 
@@ -231,19 +231,6 @@ def lqr_gain(A, B, Q, R, point: str = "the design point", state_names: Sequence[
         raise ValueError(f"Riccati solve failed at {point}: closed-loop eigenvalue "
                          f"{E[i].real:.4g}{E[i].imag:+.4g}j rad s-1 is unstable")
     return K, P, E
-
-
-def _stab_lim(eigs) -> float:
-    """|Re| below which an eigenvalue counts as on the imaginary axis (rad s-1)."""
-    e = np.asarray(eigs)
-    e = e[np.isfinite(e)]
-    return STAB_RTOL * max(1.0, float(np.max(np.abs(e))) if e.size else 1.0)
-
-
-def is_stable(eigs) -> bool:
-    """All eigenvalues strictly in the left half-plane (beyond the neutral tolerance)."""
-    e = np.asarray(eigs)
-    return bool(e.size and np.all(np.isfinite(e)) and np.max(e.real) < -_stab_lim(e))
 
 
 def _design_indices(vals: np.ndarray, units: str, sweep: str, ok: np.ndarray, points) -> np.ndarray:

@@ -65,6 +65,24 @@ SKIPPED = "skipped"
 NEUTRAL_RTOL = 1e-9
 
 
+#: relative tolerance (of the largest |lambda|, at least 1 rad s-1) inside which a real part
+#: counts as on the imaginary axis for the stability verdict of a loop
+STAB_RTOL = 1e-9
+
+
+def _stab_lim(eigs) -> float:
+    """|Re| below which an eigenvalue counts as on the imaginary axis (rad s-1)."""
+    e = np.asarray(eigs)
+    e = e[np.isfinite(e)]
+    return STAB_RTOL * max(1.0, float(np.max(np.abs(e))) if e.size else 1.0)
+
+
+def is_stable(eigs) -> bool:
+    """All eigenvalues strictly in the left half-plane (beyond the neutral tolerance)."""
+    e = np.asarray(eigs)
+    return bool(e.size and np.all(np.isfinite(e)) and np.max(e.real) < -_stab_lim(e))
+
+
 def sweep_dim(A: xr.DataArray) -> str | None:
     """Name of the sweep dim of a swept matrix (None for a single 2-D matrix).
 

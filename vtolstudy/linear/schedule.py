@@ -12,7 +12,7 @@ import numpy as np
 import xarray as xr
 
 from vtolstudy.linear import modes as _modes
-from vtolstudy.linear.lqr import is_stable
+from vtolstudy.linear.modes import is_stable
 
 
 def _interp(grid: np.ndarray, Y: np.ndarray, V):
