@@ -26,6 +26,8 @@ vertigo:
     # lift law of the equilibrium: linear (Fig. 19, C_L = C_La*alpha_w + C_Ldm*dm, C_La = K_p)
     # or polhamus (eq. 1 plus C_Ldm*dm)
     lift_law: linear
+    # elevon lift C_Ldm*dm in the lift law (Fig. 19, 4th equation): true; false is a diagnostic only
+    elevon_lift: true
     paper:
       Kp:    {value: 2.6,   unit: rad-1, source: paper, ref: "001 eq. 1, sec. 2.1.1"}
       Kv:    {value: 1.25,  unit: rad-1, source: paper, ref: "001 eq. 1, sec. 2.1.1"}
@@ -44,6 +46,13 @@ vertigo:
       alpha_min_deg: 0.0
 
   propulsion:
+    # normal-force law: kN_momentum (below) | glauert (the paper's sec. 4.2 law reduced with the
+    # paper's data: N_p = k_N T (V sin a / w0) ((V cos a + w)/w0) B(V/w0); k_N is then Glauert's
+    # coefficient 0.365 (2/pi) C_T^2/eta_p, fitted to the same claim)
+    normal_force_law: kN_momentum
+    # N_p at the propeller hub: the in-plane velocity there is w - x_prop*q, so N_p damps pitch
+    # (changes A only; no equilibrium has q != 0)
+    hub_pitch_rate: false
     # N_p = k_N * (T / 2w) * V sin(alpha): the in-plane momentum of the flow through
     # the disk that the propeller removes (mass flow rho*A*V' = T/2w), k_N fitted
     k_N:  {value: 0.5, unit: "1", source: identified, bounds: [0.0, 3.0], note: "initial guess; fitted to the maximum elevon deflection (claim V001-DM-MAX)"}

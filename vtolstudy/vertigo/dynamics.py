@@ -13,7 +13,8 @@ order u, w, q, theta, z and names every row and column.
 
 Forces are those of the equilibrium model (Fig. 19): propeller thrust along
 the body x axis, the wing in the slipstream V_R at the effective angle
-alpha_w, the normal force N_p, gravity; plus a pitch-damping moment
+alpha_w, the normal force N_p (at the propeller hub when ``VertigoParams.np_hub``: the
+in-plane velocity there is w - x_prop q, so N_p also damps pitch), gravity; plus a pitch-damping moment
 M_q = 1/4 rho A l^2 V_R Cm_q q (the paper gives none: Cm_q and the pitch
 inertia I_y are identified from the 13 m/s eigenvalues). Every trim point of
 the Fig. 19 system is an equilibrium of this model (tested).
@@ -30,7 +31,7 @@ import xarray as xr
 
 from .aero import WingCoefficients, cm_total, drag_coefficient, lift_coefficient
 from .propeller import induced_ratio
-from .trim import VertigoParams
+from .trim import VertigoParams, elevon_lift_input, normal_force_of
 
 STATES = ("u", "w", "q", "theta", "z")
 INPUTS = ("delta_x", "delta_m")
@@ -141,11 +142,13 @@ def forces(x, c_in, p: VertigoParams, coef: WingCoefficients, dyn: DynamicParams
     VR = np.sqrt(ax**2 + az**2)
     alpha_w = np.arctan(az / ax)  # angle of V_R to the thrust line (= alpha - alpha_s)
     alpha_s = alpha - alpha_w
-    CL = lift_coefficient(alpha_w, dm, coef, p.lift_law)
+    CL = lift_coefficient(alpha_w, elevon_lift_input(dm, p), coef, p.lift_law)
     CD = drag_coefficient(CL, coef)
     qd = 0.5 * p.rho * VR**2
     L, D = qd * A * CL, qd * A * CD
-    Np = p.k_N * T / (2 * wi) * az
+    # in-plane velocity at the hub: w - x_prop q (the z component of omega x r, r = (x_prop, 0, 0))
+    v_plane = az - p.x_prop * q if p.np_hub else az
+    Np = normal_force_of(T, wi, V, alpha, p, v_plane)
     X = T - D * np.cos(alpha_w) + L * np.sin(alpha_w)
     Z = -D * np.sin(alpha_w) - L * np.cos(alpha_w) - Np
     M = qd * p.ref_length * A * cm_total(alpha_w, dm, coef, p.x_cg, p.ref_length) + p.x_prop * Np

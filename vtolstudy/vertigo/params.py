@@ -17,8 +17,25 @@ def coefficients_from_aero(aero: xr.Dataset, coefficient_set: str) -> WingCoeffi
     return WingCoefficients(**{c: float(row.sel(coefficient=c)) for c in COEFFICIENTS})
 
 
-def vertigo_params(params: dict, lift_law: str, k_N: float, eta: float = 1.0) -> VertigoParams:
-    """VertigoParams from the plain ``vertigo.params`` values (see config/README.md)."""
+#: model options (config key -> VertigoParams field) and their defaults (the behaviour before they existed)
+MODEL_OPTIONS = {"normal_force_law": ("np_law", "kN_momentum"), "hub_pitch_rate": ("np_hub", False),
+                 "elevon_lift": ("elevon_lift", True)}
+
+
+def vertigo_params(params: dict, lift_law: str, k_N: float, eta: float = 1.0, model: dict | None = None) -> VertigoParams:
+    """VertigoParams from the plain ``vertigo.params`` values (see config/README.md).
+
+    ``model``: optional mapping of the model options {normal_force_law, hub_pitch_rate, elevon_lift}
+    (config keys vertigo.propulsion.normal_force_law, vertigo.propulsion.hub_pitch_rate,
+    vertigo.aero.elevon_lift); a missing key keeps its default, an unknown key is refused."""
+    model = dict(model or {})
+    unknown = sorted(set(model) - set(MODEL_OPTIONS))
+    if unknown:
+        raise ValueError(f"model options {unknown} are not known; allowed: {', '.join(MODEL_OPTIONS)}")
+    opts = {field: model.get(key, default) for key, (field, default) in MODEL_OPTIONS.items()}
+    for key in ("hub_pitch_rate", "elevon_lift"):
+        if key in model and not isinstance(model[key], bool):
+            raise ValueError(f"model option {key} must be true or false, got {model[key]!r}")
     for key in ("mass", "g", "rho", "prop_diameter", "ref_length"):
         v = params.get(key)
         if v is None:
@@ -28,5 +45,5 @@ def vertigo_params(params: dict, lift_law: str, k_N: float, eta: float = 1.0) ->
     return VertigoParams(
         mass=params["mass"], g=params["g"], rho=params["rho"], prop_diameter=params["prop_diameter"],
         ref_length=params["ref_length"], x_cg=params["x_cg"], x_prop=params["x_prop"],
-        k_N=k_N, eta=eta, lift_law=lift_law,
+        k_N=k_N, eta=eta, lift_law=lift_law, **opts,
     )

@@ -2,8 +2,12 @@
 
 Unknowns z (in this order, SI units, angles in rad):
     T, alpha, CD, CL, w, alpha_s, w0, V_R, delta_m, alpha_w
-given the airspeed V. The propeller normal force N_p is the closed form of
-:func:`normal_force` (the paper's own empirical formula is not printed).
+given the airspeed V. The propeller normal force N_p is one of the closed forms of
+:func:`propeller_normal_force` (``VertigoParams.np_law``): the momentum form
+``kN_momentum`` (the paper's own empirical formula is not printed) or the
+paper's Glauert law of sec. 4.2 reduced with the data the paper gives
+(``glauert``). ``elevon_lift`` switches the C_Ldm dm term of the lift law
+(Fig. 19, 4th equation) on or off (off is a diagnostic).
 """
 from __future__ import annotations
 
@@ -33,6 +37,9 @@ class VertigoParams:
     k_N: float
     eta: float = 1.0
     lift_law: str = "linear"
+    np_law: str = "kN_momentum"
+    np_hub: bool = False
+    elevon_lift: bool = True
 
     def __post_init__(self):
         for name in ("mass", "g", "rho", "prop_diameter", "ref_length"):
@@ -44,6 +51,8 @@ class VertigoParams:
             raise ValueError(f"vertigo.propulsion.eta must lie in (0, 1], got {self.eta}")
         if self.lift_law not in ("linear", "polhamus"):
             raise ValueError(f"vertigo.aero.lift_law '{self.lift_law}' is not known; allowed: linear, polhamus")
+        if self.np_law not in NP_LAWS:
+            raise ValueError(f"vertigo.propulsion.normal_force_law '{self.np_law}' is not known; allowed: {', '.join(NP_LAWS)}")
 
     @property
     def disk_area(self) -> float:
@@ -64,6 +73,57 @@ def normal_force(T, w, V, alpha, k_N):
     return k_N * T / (2.0 * w) * V * np.sin(alpha)
 
 
+#: normal-force laws of :func:`propeller_normal_force`
+NP_LAWS = ("kN_momentum", "glauert")
+
+
+def glauert_bracket(v):
+    """1 - (J / 2 C_P) dC_P/dJ of Glauert's law (sec. 4.2) on the axial momentum curve, v = V/w0 >= 0.
+
+    With C_T constant (fixed pitch, small J) J = sqrt(2 C_T/pi) v, and with the actuator-disk
+    shaft power C_P is proportional to v + x, x = (sqrt(v^2+4) - v)/2 at alpha = 0, so
+    d ln C_P / d ln J = v / sqrt(v^2 + 4). Runs from 1 at hover to 1/2 as v grows.
+    """
+    return 1.0 - v / (2.0 * np.sqrt(v**2 + 4.0))
+
+
+def propeller_normal_force(T, w, V, alpha, k, law="kN_momentum", rho=1.225, A=1.0, v_plane=None):
+    """Propeller normal ('side') force N_p (N), positive along the lift direction (complex-safe).
+
+    T thrust (N), w induced velocity at the disk (m s-1), V airspeed (m s-1), alpha (rad) between
+    the airspeed and the thrust line; ``v_plane`` the velocity component in the disk plane at the
+    hub (m s-1, default V sin alpha; the dynamics add -x_prop q there); k the law's coefficient.
+
+    ``kN_momentum``: N_p = k (T / 2w) v_plane, the in-plane momentum of the mass flow
+    rho A V' = T/2w that the blades remove (see :func:`normal_force`).
+    ``glauert``: Glauert's N_p = 0.365 J C_P (1 - J/(2 C_P) dC_P/dJ) alpha T (sec. 4.2) with a
+    constant C_T and the actuator-disk shaft power T (V cos a + w)/eta_p (the paper gives no rpm
+    and no C_P(J)): J C_P = (2/pi)(C_T^2/eta_p) v (v cos a + x), hence
+    N_p = k T (v_plane / w0) ((V cos a + w) / w0) B(V / w0), k = 0.365 (2/pi) C_T^2/eta_p the
+    one free coefficient, w0 = sqrt(T / 2 rho A), B = :func:`glauert_bracket`. The printed form
+    holds for small alpha ("only valid for small angles-of-attack"); alpha v is continued by
+    v sin alpha, the in-plane component the force opposes ("opposed to the tangential speed").
+    """
+    if v_plane is None:
+        v_plane = V * np.sin(alpha)
+    if law == "kN_momentum":
+        return k * T / (2.0 * w) * v_plane
+    if law == "glauert":
+        w0 = np.sqrt(T / (2.0 * rho * A))
+        return k * T * (v_plane / w0) * ((V * np.cos(alpha) + w) / w0) * glauert_bracket(V / w0)
+    raise ValueError(f"vertigo.propulsion.normal_force_law '{law}' is not known; allowed: {', '.join(NP_LAWS)}")
+
+
+def normal_force_of(T, w, V, alpha, p: "VertigoParams", v_plane=None):
+    """N_p (N) with the law and coefficient of ``p`` (see :func:`propeller_normal_force`)."""
+    return propeller_normal_force(T, w, V, alpha, p.k_N, p.np_law, p.rho, p.disk_area, v_plane)
+
+
+def elevon_lift_input(delta_m, p: "VertigoParams"):
+    """The elevon deflection the lift law sees: delta_m, or 0 with ``elevon_lift`` off (diagnostic)."""
+    return delta_m if p.elevon_lift else 0.0 * delta_m
+
+
 def electrical_power(T, w, V, alpha, eta):
     """Electrical input power (W): ideal actuator-disk power T (V cos a + w) over one efficiency eta."""
     return T * (V * np.cos(alpha) + w) / eta
@@ -75,14 +135,14 @@ def residuals(z, V, p: VertigoParams, c: WingCoefficients):
     A = p.disk_area
     q = 0.5 * p.rho * VR**2
     wt = p.mass * p.g
-    Np = normal_force(T, w, V, a, p.k_N)
+    Np = normal_force_of(T, w, V, a, p)
     x = w / w0 if w0 != 0 else np.inf
     v = V / w0 if w0 != 0 else np.inf
     return np.array([
         T - q * A * CD * np.cos(aw) + q * A * CL * np.sin(aw) - wt * np.sin(a),
         wt * np.cos(a) - q * A * CD * np.sin(aw) - q * A * CL * np.cos(aw) - Np,
         CD - drag_coefficient(CL, c),
-        CL - lift_coefficient(aw, dm, c, p.lift_law),
+        CL - lift_coefficient(aw, elevon_lift_input(dm, p), c, p.lift_law),
         x**4 + 2 * x**3 * v * np.cos(a) + x**2 * v**2 - 1.0,
         a_s - np.arcsin(np.clip(2 * w * np.sin(a) / VR, -1, 1)),
         w0 - np.sqrt(max(T, 0.0) / (2 * p.rho * A)),
@@ -99,7 +159,7 @@ def complete_state(T, alpha, delta_m, V, p: VertigoParams, c: WingCoefficients):
     w = float(induced_velocity(T, V, alpha, p.rho, A))
     VR, a_s = (float(t) for t in slipstream(V, w, alpha))
     aw = alpha - a_s
-    CL = float(lift_coefficient(aw, delta_m, c, p.lift_law))
+    CL = float(lift_coefficient(aw, elevon_lift_input(delta_m, p), c, p.lift_law))
     CD = float(drag_coefficient(CL, c))
     return np.array([T, alpha, CD, CL, w, a_s, w0, VR, delta_m, aw])
 
@@ -213,7 +273,7 @@ def sweep_dataset(points, p: VertigoParams, c: WingCoefficients) -> xr.Dataset:
     V = np.array([pt.V for pt in points])
     Z = np.array([pt.z for pt in points])
     T, a, CD, CL, w, a_s, w0, VR, dm, aw = Z.T
-    Np = normal_force(T, w, V, a, p.k_N)
+    Np = normal_force_of(T, w, V, a, p)
     P = electrical_power(T, w, V, a, p.eta)
     deg = np.degrees
 
@@ -243,7 +303,7 @@ def sweep_dataset(points, p: VertigoParams, c: WingCoefficients) -> xr.Dataset:
     ds.attrs.update({
         "rho": p.rho, "mass": p.mass, "g": p.g, "disk_area": p.disk_area, "reference_area": p.disk_area,
         "reference_length": p.ref_length, "x_cg": p.x_cg, "x_prop": p.x_prop, "k_N": p.k_N, "eta": p.eta,
-        "lift_law": p.lift_law,
+        "lift_law": p.lift_law, "normal_force_law": p.np_law, "elevon_lift": int(p.elevon_lift),
         "unconverged_V": ",".join(f"{pt.V:g}" for pt in points if not pt.converged),
         "solver": "scipy.optimize.root(method='hybr') + Newton polish, continuation in V",
     })

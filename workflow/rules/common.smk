@@ -22,6 +22,17 @@ def values_of(tagged):
     return {k: (v["value"] if isinstance(v, dict) and "value" in v else v) for k, v in tagged.items()}
 
 
+def vertigo_model(vcfg, dynamic=True):
+    """The Vertigo model options of a vertigo config block (see vtolstudy.vertigo.params.MODEL_OPTIONS):
+    normal_force_law and elevon_lift (every stage), hub_pitch_rate (the dynamic stages only: it
+    changes no equilibrium, so trim and identify_propulsion do not rerun when it changes)."""
+    out = {"normal_force_law": vcfg["propulsion"].get("normal_force_law", "kN_momentum"),
+           "elevon_lift": vcfg["aero"].get("elevon_lift", True)}
+    if dynamic:
+        out["hub_pitch_rate"] = vcfg["propulsion"].get("hub_pitch_rate", False)
+    return out
+
+
 def enabled(vehicle):
     return vehicle in config.get("vehicles", [])
 

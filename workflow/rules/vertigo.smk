@@ -36,6 +36,7 @@ rule identify_propulsion:
         propulsion=lambda w: slice_of("vertigo", "propulsion"),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"], dynamic=False),
         trim=lambda w: slice_of("vertigo", "trim"),
     log:
         "logs/vertigo/identify_propulsion.log",
@@ -55,6 +56,7 @@ rule trim:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"], dynamic=False),
         trim=lambda w: slice_of("vertigo", "trim"),
     log:
         "logs/vertigo/trim.log",
@@ -76,6 +78,7 @@ rule identify:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"]),
         dynamics=lambda w: slice_of("vertigo", "dynamics"),
     log:
         "logs/vertigo/identify.log",
@@ -97,6 +100,7 @@ rule linearize:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"]),
     log:
         "logs/vertigo/linearize.log",
     benchmark:
@@ -118,6 +122,7 @@ rule simulate:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"]),
         simulate=lambda w: slice_of("vertigo", "simulate"),
     log:
         "logs/vertigo/simulate.log",
@@ -159,6 +164,7 @@ rule schedule_check:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"]),
         refine=10,
         tol=lambda w: slice_of("vertigo", "trim", "tol"),
     log:

@@ -58,6 +58,7 @@ properties:
         properties:
           coefficient_set: {type: string, enum: [paper, external]}
           lift_law: {type: string, enum: [linear, polhamus]}
+          elevon_lift: {type: boolean}
           paper:
             type: object
             required: [Kp, Kv, CD0, Ki, xp, xe, CL_dm, Cm_dm]
@@ -78,6 +79,8 @@ properties:
         properties:
           k_N: {$ref: "#/definitions/param"}
           eta: {$ref: "#/definitions/param"}
+          normal_force_law: {type: string, enum: [kN_momentum, glauert]}
+          hub_pitch_rate: {type: boolean}
         additionalProperties: false
       trim:
         type: object

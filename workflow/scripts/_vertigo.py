@@ -12,7 +12,7 @@ def load_model(inp, P):
         coef = coefficients_from_aero(aero, P.coefficient_set)
     with xr.open_dataset(inp.propulsion, engine="netcdf4") as prop:
         k_N, eta = float(prop["k_N"]), float(prop["eta"])
-    p = vertigo_params(P.params, P.lift_law, k_N, eta)
+    p = vertigo_params(P.params, P.lift_law, k_N, eta, getattr(P, "model", None))
     dyn = None
     if "identified" in inp.keys():
         with xr.open_dataset(inp.identified, engine="netcdf4") as idf:

@@ -71,7 +71,7 @@ def main(snakemake):
     }, coords={"target": ("target", [t["claims"] for t in targets]), "parameter": ("parameter", ["log Iy", "log(-Cm_q)"])})
     ds.attrs.update({"fit_speed": V, "thrust_input": mode, "success": int(fit["success"]), "at_bound": int(fit["at_bound"]),
                      "well_posed": int(fit["jac_rank"] == 2 and not fit["at_bound"])})
-    cfg = {"params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set, "dynamics": dcfg}
+    cfg = {"params": P.params, "lift_law": P.lift_law, "model": getattr(P, "model", None), "coefficient_set": P.coefficient_set, "dynamics": dcfg}
     _common.write_nc(ds, snakemake.output[0], _common.provenance(snakemake, "Vertigo identified dynamic parameters", "vertigo", cfg))
 
 

@@ -27,10 +27,10 @@ def main(snakemake):
         grid = speed_grid(trim["V_start"], trim["V_stop"], trim["V_step"])
         with xr.open_dataset(snakemake.input.aero, engine="netcdf4") as aero:
             coef = coefficients_from_aero(aero, P.coefficient_set)
-        p = vertigo_params(P.params, P.lift_law, prop["k_N"]["value"])
+        p = vertigo_params(P.params, P.lift_law, prop["k_N"]["value"], 1.0, getattr(P, "model", None))
         kfit = fit_k_N(dm_target, dm_sigma, grid, p, coef, prop["k_N"]["bounds"], trim["tol"])
         log.info("k_N = %.4f +- %.4f (max elevon target %s +- %s deg)", kfit["value"], kfit["stderr"], dm_target, dm_sigma)
-        p = vertigo_params(P.params, P.lift_law, kfit["value"])
+        p = vertigo_params(P.params, P.lift_law, kfit["value"], 1.0, getattr(P, "model", None))
         hover = solve_point(grid[0], hover_guess(grid[0], p, coef), p, coef, trim["tol"])
         if not hover.converged:
             _common.fail(f"identify_propulsion: the hover point V = {grid[0]} m/s did not converge ({hover.message})")
@@ -48,9 +48,15 @@ def main(snakemake):
         "eta_stderr": ((), efit["stderr"], {"units": "1", "long_name": "standard error of eta from the target tolerance"}),
         "hover_ideal_power": ((), efit["ideal_power"], {"units": "W", "long_name": "ideal actuator-disk power at the first sweep point"}),
     })
-    ds.attrs["normal_force_law"] = "N_p = k_N * T/(2 w) * V sin(alpha)"
+    law = p.np_law
+    ds.attrs["normal_force_law"] = law
+    ds.attrs["normal_force_formula"] = {
+        "kN_momentum": "N_p = k_N * T/(2 w) * V sin(alpha)",
+        "glauert": "N_p = k_N * T * (V sin(alpha)/w0) * ((V cos(alpha) + w)/w0) * (1 - v/(2 sqrt(v^2+4))), v = V/w0 "
+                   "(Glauert, paper sec. 4.2, reduced; k_N = 0.365 (2/pi) C_T^2/eta_p)"}[law]
+    ds.attrs["elevon_lift"] = int(p.elevon_lift)
     ds.attrs["power_law"] = "P = T (V cos(alpha) + w) / eta"
-    cfg = {"params": P.params, "propulsion": prop, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set, "trim": trim}
+    cfg = {"params": P.params, "propulsion": prop, "model": getattr(P, "model", None), "lift_law": P.lift_law, "coefficient_set": P.coefficient_set, "trim": trim}
     _common.write_nc(ds, snakemake.output[0], _common.provenance(snakemake, "Vertigo propulsion parameters (identified)", "vertigo", cfg))
 
 

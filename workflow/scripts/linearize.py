@@ -29,7 +29,7 @@ def main(snakemake):
         _common.fail("linearize: non-finite entries in A at a converged trim point")
     log.info("linearised %d of %d points", int(ds["valid"].sum()), ds.sizes["V"])
     ds.attrs.update({"Iy": dyn.Iy, "Cm_q": dyn.Cm_q})
-    cfg = {"params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set}
+    cfg = {"params": P.params, "lift_law": P.lift_law, "model": getattr(P, "model", None), "coefficient_set": P.coefficient_set}
     _common.write_nc(ds, snakemake.output[0], _common.provenance(snakemake, "Vertigo linear models over the sweep", "vertigo", cfg))
 
 

@@ -21,7 +21,7 @@ def main(snakemake):
     log.info("frozen-point check on %d fine speeds: worst max Re %.4g rad/s, min damping %.4g, all stable %s",
              ds.sizes["V_fine"], float(ds["fp_worst_max_real"]), float(ds["fp_worst_min_zeta"]),
              bool(ds["fp_all_stable"]))
-    cfg = {"params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set,
+    cfg = {"params": P.params, "lift_law": P.lift_law, "model": getattr(P, "model", None), "coefficient_set": P.coefficient_set,
            "refine": P.refine, "tol": P.tol}
     _common.write_nc(ds, snakemake.output[0], _common.provenance(snakemake, "Vertigo gain-schedule frozen-point check", "vertigo", cfg))
 

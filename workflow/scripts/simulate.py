@@ -40,7 +40,7 @@ def main(snakemake):
     if not ds.attrs["success"]:
         log.warning("the integration stopped early: %s", ds.attrs["solver_messages"])
     ds.attrs["command_max_from_power"] = cfg.dx_max
-    cfgs = {"params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set, "simulate": s}
+    cfgs = {"params": P.params, "lift_law": P.lift_law, "model": getattr(P, "model", None), "coefficient_set": P.coefficient_set, "simulate": s}
     _common.write_nc(ds, snakemake.output[0], _common.provenance(snakemake, "Vertigo closed-loop transition", "vertigo", cfgs))
 
 

@@ -20,7 +20,7 @@ def main(snakemake):
             coef = coefficients_from_aero(aero, P.coefficient_set)
         with xr.open_dataset(snakemake.input.propulsion, engine="netcdf4") as prop:
             k_N, eta = float(prop["k_N"]), float(prop["eta"])
-        p = vertigo_params(P.params, P.lift_law, k_N, eta)
+        p = vertigo_params(P.params, P.lift_law, k_N, eta, getattr(P, "model", None))
     except ValueError as exc:
         _common.fail(str(exc))
 
@@ -35,7 +35,7 @@ def main(snakemake):
         log.warning("unconverged trim points (kept, flagged): %s", bad)
     ds.attrs["coefficient_set"] = P.coefficient_set
     ds.attrs["tolerance"] = trim["tol"]
-    cfg = {"params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set, "trim": trim}
+    cfg = {"params": P.params, "lift_law": P.lift_law, "model": getattr(P, "model", None), "coefficient_set": P.coefficient_set, "trim": trim}
     _common.write_nc(ds, snakemake.output[0], _common.provenance(snakemake, "Vertigo longitudinal equilibrium sweep", "vertigo", cfg))
 
 
