@@ -16,6 +16,10 @@ include: "workflow/rules/vertigo.smk"
 include: "workflow/rules/ducted.smk"
 include: "workflow/rules/modes.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/variants.smk"
+
+
+check_variants()
 
 
 rule all:

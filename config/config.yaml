@@ -51,8 +51,10 @@ vertigo:
     # coefficient 0.365 (2/pi) C_T^2/eta_p, fitted to the same claim)
     normal_force_law: kN_momentum
     # N_p at the propeller hub: the in-plane velocity there is w - x_prop*q, so N_p damps pitch
-    # (changes A only; no equilibrium has q != 0)
-    hub_pitch_rate: false
+    # (changes A only; no equilibrium has q != 0). Default true since issue 10: the paper's force acts
+    # "at the centre of the propellers" (sec. 3.4) and "is opposed to the tangential speed component"
+    # (sec. 4.2); the tangential speed at the hub includes x_prop*q
+    hub_pitch_rate: true
     # N_p = k_N * (T / 2w) * V sin(alpha): the in-plane momentum of the flow through
     # the disk that the propeller removes (mass flow rho*A*V' = T/2w), k_N fitted
     k_N:  {value: 0.5, unit: "1", source: identified, bounds: [0.0, 3.0], note: "initial guess; fitted to the maximum elevon deflection (claim V001-DM-MAX)"}
@@ -73,8 +75,10 @@ vertigo:
     Cm_q: {value: -1.0, unit: rad-1, source: identified, bounds: [-50.0, 0.0], note: "pitch damping, M_q = rho A l^2 V_R Cm_q q / 4"}
     fit_speed: 13.0          # m s-1, the trim point whose eigenvalues are fitted
     # what the command delta_x is: thrust (N, the thrust itself, as Fig. 19 writes it) or
-    # power (W: the thrust then falls with the axial inflow, as a fixed-throttle propeller's does)
-    thrust_input: thrust
+    # power (W: the thrust then falls with the axial inflow, as a fixed-throttle propeller's does).
+    # Default power since issue 10: "Voltage was held constant at 11.1 V for both motors" (sec. 3.2),
+    # "the same throttle to both motors" (sec. 1.0): delta_x is a throttle at constant voltage
+    thrust_input: power
     starts: [[0.01, -0.1], [0.03, -1.0], [0.1, -5.0], [0.3, -20.0]]   # (Iy, Cm_q) multi-start, deterministic
 
 # ---- report (owner: report helper) ----
@@ -84,8 +88,10 @@ vertigo:
     # Bryson's rule: 1/(acceptable excursion)^2 with du = dw = 1 m/s, dq = 0.5 rad/s,
     # dtheta = 0.1 rad, dT = 5 N, d(dm) = 0.5 rad; z gets a weak weight (time constant
     # of tens of seconds) so every closed loop is strictly stable without holding altitude.
+    # delta_x is the electrical power (thrust_input: power): dT = 5 N at hover is dP = 1.5 (P/T) dT
+    # = 1.5 (170 W / 15.7 N) 5 N = 80 W, so R = 1/80^2 = 1.5e-4 W-2 (0.04 N-2 for the thrust command)
     Q_diag: {u: 1.0, w: 1.0, q: 4.0, theta: 100.0, z: 1.0e-4}
-    R_diag: {delta_x: 0.04, delta_m: 4.0}
+    R_diag: {delta_x: 1.5e-4, delta_m: 4.0}
     source: assumed
     note: "Bryson's rule weights; the paper gives no Q, R"
 

@@ -58,3 +58,83 @@ def datapackage_path(name):
         if r["name"] == name:
             return "data/" + r["path"]
     raise ValueError(f"data/datapackage.json has no resource named '{name}'")
+
+
+# ---- model variants (issue 10; rules in variants.smk) ----
+import copy as _copy
+
+#: artifacts a variant's validation table reads (the Vertigo extractors' inputs)
+VARIANT_VALIDATION_STAGES = ("aero", "trim", "modes", "lqr", "sim_transition")
+#: the vertigo blocks a variant may override
+VARIANT_BLOCKS = ("params", "aero", "propulsion", "trim", "dynamics", "lqr", "simulate")
+
+
+def variant_names():
+    """'default' first, then the declared variants in config order."""
+    declared = list((config.get("vertigo", {}).get("variants") or {}))
+    return ["default"] + [v for v in declared if v != "default"]
+
+
+def variant_overrides(name):
+    """The override mapping of variant ``name`` (without its note); {} for the default."""
+    over = dict((config["vertigo"].get("variants") or {}).get(name) or {})
+    over.pop("note", None)
+    return over
+
+
+def merge_overrides(base, over):
+    """``base`` with ``over`` merged key by key. A tagged parameter (a mapping with 'value') or any
+    non-mapping replaces the base entry whole (a partial tag would keep a stale source); other
+    mappings merge recursively. Returns a new structure."""
+    out = _copy.deepcopy(base)
+    for k, v in over.items():
+        if isinstance(v, dict) and "value" not in v and isinstance(out.get(k), dict):
+            out[k] = merge_overrides(out[k], v)
+        else:
+            out[k] = _copy.deepcopy(v)
+    return out
+
+
+_VARIANT_CACHE = {}
+
+
+def variant_config(name):
+    """The vertigo config block of variant ``name``: the default block (without `variants`) with the
+    variant's overrides merged; validated against the schema like the default, the message naming
+    the variant."""
+    if name not in _VARIANT_CACHE:
+        base = {k: v for k, v in config["vertigo"].items() if k != "variants"}
+        if name != "default" and name not in (config["vertigo"].get("variants") or {}):
+            raise ValueError(f"vertigo.variants has no variant '{name}'; declared: {', '.join(variant_names())}")
+        merged = merge_overrides(base, variant_overrides(name))
+        try:
+            validate({**{k: v for k, v in config.items() if k != "vertigo"}, "vertigo": merged},
+                     str(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"))
+        except Exception as e:
+            raise ValueError(f"vertigo.variants.{name}: the merged config is invalid: {e}") from None
+        _VARIANT_CACHE[name] = merged
+    return _VARIANT_CACHE[name]
+
+
+def _calibrate_slice(vcfg):
+    return (vcfg["params"], vcfg["aero"]["paper"], vcfg["aero"]["chord"], vcfg["aero"]["external"],
+            vcfg["aero"]["coefficient_set"])
+
+
+def variant_artifact(name, stage):
+    """Path of artifact ``stage`` of variant ``name``: the main chain's for the default (and for a
+    variant's aero.nc when its calibrate slice equals the default's), else under
+    results/vertigo/variants/<name>/."""
+    if name == "default":
+        return f"results/vertigo/{stage}.nc"
+    if stage == "aero" and _calibrate_slice(variant_config(name)) == _calibrate_slice(variant_config("default")):
+        return "results/vertigo/aero.nc"
+    return f"results/vertigo/variants/{name}/{stage}.nc"
+
+
+def check_variants():
+    """Refuse a non-empty 'default' override and validate every variant before any job runs."""
+    if variant_overrides("default"):
+        raise ValueError("vertigo.variants.default must be empty: the default variant is the config itself")
+    for v in variant_names():
+        variant_config(v)

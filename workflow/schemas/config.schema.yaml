@@ -142,6 +142,46 @@ properties:
           atol: {type: number, exclusiveMinimum: 0}
           max_step: {type: number, exclusiveMinimum: 0}
         additionalProperties: false
+      variants:
+        type: object
+        description: "model variants: name -> overrides of the default vertigo config, merged key by key
+          (a tagged parameter is replaced whole); the merged config is validated against this schema too"
+        propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+        additionalProperties:
+          type: object
+          properties:
+            note: {type: string}
+            params:
+              type: object
+              propertyNames: {enum: [mass, g, rho, prop_diameter, ref_length, wing_area, wingspan, x_cg, x_prop, elevon_limit]}
+            aero:
+              type: object
+              properties:
+                coefficient_set: {}
+                lift_law: {}
+                elevon_lift: {}
+                paper: {type: object}
+                chord: {type: object}
+                external: {type: object}
+              additionalProperties: false
+            propulsion:
+              type: object
+              properties: {k_N: {type: object}, eta: {type: object}, normal_force_law: {}, hub_pitch_rate: {}}
+              additionalProperties: false
+            trim:
+              type: object
+              propertyNames: {enum: [V_start, V_stop, V_step, tol, max_iter]}
+            dynamics:
+              type: object
+              propertyNames: {enum: [Iy, Cm_q, fit_speed, starts, thrust_input]}
+            lqr:
+              type: object
+              propertyNames: {enum: [Q_diag, R_diag, Q, R, design_points, source, ref, note]}
+            simulate:
+              type: object
+              propertyNames: {enum: [V_start, V_switch, ramp_duration, duration, shape, max_power, thrust_min, actuator_tau,
+                                     noise_std, noise_seed, sample_time, method, rtol, atol, max_step, handover]}
+          additionalProperties: false
     additionalProperties: false
 
   # ---- ducted (owner: ducted-fan helper) ----
