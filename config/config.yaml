@@ -81,8 +81,6 @@ vertigo:
     thrust_input: power
     starts: [[0.01, -0.1], [0.03, -1.0], [0.1, -5.0], [0.3, -20.0]]   # (Iy, Cm_q) multi-start, deterministic
 
-# ---- report (owner: report helper) ----
-
   lqr:
     # one Q and one R for every design point (paper sec. 8); the paper does not print them.
     # Bryson's rule: 1/(acceptable excursion)^2 with du = dw = 1 m/s, dq = 0.5 rad/s,
@@ -107,10 +105,48 @@ vertigo:
     noise_std: {}          # per-state sensor noise, e.g. {q: 0.01, theta: 0.005} (rad s-1, rad); empty = none
     noise_seed: 20081     # fixed seed of the sensor noise
     sample_time: 0.02      # s, output step and noise hold
+    # hand-over to the hover controller at the switch: abrupt (gain and reference step to hover) |
+    # blend (bumpless: reference continues along the trim table from V_switch to hover and the gain
+    # blends to the hover gain over `window`, cosine weight). Default blend since issue 10 (sec. 9.0:
+    # "At 3 m s-1 a commutation method is applied", "one short oscillation phase")
+    handover:
+      mode: blend
+      window: {value: 4.0, unit: s, source: assumed, note: "the ramp's rate (10 m/s in 13 s) continued from 3 m/s to hover takes 3.8 s"}
     method: RK45
     rtol: 1.0e-8
     atol: 1.0e-10
     max_step: 0.02         # s
+
+  # Model variants (issue 10): name -> overrides of the blocks above, merged key by key (a tagged
+  # parameter is replaced whole). Each runs the chain under results/vertigo/variants/<name>/ and gets
+  # its own validation table; only `default` (the config itself, no override) feeds the headline.
+  # The report's ablation table shows every variant. Defaults and their argument: config/README.md.
+  variants:
+    default: {}
+    lift_polhamus:
+      note: "the other lift law in the equilibrium: eq. 1 (Polhamus) plus C_Ldm dm (was rule trim_alt)"
+      aero: {lift_law: polhamus}
+    np_glauert:
+      note: "the paper's own N_p law (Glauert, sec. 4.2), reduced with the paper's data; coefficient fitted to V001-DM-MAX"
+      propulsion: {normal_force_law: glauert}
+    np_cg:
+      note: "N_p without the hub pitch-rate term (the in-plane velocity of the CG): the behaviour before issue 10"
+      propulsion: {hub_pitch_rate: false}
+    thrust_command:
+      note: "delta_x is the thrust itself (Fig. 19's T), no inflow dependence: the behaviour before issue 10"
+      dynamics: {thrust_input: thrust}
+      lqr: {R_diag: {delta_x: 0.04}}
+    no_elevon_lift:
+      note: "diagnostic only: the lift law without C_Ldm dm (the paper's Fig. 19 has it)"
+      aero: {elevon_lift: false}
+    external_coefficients:
+      note: "the coefficient set fitted to the external inverse-Zimmerman wind-tunnel data"
+      aero: {coefficient_set: external}
+    abrupt_handover:
+      note: "the hover controller takes over in one step at the switch (gain and reference): the behaviour before issue 10"
+      simulate: {handover: {mode: abrupt}}
+
+# ---- report (owner: report helper) ----
 
 report:
   title: "vtolstudy: reproduction of two VTOL flight-dynamics studies"

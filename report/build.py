@@ -24,7 +24,7 @@ import pandas as pd
 import xarray as xr
 import yaml
 
-from report import figures, style
+from report import figures, style, variants  # variants: issue 10
 from vtolstudy.claims import verdict as V
 from vtolstudy.claims.provenance import config_hash
 
@@ -292,8 +292,8 @@ FIGURES: dict[str, list[FigureSpec]] = {
                    "Equilibrium with either lift law",
                    lambda a: (f"The equilibrium sweep with the lift law of the study "
                               f"('{a['trim'].attrs.get('lift_law', '')}', solid) and with the other one "
-                              f"('{a['trim_alt'].attrs.get('lift_law', '')}', dashed; same identified k_N and "
-                              f"eta): pitch, effective wing AoA, elevon and electrical power against V. The "
+                              f"('{a['trim_alt'].attrs.get('lift_law', '')}', dashed: model variant lift_polhamus, its k_N "
+                              f"and eta fitted to the same calibration claims): pitch, effective wing AoA, elevon and electrical power against V. The "
                               f"validation table judges the solid one (config vertigo.aero.lift_law).")),
         FigureSpec("schedule_check", ("schedule_check",),
                    lambda a: figures.schedule_check_figure(a["schedule_check"]),
@@ -629,6 +629,7 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
         "identified": [{**r, "value_s": fmt(r["value"], 5), "stderr_s": fmt(r["stderr"], 3)}
                        for r in identified_values(artifacts)],
         "missing_optional": missing_optional,
+        "variants": variants.from_config(artifacts, validation, config),  # issue 10 (report/variants.py)
         "errata_ids": sorted({str(e["erratum_id"]) for df in (errata or {}).values() if df is not None
                               for _, e in df.iterrows()}),
         "prov": {

@@ -79,3 +79,44 @@ def test_transition_runs_and_is_deterministic_with_noise(model):
     assert set(np.unique(a.controller_mode.values)) == {0, 1}
     assert np.all(np.abs(a.delta_m.values) <= 30.0 + 1e-9)
     assert a.time.attrs["units"] == "s"
+
+
+def test_blend_handover_is_bumpless_and_abrupt_is_not(model):
+    # at the switch the blend's command equals the schedule's (weight 0); the abrupt one steps to hover
+    p, c, sched = model
+    base = dict(V_start=13.0, V_switch=3.0, ramp_duration=4.0, duration=4.6, actuator_tau=0.0, rtol=1e-6, atol=1e-8)
+    blend = simulate_transition(p, c, DYN, sched, SimConfig(**base, handover="blend", handover_window=2.0))
+    abrupt = simulate_transition(p, c, DYN, sched, SimConfig(**base, handover="abrupt"))
+    for ds in (blend, abrupt):
+        assert set(np.unique(ds.controller_mode.values)) == {0, 1}
+    i = int(np.argmax(blend.controller_mode.values == 1))  # first hover sample (the switch instant)
+    jump_b = abs(float(blend.delta_m_demand[i] - blend.delta_m_demand[i - 1]))
+    jump_a = abs(float(abrupt.delta_m_demand[i] - abrupt.delta_m_demand[i - 1]))
+    assert jump_b < 0.5 and jump_a > 5 * jump_b
+    # the blend's reference continues from V_switch toward hover instead of stepping
+    assert float(blend.V_ref[i]) == pytest.approx(3.0, abs=1e-9) and float(abrupt.V_ref[i]) < 0.2
+    assert blend.attrs["switch_peak_q_deg_s"] < abrupt.attrs["switch_peak_q_deg_s"]
+    with pytest.raises(ValueError, match="handover.window must be > 0"):
+        SimConfig(**base, handover="blend")
+    with pytest.raises(ValueError, match="handover.mode 'soft' is not known"):
+        SimConfig(**base, handover="soft")
+
+
+def test_transition_metrics_hand_values():
+    from vtolstudy.vertigo.simulate import transition_metrics
+    t = np.round(np.arange(0, 2.0001, 0.1), 6)
+    mode = (t >= 1.0).astype(int)
+    dem = np.zeros_like(t)
+    dem[[3, 4]] = 31.0     # 0.2 s saturated before the switch
+    dem[12:15] = -35.0     # 0.3 s after it
+    dem[17] = 30.0         # one more sample at the limit
+    q = np.where(t >= 1.0, 20.0 * np.sin(t), 50.0)
+    ds = xr.Dataset({"q": ("time", q), "delta_m_demand": ("time", dem), "delta_m": ("time", np.clip(dem, -30, 30)),
+                     "alpha_w": ("time", 10 + t), "controller_mode": ("time", mode)}, coords={"time": t},
+                    attrs={"elevon_limit_deg": 30.0})
+    m = transition_metrics(ds)
+    assert m["switch_peak_q_deg_s"] == pytest.approx(20.0 * np.sin(1.6), rel=1e-3)
+    assert m["switch_elevon_saturation_s"] == pytest.approx(0.3)
+    assert m["elevon_saturation_longest_s"] == pytest.approx(0.3)
+    assert m["elevon_saturation_s"] == pytest.approx(0.6)
+    assert m["alpha_w_max_deg"] == pytest.approx(12.0)

@@ -32,6 +32,10 @@ def _small_config(cfg: dict) -> dict:
     cfg["vertigo"]["simulate"]["rtol"] = 1e-6
     cfg["vertigo"]["simulate"]["atol"] = 1e-8
     cfg["ducted"]["hover"]["theta_step"] = 1.0
+    # two model variants besides the default: the other lift law (the report's lift-law figure) and one
+    # that shares the default's trim (reuse of upstream artifacts)
+    cfg["vertigo"]["variants"] = {k: v for k, v in cfg["vertigo"]["variants"].items()
+                                  if k in ("default", "lift_polhamus", "np_cg")}
     return cfg
 
 
@@ -112,7 +116,7 @@ def test_trim_edit_reruns_trim_and_dependants_not_calibration(built):
         jobs = planned_jobs(built)
     finally:
         _edit(built, lambda c: c["vertigo"]["trim"].__setitem__("V_step", 0.5))
-    assert {"trim", "trim_alt", "identify", "linearize", "modes", "lqr", "schedule_check", "simulate", "validate",
+    assert {"trim", "variant_trim", "identify", "linearize", "modes", "lqr", "schedule_check", "simulate", "validate",
             "report"} <= jobs
     assert not jobs & {"check_data", "calibrate", "bemt", "trim_hover", "hover_linear", "ducted_audit"}
 
@@ -123,14 +127,62 @@ def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
         jobs = planned_jobs(built)
     finally:
         _edit(built, lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("theta", 100.0))
-    assert jobs == {"lqr", "schedule_check", "simulate", "validate", "report"}
+    # every variant that does not override the weights inherits them: its lqr and what follows rerun too
+    assert jobs == {"lqr", "schedule_check", "simulate", "validate", "report", "variant_lqr", "variant_simulate",
+                    "variant_validate", "variants_ablation"}
     assert planned_jobs(built) == set()
+
+
+def planned_variant_jobs(folder: Path) -> set:
+    """(rule, variant) of every job a dry run would execute ('' for jobs without a variant)."""
+    out = snakemake(folder, "-n").stdout
+    jobs = set()
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", out):
+        m = re.match(r"(?:local)?rule (\w+):", block.strip())
+        if not m or m.group(1) == "all":
+            continue
+        w = re.search(r"wildcards:.*?variant=(\w+)", block)
+        jobs.add((m.group(1), w.group(1) if w else ""))
+    return jobs
+
+
+def test_variant_override_reruns_that_variant_only(built):
+    def edit(c):
+        c["vertigo"]["variants"]["np_cg"]["simulate"] = {"duration": 15.0}
+    _edit(built, edit)
+    try:
+        jobs = planned_variant_jobs(built)
+    finally:
+        _edit(built, lambda c: c["vertigo"]["variants"]["np_cg"].pop("simulate"))
+    assert jobs == {("variant_simulate", "np_cg"), ("variant_validate", "np_cg"), ("variants_ablation", ""),
+                    ("report", "")}
+    assert planned_jobs(built) == set()
+
+
+def test_variant_override_reaches_its_rules_params(built):
+    import json
+    with xr.open_dataset(built / "results/vertigo/variants/np_cg/identified.nc") as v, \
+            xr.open_dataset(built / "results/vertigo/identified.nc") as d:
+        assert json.loads(v.attrs["config_slice"])["model"]["hub_pitch_rate"] is False
+        assert json.loads(d.attrs["config_slice"])["model"]["hub_pitch_rate"] is True
+    # np_cg changes no equilibrium: it reuses the default's trim (no variant trim was built)
+    assert not (built / "results/vertigo/variants/np_cg/trim.nc").exists()
+    with xr.open_dataset(built / "results/vertigo/variants/lift_polhamus/trim.nc") as t:
+        assert t.attrs["lift_law"] == "polhamus"
+    with xr.open_dataset(built / "results/vertigo/variants/ablation.nc") as ab:
+        assert list(ab["variant"].values) == ["default", "lift_polhamus", "np_cg"]
+    import pandas as pd
+    val = pd.read_csv(built / "results/validation.csv")
+    assert set(val["variant"]) == {"default"}
 
 
 @pytest.mark.parametrize("edit, message", [
     (lambda c: c["vertigo"]["params"]["mass"].__setitem__("value", -1.6), "mass"),
     (lambda c: c["vertigo"]["trim"].__setitem__("V_step", 0.0), "V_step"),
     (lambda c: c["vertigo"]["aero"].__setitem__("coefficient_set", "wind_tunnel"), "coefficient_set"),
+    (lambda c: c["vertigo"]["variants"]["np_cg"]["propulsion"].__setitem__("hub", True), "hub"),
+    (lambda c: c["vertigo"]["variants"]["np_cg"].__setitem__("dynamic", {"Iy": 1.0}), "dynamic"),
+    (lambda c: c["vertigo"]["variants"]["np_cg"]["propulsion"].__setitem__("normal_force_law", "ribner"), "ribner"),
 ])
 def test_bad_config_stops_before_any_job(built, edit, message):
     folder = built.parent / f"bad_{message}"

@@ -306,7 +306,11 @@ def orphan_extractors(claims: pd.DataFrame, extractors: Iterable[str]) -> list[s
 
 def summary(validation: pd.DataFrame) -> dict:
     """Counts per role and status: ``{"validation": {"n": 7, "pass": 5, "fail": 1,
-    "not reproducible": 1}, "calibration": {...}, "audit": {...}}``."""
+    "not reproducible": 1}, "calibration": {...}, "audit": {...}}``.
+    Only the default model variant counts: rows whose ``variant`` column (when present) is not
+    ``default`` are left out."""
+    if "variant" in validation.columns:
+        validation = validation[validation["variant"].fillna("default") == "default"]
     out = {}
     for role in ROLES:
         sub = validation[validation["role"] == role]

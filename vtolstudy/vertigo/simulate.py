@@ -4,7 +4,13 @@ From the equilibrium at the top speed, a speed reference ramps down to the
 switch speed (3 m/s in the paper) under the gain-scheduled LQR
 u = u_trim(V_ref) - K(V_ref) (x - x_trim(V_ref)); at the switch the hover
 controller takes over: the LQR of the lowest-speed (hover) design point,
-regulating to the hover equilibrium. Actuator limits (elevon, thrust), an
+regulating to the hover equilibrium. ``SimConfig.handover`` says how:
+``abrupt`` steps the gain and the reference to the hover point at the switch
+(the pitch reference jumps by some 20 deg); ``blend`` is a bumpless transfer:
+over ``handover_window`` seconds after the switch the reference (trim state and
+trim input) continues from V_switch down to hover along the trim table and the
+gain blends from K(V_switch) to K_hover, both with the smooth weight
+s = (1 - cos(pi t'/window))/2, so the command is continuous at the switch. Actuator limits (elevon, thrust), an
 optional first-order actuator lag and optional Gaussian sensor noise
 (fixed seed, zero-order hold at the sample time) are modelled. Integration:
 scipy.integrate.solve_ivp, one call per controller mode (the switch time is
@@ -22,6 +28,7 @@ from vtolstudy.linear.schedule import GainSchedule
 from .dynamics import STATES, DynamicParams, forces, state_derivative
 
 MODES = {0: "gain-scheduled LQR", 1: "hover LQR"}
+HANDOVERS = ("abrupt", "blend")
 
 
 @dataclass(frozen=True)
@@ -52,6 +59,8 @@ class SimConfig:
     noise_std: dict = field(default_factory=dict)
     noise_seed: int = 0
     sample_time: float = 0.02
+    handover: str = "abrupt"
+    handover_window: float = 0.0
     method: str = "RK45"
     rtol: float = 1e-8
     atol: float = 1e-10
@@ -66,6 +75,10 @@ class SimConfig:
             raise ValueError(f"vertigo.simulate needs 0 < ramp_duration < duration, got {self.ramp_duration}, {self.duration}")
         if not 0 < self.dx_min < self.dx_max:
             raise ValueError(f"vertigo.simulate command bounds must satisfy 0 < min < max, got {self.dx_min}, {self.dx_max}")
+        if self.handover not in HANDOVERS:
+            raise ValueError(f"vertigo.simulate.handover.mode '{self.handover}' is not known; allowed: {', '.join(HANDOVERS)}")
+        if self.handover == "blend" and not self.handover_window > 0:
+            raise ValueError(f"vertigo.simulate.handover.window must be > 0 s for the blend hand-over, got {self.handover_window}")
         if self.actuator_tau < 0:
             raise ValueError(f"vertigo.simulate.actuator_tau must be >= 0 s, got {self.actuator_tau}")
         unknown = sorted(set(self.noise_std) - set(STATES))
@@ -120,12 +133,34 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
     def measured(t, x):
         return x + noise[min(int(t / cfg.sample_time), n_samples - 1)]
 
-    def command(t, x, mode):
+    t_switch = float(cfg.ramp_duration)
+    K_switch = schedule.gain(cfg.V_switch)
+
+    def handover_weight(t):
+        if cfg.handover == "abrupt":
+            return 1.0
+        r = min(max((t - t_switch) / cfg.handover_window, 0.0), 1.0)
+        return 0.5 * (1.0 - np.cos(np.pi * r))
+
+    def hover_reference(t):
+        """(V_ref, x_ref, u_ref, K) of the hover controller at time t >= t_switch."""
+        s = handover_weight(t)
+        if s >= 1.0:
+            return V_hover, x_hover, u_hover, K_hover
+        Vr = cfg.V_switch + (V_hover - cfg.V_switch) * s
+        xr, ur = schedule.trim(Vr)
+        return Vr, xr, ur, (1.0 - s) * K_switch + s * K_hover
+
+    def demand(t, x, mode):
+        """The controller's command before the actuator limits."""
         xm = measured(t, x)
         if mode == 0:
-            u = schedule.control(float(speed_reference(t, cfg)), xm)
-        else:
-            u = u_hover - K_hover @ (xm - x_hover)
+            return schedule.control(float(speed_reference(t, cfg)), xm)
+        _, xr, ur, K = hover_reference(t)
+        return ur - K @ (xm - xr)
+
+    def command(t, x, mode):
+        u = demand(t, x, mode)
         return np.array([np.clip(u[0], cfg.dx_min, cfg.dx_max),
                          np.clip(u[1], -cfg.elevon_limit, cfg.elevon_limit)])
 
@@ -142,7 +177,6 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
     y0 = np.concatenate([x0, u0]) if lag else x0.copy()
     t_out = np.round(np.arange(0.0, cfg.duration + 1e-9, cfg.sample_time), 9)
 
-    t_switch = float(cfg.ramp_duration)
     T, Y, M, ok, msgs = [], [], [], True, []
     for mode, ta, tb in ((0, 0.0, t_switch), (1, t_switch, cfg.duration)):
         # samples strictly before the switch belong to mode 0; the switch instant is mode 1's first
@@ -165,6 +199,7 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
     X = Y[:, :n]
     U = np.array([command(ti, xi, mi) if not lag else np.array([max(yi[n], cfg.dx_min), yi[n + 1]])
                   for ti, xi, mi, yi in zip(t, X, mode, Y)])
+    D = np.array([demand(ti, xi, mi) for ti, xi, mi in zip(t, X, mode)])
     flow = [forces(xi, ui, p, coef, dyn) for xi, ui in zip(X, U)]
     aw = np.degrees([f["alpha_w"] for f in flow])
     alpha = np.degrees([f["alpha"] for f in flow])
@@ -176,7 +211,8 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
     ds = xr.Dataset(
         {
             "airspeed": var(V, "m s-1", "airspeed"),
-            "V_ref": var(np.where(mode == 0, speed_reference(t, cfg), V_hover), "m s-1", "reference airspeed of the controller in force"),
+            "V_ref": var(np.where(mode == 0, speed_reference(t, cfg), [hover_reference(ti)[0] for ti in t]), "m s-1",
+                         "reference airspeed of the controller in force"),
             "u": var(X[:, 0], "m s-1", "body-axis velocity u"),
             "w": var(X[:, 1], "m s-1", "body-axis velocity w"),
             "q": var(np.degrees(X[:, 2]), "degree s-1", "pitch rate"),
@@ -185,6 +221,7 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
             "alpha_w": var(aw, "degree", "effective wing angle of attack"),
             "altitude": var(-(X[:, 4] - X[0, 4]), "m", "altitude change from the start (up positive)"),
             "delta_m": var(np.degrees(U[:, 1]), "degree", "elevon deflection applied"),
+            "delta_m_demand": var(np.degrees(D[:, 1]), "degree", "elevon deflection the controller demands (before the limit)"),
             "thrust": var([f["T"] for f in flow], "N", "thrust applied"),
             "delta_x": var(U[:, 0], "W" if dyn.thrust_input == "power" else "N",
                            f"command delta_x applied ({dyn.thrust_input})"),
@@ -199,6 +236,37 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
         "success": int(ok), "solver_messages": " | ".join(msgs),
         "actuator_tau": cfg.actuator_tau, "noise_seed": cfg.noise_seed,
         "noise_std": str(dict(sorted(cfg.noise_std.items()))),
+        "handover": cfg.handover, "handover_window": float(cfg.handover_window),
         "command_limits": f"{cfg.dx_min:.6g} {cfg.dx_max:.6g}", "thrust_input": dyn.thrust_input, "elevon_limit_deg": float(np.degrees(cfg.elevon_limit)),
     })
+    ds.attrs.update(transition_metrics(ds))
     return ds
+
+
+def _longest_run(mask, dt):
+    """Longest run of consecutive True samples, in s (run length times the sample step)."""
+    best = run = 0
+    for m in mask:
+        run = run + 1 if m else 0
+        best = max(best, run)
+    return float(best * dt)
+
+
+def transition_metrics(ds: xr.Dataset) -> dict:
+    """Features of a transition (sim_transition.nc contract): peak |q| after the switch (deg s-1), the
+    longest elevon saturation after the switch and over the whole run, the total saturated time (s;
+    saturated = the demanded elevon beyond the limit), max alpha_w over the run (deg)."""
+    t = ds["time"].values
+    dt = float(np.median(np.diff(t))) if t.size > 1 else 0.0
+    after = ds["controller_mode"].values == 1
+    lim = float(ds.attrs["elevon_limit_deg"])
+    dem = ds["delta_m_demand"].values if "delta_m_demand" in ds else ds["delta_m"].values
+    sat = np.abs(dem) >= lim * (1 - 1e-9)
+    q = np.abs(ds["q"].values)
+    return {
+        "switch_peak_q_deg_s": float(q[after].max()) if after.any() else float("nan"),
+        "switch_elevon_saturation_s": _longest_run(sat[after], dt) if after.any() else float("nan"),
+        "elevon_saturation_longest_s": _longest_run(sat, dt),
+        "elevon_saturation_s": float(sat.sum() * dt),
+        "alpha_w_max_deg": float(np.nanmax(ds["alpha_w"].values)),
+    }

@@ -33,6 +33,12 @@ def vertigo_model(vcfg, dynamic=True):
     return out
 
 
+def propulsion_static(vcfg):
+    """vertigo.propulsion without hub_pitch_rate (the equilibrium stages' slice: the hub term changes
+    no equilibrium, so identify_propulsion and trim do not depend on it)."""
+    return {k: v for k, v in vcfg["propulsion"].items() if k != "hub_pitch_rate"}
+
+
 def enabled(vehicle):
     return vehicle in config.get("vehicles", [])
 
@@ -116,19 +122,31 @@ def variant_config(name):
     return _VARIANT_CACHE[name]
 
 
-def _calibrate_slice(vcfg):
-    return (vcfg["params"], vcfg["aero"]["paper"], vcfg["aero"]["chord"], vcfg["aero"]["external"],
-            vcfg["aero"]["coefficient_set"])
+#: config keys each artifact of the Vertigo chain depends on (its own rule's slice and every upstream one)
+def _stage_slices(vcfg, stage):
+    a = vcfg["aero"]
+    calib = (vcfg["params"], a["paper"], a["chord"], a["external"], a["coefficient_set"])
+    if stage == "aero":
+        return calib
+    static = calib + (propulsion_static(vcfg), a["lift_law"], vertigo_model(vcfg, dynamic=False), vcfg["trim"])
+    if stage in ("propulsion", "trim"):
+        return static
+    dyn = static + (vcfg.get("dynamics"), vertigo_model(vcfg))
+    if stage in ("identified", "linear", "modes"):
+        return dyn
+    if stage == "lqr":
+        return dyn + (vcfg.get("lqr"),)
+    if stage == "sim_transition":
+        return dyn + (vcfg.get("lqr"), vcfg.get("simulate"))
+    raise ValueError(f"unknown Vertigo stage '{stage}'")
 
 
 def variant_artifact(name, stage):
-    """Path of artifact ``stage`` of variant ``name``: the main chain's for the default (and for a
-    variant's aero.nc when its calibrate slice equals the default's), else under
-    results/vertigo/variants/<name>/."""
-    if name == "default":
+    """Path of artifact ``stage`` of variant ``name``: the main chain's (results/vertigo/<stage>.nc) for
+    the default and whenever the variant's config slices of that stage and every upstream stage equal
+    the default's; else results/vertigo/variants/<name>/<stage>.nc."""
+    if name == "default" or _stage_slices(variant_config(name), stage) == _stage_slices(variant_config("default"), stage):
         return f"results/vertigo/{stage}.nc"
-    if stage == "aero" and _calibrate_slice(variant_config(name)) == _calibrate_slice(variant_config("default")):
-        return "results/vertigo/aero.nc"
     return f"results/vertigo/variants/{name}/{stage}.nc"
 
 

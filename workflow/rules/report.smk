@@ -7,6 +7,30 @@ REPORT_ARTIFACTS = {
     "ducted": ["bemt", "trim_hover", "linear", "modes", "lqr", "audit", "sim_pitch_pulse"],
 }
 
+#: artifacts that live elsewhere than results/<vehicle>/<name>.nc: name -> function giving the path.
+#: trim_alt (the other lift law) is the trim of variant lift_polhamus (issue 10); the ablation table and
+#: every variant's trim and transition are read by the report's variants section.
+ARTIFACT_PATHS = {
+    "vertigo/trim_alt": lambda: variant_artifact("lift_polhamus", "trim") if "lift_polhamus" in variant_names()
+    else "results/vertigo/trim_alt.nc",
+}
+
+
+def variant_report_artifacts():
+    """{name: path} of the variants section: the ablation table and each variant's trim and transition."""
+    if "vertigo" not in config["vehicles"] or len(variant_names()) < 2:
+        return {}
+    out = {"vertigo/variants/ablation": "results/vertigo/variants/ablation.nc"}
+    for v in variant_names():
+        for s in ("trim", "sim_transition"):
+            out[f"vertigo/variants/{v}/{s}"] = variant_artifact(v, s)
+    return out
+
+
+def artifact_aliases():
+    """{path: artifact name} of the report artifacts that are not results/<vehicle>/<name>.nc."""
+    return {f(): n for n, f in ARTIFACT_PATHS.items()}
+
 
 def report_vehicles():
     """Enabled vehicles, in config order (each must be a kind the report knows)."""
@@ -18,7 +42,8 @@ def report_vehicles():
 
 def report_artifacts():
     """results/<vehicle>/<name>.nc of every enabled vehicle (all built before validate/report)."""
-    return [f"results/{v}/{a}.nc" for v in report_vehicles() for a in REPORT_ARTIFACTS[v]]
+    return [ARTIFACT_PATHS[f"{v}/{a}"]() if f"{v}/{a}" in ARTIFACT_PATHS else f"results/{v}/{a}.nc"
+            for v in report_vehicles() for a in REPORT_ARTIFACTS[v]]
 
 
 def claims_files():
@@ -45,6 +70,7 @@ rule validate:
         "results/validation.csv",
     params:
         vehicles=lambda w: report_vehicles(),
+        aliases=lambda w: artifact_aliases(),
     log:
         "logs/validate.log",
     benchmark:
@@ -60,6 +86,7 @@ rule report:
         claims=claims_files(),
         errata=errata_files(),
         artifacts=report_artifacts(),
+        variants=lambda w: sorted(set(variant_report_artifacts().values())),
         template="report/templates/report.html.j2",
         code=["report/build.py", "report/figures.py", "report/style.py"],
     output:
@@ -69,6 +96,8 @@ rule report:
         config=lambda w: config,
         vehicles=lambda w: report_vehicles(),
         optional=lambda w: report_optional(),
+        aliases=lambda w: artifact_aliases(),
+        variant_artifacts=lambda w: variant_report_artifacts(),
         title=lambda w: config.get("report", {}).get("title", "vtolstudy report"),
         benchmarks="benchmarks/out",
         own_benchmark="benchmarks/out/report.tsv",

@@ -3,7 +3,9 @@
 # results/vertigo/variants/{variant}/; its params are the default slice with the variant's overrides
 # merged (common.smk: variant_config), so editing one variant's override reruns that variant only.
 # The default variant is the main chain itself (results/vertigo/*.nc): nothing is computed twice.
-# A variant reuses the default aero.nc when its calibrate slice equals the default's.
+# A variant reuses any artifact of the default chain whose config (its stage's slice and every upstream
+# stage's) equals the default's (common.smk: variant_artifact): a variant of the hand-over reruns only
+# the simulation, one of the hub term identify onward, one of the N_p law everything from identify_propulsion.
 
 VARIANT_DIR = "results/{vehicle}/variants/{variant}"
 
@@ -40,7 +42,7 @@ rule variant_calibrate:
     wildcard_constraints:
         vehicle="vertigo",
     log:
-        "logs/vertigo/variants/{variant}/calibrate.log",
+        "logs/{vehicle}/variants/{variant}/calibrate.log",
     script:
         "../scripts/calibrate.py"
 
@@ -53,7 +55,7 @@ rule variant_identify_propulsion:
         VARIANT_DIR + "/propulsion.nc",
     params:
         params=_vpar,
-        propulsion=lambda w: _vcfg(w)["propulsion"],
+        propulsion=lambda w: propulsion_static(_vcfg(w)),
         lift_law=lambda w: _vcfg(w)["aero"]["lift_law"],
         coefficient_set=lambda w: _vcfg(w)["aero"]["coefficient_set"],
         model=lambda w: vertigo_model(_vcfg(w), dynamic=False),
@@ -61,9 +63,9 @@ rule variant_identify_propulsion:
     wildcard_constraints:
         vehicle="vertigo",
     log:
-        "logs/vertigo/variants/{variant}/identify_propulsion.log",
+        "logs/{vehicle}/variants/{variant}/identify_propulsion.log",
     benchmark:
-        "benchmarks/out/variant_{variant}_identify_propulsion.tsv"
+        "benchmarks/out/{vehicle}_variant_{variant}_identify_propulsion.tsv"
     script:
         "../scripts/identify_propulsion.py"
 
@@ -71,7 +73,7 @@ rule variant_identify_propulsion:
 rule variant_trim:
     input:
         aero=variant_aero,
-        propulsion=VARIANT_DIR + "/propulsion.nc",
+        propulsion=lambda w: variant_artifact(w.variant, "propulsion"),
     output:
         VARIANT_DIR + "/trim.nc",
     params:
@@ -83,18 +85,18 @@ rule variant_trim:
     wildcard_constraints:
         vehicle="vertigo",
     log:
-        "logs/vertigo/variants/{variant}/trim.log",
+        "logs/{vehicle}/variants/{variant}/trim.log",
     benchmark:
-        "benchmarks/out/variant_{variant}_trim.tsv"
+        "benchmarks/out/{vehicle}_variant_{variant}_trim.tsv"
     script:
         "../scripts/trim.py"
 
 
 rule variant_identify:
     input:
-        trim=VARIANT_DIR + "/trim.nc",
+        trim=lambda w: variant_artifact(w.variant, "trim"),
         aero=variant_aero,
-        propulsion=VARIANT_DIR + "/propulsion.nc",
+        propulsion=lambda w: variant_artifact(w.variant, "propulsion"),
         claims=VERTIGO_CLAIMS,
     output:
         VARIANT_DIR + "/identified.nc",
@@ -107,19 +109,19 @@ rule variant_identify:
     wildcard_constraints:
         vehicle="vertigo",
     log:
-        "logs/vertigo/variants/{variant}/identify.log",
+        "logs/{vehicle}/variants/{variant}/identify.log",
     benchmark:
-        "benchmarks/out/variant_{variant}_identify.tsv"
+        "benchmarks/out/{vehicle}_variant_{variant}_identify.tsv"
     script:
         "../scripts/identify.py"
 
 
 rule variant_linearize:
     input:
-        trim=VARIANT_DIR + "/trim.nc",
+        trim=lambda w: variant_artifact(w.variant, "trim"),
         aero=variant_aero,
-        propulsion=VARIANT_DIR + "/propulsion.nc",
-        identified=VARIANT_DIR + "/identified.nc",
+        propulsion=lambda w: variant_artifact(w.variant, "propulsion"),
+        identified=lambda w: variant_artifact(w.variant, "identified"),
     output:
         VARIANT_DIR + "/linear.nc",
     params:
@@ -130,16 +132,16 @@ rule variant_linearize:
     wildcard_constraints:
         vehicle="vertigo",
     log:
-        "logs/vertigo/variants/{variant}/linearize.log",
+        "logs/{vehicle}/variants/{variant}/linearize.log",
     benchmark:
-        "benchmarks/out/variant_{variant}_linearize.tsv"
+        "benchmarks/out/{vehicle}_variant_{variant}_linearize.tsv"
     script:
         "../scripts/linearize.py"
 
 
 rule variant_modes:
     input:
-        VARIANT_DIR + "/linear.nc",
+        lambda w: variant_artifact(w.variant, "linear"),
     output:
         VARIANT_DIR + "/modes.nc",
     params:
@@ -147,16 +149,16 @@ rule variant_modes:
     wildcard_constraints:
         vehicle="vertigo",
     log:
-        "logs/vertigo/variants/{variant}/modes.log",
+        "logs/{vehicle}/variants/{variant}/modes.log",
     benchmark:
-        "benchmarks/out/variant_{variant}_modes.tsv"
+        "benchmarks/out/{vehicle}_variant_{variant}_modes.tsv"
     script:
         "../scripts/modes.py"
 
 
 rule variant_lqr:
     input:
-        VARIANT_DIR + "/linear.nc",
+        lambda w: variant_artifact(w.variant, "linear"),
     output:
         VARIANT_DIR + "/lqr.nc",
     params:
@@ -164,9 +166,9 @@ rule variant_lqr:
     wildcard_constraints:
         vehicle="vertigo",
     log:
-        "logs/vertigo/variants/{variant}/lqr.log",
+        "logs/{vehicle}/variants/{variant}/lqr.log",
     benchmark:
-        "benchmarks/out/variant_{variant}_lqr.tsv"
+        "benchmarks/out/{vehicle}_variant_{variant}_lqr.tsv"
     script:
         "../scripts/lqr.py"
 
@@ -174,10 +176,10 @@ rule variant_lqr:
 rule variant_simulate:
     input:
         aero=variant_aero,
-        propulsion=VARIANT_DIR + "/propulsion.nc",
-        identified=VARIANT_DIR + "/identified.nc",
-        linear=VARIANT_DIR + "/linear.nc",
-        lqr=VARIANT_DIR + "/lqr.nc",
+        propulsion=lambda w: variant_artifact(w.variant, "propulsion"),
+        identified=lambda w: variant_artifact(w.variant, "identified"),
+        linear=lambda w: variant_artifact(w.variant, "linear"),
+        lqr=lambda w: variant_artifact(w.variant, "lqr"),
     output:
         VARIANT_DIR + "/sim_transition.nc",
     params:
@@ -189,9 +191,9 @@ rule variant_simulate:
     wildcard_constraints:
         vehicle="vertigo",
     log:
-        "logs/vertigo/variants/{variant}/simulate.log",
+        "logs/{vehicle}/variants/{variant}/simulate.log",
     benchmark:
-        "benchmarks/out/variant_{variant}_simulate.tsv"
+        "benchmarks/out/{vehicle}_variant_{variant}_simulate.tsv"
     script:
         "../scripts/simulate.py"
 
@@ -214,9 +216,9 @@ rule variant_validate:
     wildcard_constraints:
         vehicle="vertigo",
     log:
-        "logs/vertigo/variants/{variant}/validate.log",
+        "logs/{vehicle}/variants/{variant}/validate.log",
     benchmark:
-        "benchmarks/out/variant_{variant}_validate.tsv"
+        "benchmarks/out/{vehicle}_variant_{variant}_validate.tsv"
     script:
         "../scripts/validate.py"
 

@@ -33,7 +33,7 @@ rule identify_propulsion:
         "results/vertigo/propulsion.nc",
     params:
         params=lambda w: values_of(slice_of("vertigo", "params")),
-        propulsion=lambda w: slice_of("vertigo", "propulsion"),
+        propulsion=lambda w: propulsion_static(config["vertigo"]),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
         model=lambda w: vertigo_model(config["vertigo"], dynamic=False),
@@ -130,25 +130,6 @@ rule simulate:
         "benchmarks/out/vertigo_simulate.tsv"
     script:
         "../scripts/simulate.py"
-
-
-rule trim_alt:
-    input:
-        aero="results/vertigo/aero.nc",
-        propulsion="results/vertigo/propulsion.nc",
-    output:
-        "results/vertigo/trim_alt.nc",
-    params:
-        params=lambda w: values_of(slice_of("vertigo", "params")),
-        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
-        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
-        trim=lambda w: slice_of("vertigo", "trim"),
-    log:
-        "logs/vertigo/trim_alt.log",
-    benchmark:
-        "benchmarks/out/vertigo_trim_alt.tsv"
-    script:
-        "../scripts/trim_alt.py"
 
 
 rule schedule_check:

@@ -138,6 +138,14 @@ properties:
           noise_seed: {type: integer, minimum: 0}
           sample_time: {type: number, exclusiveMinimum: 0}
           method: {type: string, enum: [RK45, RK23, DOP853, Radau, BDF, LSODA]}
+          handover:
+            type: object
+            description: "hand-over to the hover controller at the switch (issue 10)"
+            required: [mode]
+            properties:
+              mode: {type: string, enum: [abrupt, blend]}
+              window: {$ref: "#/definitions/param"}
+            additionalProperties: false
           rtol: {type: number, exclusiveMinimum: 0}
           atol: {type: number, exclusiveMinimum: 0}
           max_step: {type: number, exclusiveMinimum: 0}

@@ -29,13 +29,16 @@ def main(snakemake):
     p = snakemake.params
     vehicles = list(p.vehicles)
     optional = set(p.optional)
-    paths = {build.artifact_name(f): f for f in snakemake.input.artifacts}
+    aliases = dict(getattr(p, "aliases", None) or {})  # {path: name} (e.g. trim_alt = a variant's trim)
+    paths = {aliases.get(f, build.artifact_name(f)): f for f in snakemake.input.artifacts}
+    variant_paths = dict(getattr(p, "variant_artifacts", None) or {})  # {name: path}, the variants section
     unknown = sorted(optional - set(paths))
     if unknown:
         _common.fail(f"report.optional_artifacts lists {unknown}, which are not artifacts of the enabled "
                      f"vehicles; allowed: {sorted(paths)}")
     try:
         artifacts = build.load_artifacts(paths, optional=optional)
+        artifacts.update(build.load_artifacts(variant_paths, optional=set(variant_paths)))
     except build.ReportError as e:
         _common.fail(str(e))
     for n in sorted(k for k, v in artifacts.items() if v is None):

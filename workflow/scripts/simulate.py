@@ -21,6 +21,8 @@ def main(snakemake):
         cfg = SimConfig(
             V_start=s["V_start"], V_switch=s["V_switch"], ramp_duration=s["ramp_duration"], duration=s["duration"],
             shape=s["shape"], elevon_limit=np.radians(P.params["elevon_limit"]),
+            handover=s.get("handover", {}).get("mode", "abrupt"),
+            handover_window=s.get("handover", {}).get("window", {}).get("value", 0.0),
             dx_min=dx_min, dx_max=dx_max,
             actuator_tau=s["actuator_tau"]["value"], noise_std=dict(s["noise_std"]), noise_seed=s["noise_seed"],
             sample_time=s["sample_time"], method=s["method"], rtol=s["rtol"], atol=s["atol"], max_step=s["max_step"])
@@ -37,6 +39,9 @@ def main(snakemake):
         ds = simulate_transition(p, coef, dyn, schedule, cfg, progress)
     except ValueError as exc:
         _common.fail(str(exc))
+    log.info("hand-over %s: peak |q| after the switch %.1f deg/s, longest elevon saturation after it %.2f s, "
+             "max alpha_w %.1f deg", cfg.handover, ds.attrs["switch_peak_q_deg_s"], ds.attrs["switch_elevon_saturation_s"],
+             ds.attrs["alpha_w_max_deg"])
     if not ds.attrs["success"]:
         log.warning("the integration stopped early: %s", ds.attrs["solver_messages"])
     ds.attrs["command_max_from_power"] = cfg.dx_max

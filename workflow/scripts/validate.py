@@ -1,7 +1,9 @@
 """validate: join the computed quantities to every published claim -> results/validation.csv.
 
 Inputs (named): claims (one CSV per enabled vehicle), errata (idem), artifacts (netCDF).
-Params: vehicles (enabled, in order).  The claim -> quantity mapping lives in
+Params: vehicles (enabled, in order); optional variant (the model variant, column `variant`;
+default "default") and aliases ({path: artifact name}, for a variant's artifacts, which live under
+results/vertigo/variants/<name>/ but are read by the extractors as "vertigo/<stage>").  The claim -> quantity mapping lives in
 vtolstudy.<vehicle>.extract.EXTRACTORS; the status logic in vtolstudy.claims.verdict.
 """
 import importlib
@@ -38,9 +40,11 @@ def main(snakemake):
     if len(claims_files) != len(vehicles) or len(errata_files) != len(vehicles):
         _common.fail(f"validate: expected one claims and one errata file per vehicle {vehicles}")
 
+    variant = str(getattr(snakemake.params, "variant", "default"))
+    aliases = dict(getattr(snakemake.params, "aliases", None) or {})
     artifacts = {}
     for p in sorted(snakemake.input.artifacts):
-        name = f"{Path(p).parent.name}/{Path(p).stem}"
+        name = aliases.get(p, f"{Path(p).parent.name}/{Path(p).stem}")
         if Path(p).is_file():
             with xr.open_dataset(p, engine="netcdf4") as ds:
                 artifacts[name] = ds.load()
@@ -76,6 +80,7 @@ def main(snakemake):
         frames.append(table)
 
     out = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(V.VALIDATION_COLUMNS))
+    out["variant"] = variant  # the model variant (issue 10); the headline counts 'default' only
     dup = out["claim_id"][out["claim_id"].duplicated()].tolist()
     if dup:
         _common.fail(f"claim id(s) {sorted(set(dup))} appear in more than one claims file; ids must be unique")
