@@ -185,7 +185,9 @@ def test_validate_script_writes_one_row_per_claim(tmp_path, monkeypatch):
     ex = {"T-PASS": lambda a: (float(a["testcar/trim"]["power"][0]), ""),
           "T-NR": lambda a: (float(a["testcar/lqr"]["K"].max()), "")}     # lqr.nc was not produced
     out = _run_validate_script(tmp_path, monkeypatch, ex)
-    assert list(out.columns) == list(V.VALIDATION_COLUMNS)
+    # the validation columns plus the model variant (issue 10): 'default' unless the rule names one
+    assert list(out.columns) == list(V.VALIDATION_COLUMNS) + ["variant"]
+    assert set(out["variant"]) == {"default"}
     assert len(out) == len(claims_table())
     s = out.set_index("claim_id")
     assert s.loc["T-PASS", "status"] == "pass" and s.loc["T-PASS", "reproduced"] == pytest.approx(172.5)
