@@ -123,16 +123,18 @@ def transition_figure(sims: dict):
 
 
 def _moves(ds, v):
-    """Claims whose verdict differs from the default's, and the largest moves in tolerances."""
+    """Claims whose verdict differs from the default's, and the largest moves in tolerances (each
+    said to bring the value closer to the published one or further from it)."""
     d = ds["status"].sel(variant="default").values
     s = ds["status"].sel(variant=v).values
     changed = [f"{c} ({a} → {b})" for c, a, b in zip(ds["claim"].values, d, s) if a != b]
-    dv = (ds["reproduced"].sel(variant=v).values - ds["reproduced"].sel(variant="default").values)
-    tol = ds["tolerance"].values
+    rd, rv = ds["reproduced"].sel(variant="default").values, ds["reproduced"].sel(variant=v).values
+    pub, tol = ds["published"].values, ds["tolerance"].values
     with np.errstate(invalid="ignore", divide="ignore"):
-        r = np.abs(dv) / np.where(tol > 0, tol, np.nan)
+        r = np.abs(rv - rd) / np.where(tol > 0, tol, np.nan)
     order = [i for i in np.argsort(-np.nan_to_num(r, nan=-1)) if np.isfinite(r[i]) and r[i] >= 0.5][:4]
-    big = [f"{ds['claim'].values[i]} by {r[i]:.2g} tol." for i in order]
+    big = [f"{ds['claim'].values[i]} {'closer' if abs(rv[i] - pub[i]) < abs(rd[i] - pub[i]) else 'further'} "
+           f"by {r[i]:.2g} tol. ({rd[i]:.3g} → {rv[i]:.3g}, published {pub[i]:.3g})" for i in order]
     return changed, big
 
 
