@@ -64,10 +64,12 @@ def _induced_ratio_cs(v, alpha):
     exactly to first order (implicit-function theorem), because the real
     root satisfies f = 0.
     """
+    if not (np.iscomplexobj(v) or np.iscomplexobj(alpha)):
+        if np.ndim(v) == 0 and np.ndim(alpha) == 0:  # the simulation's path: plain floats
+            return induced_ratio(float(v), min(max(float(alpha), -np.pi / 2), np.pi / 2))
+        return induced_ratio(v, np.clip(alpha, -np.pi / 2, np.pi / 2))
     vr, ar = np.real(v), np.real(alpha)
     x0 = induced_ratio(vr, np.clip(ar, -np.pi / 2, np.pi / 2))
-    if not (np.iscomplexobj(v) or np.iscomplexobj(alpha)):
-        return x0
     c = np.cos(alpha)
     f = x0**4 + 2 * v * c * x0**3 + v**2 * x0**2 - 1.0
     df = 4 * x0**3 + 6 * v * c * x0**2 + 2 * v**2 * x0
@@ -96,17 +98,22 @@ def thrust_of(x, c_in, p: VertigoParams, dyn: DynamicParams | None = None):
     ur, Vr, ar, Pr = (float(np.real(t)) for t in (u, V, alpha, P))
     if not Pr > 0:
         raise ValueError(f"power command must be > 0 W, got {Pr}")
-    # start from the momentum-theory thrust at the static induced velocity, then Newton
-    T = max((p.eta * Pr) ** (2.0 / 3.0) * (2 * p.rho * p.disk_area) ** (1.0 / 3.0), 1e-6)
-    for _ in range(50):
-        f = _power_residual(T, ur, Vr, ar, Pr, p)
-        h = 1e-7 * T
-        df = (_power_residual(T + h, ur, Vr, ar, Pr, p) - _power_residual(T - h, ur, Vr, ar, Pr, p)) / (2 * h)
-        Tn = max(T - f / df, 0.5 * T)
+    # start from the momentum-theory thrust at the static induced velocity, then the secant method
+    # (one residual per step; the residual is smooth and monotone in T near the root)
+    T0 = max((p.eta * Pr) ** (2.0 / 3.0) * (2 * p.rho * p.disk_area) ** (1.0 / 3.0), 1e-6)
+    f0 = _power_residual(T0, ur, Vr, ar, Pr, p)
+    T = T0 * (1.0 - 1e-3)
+    f = _power_residual(T, ur, Vr, ar, Pr, p)
+    for _ in range(60):
+        if f == f0:
+            break
+        Tn = max(T - f * (T - T0) / (f - f0), 0.5 * T)
         if abs(Tn - T) <= 1e-14 * T:
             T = Tn
             break
+        T0, f0 = T, f
         T = Tn
+        f = _power_residual(T, ur, Vr, ar, Pr, p)
     if not np.iscomplexobj(V) and not np.iscomplexobj(P):
         return T
     h = 1e-7 * T
