@@ -110,3 +110,15 @@ def test_findings_lead_with_model_misses_and_give_causes():
     miss = lines[1]
     assert miss.index("M-BIG") < miss.index("M-SMALL") < miss.index("M-PAPER")   # model misses first
     assert "no power limit" in miss and "erratum E1" in miss and "M-XC" not in miss   # cross-checks not listed
+
+
+def test_the_claims_note_reaches_the_validation_table():
+    """Cross-references written in the claims table (e.g. the paper's two values of one quantity) are
+    kept in the validation note next to the extractor's, whatever the status."""
+    c = table([("N-FAIL", "quantitative", "validation", 13.0, 0.5), ("N-PASS", "quantitative", "validation", 1.0, 0.1),
+               ("N-NR", "quantitative", "validation", 2.0, 0.1)])
+    c["note"] = ["also 10 deg in N-OTHER", "see N-X", "tunnel data only"]
+    out = V.join(c, {"N-FAIL": (11.3, "tunnel alpha"), "N-PASS": (1.0, "ok"), "N-NR": (None, "no data")}).set_index("claim_id")
+    assert "tunnel alpha" in out.loc["N-FAIL", "note"] and "claim: also 10 deg in N-OTHER" in out.loc["N-FAIL", "note"]
+    assert "claim: see N-X" in out.loc["N-PASS", "note"]
+    assert "no data" in out.loc["N-NR", "note"] and "tunnel data only" in out.loc["N-NR", "note"]

@@ -247,6 +247,11 @@ def _errata_notes(errata: pd.DataFrame | None, claims: pd.DataFrame) -> dict[str
     return notes
 
 
+def _claim(note: str) -> str:
+    """The claims table's own note (what the row encodes, cross-references), marked as such."""
+    return f"claim: {note}" if note else ""
+
+
 def _join_notes(*parts: str) -> str:
     return "; ".join(p for p in (_text(p) for p in parts) if p)
 
@@ -302,7 +307,7 @@ def join(claims: pd.DataFrame, extracted: Mapping[str, Extracted | tuple],
                 raise ValueError(f"extractor for claim '{cid}' returned no value without saying why; "
                                  "return (None, '<reason>')")
             status = "shown" if kind == "structural" else "not reproducible"
-            note = _join_notes(e.note or claim_note, erratum)
+            note = _join_notes(e.note, _claim(claim_note), erratum)
         else:
             reproduced = e.value
             abs_err = abs(reproduced - published)
@@ -313,30 +318,33 @@ def join(claims: pd.DataFrame, extracted: Mapping[str, Extracted | tuple],
             if kind == "structural":
                 status = "shown"
                 note = _join_notes(f"structural, not counted: true by construction of the model or method "
-                                   f"(reproduced {reproduced:.6g}, difference {diff})", e.note, claim_note, erratum)
+                                   f"(reproduced {reproduced:.6g}, difference {diff})", e.note, _claim(claim_note),
+                                   erratum)
             elif role == "setting":
                 status = "shown"
                 note = _join_notes(f"setting imposed on the model, shown not judged (difference {diff})",
-                                   e.note, erratum)
+                                   e.note, _claim(claim_note), erratum)
             elif role == "cross-check":
                 status = "shown"
-                note = _join_notes(f"cross-check, not a reproduction: difference {diff}", e.note, claim_note, erratum)
+                note = _join_notes(f"cross-check, not a reproduction: difference {diff}", e.note, _claim(claim_note),
+                                   erratum)
             elif role == "calibration":
                 if within:
                     status = "fitted, met"
                     note = _join_notes(f"calibration target: the fitted model meets it (residual {diff}, "
-                                       f"tolerance {tol:.4g}); not a reproduction", e.note, erratum)
+                                       f"tolerance {tol:.4g}); not a reproduction", e.note, _claim(claim_note), erratum)
                 else:
                     status = f"fitted, missed (residual {diff}, tolerance {tol:.4g})"
                     note = _join_notes(f"calibration target: the fitted model misses it by {abs_err:.4g}{unit} "
-                                       f"(tolerance {tol:.4g}); not a reproduction", e.note, erratum)
+                                       f"(tolerance {tol:.4g}); not a reproduction", e.note, _claim(claim_note),
+                                       erratum)
             elif within:
                 status = "pass"
-                note = _join_notes(e.note, erratum)
+                note = _join_notes(e.note, _claim(claim_note), erratum)
             else:
                 status = "fail"
                 note = _join_notes(f"misses by {abs_err:.4g}{unit} (tolerance {tol:.4g})",
-                                   e.note or claim_note, erratum)
+                                   e.note, _claim(claim_note), erratum)
         if ((status_class(status) in ("fail", "not reproducible", "fitted, missed") or role == "cross-check")
                 and (causes or {}).get(cid)):
             note = _join_notes(note, "cause: " + causes[cid])
