@@ -122,3 +122,10 @@ def test_the_claims_note_reaches_the_validation_table():
     assert "tunnel alpha" in out.loc["N-FAIL", "note"] and "claim: also 10 deg in N-OTHER" in out.loc["N-FAIL", "note"]
     assert "claim: see N-X" in out.loc["N-PASS", "note"]
     assert "no data" in out.loc["N-NR", "note"] and "tunnel data only" in out.loc["N-NR", "note"]
+
+
+def test_fit_at_a_bound_is_flagged_even_when_the_parameter_is_not_named():
+    r = fit_record("id", {"Iy": (0.056, 0.0116), "Cm_q": (-4.8e-16, 0.326)}, fit_at_bound=True)
+    assert "the fit ended on a bound of its search range" in r["flags"]
+    named = fit_record("id", {"Iy": (0.056, 0.0116), "Cm_q": (-4.8e-16, 0.326)}, at_bound=["Cm_q"], fit_at_bound=True)
+    assert any("Cm_q at a bound" in f for f in named["flags"]) and "the fit ended on a bound of its search range" not in named["flags"]

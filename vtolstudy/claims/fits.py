@@ -25,7 +25,7 @@ def _num(x) -> float:
 
 def fit_record(name: str, params: Mapping[str, tuple], *, cost=None, chi2_reduced=None,
                at_bound: Iterable[str] = (), n_targets: int | None = None, method: str = "",
-               units: Mapping[str, str] | None = None) -> dict:
+               units: Mapping[str, str] | None = None, fit_at_bound: bool = False) -> dict:
     """One fit's quality.
 
     params : ``{parameter: (value, stderr)}`` (any unit; ``units`` gives them).
@@ -33,6 +33,8 @@ def fit_record(name: str, params: Mapping[str, tuple], *, cost=None, chi2_reduce
     at_bound : names of the parameters that ended on a bound of the search.
     n_targets : number of scalar targets (residuals); equal to the parameter count means the
         fit is exactly determined (met by construction, chi-square undefined).
+    fit_at_bound : the optimiser reports a bound reached without saying which parameter (flagged
+        for the fit when ``at_bound`` names none).
 
     Returns ``{"name", "method", "cost", "chi2_reduced", "n_targets", "params": [{"name",
     "value", "stderr", "rel_stderr", "unit", "at_bound", "flagged"}], "flags": [str]}``.
@@ -48,8 +50,11 @@ def fit_record(name: str, params: Mapping[str, tuple], *, cost=None, chi2_reduce
         if p in bound:
             flags.append(f"parameter {p} at a bound of its search range")
         if big:
-            flags.append(f"parameter {p} = {value:.4g} +- {stderr:.3g} (relative standard error {100 * rel:.0f} % > "
+            pct = f"{100 * rel:.0f} %" if rel < 10 else "above 1000 %"
+            flags.append(f"parameter {p} = {value:.4g} +- {stderr:.3g} (relative standard error {pct} > "
                          f"{100 * REL_STDERR_FLAG:.0f} %)")
+    if fit_at_bound and not bound:
+        flags.append("the fit ended on a bound of its search range")
     chi2 = _num(chi2_reduced)
     if math.isfinite(chi2) and chi2 > CHI2_FLAG:
         flags.append(f"reduced chi-square {chi2:.4g} > {CHI2_FLAG:g}: the targets are missed by more than "

@@ -70,7 +70,7 @@ def datapackage_path(name):
 import copy as _copy
 
 #: artifacts a variant's validation table reads (the Vertigo extractors' inputs)
-VARIANT_VALIDATION_STAGES = ("aero", "trim", "modes", "lqr", "sim_transition")
+VARIANT_VALIDATION_STAGES = ("aero", "trim", "tunnel", "modes", "lqr", "sim_transition")
 #: the vertigo blocks a variant may override
 VARIANT_BLOCKS = ("params", "aero", "propulsion", "trim", "dynamics", "lqr", "simulate")
 
@@ -131,6 +131,8 @@ def _stage_slices(vcfg, stage):
     static = calib + (propulsion_static(vcfg), a["lift_law"], vertigo_model(vcfg, dynamic=False), vcfg["trim"])
     if stage in ("propulsion", "trim"):
         return static
+    if stage == "tunnel":
+        return static + (vcfg["tunnel"],)
     dyn = static + (vcfg.get("dynamics"), vertigo_model(vcfg))
     if stage in ("identified", "linear", "modes"):
         return dyn

@@ -92,6 +92,29 @@ rule variant_trim:
         "../scripts/trim.py"
 
 
+rule variant_tunnel:
+    input:
+        aero=variant_aero,
+        propulsion=lambda w: variant_artifact(w.variant, "propulsion"),
+    output:
+        VARIANT_DIR + "/tunnel.nc",
+    params:
+        params=_vpar,
+        lift_law=lambda w: _vcfg(w)["aero"]["lift_law"],
+        coefficient_set=lambda w: _vcfg(w)["aero"]["coefficient_set"],
+        model=lambda w: vertigo_model(_vcfg(w), dynamic=False),
+        trim=lambda w: _vcfg(w)["trim"],
+        tunnel=lambda w: _vcfg(w)["tunnel"],
+    wildcard_constraints:
+        vehicle="vertigo",
+    log:
+        "logs/{vehicle}/variants/{variant}/tunnel.log",
+    benchmark:
+        "benchmarks/out/{vehicle}_variant_{variant}_tunnel.tsv"
+    script:
+        "../scripts/tunnel.py"
+
+
 rule variant_identify:
     input:
         trim=lambda w: variant_artifact(w.variant, "trim"),

@@ -170,9 +170,9 @@ _TUNNEL_ALPHA = ("at the tunnel condition (flaps 0, moment unbalanced) the elevo
                  "ours (the paper's formula is not printed) with k_N fitted to the 14 deg elevon maximum of the trim; "
                  "not analysed further")
 _EIG13 = ("two parameters (Iy, Cm_q) cannot place four numbers: the other 13 m/s derivatives come from the "
-          "trimmed model (the N_p law is ours, the paper's is not printed), and the least-squares compromise leaves "
-          "reduced chi-square ~812 with Cm_q = -0.24 +- 0.33 (137 % relative standard error, flagged); the "
-          "paper's inertia and damping are not printed")
+          "trimmed model (the N_p law is ours, the paper's is not printed), and the least-squares compromise misses "
+          "them by many tolerances (cost, reduced chi-square and the flagged parameters in the summary's fit "
+          "quality, from identified.nc); the paper's inertia and damping are not printed")
 CAUSES = {
     "V001-KV-GT-PI": "the printed K_v = 1.25 is smaller than pi (erratum E001-KV-PI)",
     "V001-KV-WINGREF": "on the wing area K_v is 1.02, smaller still, so the reference area cannot explain the "
@@ -206,16 +206,17 @@ CAUSES = {
     "V001-EIG01-1": _HOVER_EIG,
     "V001-EIG01-2RE": _HOVER_EIG,
     "V001-EIG01-2IM": _HOVER_EIG,
-    "V001-EIG01-3": _HOVER_EIG + "; this real root is the heave mode (vertical speed, i.e. body u at hover, and altitude): it is near zero because the "
-                    "input delta_x is the thrust itself, so thrust does not fall with climb speed as a "
-                    "fixed-throttle propeller's does (that dependence is what damps heave; the option vertigo.dynamics.thrust_input: power models it)",
+    "V001-EIG01-3": _HOVER_EIG + "; this real root is the heave mode (vertical speed, i.e. body u at hover): its "
+                    "damping comes from how thrust falls with climb speed, which depends on the thrust command "
+                    "(vertigo.dynamics.thrust_input: a thrust command gives almost none, the constant-voltage power "
+                    "command the momentum-theory value)",
     "V001-SIM-THETA-SWITCH": "the pitch at the switch is our equilibrium pitch near 3 m/s (about 45 deg), lower than "
                              "the paper's: " + _LOW_ALPHA,
     "V001-SIM-AW-MAX-LT20": "the maximum is the transient at the controller switch (the hover LQR takes the step from "
                             "about 3 m/s to the hover reference); before the switch alpha_w stays below 18 deg. The "
                             "paper's axis-by-axis hover loops and switching method are not published",
-    "V001-SIM-T-HOVER": "our hover LQR settles within about a second of the switch; the paper's hover controller is "
-                        "not published",
+    "V001-SIM-T-HOVER": "the time to reach hover is set by the hover controller after the switch (ours an LQR on "
+                        "the hover model); the paper's hover controller and switching method are not published",
     "V001-SIM-ALT-VAR": "the gain-scheduled LQR regulates w and theta to their trim values, which keeps the path "
                         "nearly level although altitude has only a weak weight; the paper's Q, R and controller "
                         "are not published",
@@ -243,7 +244,9 @@ def fit_quality(artifacts) -> list[dict]:
             "identify: Iy, Cm_q from the 13 m/s eigenvalues (V001-EIG13-*)",
             {"Iy": (sc(ds, "Iy"), sc(ds, "Iy_stderr")), "Cm_q": (sc(ds, "Cm_q"), sc(ds, "Cm_q_stderr"))},
             cost=sc(ds, "cost"), chi2_reduced=sc(ds, "chi2_reduced"),
-            at_bound=[p for p in ("Iy", "Cm_q") if int(ds.attrs.get("at_bound", 0))],
+            # Cm_q's search range ends at 0 (no damping; Cm_q <= 0 is physical): name it when it sits there
+            at_bound=["Cm_q"] if (int(ds.attrs.get("at_bound", 0)) and abs(sc(ds, "Cm_q")) < 1e-9) else [],
+            fit_at_bound=bool(int(ds.attrs.get("at_bound", 0))),
             n_targets=int(ds["residuals"].size) if "residuals" in ds else None, method="scipy.optimize.least_squares",
             units={"Iy": "kg m2", "Cm_q": "rad-1"}))
     ds = get("vertigo/propulsion")
