@@ -142,7 +142,9 @@ def test_tunnel_edit_reruns_only_the_tunnel_and_validation(built):
         jobs = planned_jobs(built)
     finally:
         _edit(built, lambda c: c["vertigo"]["tunnel"]["delta_m"].__setitem__("value", 0.0))
-    assert jobs == {"tunnel", "validate", "report"}
+    # the variants whose upstream differs from the default rerun their own tunnel sweep; nothing upstream reruns
+    assert {"tunnel", "validate", "report"} <= jobs
+    assert jobs <= {"tunnel", "variant_tunnel", "variant_validate", "variants_ablation", "validate", "report"}
 
 
 def test_rerun_without_edit_does_nothing(built):

@@ -15,7 +15,7 @@ import xarray as xr
 from .verdict import STAGE_LABELS
 
 #: the stages a model variant changes (an aero claim is the same in every variant but the coefficient set's)
-ABLATION_STAGES = ("propulsion", "trim", "identified", "linear", "modes", "lqr", "sim_transition")
+ABLATION_STAGES = ("propulsion", "trim", "tunnel", "identified", "linear", "modes", "lqr", "sim_transition")
 #: the roles shown (audit claims check the paper's arithmetic, not the model)
 ABLATION_ROLES = ("validation", "calibration")
 
