@@ -25,7 +25,7 @@ resources:
     tabular: true
     sources:
       - title: "Bataille, Moschetta, Poinsot, Berard, Piquereau, 'Development of a VTOL mini UAV for multi-tasking missions' (ISAE/ONERA); seed file 001_bd6a073d72f04a84.txt"
-    description: "Columns claim_id, paper, location, quantity, condition, value, unit, role (calibration|validation|audit), tolerance (absolute, in unit), tolerance_reason, note. Transcribed by hand from the paper; qualitative claims encoded as booleans or sweep fractions. Format and tolerance policy in data/published/README.md."
+    description: "Columns claim_id, paper, location, quantity, condition, value, unit, kind (quantitative|qualitative|structural), role (calibration|validation|audit|setting|cross-check), tolerance (absolute, in unit), tolerance_reason, figure, figure_panel, figure_x, note. Transcribed by hand from the paper; qualitative claims encoded as booleans or sweep fractions. Format and tolerance policy in data/published/README.md."
   - path: published/errata_vertigo.csv
     title: Errata of the Vertigo paper (seed 001), what cannot be right as printed, with evidence
     tabular: true
@@ -67,7 +67,7 @@ resources:
     tabular: true
     sources:
       - title: "seed file 000_27c1057f1b7fbc65.txt, 'Longitudinal stability of ducted VTOL fixed-wing drones' (Tables 2-4 and the text)"
-    description: "Columns claim_id, paper, location, quantity, condition, value, unit, role (calibration|validation|audit), tolerance (absolute, in unit), tolerance_reason, note. Format and tolerance policy in data/published/README.md."
+    description: "Columns claim_id, paper, location, quantity, condition, value, unit, kind (quantitative|qualitative|structural), role (calibration|validation|audit|setting|cross-check), tolerance (absolute, in unit), tolerance_reason, figure, figure_panel, figure_x, note. Format and tolerance policy in data/published/README.md."
   - path: published/errata_ducted.csv
     title: Errata of the ducted-fan VTOL paper (seed 000), what cannot be right as printed, with evidence
     tabular: true

@@ -8,6 +8,7 @@ half-written report.
 from __future__ import annotations
 
 import base64
+import importlib
 import json
 import math
 import os
@@ -44,7 +45,8 @@ IDENTIFIED = (
     ("ducted/trim_hover", ("mass", "ratio", "arm_ratio", "k", "l_ratio", "l_fan", "l_duct")),
 )
 
-STATUS_CLASS = {"pass": "pass", "fail": "fail", "not reproducible": "nr", "fitted": "fitted"}
+STATUS_CLASS = {"pass": "pass", "fail": "fail", "not reproducible": "nr", "fitted, met": "fitted",
+                "fitted, missed": "fail", "shown": "shown"}
 
 
 class ReportError(ValueError):
@@ -359,23 +361,28 @@ def _stability_finding(ds, re, im, what):
     return txt + f"; largest real part {fmt(np.nanmax(R), 3)} rad/s."
 
 
+def headline_findings(summ: Mapping, rows: pd.DataFrame, n_largest: int = 6) -> list[str]:
+    """The headline sentence (``summary()["text"]``, verbatim) and the largest misses of the counted
+    claims, each with its cause (the note's ``cause:`` part), substantive ones first."""
+    out = [summ["text"]]
+    cnt = V.counted(rows)
+    fails = cnt[cnt["status"] == "fail"]
+    if len(fails):
+        worst = fails.assign(r=fails["rel_error"].fillna(np.inf)).sort_values("r", ascending=False, kind="stable")
+        items = []
+        for r in worst.head(n_largest).itertuples():
+            cause = str(r.note).split("cause: ", 1)[1] if "cause: " in str(r.note) else "cause not analysed"
+            size = pct(r.rel_error) or (fmt(r.abs_error, 3) + " " + str(r.unit))
+            items.append(f"{r.claim_id} (off by {size}): {cause}")
+        out.append(f"Largest misses of the counted claims ({len(fails)} in all): " + " | ".join(items) + ".")
+    return out
+
+
 def findings(vehicle: str, a: Mapping[str, xr.Dataset | None], rows: pd.DataFrame) -> list[str]:
     """Main findings of one vehicle, computed from its artifacts and validation rows."""
     out = []
-    val = rows[rows["role"] == "validation"]
-    if len(val):
-        n_pass = int((val["status"] == "pass").sum())
-        fails = val[val["status"] == "fail"]
-        nr = val[val["status"] == "not reproducible"]
-        t = f"{n_pass} of {len(val)} held-out claims reproduce within tolerance"
-        if len(fails):
-            worst = fails.assign(r=fails["rel_error"].fillna(np.inf)).sort_values("r", ascending=False, kind="stable")
-            shown = ", ".join(f"{r.claim_id} ({pct(r.rel_error) or fmt(r.abs_error, 3) + ' ' + str(r.unit)})"
-                              for r in worst.head(5).itertuples())
-            t += f"; {len(fails)} miss (largest relative misses: {shown})"
-        if len(nr):
-            t += f"; {len(nr)} cannot be computed by the pipeline (reasons in the table)"
-        out.append(t + ".")
+    if len(rows):
+        out.extend(headline_findings(V.summary(rows), rows))
     try:
         if vehicle == "vertigo" and a.get("trim") is not None:
             tr = a["trim"]
@@ -484,7 +491,7 @@ def identified_values(artifacts: Mapping[str, xr.Dataset | None]) -> list[dict]:
 # ----------------------------------------------------------------- tables
 def _claim_row(r) -> dict:
     d = {k: ("" if (isinstance(v, float) and math.isnan(v)) else v) for k, v in r.items()}
-    d["status_class"] = STATUS_CLASS.get(r["status"], "nr")
+    d["status_class"] = STATUS_CLASS.get(V.status_class(r["status"]), "nr")
     d["published_s"] = fmt(r["published"])
     d["reproduced_s"] = fmt(r["reproduced"])
     d["abs_error_s"] = fmt(r["abs_error"], 3)
@@ -548,6 +555,16 @@ def _audit_artifact_rows(ds: xr.Dataset | None, max_size: int = 12) -> list[dict
 
 
 # ----------------------------------------------------------------- build
+def _fit_quality(vehicle, artifacts) -> list[dict]:
+    """The vehicle's fit-quality records (``vtolstudy.<vehicle>.extract.fit_quality``), [] if none."""
+    try:
+        module = importlib.import_module(f"vtolstudy.{vehicle}.extract")
+    except ImportError:
+        return []
+    fn = getattr(module, "fit_quality", None)
+    return fn(artifacts) if callable(fn) else []
+
+
 def _errata_rows(errata) -> list[dict]:
     if errata is None or len(errata) == 0:
         return []
@@ -588,7 +605,7 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
     for v in vehicles:
         a = {n.split("/", 1)[1]: artifacts.get(n) for n in expected if n.startswith(v + "/")}
         rows = validation[validation["vehicle"] == v]
-        counts = V.summary(rows)
+        counts = V.summary(rows, fits=_fit_quality(v, artifacts))
         groups, audit, locations = vehicle_tables(v, rows)
         figs = []
         for i, spec in enumerate(FIGURES.get(v, []), start=1):

@@ -22,7 +22,10 @@ def claims_table():
         ("T-EDGE", "000_y.txt", "Table 2", "dFx/du", "hover", -3.12, "N s m-1", "validation", 0.1, "print", ""),
         ("T-ERR", "000_y.txt", "eq. 4", "thrust", "hover", 72.3, "N", "validation", 1.0, "print", ""),
     ]
-    return pd.DataFrame(rows, columns=list(V.CLAIM_COLUMNS))
+    old = [c for c in V.CLAIM_COLUMNS if c not in ("kind", "figure", "figure_panel", "figure_x")]
+    df = pd.DataFrame(rows, columns=old)
+    df["kind"], df["figure"], df["figure_panel"], df["figure_x"] = "quantitative", "", "", ""
+    return df[list(V.CLAIM_COLUMNS)]
 
 
 def errata_table():
@@ -60,7 +63,7 @@ def test_statuses_and_errors_by_hand():
     assert s.loc["T-NR", "status"] == "not reproducible"
     assert math.isnan(s.loc["T-NR", "reproduced"]) and math.isnan(s.loc["T-NR", "abs_error"])
     assert "model limitation" in s.loc["T-NR", "note"]
-    assert s.loc["T-CAL", "status"] == "fitted"
+    assert s.loc["T-CAL", "status"] == "fitted, met"
     assert "calibration" in s.loc["T-CAL", "note"]
     assert s.loc["T-AUD", "status"] == "pass" and s.loc["T-AUD", "role"] == "audit"
     assert s.loc["T-NOEXT", "status"] == "not reproducible"
@@ -75,9 +78,10 @@ def test_statuses_and_errors_by_hand():
         if r["status"] != "pass":
             assert r["note"].strip(), r["claim_id"]
     counts = V.summary(out)
-    assert counts["validation"] == {"n": 6, "pass": 2, "fail": 2, "not reproducible": 2, "fitted": 0}
-    assert counts["calibration"]["fitted"] == 1 and counts["calibration"]["pass"] == 0
-    assert counts["audit"] == {"n": 1, "pass": 1, "fail": 0, "not reproducible": 0, "fitted": 0}
+    assert counts["headline"] == {"n": 6, "pass": 2, "fail": 2, "not reproducible": 2}
+    assert counts["roles"]["calibration"]["fitted, met"] == 1 and counts["roles"]["calibration"]["pass"] == 0
+    assert counts["roles"]["audit"]["n"] == 1 and counts["roles"]["audit"]["pass"] == 1
+    assert counts["text"].startswith("2 of 6 held-out claims")
 
 
 def test_claim_note_explains_when_the_extractor_does_not():
@@ -89,7 +93,8 @@ def test_claim_note_explains_when_the_extractor_does_not():
 def test_calibration_never_counts_as_pass_even_when_off():
     c = claims_table()
     out = V.join(c[c["claim_id"] == "T-CAL"], {"T-CAL": (40.0, "")}).iloc[0]
-    assert out["status"] == "fitted" and out["abs_error"] == pytest.approx(25.0)
+    assert out["status"] == "fitted, missed (residual +25 degree, tolerance 1)"
+    assert out["abs_error"] == pytest.approx(25.0)
 
 
 def test_run_extractors_records_stage_and_missing_artifacts():
@@ -128,6 +133,9 @@ def test_no_value_needs_a_reason():
 
 @pytest.mark.parametrize("col,bad,msg", [
     ("role", "held-out", "role"),
+    ("kind", "obvious", "kind"),
+    ("figure", "vertigo-nowhere", "figure"),
+    ("figure_x", "at 13", "figure_x"),
     ("tolerance", "about 1", "tolerance"),
     ("tolerance", -1.0, "negative"),
     ("value", "", "value"),

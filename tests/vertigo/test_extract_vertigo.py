@@ -18,8 +18,8 @@ from vtolstudy.vertigo import extract as ev
 ROOT = Path(__file__).resolve().parents[2]
 CLAIMS = ROOT / "data" / "published" / "claims_vertigo.csv"
 ERRATA = ROOT / "data" / "published" / "errata_vertigo.csv"
-COLUMNS = ["claim_id", "paper", "location", "quantity", "condition", "value", "unit", "role",
-           "tolerance", "tolerance_reason", "note"]
+COLUMNS = ["claim_id", "paper", "location", "quantity", "condition", "value", "unit", "kind", "role",
+           "tolerance", "tolerance_reason", "figure", "figure_panel", "figure_x", "note"]
 PAPER = "001_bd6a073d72f04a84.txt"
 
 
@@ -145,8 +145,9 @@ def test_claims_table_format(claims):
     assert claims["claim_id"].is_unique
     assert (claims["paper"] == PAPER).all()
     assert claims["claim_id"].str.fullmatch(r"V001-[A-Z0-9-]+").all()
-    assert set(claims["role"]) <= {"calibration", "validation", "audit"}
-    for col in ("location", "quantity", "unit", "tolerance_reason", "note"):
+    assert set(claims["role"]) <= {"calibration", "validation", "audit", "setting", "cross-check"}
+    assert set(claims["kind"]) <= {"quantitative", "qualitative", "structural"}
+    for col in ("location", "quantity", "unit", "tolerance_reason", "note", "condition"):
         assert (claims[col].str.strip() != "").all(), col
     tol = claims["tolerance"].astype(float)
     val = claims["value"].astype(float)
@@ -155,10 +156,13 @@ def test_claims_table_format(claims):
 
 def test_calibration_targets_are_the_lead_s(claims):
     cal = set(claims.loc[claims["role"] == "calibration", "claim_id"])
-    # fitted parameters' targets, plus the three simulation settings taken from the paper (inputs)
+    # fitted parameters' targets; the three simulation settings taken from the paper are role setting
     assert cal == {"V001-CM-ZERO", "V001-DM-MAX", "V001-P-HOVER", "V001-EIG13-1", "V001-EIG13-2",
-                   "V001-EIG13-3RE", "V001-EIG13-3IM", "V001-EIG13-ZERO",
-                   "V001-SIM-V0", "V001-SIM-VSWITCH", "V001-SIM-T-SWITCH"}
+                   "V001-EIG13-3RE", "V001-EIG13-3IM", "V001-EIG13-ZERO"}
+    assert set(claims.loc[claims["role"] == "setting", "claim_id"]) == {
+        "V001-SIM-V0", "V001-SIM-VSWITCH", "V001-SIM-T-SWITCH"}
+    assert set(claims.loc[claims["role"] == "cross-check", "claim_id"]) == {
+        "V001-KP", "V001-KV", "V001-CD0", "V001-KI"}
     row = claims.set_index("claim_id")
     assert row.loc["V001-CM-ZERO", "unit"] == "degree" and float(row.loc["V001-CM-ZERO", "value"]) == 15
     for cid in ("V001-EIG01-1", "V001-EIG01-2RE", "V001-EIG01-2IM", "V001-EIG01-3", "V001-EIG01-ZERO"):

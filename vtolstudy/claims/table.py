@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-ROLES = ("calibration", "validation", "audit")
+from .verdict import ROLES  # noqa: F401  (one definition of the roles)
 
 
 def calibration_target(claims: pd.DataFrame, claim_id: str) -> tuple[float, float]:

@@ -30,16 +30,28 @@ from dataclasses import dataclass, field
 
 import pandas as pd
 
-CLAIM_COLUMNS = ("claim_id", "paper", "location", "quantity", "condition", "value", "unit",
-                 "role", "tolerance", "tolerance_reason", "note")
+CLAIM_COLUMNS = ("claim_id", "paper", "location", "quantity", "condition", "value", "unit", "kind",
+                 "role", "tolerance", "tolerance_reason", "figure", "figure_panel", "figure_x", "note")
 ERRATA_COLUMNS = ("erratum_id", "paper", "location", "printed", "corrected", "evidence")
-ROLES = ("calibration", "validation", "audit")
-STATUSES = ("pass", "fail", "not reproducible", "fitted")
+ROLES = ("calibration", "validation", "audit", "setting", "cross-check")
+#: ``fitted, missed`` is written ``fitted, missed (residual R, tolerance T)`` in the table;
+#: :func:`status_class` maps such a cell back to one of these
+STATUSES = ("pass", "fail", "not reproducible", "fitted, met", "fitted, missed", "shown")
+#: quantitative: a number with a tolerance; qualitative: a stated behaviour tested by the
+#: criterion written in the row; structural: true by construction (shown, never counted)
+KINDS = ("quantitative", "qualitative", "structural")
+#: ids of the report figures a claim may name in its ``figure`` column (empty: none)
+FIGURES = ("vertigo-aero", "vertigo-tunnel", "vertigo-trim", "vertigo-poles", "vertigo-closed-loop",
+           "vertigo-transition", "ducted-hover-roots", "ducted-transition-roots", "ducted-hover-balance")
+#: the kinds and the role that the headline counts
+COUNTED_KINDS = ("quantitative", "qualitative")
+COUNTED_ROLE = "validation"
 #: columns of results/validation.csv, in this order: the 14 of the contract, then
 #: the vehicle the claim belongs to and the pipeline stage its value comes from.
 VALIDATION_COLUMNS = ("claim_id", "paper", "location", "quantity", "condition", "unit",
                       "published", "reproduced", "abs_error", "rel_error", "tolerance",
-                      "status", "role", "note", "vehicle", "stage")
+                      "status", "role", "note", "vehicle", "stage", "kind", "figure", "figure_panel",
+                      "figure_x")
 
 #: pipeline order of the artifacts; a claim's stage is the most downstream one it reads
 STAGE_ORDER = ("aero", "propulsion", "bemt", "trim", "trim_alt", "trim_hover", "identified", "linear",
@@ -170,6 +182,19 @@ def check_claims(claims: pd.DataFrame, name: str = "claims") -> pd.DataFrame:
         cid = row["claim_id"]
         if row["role"] not in ROLES:
             raise ValueError(f"{name}: claim '{cid}' has role {row['role']!r}; allowed: {list(ROLES)}")
+        if row["kind"] not in KINDS:
+            raise ValueError(f"{name}: claim '{cid}' has kind {row['kind']!r}; allowed: {list(KINDS)}")
+        fig = _text(row["figure"])
+        if fig and fig not in FIGURES:
+            raise ValueError(f"{name}: claim '{cid}' names figure {fig!r}; allowed: empty or one of {list(FIGURES)}")
+        if _text(row["figure_x"]):
+            try:
+                float(row["figure_x"])
+            except (TypeError, ValueError):
+                raise ValueError(f"{name}: claim '{cid}' has non-numeric figure_x {row['figure_x']!r}; "
+                                 "a number (the panel's x unit) or empty is required") from None
+        if fig == "" and (_text(row["figure_panel"]) or _text(row["figure_x"])):
+            raise ValueError(f"{name}: claim '{cid}' has figure_panel/figure_x but no figure")
         for col in ("value", "tolerance"):
             try:
                 x = float(row[col])
@@ -183,6 +208,12 @@ def check_claims(claims: pd.DataFrame, name: str = "claims") -> pd.DataFrame:
     df["value"] = df["value"].astype(float)
     df["tolerance"] = df["tolerance"].astype(float)
     return df
+
+
+def status_class(status: str) -> str:
+    """One of ``STATUSES`` for a status cell (``fitted, missed (residual ..)`` -> ``fitted, missed``)."""
+    s = _text(status)
+    return "fitted, missed" if s.startswith("fitted, missed") else s
 
 
 def _text(x) -> str:
@@ -256,44 +287,65 @@ def join(claims: pd.DataFrame, extracted: Mapping[str, Extracted | tuple],
         published = float(c["value"])
         tol = float(c["tolerance"])
         role = c["role"]
+        kind = c["kind"]
         erratum = "; ".join(ext_notes.get(cid, []))
         claim_note = _text(c["note"])
         abs_err = rel_err = math.nan
         reproduced = math.nan
         stage = stage_of(e.read) if e is not None else NO_STAGE
         if e is None:
-            status = "not reproducible"
+            status = "shown" if kind == "structural" else "not reproducible"
             note = _join_notes("no extractor maps this claim to a computed quantity", erratum, claim_note)
         elif e.value is None:
             if not e.note:
                 raise ValueError(f"extractor for claim '{cid}' returned no value without saying why; "
                                  "return (None, '<reason>')")
-            status = "not reproducible"
+            status = "shown" if kind == "structural" else "not reproducible"
             note = _join_notes(e.note or claim_note, erratum)
         else:
             reproduced = e.value
             abs_err = abs(reproduced - published)
             rel_err = abs_err / abs(published) if published != 0 else math.nan
-            if role == "calibration":
-                status = "fitted"
-                note = _join_notes("calibration target: a parameter was fitted to this value, "
-                                   "so agreement is by construction (not a reproduction)", e.note, erratum)
-            elif abs_err <= tol * (1 + _TOL_SLACK) + 1e-12 * max(1.0, abs(published)):
+            unit = "" if _text(c["unit"]) in ("", "1") else " " + _text(c["unit"])
+            within = abs_err <= tol * (1 + _TOL_SLACK) + 1e-12 * max(1.0, abs(published))
+            diff = f"{reproduced - published:+.4g}{unit}"
+            if kind == "structural":
+                status = "shown"
+                note = _join_notes(f"structural, not counted: true by construction of the model or method "
+                                   f"(reproduced {reproduced:.6g}, difference {diff})", e.note, claim_note, erratum)
+            elif role == "setting":
+                status = "shown"
+                note = _join_notes(f"setting imposed on the model, shown not judged (difference {diff})",
+                                   e.note, erratum)
+            elif role == "cross-check":
+                status = "shown"
+                note = _join_notes(f"cross-check, not a reproduction: difference {diff}", e.note, claim_note, erratum)
+            elif role == "calibration":
+                if within:
+                    status = "fitted, met"
+                    note = _join_notes(f"calibration target: the fitted model meets it (residual {diff}, "
+                                       f"tolerance {tol:.4g}); not a reproduction", e.note, erratum)
+                else:
+                    status = f"fitted, missed (residual {diff}, tolerance {tol:.4g})"
+                    note = _join_notes(f"calibration target: the fitted model misses it by {abs_err:.4g}{unit} "
+                                       f"(tolerance {tol:.4g}); not a reproduction", e.note, erratum)
+            elif within:
                 status = "pass"
                 note = _join_notes(e.note, erratum)
             else:
                 status = "fail"
-                unit = "" if _text(c["unit"]) in ("", "1") else " " + _text(c["unit"])
                 note = _join_notes(f"misses by {abs_err:.4g}{unit} (tolerance {tol:.4g})",
                                    e.note or claim_note, erratum)
-        if status in ("fail", "not reproducible") and (causes or {}).get(cid):
+        if status_class(status) in ("fail", "not reproducible", "fitted, missed") and (causes or {}).get(cid):
             note = _join_notes(note, "cause: " + causes[cid])
         rows.append({
             "claim_id": cid, "paper": _text(c["paper"]), "location": _text(c["location"]),
             "quantity": _text(c["quantity"]), "condition": _text(c["condition"]), "unit": _text(c["unit"]),
             "published": published, "reproduced": reproduced, "abs_error": abs_err, "rel_error": rel_err,
             "tolerance": tol, "status": status, "role": role, "note": note,
-            "vehicle": (vehicle_of or {}).get(cid, ""), "stage": stage,
+            "vehicle": (vehicle_of or {}).get(cid, ""), "stage": stage, "kind": kind,
+            "figure": _text(c["figure"]), "figure_panel": _text(c["figure_panel"]),
+            "figure_x": float(c["figure_x"]) if _text(c["figure_x"]) else math.nan,
         })
     return pd.DataFrame(rows, columns=list(VALIDATION_COLUMNS))
 
@@ -304,14 +356,54 @@ def orphan_extractors(claims: pd.DataFrame, extractors: Iterable[str]) -> list[s
     return sorted(set(extractors) - ids)
 
 
-def summary(validation: pd.DataFrame) -> dict:
-    """Counts per role and status: ``{"validation": {"n": 7, "pass": 5, "fail": 1,
-    "not reproducible": 1}, "calibration": {...}, "audit": {...}}``."""
-    out = {}
+def counted(validation: pd.DataFrame) -> pd.DataFrame:
+    """The rows the headline counts: role validation, kind quantitative or qualitative, and
+    (when the table has a ``variant`` column) the default model variant."""
+    v = validation
+    if "variant" in v.columns:
+        var = v["variant"].fillna("").astype(str)
+        v = v[var.isin(["default", ""])]
+    return v[(v["role"] == COUNTED_ROLE) & v["kind"].isin(COUNTED_KINDS)]
+
+
+def summary(validation: pd.DataFrame, fits: Iterable[Mapping] | None = None) -> dict:
+    """What the report's headline says, for the rows of one paper.
+
+    Returns ``{"headline": {"n", "pass", "fail", "not reproducible"}`` (only
+    :func:`counted` rows), ``"structural_set_aside"`` (structural validation rows, never
+    counted), ``"structural"`` (structural rows of any role), ``"roles": {role: {"n", <status
+    class>: count}}``, ``"missed_calibrations": [{claim_id, quantity, published, reproduced,
+    residual, tolerance, unit}]``, ``"fits"`` (the fit-quality records given, see
+    :func:`vtolstudy.claims.fits.fit_record`), ``"flagged_fits"`` (their flags) and
+    ``"text"`` (the headline sentence).}
+    """
+    classes = validation["status"].map(status_class)
+    cnt = counted(validation)
+    cc = classes.loc[cnt.index]
+    head = {"n": int(len(cnt))}
+    for s in ("pass", "fail", "not reproducible"):
+        head[s] = int((cc == s).sum())
+    odd = sorted(set(cc) - {"pass", "fail", "not reproducible"})
+    if odd:
+        raise ValueError(f"counted validation rows with status {odd}; a validation claim is pass, fail "
+                         "or not reproducible")
+    structural = validation[validation["kind"] == "structural"]
+    roles = {}
     for role in ROLES:
-        sub = validation[validation["role"] == role]
-        d = {"n": int(len(sub))}
-        for s in STATUSES:
-            d[s] = int((sub["status"] == s).sum())
-        out[role] = d
-    return out
+        sub = classes[validation["role"] == role]
+        roles[role] = {"n": int(len(sub)), **{s: int((sub == s).sum()) for s in STATUSES}}
+    missed = []
+    for i in validation.index[classes == "fitted, missed"]:
+        r = validation.loc[i]
+        missed.append({"claim_id": r["claim_id"], "quantity": r["quantity"], "published": float(r["published"]),
+                       "reproduced": float(r["reproduced"]),
+                       "residual": float(r["reproduced"]) - float(r["published"]),
+                       "tolerance": float(r["tolerance"]), "unit": r["unit"]})
+    fits = [dict(f) for f in (fits or [])]
+    flags = [f"{f['name']}: {flag}" for f in fits for flag in f.get("flags", [])]
+    n_struct = int((structural["role"] == COUNTED_ROLE).sum())
+    text = (f"{head['pass']} of {head['n']} held-out claims (quantitative and qualitative, role validation) "
+            f"reproduce within tolerance ({head['fail']} fail, {head['not reproducible']} not reproducible); "
+            f"{n_struct} structural claim{'s' if n_struct != 1 else ''} (true by construction) set aside.")
+    return {"headline": head, "structural_set_aside": n_struct, "structural": int(len(structural)),
+            "roles": roles, "missed_calibrations": missed, "fits": fits, "flagged_fits": flags, "text": text}

@@ -54,7 +54,6 @@ _NR_WING = "the paper never gives the wing-fuselage aerodynamics (L, D, M_wing a
 NOT_REPRODUCIBLE = {
     "D000-BEMT-ACC5": _NR_CFD,
     "D000-BEMT-MAXERR": _NR_CFD,
-    "D000-CONC-ACC5": _NR_CFD,
 }
 
 
@@ -416,7 +415,6 @@ def _build() -> dict:
     ex["D000-HOV-2DEG-PERIOD"] = _period_2
     ex["D000-HOV-NEG-UNSTABLE"] = _neg_pitch_pair_unstable
     ex["D000-HOV-ROUTH"] = _nonzero_pitch_unstable
-    ex["D000-CONC-HOV-NEUTRAL"] = _nonzero_pitch_unstable
     ex["D000-TETHER-GROWS"] = _tether_grows
     ex["D000-EXP-PERIOD"] = _exp_period
     ex["D000-EXP-CALC-PERIOD"] = _calc_period
@@ -448,3 +446,17 @@ def _build() -> dict:
 
 
 EXTRACTORS: dict[str, Callable] = _build()
+
+
+def fit_quality(artifacts) -> list[dict]:
+    """Fit-quality record of the hover identification (mass, arm ratio) from ``ducted/trim_hover``."""
+    from vtolstudy.claims.fits import fit_record
+    ds = artifacts.get("ducted/trim_hover") if hasattr(artifacts, "get") else None
+    if ds is None:
+        return []
+    return [fit_record(
+        "trim_hover: mass and arm ratio from the nominal hover (D000-HOV-TFAN, -TDUCT, -THDUCT)",
+        {"mass": (ds["mass"].item(), ds["mass_stderr"].item()),
+         "arm_ratio": (ds["arm_ratio"].item(), ds["arm_ratio_stderr"].item())},
+        cost=ds.attrs.get("fit_cost"), n_targets=2, units={"mass": "kg", "arm_ratio": "1"},
+        method="scipy.optimize.least_squares; theta_duct = 90 deg carries no information at theta = 0")]

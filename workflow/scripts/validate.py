@@ -71,8 +71,7 @@ def main(snakemake):
         except (ValueError, RuntimeError) as e:
             _common.fail(f"{cpath}: {e}")
         counts = V.summary(table)
-        log.info("%s: validation %s; calibration %s; audit %s", vehicle, counts["validation"],
-                 counts["calibration"], counts["audit"])
+        log.info("%s: %s; roles %s", vehicle, counts["text"], counts["roles"])
         frames.append(table)
 
     out = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(V.VALIDATION_COLUMNS))

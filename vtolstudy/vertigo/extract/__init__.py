@@ -193,3 +193,43 @@ CAUSES = {
                         "nearly level although altitude has only a weak weight; the paper's Q, R and controller "
                         "are not published",
 }
+
+
+# ----------------------------------------------------------------------------- fit quality
+def fit_quality(artifacts) -> list[dict]:
+    """Fit-quality records (:func:`vtolstudy.claims.fits.fit_record`) of the Vertigo identifications,
+    read from ``vertigo/identified`` (Iy, Cm_q), ``vertigo/propulsion`` (k_N, eta) and
+    ``vertigo/aero`` (the Lamar chord of the selected set); an absent artifact is skipped."""
+    from vtolstudy.claims.fits import fit_record
+
+    def get(name):
+        ds = artifacts.get(name) if hasattr(artifacts, "get") else None
+        return ds
+
+    out = []
+    ds = get("vertigo/identified")
+    if ds is not None:
+        out.append(fit_record(
+            "identify: Iy, Cm_q from the 13 m/s eigenvalues (V001-EIG13-*)",
+            {"Iy": (ds["Iy"].item(), ds["Iy_stderr"].item()), "Cm_q": (ds["Cm_q"].item(), ds["Cm_q_stderr"].item())},
+            cost=ds["cost"].item(), chi2_reduced=ds["chi2_reduced"].item(),
+            at_bound=[p for p in ("Iy", "Cm_q") if int(ds.attrs.get("at_bound", 0))],
+            n_targets=int(ds["residuals"].size), method="scipy.optimize.least_squares",
+            units={"Iy": "kg m2", "Cm_q": "rad-1"}))
+    ds = get("vertigo/propulsion")
+    if ds is not None:
+        out.append(fit_record(
+            "identify_propulsion: k_N, eta from the elevon maximum and the hover power (V001-DM-MAX, V001-P-HOVER)",
+            {"k_N": (ds["k_N"].item(), ds["k_N_stderr"].item()), "eta": (ds["eta"].item(), ds["eta_stderr"].item())},
+            cost=ds["cost"].item() if "cost" in ds else None, n_targets=2, units={"k_N": "1", "eta": "1"},
+            method="two targets, two parameters"))
+    ds = get("vertigo/aero")
+    if ds is not None:
+        sel = str(ds.attrs.get("selected_set", "paper"))
+        v = ds["value"].sel(set=sel, coefficient="chord").item()
+        s = ds["stderr"].sel(set=sel, coefficient="chord").item()
+        out.append(fit_record(
+            f"calibrate: Lamar chord of the '{sel}' set from the Cm zero (V001-CM-ZERO)", {"chord": (v, s)},
+            cost=ds.attrs.get(f"chord_fit_cost_{sel}"), n_targets=1, units={"chord": "m"},
+            method="one target, one parameter"))
+    return out
