@@ -141,7 +141,11 @@ def synthetic_validation():
         ("V001-CL-DAMP", "001_bd6a073d72f04a84.txt", "sec. 8.0", "closed-loop damping", "", 0.5, "1", "validation", 0.1, "r", "Fig. 26 not in text"),
         ("D000-HOVER-SUM", "000_27c1057f1b7fbc65.txt", "Balance and Stability Analysis", "T_fan + T_duct", "θ = 0", 91.0, "N", "audit", 0.5, "r", ""),
         ("D000-T3-TFAN2", "000_27c1057f1b7fbc65.txt", "Table 3", "T_fan", "V = 2 m/s", 65.2, "N", "validation", 1, "r", ""),
-    ], columns=list(V.CLAIM_COLUMNS))
+        ("V001-STRUCT", "001_bd6a073d72f04a84.txt", "sec. 5.0", "trim converged", "", 1.0, "1", "validation", 0, "B", ""),
+    ], columns=[c for c in V.CLAIM_COLUMNS if c not in ("kind", "figure", "figure_panel", "figure_x")])
+    c["kind"] = ["quantitative"] * 6 + ["structural"]
+    c["figure"], c["figure_panel"], c["figure_x"] = "", "", ""
+    c = c[list(V.CLAIM_COLUMNS)]
     ex = {
         "V001-P-HOVER": lambda a: (float(a["vertigo/trim"]["power"][0]), "eta fitted"),
         "V001-DM-MAX": lambda a: (float(abs(a["vertigo/trim"]["delta_m"]).max()), ""),
@@ -149,6 +153,7 @@ def synthetic_validation():
         "V001-CL-DAMP": lambda a: (None, "model limitation: the paper's Fig. 26 values are not in the text"),
         "D000-HOVER-SUM": lambda a: (float(a["ducted/audit"]["weight_implied"]), "72.3 + 18.7"),
         "D000-T3-TFAN2": lambda a: (float(a["ducted/trim_hover"]["T_fan"][0]), "hover model only"),
+        "V001-STRUCT": lambda a: (1.0, "true by the solver tolerance"),
     }
     arts = synthetic_artifacts()
     got = V.run_extractors(ex, arts)
@@ -208,12 +213,22 @@ def test_full_report_html_is_self_contained(full_report):
     assert ">001 sec. 5.0</a>" in html and "001_bd6a073d72f04a84.txt" in html
     # misses highlighted
     assert 'class="claim-row status-nr" data-claim-id="V001-CL-DAMP"' in html
-    assert 'data-claim-id="V001-P-HOVER" data-status="fitted"' in html
+    assert 'data-claim-id="V001-P-HOVER" data-status="fitted, met"' in html
     # summary counts the held-out claims only
     s = {x["vehicle"]: x for x in ctx["sections"]}
-    assert s["vertigo"]["counts"]["validation"]["n"] == 3
-    assert s["vertigo"]["counts"]["calibration"]["fitted"] == 1
+    assert s["vertigo"]["counts"]["headline"]["n"] == 3          # the structural claim is not counted
+    assert s["vertigo"]["counts"]["structural_set_aside"] == 1
+    assert s["vertigo"]["counts"]["roles"]["calibration"]["fitted, met"] == 1
     assert "of 3 held-out" in html
+    # the headline in the HTML is summary()'s sentence and equals the counts of the validation table
+    for veh in ("vertigo", "ducted"):
+        rows = val[val["vehicle"] == veh]
+        held = rows[(rows["role"] == "validation") & (rows["kind"] != "structural")]
+        text = s[veh]["counts"]["text"]
+        m = re.search(rf'id="{veh}-headline">([^<]+)<', html)
+        assert m and m.group(1).strip() == text
+        assert text.startswith(f"{int((held['status'] == 'pass').sum())} of {len(held)} held-out")
+        assert f"{int((held['status'] == 'fail').sum())} fail" in text
     # audit shown separately
     assert 'id="ducted-audit-claims"' in html and "D000-HOVER-SUM" in html
     # errata, assumptions, identified values, provenance

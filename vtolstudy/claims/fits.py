@@ -55,7 +55,7 @@ def fit_record(name: str, params: Mapping[str, tuple], *, cost=None, chi2_reduce
         flags.append(f"reduced chi-square {chi2:.4g} > {CHI2_FLAG:g}: the targets are missed by more than "
                      "their tolerances")
     if n_targets is not None and n_targets == len(params):
-        flags.append(f"exactly determined ({n_targets} targets, {len(params)} parameters): met by construction, "
-                     "no goodness of fit")
+        flags.append(f"exactly determined ({n_targets} target{'s' if n_targets != 1 else ''} for as many "
+                     "parameters): met by construction, no goodness of fit")
     return {"name": name, "method": method, "cost": _num(cost), "chi2_reduced": chi2, "n_targets": n_targets,
             "params": rows, "flags": flags}

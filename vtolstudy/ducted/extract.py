@@ -454,9 +454,11 @@ def fit_quality(artifacts) -> list[dict]:
     ds = artifacts.get("ducted/trim_hover") if hasattr(artifacts, "get") else None
     if ds is None:
         return []
+
+    def sc(name):
+        return float(ds[name].values) if name in ds.variables and ds[name].size == 1 else float("nan")
     return [fit_record(
         "trim_hover: mass and arm ratio from the nominal hover (D000-HOV-TFAN, -TDUCT, -THDUCT)",
-        {"mass": (ds["mass"].item(), ds["mass_stderr"].item()),
-         "arm_ratio": (ds["arm_ratio"].item(), ds["arm_ratio_stderr"].item())},
+        {"mass": (sc("mass"), sc("mass_stderr")), "arm_ratio": (sc("arm_ratio"), sc("arm_ratio_stderr"))},
         cost=ds.attrs.get("fit_cost"), n_targets=2, units={"mass": "kg", "arm_ratio": "1"},
         method="scipy.optimize.least_squares; theta_duct = 90 deg carries no information at theta = 0")]

@@ -206,25 +206,28 @@ def fit_quality(artifacts) -> list[dict]:
         ds = artifacts.get(name) if hasattr(artifacts, "get") else None
         return ds
 
+    def sc(ds, name):  # a scalar variable, NaN when the artifact lacks it
+        return float(ds[name].values) if name in ds.variables and ds[name].size == 1 else float("nan")
+
     out = []
     ds = get("vertigo/identified")
     if ds is not None:
         out.append(fit_record(
             "identify: Iy, Cm_q from the 13 m/s eigenvalues (V001-EIG13-*)",
-            {"Iy": (ds["Iy"].item(), ds["Iy_stderr"].item()), "Cm_q": (ds["Cm_q"].item(), ds["Cm_q_stderr"].item())},
-            cost=ds["cost"].item(), chi2_reduced=ds["chi2_reduced"].item(),
+            {"Iy": (sc(ds, "Iy"), sc(ds, "Iy_stderr")), "Cm_q": (sc(ds, "Cm_q"), sc(ds, "Cm_q_stderr"))},
+            cost=sc(ds, "cost"), chi2_reduced=sc(ds, "chi2_reduced"),
             at_bound=[p for p in ("Iy", "Cm_q") if int(ds.attrs.get("at_bound", 0))],
-            n_targets=int(ds["residuals"].size), method="scipy.optimize.least_squares",
+            n_targets=int(ds["residuals"].size) if "residuals" in ds else None, method="scipy.optimize.least_squares",
             units={"Iy": "kg m2", "Cm_q": "rad-1"}))
     ds = get("vertigo/propulsion")
     if ds is not None:
         out.append(fit_record(
             "identify_propulsion: k_N, eta from the elevon maximum and the hover power (V001-DM-MAX, V001-P-HOVER)",
-            {"k_N": (ds["k_N"].item(), ds["k_N_stderr"].item()), "eta": (ds["eta"].item(), ds["eta_stderr"].item())},
-            cost=ds["cost"].item() if "cost" in ds else None, n_targets=2, units={"k_N": "1", "eta": "1"},
+            {"k_N": (sc(ds, "k_N"), sc(ds, "k_N_stderr")), "eta": (sc(ds, "eta"), sc(ds, "eta_stderr"))},
+            cost=sc(ds, "cost"), n_targets=2, units={"k_N": "1", "eta": "1"},
             method="two targets, two parameters"))
     ds = get("vertigo/aero")
-    if ds is not None:
+    if ds is not None and "value" in ds and "coefficient" in ds.dims:
         sel = str(ds.attrs.get("selected_set", "paper"))
         v = ds["value"].sel(set=sel, coefficient="chord").item()
         s = ds["stderr"].sel(set=sel, coefficient="chord").item()
