@@ -25,7 +25,8 @@ import pandas as pd
 import xarray as xr
 import yaml
 
-from report import figures, style
+from report import data as D
+from report.text import fmt, paper_short, pct, slug  # noqa: F401 (re-exported)
 from vtolstudy.claims import verdict as V
 from vtolstudy.claims.provenance import config_hash
 
@@ -81,6 +82,30 @@ def artifact_name(path: str | os.PathLike) -> str:
     return f"{p.parent.name}/{p.stem}"
 
 
+TEXT_COLUMNS = ("quantity", "condition", "unit", "note", "location", "paper", "stage", "vehicle", "kind",
+                "figure", "figure_panel", "role", "status")
+
+
+def read_validation(path: str | os.PathLike) -> pd.DataFrame:
+    """results/validation.csv as a DataFrame: claim ids as text, empty text cells as ''."""
+    df = pd.read_csv(path, dtype={"claim_id": str}, keep_default_na=False, na_values=[""])
+    for c in TEXT_COLUMNS:
+        if c in df:
+            df[c] = df[c].fillna("").astype(str)
+    return df
+
+
+def read_figures(paths: Iterable[str | os.PathLike]) -> dict[str, list[dict]]:
+    """The figure manifests ``results/report/figures_<vehicle>.json`` by vehicle."""
+    out = {}
+    for p in paths:
+        p = Path(p)
+        if not p.stem.startswith("figures_"):
+            raise ReportError(f"figure manifest '{p}' is not named figures_<vehicle>.json")
+        out[p.stem[len("figures_"):]] = json.loads(p.read_text(encoding="utf-8"))
+    return out
+
+
 def load_benchmarks(paths: Iterable[str | os.PathLike]) -> list[dict]:
     """Rows of Snakemake ``benchmark:`` files, in the order the jobs started: rule
     (file stem), seconds, h:m:s, max RSS (MB), CPU time (s), when the file was
@@ -125,220 +150,9 @@ def data_check_rows(data_check: Mapping | list | None) -> list[dict]:
     return sorted(rows, key=lambda r: r["path"])
 
 
-# ----------------------------------------------------------------- formatting
-def fmt(x, digits: int = 4) -> str:
-    """Number as text with ``digits`` significant figures; '' for NaN/None."""
-    if x is None:
-        return ""
-    if isinstance(x, (bool, np.bool_)):
-        return str(bool(x))
-    try:
-        f = float(x)
-    except (TypeError, ValueError):
-        return str(x)
-    if math.isnan(f):
-        return ""
-    if math.isinf(f):
-        return "∞" if f > 0 else "−∞"
-    if f != 0 and (abs(f) >= 1e6 or abs(f) < 1e-4):
-        return f"{f:.{digits - 1}e}"
-    return f"{f:.{digits}g}"
-
-
-def pct(x) -> str:
-    try:
-        f = float(x)
-    except (TypeError, ValueError):
-        return ""
-    return "" if math.isnan(f) else f"{100 * f:.3g} %"
-
-
-def slug(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9]+", "-", str(text)).strip("-").lower() or "x"
-
-
-def paper_short(paper: str) -> str:
-    """'001_bd6a073d72f04a84.txt' -> '001' (the seed number); else the text."""
-    m = re.match(r"^(\d{3})", str(paper))
-    return m.group(1) if m else str(paper)
-
-
-def png_data_uri(fig) -> str:
-    return "data:image/png;base64," + base64.b64encode(style.png_bytes(fig)).decode("ascii")
-
-
-# ----------------------------------------------------------------- figures
-@dataclass
-class FigureSpec:
-    key: str
-    needs: tuple[str, ...]          # artifact names (without vehicle) that must be present
-    draw: Callable                  # (artifacts of this vehicle by short name) -> Figure
-    title: str
-    caption: Callable | str         # str or (artifacts) -> str
-    table: Callable | None = None   # (artifacts) -> list[dict]
-    uses: tuple[str, ...] = field(default_factory=tuple)  # optional extra artifacts
-
-
-def _n_converged(ds, dim):
-    if "converged" in ds:
-        c = np.asarray(ds["converged"].values).astype(bool)
-        return f"{int(c.sum())} of {c.size} points converged"
-    return f"{ds.sizes[dim]} points"
-
-
-def _aero_caption(a):
-    ds = a["aero"]
-    sets = ", ".join(str(s) for s in ds["set"].values) if "set" in ds.dims else "model"
-    amin, amax = float(ds["alpha"].min()), float(ds["alpha"].max())
-    sel = ds.attrs.get("selected_set", "")
-    return (f"Lift, drag, lift-to-drag ratio and pitching moment at the CG against the angle of attack "
-            f"({amin:g}° to {amax:g}°, disk-area reference): solid lines are the models (Polhamus eq. 1, "
-            f"polar eq. 2, Lamar eq. 3) with each coefficient set ({sets}), dashed the linear lift law of "
-            f"Fig. 19; markers are the digitized wind-tunnel points of the external inverse-Zimmerman wing "
-            f"to which the 'external' set is fitted (compare the paper's Figs 4-9). "
-            + (f"Trim and everything after it use the '{sel}' set. " if sel else "")
-            + "The table gives the coefficients with their standard errors.")
-
-
-def _trim_caption(a):
-    ds = a["trim"]
-    return (f"Equilibrium transition (level flight, Fig. 19 system) against the aircraft angle of attack, "
-            f"V = {float(ds['V'].min()):g} to {float(ds['V'].max()):g} m/s ({_n_converged(ds, 'V')}; "
-            f"crosses mark unconverged points): equilibrium speed, effective wing AoA, elevon deflection, "
-            f"slipstream velocity V_R with V, electrical power and propeller forces (paper Figs 12, 20-24).")
-
-
-def _poles_caption(kind, dim_label):
-    def cap(a):
-        ds = a["modes"]
-        dim = figures.sweep_dim(ds["eig_real"])
-        s = ds[dim].values
-        return (f"{kind} poles of the linearized longitudinal model over {dim_label} "
-                f"({dim} = {s.min():g} to {s.max():g} {ds[dim].attrs.get('units', '')}, {s.size} points), "
-                f"colour = {dim} (as the paper's Fig. 25); the circles mark both ends of the sweep. "
-                f"Right: zoom on the slow poles near the imaginary axis. The table lists damping and "
-                f"frequency of every mode at both ends.")
-    return cap
-
-
-def _cl_caption(dim_label):
-    def cap(a):
-        ds = a["lqr"]
-        dim = figures.sweep_dim(ds["cl_eig_real"])
-        return (f"Closed-loop poles (A - B K with the LQR gains) over {dim_label} "
-                f"({ds.sizes[dim]} points, colour = {dim}); grey: open-loop poles when modes.nc is present.")
-    return cap
-
-
-def _sim_caption(text):
-    def cap(a):
-        key = [k for k in a if k.startswith("sim_")][0]
-        t = a[key]["time"].values
-        return f"{text} ({t.min():g} to {t.max():g} s, {t.size} samples)."
-    return cap
-
-
-def _pulse_caption(a):
-    ds = a["sim_pitch_pulse"]
-    t = ds["time"].values
-    parts = [f"{d}: " + ", ".join(str(x) for x in ds[d].values) for d in ("case", "loop") if d in ds.coords]
-    pulse = ds.attrs.get("pulse_deg")
-    return (f"Response of the hover linear model to a {f'{float(pulse):g}° ' if pulse is not None else ''}pitch "
-            f"disturbance ({t.min():g} to {t.max():g} s" + (f"; {'; '.join(parts)}" if parts else "")
-            + "); compare the tethered hover test of the paper (period about 7 s).")
-
-
-def _pole_draw(kind):
-    def draw(a):
-        if kind == "modes":
-            return figures.pole_map_figure(a["modes"], "modes.nc", title="open loop")
-        return figures.pole_map_figure(a["lqr"], "lqr.nc", re="cl_eig_real", im="cl_eig_imag",
-                                       background=a.get("modes"), title="closed loop")
-    return draw
-
-
-MODE_COLUMNS = (("sweep", "sweep end"), ("mode", "mode"), ("label", "label"), ("dominant_state", "dominant state"),
-                ("eig_real", "Re λ [rad/s]"), ("eig_imag", "Im λ [rad/s]"), ("wn", "ω_n [rad/s]"), ("zeta", "ζ"),
-                ("period", "period [s]"), ("t_double_half", "t_2 (+) / t_½ (−) [s]"))
-
-
-def _mode_table(a):
-    rows = figures.mode_table(a["modes"])
-    return {"columns": [c[1] for c in MODE_COLUMNS],
-            "numeric": [k in ("eig_real", "eig_imag", "wn", "zeta", "period", "t_double_half") for k, _ in MODE_COLUMNS],
-            "rows": [[fmt(r[k], 4) if isinstance(r[k], float) else r[k] for k, _ in MODE_COLUMNS] for r in rows]}
-
-
-def _coefficient_table(a):
-    rows = figures.coefficient_table(a["aero"])
-    if not rows:
-        return None
-    sets = [k for k in rows[0] if k != "coefficient"]
-    return {"columns": ["coefficient"] + [f"{s} set (value ± std. error)" for s in sets],
-            "numeric": [False] + [True] * len(sets),
-            "rows": [[r["coefficient"]] + [r[s] for s in sets] for r in rows]}
-
-
-FIGURES: dict[str, list[FigureSpec]] = {
-    "vertigo": [
-        FigureSpec("aero", ("aero",), lambda a: figures.aero_figure(a["aero"]),
-                   "Aerodynamic coefficients", _aero_caption, table=_coefficient_table),
-        FigureSpec("trim", ("trim",), lambda a: figures.trim_figure(a["trim"]),
-                   "Equilibrium transition", _trim_caption),
-        FigureSpec("modes", ("modes",), _pole_draw("modes"), "Longitudinal modes during transition",
-                   _poles_caption("Open-loop", "the airspeed"), table=_mode_table),
-        FigureSpec("lqr", ("lqr",), _pole_draw("lqr"), "Closed-loop poles", _cl_caption("the airspeed"),
-                   uses=("modes",)),
-        FigureSpec("lift_law", ("trim", "trim_alt"),
-                   lambda a: figures.lift_law_figure(a["trim"], a["trim_alt"]),
-                   "Equilibrium with either lift law",
-                   lambda a: (f"The equilibrium sweep with the lift law of the study "
-                              f"('{a['trim'].attrs.get('lift_law', '')}', solid) and with the other one "
-                              f"('{a['trim_alt'].attrs.get('lift_law', '')}', dashed; same identified k_N and "
-                              f"eta): pitch, effective wing AoA, elevon and electrical power against V. The "
-                              f"validation table judges the solid one (config vertigo.aero.lift_law).")),
-        FigureSpec("schedule_check", ("schedule_check",),
-                   lambda a: figures.schedule_check_figure(a["schedule_check"]),
-                   "Stability between design points",
-                   lambda a: (f"Frozen-point closed loops A(V) - B(V) K(V) with the linearly interpolated gain "
-                              f"on a grid {int(a['schedule_check'].attrs.get('fp_refine', 10))} times finer "
-                              f"than the design grid, the plant linearised at its own equilibrium at every "
-                              f"fine speed (as the paper's Fig. 29): worst real part "
-                              f"{float(a['schedule_check']['fp_worst_max_real']):.4g} rad/s, smallest damping "
-                              f"{float(a['schedule_check']['fp_worst_min_zeta']):.3g}.")),
-        FigureSpec("sim_transition", ("sim_transition",),
-                   lambda a: figures.time_history_figure(a["sim_transition"], "sim_transition.nc"),
-                   "Transition time histories",
-                   _sim_caption("Nonlinear closed-loop transition with the gain-scheduled LQR: airspeed, "
-                                "pitch, effective wing AoA, altitude, elevon, thrust and controller mode")),
-    ],
-    "ducted": [
-        FigureSpec("bemt", ("bemt",), lambda a: figures.bemt_figure(a["bemt"], "bemt.nc"),
-                   "Thrust against rotor speed",
-                   "BEMT thrust at the characteristic radial station against rotor speed for the lift fan and "
-                   "the thrust duct, one line per axial freestream speed (colour)."),
-        FigureSpec("trim_hover", ("trim_hover",),
-                   lambda a: figures.sweep_panels_figure(a["trim_hover"], "theta", "trim_hover.nc",
-                                                         titles={"N": "thrusts", "degree": "angles"}),
-                   "Hover balance against pitch",
-                   lambda a: (f"Hover equilibrium (three balance equations of the paper) against the pitch "
-                              f"attitude: fan and duct thrusts and duct deflection "
-                              f"({_n_converged(a['trim_hover'], 'theta')}).")),
-        FigureSpec("modes", ("modes",), _pole_draw("modes"), "Hover root locus over pitch",
-                   _poles_caption("Open-loop", "the hover pitch attitude"), table=_mode_table),
-        FigureSpec("lqr", ("lqr",), _pole_draw("lqr"), "Closed-loop poles",
-                   _cl_caption("the hover pitch attitude"), uses=("modes",)),
-        FigureSpec("sim_pitch_pulse", ("sim_pitch_pulse",),
-                   lambda a: figures.time_history_figure(a["sim_pitch_pulse"], "sim_pitch_pulse.nc"),
-                   "Pitch pulse response",
-                   _pulse_caption),
-    ],
-}
-
-
 # ----------------------------------------------------------------- findings
 def _stability_finding(ds, re, im, what):
-    dim = figures.sweep_dim(ds[re])
+    dim = D.sweep_dim(ds[re])
     R = np.asarray(ds[re].transpose(dim, ...).values, dtype=float)
     s = ds[dim].values
     keep = np.isfinite(R).any(axis=1)
@@ -386,7 +200,7 @@ def findings(vehicle: str, a: Mapping[str, xr.Dataset | None], rows: pd.DataFram
     try:
         if vehicle == "vertigo" and a.get("trim") is not None:
             tr = a["trim"]
-            ok = figures._converged_mask(tr, "V")
+            ok = D.converged_mask(tr, "V")
             if ok.any():
                 dm = np.abs(tr["delta_m"].values[ok])
                 i = int(np.nanargmax(dm))
@@ -583,10 +397,111 @@ def _artifact_meta(name, ds, optional):
     return d
 
 
+def _vehicle_figures(vehicle, a, validation, manifests):
+    """The vehicle's figure entries, numbered; drawn here when no manifest is given."""
+    if manifests is not None and vehicle in manifests:
+        figs = [dict(f) for f in manifests[vehicle]]
+    else:
+        from report import figspecs   # matplotlib: only when the figures were not drawn by their rule
+        try:
+            figs = figspecs.draw_vehicle(vehicle, a, validation)
+        except figspecs.FigureError as e:
+            raise ReportError(str(e)) from e
+    for i, f in enumerate(figs, start=1):
+        f["number"] = i
+    return figs
+
+
+#: claim-table columns a reader can filter on: (column, label)
+FILTERS = (("paper_short", "paper"), ("stage", "stage"), ("role", "role"), ("kind", "kind"),
+           ("status_class", "status"))
+#: notes longer than this are folded (details/summary) in the HTML and cut in the PDF
+NOTE_FOLD = 160
+
+
+def _fold(text: str, n: int = NOTE_FOLD) -> str:
+    text = str(text or "")
+    if len(text) <= n:
+        return text
+    cut = text[:n].rsplit(" ", 1)[0]
+    return cut + " …"
+
+
+def all_claims(validation: pd.DataFrame, sections: list[dict]) -> list[dict]:
+    """Every claim row (both papers, table order) with its figure link (id of the report figure)."""
+    fig_of = {}
+    for s in sections:
+        for f in s["figures"]:
+            if f.get("figure_id") and "missing" not in f:
+                fig_of[f["figure_id"]] = (f["id"], f"{s['vehicle']} {f['number']}")
+    out = []
+    for _, r in validation.iterrows():
+        d = _claim_row(r)
+        d["loc_anchor"] = f"loc-{d.get('vehicle', '')}-{slug(d['paper_short'])}-{slug(d['location'])}"
+        d["stage"] = d.get("stage") or V.NO_STAGE
+        d["kind"] = d.get("kind") or ""
+        fid = str(d.get("figure") or "")
+        d["figure_anchor"], d["figure_label"] = fig_of.get(fid, ("", ""))
+        d["note_short"] = _fold(d.get("note", ""))
+        d["search"] = " ".join(str(d.get(k, "")) for k in ("claim_id", "quantity", "condition", "location", "note",
+                                                          "status", "role", "kind", "stage")).lower()
+        out.append(d)
+    return out
+
+
+def claim_filters(validation: pd.DataFrame) -> list[dict]:
+    """The filter menus: ``[{key, label, values}]`` (distinct values, sorted)."""
+    rows = [_claim_row(r) for _, r in validation.iterrows()]
+    out = []
+    for key, lab in FILTERS:
+        vals = sorted({str(r.get(key) or (V.NO_STAGE if key == "stage" else "")) for r in rows} - {""},
+                      key=_stage_key if key == "stage" else str)
+        out.append({"key": key.replace("_short", "").replace("_class", ""), "label": lab, "values": vals})
+    return out
+
+
+#: optional report sections: (name, template). ``report/<name>.py`` provides
+#: ``context(inputs, validation, config) -> dict | None`` (None: nothing to show) and
+#: ``report/templates/_<name>.html.j2`` renders it (the context is ``section.ctx``).  A
+#: section whose module or template is absent is skipped, so each helper adds its own
+#: line here and its own two files.
+SECTIONS: list[tuple[str, str]] = [
+    ("variants", "_variants.html.j2"),
+    ("uq", "_uq.html.j2"),
+    ("history", "_history.html.j2"),
+    ("vehicles", "_vehicles.html.j2"),
+]
+
+
+def optional_sections(inputs: Mapping[str, Mapping], validation: pd.DataFrame, config: Mapping,
+                      sections: Iterable[tuple[str, str]] | None = None) -> list[dict]:
+    """Contexts of the optional sections that are present: ``[{name, template, ctx}]``."""
+    out = []
+    for name, template in (SECTIONS if sections is None else sections):
+        if not (TEMPLATES / template).is_file():
+            continue
+        try:
+            module = importlib.import_module(f"report.{name}")
+        except ModuleNotFoundError as e:
+            if e.name in (f"report.{name}", "report"):
+                continue
+            raise
+        ctx = module.context(inputs.get(name, {}), validation, config)
+        if ctx is not None:
+            out.append({"name": name, "template": template, "ctx": ctx})
+    return out
+
+
 def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame, config: Mapping,
             provenance: Mapping, *, optional: Iterable[str] = (), expected: Iterable[str] | None = None,
-            errata: Mapping[str, pd.DataFrame] | None = None, title: str | None = None) -> dict:
-    """Everything the template needs (figures rendered to data URIs).
+            errata: Mapping[str, pd.DataFrame] | None = None, title: str | None = None,
+            figures: Mapping[str, list[dict]] | None = None,
+            sections: Mapping[str, Mapping] | None = None) -> dict:
+    """Everything the template needs.
+
+    ``figures``: per vehicle the manifest entries of :func:`report.figspecs.draw_vehicle`
+    (the ``report_figures`` rule's output); when None they are drawn here (tests).
+    ``sections``: inputs of the optional sections (see :data:`SECTIONS`), ``{name: inputs}``.
 
     Raises :class:`ReportError` when a required artifact (in ``expected`` and not
     in ``optional``) is absent or ``None``, or when the validation table lacks a column.
@@ -601,32 +516,17 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
     if not need <= set(validation.columns):
         raise ReportError(f"validation table lacks column(s) {sorted(need - set(validation.columns))}")
     vehicles = list(config.get("vehicles") or sorted({n.split('/')[0] for n in expected}))
+    extra_inputs = sections
     sections = []
     for v in vehicles:
         a = {n.split("/", 1)[1]: artifacts.get(n) for n in expected if n.startswith(v + "/")}
         rows = validation[validation["vehicle"] == v]
         counts = V.summary(rows, fits=_fit_quality(v, artifacts))
         groups, audit, locations = vehicle_tables(v, rows)
-        figs = []
-        for i, spec in enumerate(FIGURES.get(v, []), start=1):
-            fid = f"fig-{v}-{spec.key}"
-            missing = [n for n in spec.needs if a.get(n) is None]
-            fd = {"id": fid, "number": i, "title": spec.title, "needs": [f"results/{v}/{n}.nc" for n in spec.needs]}
-            if missing:
-                fd["missing"] = [f"results/{v}/{n}.nc" for n in missing]
-            else:
-                av = {n: a.get(n) for n in (*spec.needs, *spec.uses)}
-                try:
-                    fd["src"] = png_data_uri(spec.draw(av))
-                    fd["caption"] = spec.caption(av) if callable(spec.caption) else spec.caption
-                    table = spec.table(av) if spec.table is not None else None
-                    if table:
-                        fd["table"] = table
-                except (KeyError, ValueError) as e:
-                    raise ReportError(f"figure '{spec.title}' of {v}: {e}") from e
-            figs.append(fd)
+        figs = _vehicle_figures(v, a, validation, figures)
         sections.append({
             "vehicle": v, "title": VEHICLE_TITLES.get(v, v), "counts": counts,
+            "paper_short": paper_short(rows["paper"].iloc[0]) if len(rows) else v,
             "findings": findings(v, a, rows),
             "errata": _errata_rows((errata or {}).get(v)),
             "groups": groups, "audit": audit, "locations": locations, "figures": figs,
@@ -635,12 +535,16 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
             "n_claims": int(len(rows)),
             "artifacts": [_artifact_meta(f"{v}/{n}", a[n], optional) for n in sorted(a)],
         })
-    cfg_yaml = yaml.safe_dump(json.loads(json.dumps(config, default=str)), sort_keys=False,
-                              allow_unicode=True, width=100)
+    plain = json.loads(json.dumps(config, default=str))
+    cfg_yaml = yaml.safe_dump(plain, sort_keys=False, allow_unicode=True, width=100)
+    cfg_compact = yaml.safe_dump(plain, sort_keys=False, allow_unicode=True, width=120, default_flow_style=None)
     missing_optional = [n for n in expected if artifacts.get(n) is None]
     return {
         "title": title or "vtolstudy: reproduction of two VTOL flight-dynamics studies",
         "sections": sections,
+        "claims": all_claims(validation, sections),
+        "filters": claim_filters(validation),
+        "extra_sections": optional_sections(extra_inputs or {}, validation, config),
         "n_claims": int(len(validation)),
         "assumptions": config_assumptions(config),
         "identified": [{**r, "value_s": fmt(r["value"], 5), "stderr_s": fmt(r["stderr"], 3)}
@@ -654,6 +558,7 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
             "command": provenance.get("command", ""),
             "config_sha256": config_hash(config),
             "config_yaml": cfg_yaml,
+            "config_compact": cfg_compact,
             "inputs": data_check_rows(provenance.get("data_check")),
             "other_inputs": sorted((provenance.get("input_sha256") or {}).items()),
             "versions": sorted((provenance.get("versions") or {}).items()),
@@ -672,19 +577,18 @@ def link_errata(text, ids) -> markupsafe.Markup:
     return markupsafe.Markup(out)
 
 
-def render_html(ctx: Mapping) -> str:
+def render_html(ctx: Mapping, mode: str = "screen") -> str:
+    """The report as HTML: ``mode`` "screen" (interactive claims table, inline JS) or
+    "print" (condensed tables, compact config appendix; the input of the PDF)."""
+    if mode not in ("screen", "print"):
+        raise ValueError(f"render mode '{mode}' unknown; allowed: screen, print")
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              autoescape=jinja2.select_autoescape(["html", "j2"]),
                              undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
     env.filters["link_errata"] = link_errata
     env.filters["slug"] = slug
-    return env.get_template(TEMPLATE).render(**ctx)
-
-
-def render_pdf(html: str) -> bytes:
-    """PDF bytes of the HTML (WeasyPrint; the print CSS of the template paginates it)."""
-    from weasyprint import HTML
-    return HTML(string=html, base_url=str(TEMPLATES)).write_pdf()
+    env.filters["fold"] = _fold
+    return env.get_template(TEMPLATE).render(**ctx, mode=mode)
 
 
 def _atomic_write(path: Path, data: bytes) -> Path:
@@ -695,11 +599,27 @@ def _atomic_write(path: Path, data: bytes) -> Path:
     return tmp
 
 
+def write_all(files: Mapping[str | os.PathLike, bytes]) -> None:
+    """Write every file, or none: temporary names first, renamed once all are written."""
+    tmps = []
+    try:
+        for path, data in files.items():
+            tmps.append((_atomic_write(Path(path), data), Path(path)))
+    except BaseException:
+        for t, _ in tmps:
+            t.unlink(missing_ok=True)
+        raise
+    for t, final in tmps:
+        os.replace(t, final)
+
+
 def build_report(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame, config: Mapping,
-                 provenance: Mapping, out_html, out_pdf=None, *, optional: Iterable[str] = (),
+                 provenance: Mapping, out_html, out_pdf=None, *, out_print=None, optional: Iterable[str] = (),
                  expected: Iterable[str] | None = None, errata: Mapping[str, pd.DataFrame] | None = None,
-                 title: str | None = None) -> dict:
-    """Render report HTML (and PDF when ``out_pdf``); nothing is written unless all succeed.
+                 title: str | None = None, figures: Mapping[str, list[dict]] | None = None,
+                 sections: Mapping[str, Mapping] | None = None) -> dict:
+    """Render the report HTML (and its print version ``out_print``, and the PDF when
+    ``out_pdf``); nothing is written unless all succeed.
 
     artifacts : ``{"vertigo/trim": Dataset | None, ...}``; None = not produced.
     validation : results/validation.csv as a DataFrame (``VALIDATION_COLUMNS``).
@@ -709,22 +629,19 @@ def build_report(artifacts: Mapping[str, xr.Dataset | None], validation: pd.Data
         (:func:`load_benchmarks`)}; every key optional.
     optional, expected : artifact names that may be missing / that the report reads
         (default: the keys of ``artifacts``).
+    figures : per vehicle the figure manifest (drawn here when None).
 
     Returns the template context (for tests).  Raises :class:`ReportError`.
     """
     ctx = context(artifacts, validation, config, provenance, optional=optional, expected=expected,
-                  errata=errata, title=title)
-    html = render_html(ctx)
-    pdf = render_pdf(html) if out_pdf is not None else None
-    tmps = []
-    try:
-        tmps.append((_atomic_write(Path(out_html), html.encode("utf-8")), Path(out_html)))
-        if pdf is not None:
-            tmps.append((_atomic_write(Path(out_pdf), pdf), Path(out_pdf)))
-    except BaseException:
-        for t, _ in tmps:
-            t.unlink(missing_ok=True)
-        raise
-    for t, final in tmps:
-        os.replace(t, final)
+                  errata=errata, title=title, figures=figures, sections=sections)
+    files = {out_html: render_html(ctx, "screen").encode("utf-8")}
+    if out_print is not None or out_pdf is not None:
+        printed = render_html(ctx, "print")
+        if out_print is not None:
+            files[out_print] = printed.encode("utf-8")
+        if out_pdf is not None:
+            from report import pdf   # WeasyPrint: only when a PDF is asked for
+            files[out_pdf] = pdf.render_pdf(printed)
+    write_all(files)
     return ctx

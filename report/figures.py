@@ -12,59 +12,25 @@ import numpy as np
 import xarray as xr
 from matplotlib.colors import Normalize
 
-from report import style
+from report import markers as M
+from report import overlay, style
 
 
-# ----------------------------------------------------------------- helpers
-def _need(ds: xr.Dataset, name: str, artifact: str, *names: str) -> None:
-    missing = [n for n in (name, *names) if n not in ds.variables]
-    if missing:
-        raise ValueError(f"{artifact}: variable(s) {missing} required for the figure are absent "
-                         f"(has {sorted(ds.data_vars)})")
+from report.data import (coefficient_table, converged_mask, label, mode_table, need, numeric,  # noqa: F401
+                         short, sweep_dim)
 
-
-def label(da: xr.DataArray, name: str | None = None) -> str:
-    """Axis label 'long name [units]' (units '1' shown as '-')."""
-    long = da.attrs.get("long_name") or name or da.name or ""
-    units = da.attrs.get("units", "")
-    units = "-" if units in ("1", "") else units
-    return f"{long} [{units}]"
-
-
-def short(da: xr.DataArray, name: str) -> str:
-    units = da.attrs.get("units", "")
-    units = "-" if units in ("1", "") else units
-    return f"{name} [{units}]"
-
-
-def sweep_dim(da: xr.DataArray) -> str:
-    """The sweep dimension of a (sweep, mode) array: the one that is not ``mode``."""
-    dims = [d for d in da.dims if d != "mode"]
-    if len(dims) != 1:
-        raise ValueError(f"cannot tell the sweep dimension of '{da.name}' from dims {da.dims}")
-    return dims[0]
-
-
-def _numeric(da: xr.DataArray) -> bool:
-    return np.issubdtype(da.dtype, np.number) or da.dtype == bool
-
-
-def _converged_mask(ds: xr.Dataset, dim: str) -> np.ndarray:
-    if "converged" in ds and ds["converged"].dims == (dim,):
-        return np.asarray(ds["converged"].values).astype(bool)
-    return np.ones(ds.sizes[dim], dtype=bool)
-
+_need, _numeric, _converged_mask = need, numeric, converged_mask
 
 # ----------------------------------------------------------------- aerodynamics
 @style.styled
-def aero_figure(aero: xr.Dataset):
+def aero_figure(aero: xr.Dataset, markers=None):
     """CL, CD, L/D and Cm(CG) against alpha: model curves of every coefficient set
     (solid: Polhamus eq. 1 / eq. 2 / eq. 3; dashed: the linear lift law of Fig. 19
     when present) and the digitized points of the external data (markers).
     aero.nc contract: CL, CD, LD, Cm_cg (set, alpha); ext_alpha_CL, ext_CL,
     ext_alpha_CD, ext_CD (or one shared ext_alpha)."""
     _need(aero, "CL", "aero.nc", "CD", "alpha")
-    fig, axes = style.figure(2, 2, height=5.6)
+    fig, axes = style.figure(1, 4, height=3.3)
     sets = [str(s) for s in aero["set"].values] if "set" in aero.dims else [None]
     alpha = aero["alpha"].values
     panels = [("CL", "lift coefficient $C_L$"), ("CD", "drag coefficient $C_D$"),
@@ -99,6 +65,11 @@ def aero_figure(aero: xr.Dataset):
         ax.set_ylabel(name.replace("_cg", "(CG)"))
         ax.axhline(0.0, color="0.5", linewidth=0.6)
     axes.ravel()[0].legend(loc="best")
+    where = {name: (ax, aero[name].attrs.get("units", "1") if name in aero else "1")
+             for ax, (name, _) in zip(axes.ravel(), panels)}
+    where["Cm"] = where["Cm_cg"]
+    drawn = _overlay_panels(fig, where.get, markers, aero["alpha"].attrs.get("units", "degree"), None, {})
+    _legend(axes.ravel()[0], drawn)
     return fig
 
 
@@ -125,56 +96,122 @@ def _ext_points(aero: xr.Dataset, name: str):
     return pts(name) if f"ext_{name}" in aero else None
 
 
-def coefficient_table(aero: xr.Dataset) -> list[dict]:
-    """aero.nc coefficient table: rows {coefficient, <set>: 'value ± stderr'} (one per coefficient)."""
-    if "value" not in aero or "coefficient" not in aero.dims:
-        return []
-    sets = [str(s) for s in aero["set"].values] if "set" in aero.dims else [""]
-    rows = []
-    for c in aero["coefficient"].values:
-        row = {"coefficient": str(c)}
-        for s in sets:
-            sel = {"coefficient": c, **({"set": s} if s else {})}
-            v = float(aero["value"].sel(sel))
-            e = float(aero["stderr"].sel(sel)) if "stderr" in aero else math.nan
-            row[s] = f"{v:.4g} ± {e:.2g}" if math.isfinite(e) else f"{v:.4g}"
-        rows.append(row)
-    return rows
+# ----------------------------------------------------------------- sweeps with the paper's values
+#: panels of the trimmed sweep (paper Figs 12, 20-24): (panel name, variables, title)
+TRIM_PANELS = (
+    ("alpha", ("alpha",), r"aircraft AoA $\alpha$ (= pitch)"),
+    ("alpha_w", ("alpha_w",), r"effective wing AoA $\alpha_w$ (Fig. 21)"),
+    ("delta_m", ("delta_m",), r"elevon $\delta_m$ (Fig. 22)"),
+    ("V_R", ("V_R",), "slipstream velocity $V_R$ (Fig. 23)"),
+    ("power", ("power",), "electrical power (Fig. 12)"),
+    ("forces", ("thrust", "N_p"), "propeller forces (Fig. 24)"),
+    ("N_p_share", ("N_p_share",), "propellers' share of the vertical force"),
+)
+#: panels of the tunnel-condition sweep (flaps at 0, moment left unbalanced; paper sec. 3)
+TUNNEL_PANELS = (
+    ("alpha", ("alpha",), r"aircraft AoA $\alpha$ (Fig. 11)"),
+    ("power", ("power",), "electrical power (Fig. 12)"),
+    ("forces", ("thrust", "N_p"), "propeller forces"),
+    ("N_p_share", ("N_p_share",), "propellers' share of the vertical force (Fig. 13)"),
+    ("M_cg", ("M_cg",), "pitching moment at the CG, flaps at 0"),
+    ("V_R", ("V_R",), "slipstream velocity $V_R$"),
+)
+#: marker panel -> variable of the artifact (when the names differ)
+PANEL_ALIASES = {"z": "altitude", "Cm": "Cm_cg", "theta_duct": "theta_duct"}
 
 
-# ----------------------------------------------------------------- trim
+def _panel_of(name: str, panels) -> str | None:
+    for p, variables, _ in panels:
+        if name == p or name in variables or PANEL_ALIASES.get(name) in variables:
+            return p
+    return None
+
+
+def _overlay_panels(fig, ax_of, markers, x_unit, y_units, curves):
+    """Draw each panel's markers; record the rest as listed (panel absent)."""
+    drawn = []
+    for panel, ms in M.by_panel(markers or []).items():
+        key = ax_of(panel)
+        if key is None:
+            for m in ms:
+                if m.shape != "listed":
+                    m.shape, m.reason = "listed", f"panel '{panel}' is not in the artifact"
+            overlay.listed(fig, ms)
+            continue
+        ax, yu = key
+        drawn += overlay.draw(ax, ms, x_unit, yu, curve=curves.get(panel) or curves.get(id(ax)))
+        overlay.listed(fig, ms)
+    return drawn
+
+
 @style.styled
-def trim_figure(trim: xr.Dataset):
-    """Equilibrium transition against the aircraft angle of attack (paper Figs 12, 20-24):
-    speed, effective wing AoA, elevon, slipstream velocity, power and propeller forces.
-    Unconverged points are marked with crosses.  trim.nc contract (dim V)."""
-    _need(trim, "alpha", "trim.nc", "alpha_w", "delta_m", "V_R", "power")
-    ok = _converged_mask(trim, "V")
-    a = trim["alpha"].values
-    V = trim["V"].values
-    fig, axes = style.figure(2, 3, height=5.0)
-    ax = axes.ravel()
-    series = [
-        (ax[0], [("V", V, "V")], "equilibrium speed (Fig. 20)", "V [m s-1]"),
-        (ax[1], [("alpha_w", trim["alpha_w"].values, r"$\alpha_w$")], r"effective wing AoA $\alpha_w$ (Fig. 21)", r"$\alpha_w$ [deg]"),
-        (ax[2], [("delta_m", trim["delta_m"].values, r"$\delta_m$")], r"elevon $\delta_m$ (Fig. 22)", r"$\delta_m$ [deg]"),
-        (ax[3], [("V_R", trim["V_R"].values, "$V_R$"), ("V", V, "V")], "slipstream velocity (Fig. 23)", "[m s-1]"),
-        (ax[4], [("power", trim["power"].values, "P")], "electrical power (Fig. 12)", "P [W]"),
-    ]
-    forces = [(n, trim[n].values, n) for n in ("thrust", "N_p") if n in trim]
-    series.append((ax[5], forces, "propeller forces", "[N]"))
-    for axis, lines, title, ylabel in series:
-        for i, (_, y, lab) in enumerate(lines):
-            axis.plot(a[ok], y[ok], color=style.COLORS[i], label=lab, marker=".", markersize=2.5)
+def curves_figure(ds: xr.Dataset, dim: str, panels, artifact: str, markers=None, ncols: int = 4,
+                  height_per_row: float = 2.45):
+    """One panel per entry of ``panels`` ((name, variables, title); absent variables skipped)
+    over ``dim``, unconverged points as crosses, the paper's values (``markers``) on top.
+    Markers whose panel names a numeric variable over ``dim`` not listed get a panel of their own."""
+    if dim not in ds.dims:
+        raise ValueError(f"{artifact}: dimension '{dim}' absent (dims {dict(ds.sizes)})")
+    present = [(p, tuple(v for v in vs if v in ds and ds[v].dims == (dim,)), t) for p, vs, t in panels]
+    present = [x for x in present if x[1]]
+    for panel in sorted({m.panel for m in (markers or [])}):
+        var = PANEL_ALIASES.get(panel, panel)
+        if _panel_of(panel, present) is None and var in ds and ds[var].dims == (dim,) and numeric(ds[var]):
+            present.append((panel, (var,), ds[var].attrs.get("long_name", var)))
+    if not present:
+        raise ValueError(f"{artifact}: none of {[v for _, vs, _ in panels for v in vs]} over '{dim}' to plot")
+    ncols = min(ncols, len(present))
+    nrows = math.ceil(len(present) / ncols)
+    fig, axes = style.figure(nrows, ncols, height=height_per_row * nrows + 0.4)
+    axes = np.atleast_1d(axes).ravel()
+    ok = converged_mask(ds, dim)
+    x = np.asarray(ds[dim].values, dtype=float)
+    x_unit = ds[dim].attrs.get("units", "")
+    where, curves = {}, {}
+    for ax, (p, variables, title) in zip(axes, present):
+        for i, v in enumerate(variables):
+            y = np.asarray(ds[v].values, dtype=float)
+            ax.plot(x[ok], y[ok], color=style.COLORS[i], label=v, marker=".", markersize=2.5)
             if (~ok).any():
-                axis.plot(a[~ok], y[~ok], "x", color=style.COLORS[1], markersize=4,
-                          label="not converged" if i == 0 else None)
-        axis.set_title(title)
-        axis.set_xlabel(r"aircraft AoA $\alpha$ [deg]")
-        axis.set_ylabel(ylabel)
-        if len(lines) > 1:
-            axis.legend(loc="best")
+                ax.plot(x[~ok], y[~ok], "x", color=style.COLORS[1], markersize=4,
+                        label="not converged" if i == 0 else None)
+            curves.setdefault(p, (x[ok], y[ok]))
+        if p == "V_R" and dim in ("V",):
+            ax.plot(x, x, color="0.55", linestyle=":", linewidth=0.9, label="V")
+        units = ds[variables[0]].attrs.get("units", "")
+        where[p] = (ax, units)
+        ax.set_title(title)
+        ax.set_xlabel(label(ds[dim], dim))
+        ax.set_ylabel(f"[{'-' if units in ('1', '') else units}]")
+        if len(variables) > 1 or p == "V_R":
+            ax.legend(loc="best")
+    for ax in axes[len(present):]:
+        ax.set_visible(False)
+    drawn = _overlay_panels(fig, lambda name: where.get(_panel_of(name, present)), markers, x_unit, None, curves)
+    _legend(axes[0], drawn)
     return fig
+
+
+def _legend(ax, drawn, shapes=None, labels=None):
+    """The paper-marker legend, outside the axes at the figure's bottom."""
+    hs = overlay.legend_handles(drawn, shapes, labels)
+    if hs:
+        ax.figure.legend(handles=hs, loc="outside lower center", ncols=len(hs), frameon=False)
+
+
+def trim_figure(trim: xr.Dataset, markers=None):
+    """Equilibrium transition against the airspeed (paper Figs 12, 20-24): pitch, effective
+    wing AoA, elevon, slipstream velocity, power and propeller forces; unconverged points
+    as crosses; the paper's values as markers.  trim.nc contract (dim V)."""
+    need(trim, "alpha", "trim.nc", "alpha_w", "delta_m", "V_R", "power")
+    return curves_figure(trim, "V", TRIM_PANELS, "trim.nc", markers=markers, ncols=3)
+
+
+def tunnel_figure(tunnel: xr.Dataset, markers=None):
+    """Tunnel-condition sweep (flaps held at 0, forces balanced, moment left unbalanced) against
+    the airspeed, with the paper's section-3 values.  tunnel.nc (dim V)."""
+    dim = "V" if "V" in tunnel.dims else sorted(tunnel.dims)[0]
+    return curves_figure(tunnel, dim, TUNNEL_PANELS, "tunnel.nc", markers=markers, ncols=3)
 
 
 # ----------------------------------------------------------------- poles
@@ -190,25 +227,37 @@ def _pole_arrays(ds: xr.Dataset, re: str, im: str):
 
 @style.styled
 def pole_map_figure(ds: xr.Dataset, artifact: str = "modes.nc", re: str = "eig_real", im: str = "eig_imag",
-                    background: xr.Dataset | None = None, title: str = "poles"):
+                    background: xr.Dataset | None = None, title: str = "poles", markers=None):
     """Pole map over the sweep (colour = sweep value, like the paper's Fig. 25):
     full view and a zoom on the slow poles near the imaginary axis.  ``background``
-    (an open-loop modes dataset) is drawn in light grey when given."""
-    _need(ds, re, artifact, im)
+    (an open-loop modes dataset) is drawn in light grey when given.  ``markers``: the
+    paper's roots (pole panels such as ``eig_13``: published at V = 13; ``eig_hover``:
+    at the sweep value nearest 0), drawn with error bars (the tolerances) on both views,
+    with the model's poles at that sweep point as filled black symbols."""
+    need(ds, re, artifact, im)
     dim, s, R, I, S = _pole_arrays(ds, re, im)
     units = ds[dim].attrs.get("units", "")
     if not units and background is not None and dim in background.coords:
         units = background[dim].attrs.get("units", "")
-    fig, axes = style.figure(1, 2, height=3.4)
+    fig, axes = style.figure(1, 2, height=4.2)
     norm = Normalize(vmin=float(np.nanmin(s)), vmax=float(np.nanmax(s)))
     finite = np.isfinite(R) & np.isfinite(I)
     mag = np.hypot(R, I)[finite]
     zoom = float(np.nanpercentile(mag, 50)) * 1.5 if mag.size else 1.0
     zoom = zoom if zoom > 0 else 1.0
+    roots = [m for m in (markers or []) if m.shape == "pole"]
+    if roots:
+        far = max(max(abs(m.published) + m.tolerance, abs(m.imag) + m.imag_tolerance) for m in roots)
+        zoom = max(zoom, min(1.15 * far, 3 * zoom))
     bg = None
     if background is not None and "eig_real" in background:
         _, _, bR, bI, _ = _pole_arrays(background, "eig_real", "eig_imag")
         bg = (bR.ravel(), bI.ravel())
+    panels = sorted({m.panel for m in roots})
+    shapes = {p: overlay.POLE_SHAPES[i % len(overlay.POLE_SHAPES)] for i, p in enumerate(panels)}
+    targets = {p: M.sweep_target(p, s) for p in panels}
+    labels = {p: f"paper, {dim} = {s[k]:g} {units}".strip() if k is not None else f"paper ({p})"
+              for p, k in targets.items()}
     sc = None
     for k, ax in enumerate(axes):
         if bg is not None:
@@ -217,6 +266,11 @@ def pole_map_figure(ds: xr.Dataset, artifact: str = "modes.nc", re: str = "eig_r
         for idx, col, lab in ((0, style.COLORS[0], f"{dim} = {s[0]:g} {units}"),
                               (-1, style.COLORS[1], f"{dim} = {s[-1]:g} {units}")):
             ax.scatter(R[idx], I[idx], s=36, facecolors="none", edgecolors=col, linewidths=1.0, label=lab, zorder=3)
+        for p in panels:
+            i = targets[p]
+            if i is not None and i not in (0, len(s) - 1):
+                ax.scatter(R[i], I[i], s=22, color="k", marker=shapes[p], zorder=4,
+                           label=f"model, {dim} = {s[i]:g} {units}" if k == 0 else None)
         ax.axvline(0.0, color="0.3", linewidth=0.7)
         ax.axhline(0.0, color="0.3", linewidth=0.7)
         ax.set_xlabel("real part [rad s-1]")
@@ -227,34 +281,16 @@ def pole_map_figure(ds: xr.Dataset, artifact: str = "modes.nc", re: str = "eig_r
             ax.set_title(f"{title}: zoom |λ| ≤ {zoom:.3g} rad s-1")
         else:
             ax.set_title(f"{title}: all")
-            ax.legend(loc="best")
+    drawn = overlay.draw_poles(axes, roots, shapes)
+    rest = [m for m in (markers or []) if m.shape != "pole"]
+    for m in rest:
+        m.reason = m.reason or f"not a root in rad s-1 (unit '{m.unit}'): judged from the poles, listed"
+        m.shape = "listed"
+    overlay.listed(fig, rest)
+    axes[0].legend(loc="best")
+    _legend(axes[0], drawn, shapes, labels)
     fig.colorbar(sc, ax=list(axes), label=f"{dim} [{units or '-'}]", shrink=0.9)
     return fig
-
-
-def mode_table(modes: xr.Dataset, artifact: str = "modes.nc") -> list[dict]:
-    """Damping and frequency of every mode at both ends of the sweep.
-
-    Returns rows ``{sweep, mode, label, dominant_state, eig_real, eig_imag, wn,
-    zeta, period, t_double_half}`` (SI units as in modes.nc), first end first.
-    """
-    _need(modes, "eig_real", artifact, "eig_imag")
-    dim = sweep_dim(modes["eig_real"])
-    n = modes.sizes[dim]
-    ends = [0] if n == 1 else [0, n - 1]
-    rows = []
-    for i in ends:
-        pt = modes.isel({dim: i})
-        for m in range(pt.sizes.get("mode", 1)):
-            p = pt.isel(mode=m) if "mode" in pt.dims else pt
-            row = {"sweep": f"{dim} = {float(p[dim]):g} {modes[dim].attrs.get('units', '')}".strip(),
-                   "mode": str(p["mode"].values) if "mode" in p.coords else str(m)}
-            for k in ("label", "dominant_state"):
-                row[k] = str(p[k].values) if k in p else ""
-            for k in ("eig_real", "eig_imag", "wn", "zeta", "period", "t_double_half"):
-                row[k] = float(p[k].values) if k in p else math.nan
-            rows.append(row)
-    return rows
 
 
 # ----------------------------------------------------------------- time histories and sweeps
@@ -266,7 +302,8 @@ TH_ORDER = ("airspeed", "theta", "alpha_w", "alpha", "altitude", "delta_m", "thr
 
 
 @style.styled
-def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "time", max_lines: int = 8):
+def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "time", max_lines: int = 8,
+                        markers=None, ncols: int = 4):
     """Time histories: one panel per numeric variable over ``time``; a variable with
     further dimensions (e.g. case, loop) gets one line per combination of their
     labels.  ``V_ref`` is drawn with the airspeed; the ``switch_time`` attribute
@@ -278,9 +315,9 @@ def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "t
         raise ValueError(f"{artifact}: no variable over '{dim}' to plot (has {sorted(sim.data_vars)})")
     panels = [n for n in names if not (n in OVERLAY and OVERLAY[n] in names)]
     panels = sorted(panels, key=lambda n: (TH_ORDER.index(n) if n in TH_ORDER else len(TH_ORDER), n))
-    ncols = 2 if len(panels) > 1 else 1
+    ncols = max(1, min(ncols, len(panels)))
     nrows = math.ceil(len(panels) / ncols)
-    fig, axes = style.figure(nrows, ncols, height=1.75 * nrows + 0.5)
+    fig, axes = style.figure(nrows, ncols, height=2.0 * nrows + 0.4)
     axes = np.atleast_1d(axes).ravel()
     t = sim[dim].values
     switch = sim.attrs.get("switch_time")
@@ -314,12 +351,23 @@ def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "t
             ax.legend(loc="best", fontsize=6.5)
     for ax in axes[len(panels):]:
         ax.set_visible(False)
+    where = {n: (ax, sim[n].attrs.get("units", "")) for ax, n in zip(axes, panels)}
+    curves = {n: (t, np.asarray(sim[n].values, dtype=float)) for n in panels if sim[n].ndim == 1}
+    for p in {m.panel for m in (markers or [])}:
+        alias = PANEL_ALIASES.get(p, p)
+        if alias in where:
+            where.setdefault(p, where[alias])
+            if alias in curves:
+                curves.setdefault(p, curves[alias])
+    drawn = _overlay_panels(fig, where.get, markers, sim[dim].attrs.get("units", "s"), None, curves)
+    if drawn:
+        _legend(axes[0], drawn)
     return fig
 
 
 @style.styled
 def sweep_panels_figure(ds: xr.Dataset, dim: str, artifact: str, variables: list[str] | None = None,
-                        titles: dict | None = None):
+                        titles: dict | None = None, markers=None):
     """One panel per unit: every numeric 1-D variable over ``dim`` with that unit
     (e.g. hover thrusts in N and the duct angle in degree against the pitch)."""
     if dim not in ds.dims:
@@ -348,6 +396,10 @@ def sweep_panels_figure(ds: xr.Dataset, dim: str, artifact: str, variables: list
         ax.set_ylabel(f"[{'-' if u in ('1', '') else u}]")
         ax.set_title((titles or {}).get(u, ", ".join(groups[u])))
         ax.legend(loc="best")
+    where = {n: (ax, u) for ax, u in zip(axes, units) for n in groups[u]}
+    curves = {n: (x[ok], np.asarray(ds[n].values, dtype=float)[ok]) for n in names}
+    drawn = _overlay_panels(fig, where.get, markers, ds[dim].attrs.get("units", ""), None, curves)
+    _legend(axes[0], drawn)
     return fig
 
 

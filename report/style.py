@@ -22,8 +22,8 @@ COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#00
 SWEEP_CMAP = "viridis"
 DATA_MARKER = dict(marker="o", linestyle="none", markersize=3.5, markerfacecolor="none", markeredgewidth=0.8)
 FIT_LINE = dict(linestyle="-", linewidth=1.4)
-DPI = 130
-WIDTH = 7.2  # inches, one column of the HTML report / A4 landscape PDF
+DPI = 120
+WIDTH = 10.5  # inches: the printable width of an A4 landscape page (the HTML scales it)
 
 RC = {
     "font.family": "sans-serif",

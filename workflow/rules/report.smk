@@ -1,4 +1,8 @@
-# validate (results/validation.csv) and report (report/report.html, report/report.pdf).
+# validate (results/validation.csv) and the report, in three steps so that the HTML is ready first:
+#   report_figures (one job per vehicle, in parallel): results/report/figures_<vehicle>.json
+#       (figures drawn once, with the paper's values; the only step that imports matplotlib);
+#   report_html: report/report.html and its print version results/report/print.html;
+#   report_pdf: report/report.pdf from the print version (the only step that imports WeasyPrint).
 
 #: artifacts each vehicle contributes to the validation and the report
 REPORT_ARTIFACTS = {
@@ -6,6 +10,22 @@ REPORT_ARTIFACTS = {
                 "schedule_check", "sim_transition"],
     "ducted": ["bemt", "trim_hover", "linear", "modes", "lqr", "audit", "sim_pitch_pulse"],
 }
+
+
+#: artifacts a vehicle contributes when another rule file defines the rule that makes them
+#: (artifact name -> rule name), e.g. the tunnel-condition sweep
+LATER_ARTIFACTS = {"vertigo": {"tunnel": "tunnel"}}
+#: inputs of the report's optional sections (report/build.py SECTIONS): a rule file of another
+#: part of the study adds ``REPORT_SECTION_INPUTS["<name>"] = {"key": "path", ...}``
+REPORT_SECTION_INPUTS = globals().get("REPORT_SECTION_INPUTS", {})
+
+
+def vehicle_artifacts(v):
+    """Artifact names of vehicle ``v`` (the fixed list and those whose rule exists)."""
+    names = list(REPORT_ARTIFACTS[v])
+    defined = {r.name for r in workflow.rules}
+    names += [a for a, r in LATER_ARTIFACTS.get(v, {}).items() if r in defined and a not in names]
+    return names
 
 
 def report_vehicles():
@@ -18,7 +38,7 @@ def report_vehicles():
 
 def report_artifacts():
     """results/<vehicle>/<name>.nc of every enabled vehicle (all built before validate/report)."""
-    return [f"results/{v}/{a}.nc" for v in report_vehicles() for a in REPORT_ARTIFACTS[v]]
+    return [f"results/{v}/{a}.nc" for v in report_vehicles() for a in vehicle_artifacts(v)]
 
 
 def claims_files():
@@ -53,28 +73,73 @@ rule validate:
         "../scripts/validate.py"
 
 
-rule report:
+def section_inputs():
+    """Every file of the optional report sections (flat list, for the rule's input)."""
+    return sorted({f for d in REPORT_SECTION_INPUTS.values() for f in d.values()})
+
+
+REPORT_CODE = ["report/build.py", "report/data.py", "report/text.py", "report/markers.py"]
+FIGURE_CODE = REPORT_CODE + ["report/figspecs.py", "report/figures.py", "report/overlay.py", "report/style.py"]
+
+
+rule report_figures:
+    input:
+        validation="results/validation.csv",
+        artifacts=lambda w: [f"results/{w.vehicle}/{a}.nc" for a in vehicle_artifacts(w.vehicle)],
+        code=FIGURE_CODE,
+    output:
+        "results/report/figures_{vehicle}.json",
+    wildcard_constraints:
+        vehicle="[a-z_]+",
+    params:
+        optional=lambda w: report_optional(),
+    log:
+        "logs/report_figures_{vehicle}.log",
+    benchmark:
+        "benchmarks/out/report_figures_{vehicle}.tsv"
+    script:
+        "../scripts/report_figures.py"
+
+
+rule report_html:
     input:
         validation="results/validation.csv",
         data_check="results/data_check.json",
         claims=claims_files(),
         errata=errata_files(),
         artifacts=report_artifacts(),
-        template="report/templates/report.html.j2",
-        code=["report/build.py", "report/figures.py", "report/style.py"],
+        figures=lambda w: [f"results/report/figures_{v}.json" for v in report_vehicles()],
+        sections=lambda w: section_inputs(),
+        template=["report/templates/report.html.j2", "report/templates/_claims_table.html.j2"],
+        code=REPORT_CODE,
     output:
         html="report/report.html",
-        pdf="report/report.pdf",
+        print_html="results/report/print.html",
     params:
         config=lambda w: config,
         vehicles=lambda w: report_vehicles(),
         optional=lambda w: report_optional(),
+        sections=lambda w: REPORT_SECTION_INPUTS,
         title=lambda w: config.get("report", {}).get("title", "vtolstudy report"),
         benchmarks="benchmarks/out",
-        own_benchmark="benchmarks/out/report.tsv",
+        own_benchmarks=["benchmarks/out/report_html.tsv", "benchmarks/out/report_pdf.tsv"],
     log:
-        "logs/report.log",
+        "logs/report_html.log",
     benchmark:
-        "benchmarks/out/report.tsv"
+        "benchmarks/out/report_html.tsv"
     script:
         "../scripts/report.py"
+
+
+rule report_pdf:
+    input:
+        print_html="results/report/print.html",
+        code="report/pdf.py",
+    output:
+        pdf="report/report.pdf",
+    log:
+        "logs/report_pdf.log",
+    benchmark:
+        "benchmarks/out/report_pdf.tsv"
+    script:
+        "../scripts/report_pdf.py"

@@ -1,12 +1,14 @@
-"""report: render report/report.html and report/report.pdf (report.build.build_report).
+"""report_html: render report/report.html and its print version results/report/print.html
+(report.build.build_report) from the artifacts, the validation table and the figure manifests
+drawn by report_figures (no matplotlib, no WeasyPrint here: report_pdf lays out the PDF).
 
-Inputs (named): validation, data_check, claims, errata (per vehicle), artifacts.
-Params: config (full), vehicles, artifacts (names), optional (names), title,
-benchmarks (directory of the Snakemake benchmark files).
+Inputs (named): validation, data_check, claims, errata (per vehicle), artifacts, figures
+(results/report/figures_<vehicle>.json), sections (files of the optional sections).
+Params: config (full), vehicles, optional (names), sections ({name: {key: path}}), title,
+benchmarks (directory of the Snakemake benchmark files), own_benchmarks (skipped).
 """
 import importlib.metadata
 import json
-import logging
 import sys
 import time
 from pathlib import Path
@@ -19,13 +21,11 @@ import pandas as pd  # noqa: E402
 
 from report import build  # noqa: E402
 
-EXTRA_PACKAGES = ("matplotlib", "jinja2", "weasyprint", "PyYAML")
+EXTRA_PACKAGES = ("matplotlib", "jinja2", "weasyprint", "PyYAML")  # versions only: not imported here
 
 
 def main(snakemake):
     log = _common.setup_log(snakemake)
-    logging.getLogger("weasyprint").setLevel(logging.WARNING)   # no per-page progress lines
-    logging.getLogger("fontTools").setLevel(logging.WARNING)
     p = snakemake.params
     vehicles = list(p.vehicles)
     optional = set(p.optional)
@@ -41,11 +41,7 @@ def main(snakemake):
     for n in sorted(k for k, v in artifacts.items() if v is None):
         log.warning("optional artifact %s is missing; the report says so", n)
 
-    validation = pd.read_csv(snakemake.input.validation, dtype={"claim_id": str}, keep_default_na=False,
-                             na_values=[""])
-    for c in ("quantity", "condition", "unit", "note", "location", "paper", "stage", "vehicle"):
-        if c in validation:
-            validation[c] = validation[c].fillna("")
+    validation = build.read_validation(snakemake.input.validation)
     errata = {}
     for v, f in zip(vehicles, snakemake.input.errata):
         errata[v] = pd.read_csv(f, dtype=str, keep_default_na=False)
@@ -59,25 +55,27 @@ def main(snakemake):
     hashed = [snakemake.input.validation, *snakemake.input.claims, *snakemake.input.errata,
               snakemake.input.data_check]
     bench_dir = Path(p.benchmarks)
+    own = {Path(b).resolve() for b in p.own_benchmarks}
     provenance = {
         "git_commit": _common.git_commit(),
         "built_utc": time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime()),
-        "command": "snakemake --cores 2 (rule 'report', workflow/scripts/report.py)",
+        "command": "snakemake --cores 2 (rules report_figures, report_html, report_pdf; workflow/scripts/report*.py)",
         "data_check": data_check,
         "input_sha256": {str(f): _common.sha256_file(f) for f in hashed},
         "versions": versions,
-        # every stage's benchmark file except this rule's own, which Snakemake writes after the job
+        # every stage's benchmark file except the report's own (written after these jobs)
         "benchmarks": build.load_benchmarks(sorted(b for b in bench_dir.glob("*.tsv")
-                                                   if b.resolve() != Path(p.own_benchmark).resolve())
-                                            if bench_dir.is_dir() else []),
+                                                   if b.resolve() not in own) if bench_dir.is_dir() else []),
     }
     try:
+        figures = build.read_figures(snakemake.input.figures)
         build.build_report(artifacts, validation, dict(p.config), provenance, snakemake.output.html,
-                           snakemake.output.pdf, optional=optional, expected=sorted(paths), errata=errata,
-                           title=p.title)
+                           out_print=snakemake.output.print_html, optional=optional, expected=sorted(paths),
+                           errata=errata, title=p.title, figures=figures,
+                           sections={k: dict(v) for k, v in dict(p.sections).items()})
     except build.ReportError as e:
         _common.fail(str(e))
-    log.info("wrote %s and %s", snakemake.output.html, snakemake.output.pdf)
+    log.info("wrote %s and %s", snakemake.output.html, snakemake.output.print_html)
 
 
 main(snakemake)  # noqa: F821

@@ -1,0 +1,163 @@
+"""Draw the paper's values (report.markers.Marker) on matplotlib axes.
+
+Each drawn marker gets ``gid = "claim:<claim_id>"`` on its artists, a small number
+next to it (the list under the figure maps numbers to claim ids) and is appended to
+``fig.claim_markers`` (a list of :class:`report.markers.Marker`).  After the figure is
+rendered, :func:`positions` converts each marker's anchor to fractions of the image
+(for the HTML tooltips).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from matplotlib.lines import Line2D
+
+from report import markers as M
+
+POLE_SHAPES = ("D", "s", "^", "v", "o", "P", "X")
+_MARKER_KW = dict(markersize=5.5, capsize=2.5, elinewidth=1.1, markeredgewidth=1.0, zorder=6)
+
+
+def _start(fig):
+    if not hasattr(fig, "claim_markers"):
+        fig.claim_markers = []
+        fig._marker_anchors = {}
+    return fig.claim_markers
+
+
+def _number(fig, m: M.Marker) -> int:
+    drawn = _start(fig)
+    if m not in drawn:
+        drawn.append(m)
+        m.number = len(drawn)
+    return m.number
+
+
+def _label(ax, m, x, y, color, coords="data"):
+    ax.annotate(str(m.number), (x, y), xycoords=coords, xytext=(4, 3), textcoords="offset points",
+                fontsize=6.5, color=color, fontweight="bold", zorder=7)
+
+
+def draw(ax, markers, x_unit: str, y_unit: str, curve=None) -> list[M.Marker]:
+    """Draw ``markers`` (one panel's) on ``ax``; ``curve`` = (x, y) of the model on this panel
+    (for ``range`` markers).  Returns the markers drawn; the others get shape ``listed``."""
+    fig = ax.figure
+    _start(fig)
+    done = []
+    for m in markers:
+        m.shape = M.shape(m, x_unit, y_unit)
+        color = M.VERDICT_COLORS[m.verdict]
+        gid = f"claim:{m.claim_id}"
+        if m.shape == "point":
+            m.x, m.y, m.yerr = float(m.figure_x), m.published, m.tolerance
+            _number(fig, m)
+            ax.errorbar([m.x], [m.y], yerr=[m.yerr], fmt="D", color=color, markerfacecolor="white",
+                        gid=gid, **_MARKER_KW)
+            _label(ax, m, m.x, m.y, color)
+            fig._marker_anchors[m.claim_id] = (ax, "data", (m.x, m.y))
+        elif m.shape == "hline":
+            m.y, m.yerr = m.published, m.tolerance
+            _number(fig, m)
+            ax.axhline(m.y, color=color, linestyle="--", linewidth=1.0, gid=gid, zorder=5)
+            if m.yerr > 0:
+                ax.axhspan(m.y - m.yerr, m.y + m.yerr, color=color, alpha=0.14, linewidth=0, zorder=0)
+            _label(ax, m, 0.01 + 0.05 * (len(done) % 3), m.y, color, coords=ax.get_yaxis_transform())
+            fig._marker_anchors[m.claim_id] = (ax, "yaxis", (0.03 + 0.05 * (len(done) % 3), m.y))
+        elif m.shape == "vline":
+            m.x, m.xerr = m.published, m.tolerance
+            _number(fig, m)
+            ax.axvline(m.x, color=color, linestyle="--", linewidth=1.0, gid=gid, zorder=5)
+            if m.xerr > 0:
+                ax.axvspan(m.x - m.xerr, m.x + m.xerr, color=color, alpha=0.14, linewidth=0, zorder=0)
+            _label(ax, m, m.x, 0.92 - 0.07 * (len(done) % 4), color, coords=ax.get_xaxis_transform())
+            fig._marker_anchors[m.claim_id] = (ax, "xaxis", (m.x, 0.9 - 0.07 * (len(done) % 4)))
+        elif m.shape == "range":
+            if curve is None:
+                m.shape, m.reason = "listed", "a change of the curve, but the panel has no curve"
+                continue
+            cx, cy = (np.asarray(c, dtype=float) for c in curve)
+            ok = np.isfinite(cx) & np.isfinite(cy)
+            if not ok.any():
+                m.shape, m.reason = "listed", "the panel's curve has no finite point"
+                continue
+            y0, y1, x1 = cy[ok][0], cy[ok][-1], cx[ok][-1]
+            sign = 1.0 if y1 >= y0 else -1.0
+            m.x, m.y, m.yerr = float(x1), float(y0 + sign * m.published), m.tolerance
+            m.extra["from_y"] = float(y0)
+            _number(fig, m)
+            ax.plot([m.x, m.x], [y0, m.y], color=color, linestyle=":", linewidth=1.2, zorder=5)
+            ax.axhline(y0, color=color, linestyle=":", linewidth=0.7, zorder=4)
+            ax.errorbar([m.x], [m.y], yerr=[m.yerr], fmt="D", color=color, markerfacecolor="white", gid=gid,
+                        **_MARKER_KW)
+            _label(ax, m, m.x, m.y, color)
+            fig._marker_anchors[m.claim_id] = (ax, "data", (m.x, m.y))
+        else:
+            m.reason = m.reason or f"unit '{m.unit}' is neither the panel's y unit '{y_unit}' nor its x unit '{x_unit}'"
+            continue
+        done.append(m)
+    return done
+
+
+def draw_poles(axes, markers, shapes: dict[str, str] | None = None) -> list[M.Marker]:
+    """Published roots on pole-map axes (every axis gets every root); conjugates mirrored."""
+    axes = list(np.atleast_1d(axes))
+    fig = axes[0].figure
+    _start(fig)
+    done = []
+    for m in markers:
+        if m.shape != "pole":
+            continue
+        color = M.VERDICT_COLORS[m.verdict]
+        mk = (shapes or {}).get(m.panel, "D")
+        m.x, m.y, m.xerr, m.yerr = m.published, m.imag, m.tolerance, m.imag_tolerance
+        _number(fig, m)
+        ys = [m.y, -m.y] if m.y != 0 else [m.y]
+        for ax in axes:
+            ax.errorbar([m.x] * len(ys), ys, xerr=m.xerr or None, yerr=m.yerr or None, fmt=mk, color=color,
+                        markerfacecolor="white", gid=f"claim:{m.claim_id}", **_MARKER_KW)
+            _label(ax, m, m.x, m.y, color)
+        fig._marker_anchors[m.claim_id] = (axes[-1], "data", (m.x, m.y))
+        done.append(m)
+    return done
+
+
+def legend_handles(drawn, shapes: dict[str, str] | None = None, labels: dict[str, str] | None = None):
+    """Legend proxies: one per verdict present, and one per pole-panel shape."""
+    handles = []
+    present = {m.verdict for m in drawn}
+    for v, text in (("pass", "paper, pass"), ("fail", "paper, fail"), ("other", "paper, other status")):
+        if v in present:
+            handles.append(Line2D([], [], color=M.VERDICT_COLORS[v], marker="D", markerfacecolor="white",
+                                  linestyle="none", label=text))
+    for panel in sorted({m.panel for m in drawn if m.shape == "pole"}):
+        handles.append(Line2D([], [], color="0.2", marker=(shapes or {}).get(panel, "D"), markerfacecolor="white",
+                              linestyle="none", label=(labels or {}).get(panel, panel)))
+    return handles
+
+
+def listed(fig, markers) -> None:
+    """Record markers that are not drawn (true/false claims, other units) on the figure."""
+    _start(fig)
+    fig.claim_listed = getattr(fig, "claim_listed", [])
+    for m in markers:
+        if m.shape == "listed" or m.x is None and m.y is None:
+            if m.shape != "listed":
+                m.shape = "listed"
+            if m not in fig.claim_listed:
+                fig.claim_listed.append(m)
+
+
+def positions(fig) -> None:
+    """After rendering: each drawn marker's anchor as ``left``/``top`` fractions of the image
+    (stored in ``marker.extra``), for the HTML tooltips."""
+    w, h = fig.canvas.get_width_height()
+    for m in getattr(fig, "claim_markers", []):
+        ax, kind, (x, y) = fig._marker_anchors[m.claim_id]
+        tr = {"data": ax.transData, "yaxis": ax.get_yaxis_transform(), "xaxis": ax.get_xaxis_transform()}[kind]
+        px, py = tr.transform((x, y))
+        if not (math.isfinite(px) and math.isfinite(py)):
+            continue
+        m.extra["left"] = round(float(px) / w, 5)
+        m.extra["top"] = round(1.0 - float(py) / h, 5)
+        m.extra["inside"] = bool(ax.bbox.contains(px, py))
