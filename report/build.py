@@ -305,7 +305,8 @@ def identified_values(artifacts: Mapping[str, xr.Dataset | None]) -> list[dict]:
 # ----------------------------------------------------------------- tables
 def _claim_row(r) -> dict:
     d = {k: ("" if (isinstance(v, float) and math.isnan(v)) else v) for k, v in r.items()}
-    d["status_class"] = STATUS_CLASS.get(V.status_class(r["status"]), "nr")
+    d["status_key"] = V.status_class(r["status"])
+    d["status_class"] = STATUS_CLASS.get(d["status_key"], "nr")
     d["published_s"] = fmt(r["published"])
     d["reproduced_s"] = fmt(r["reproduced"])
     d["abs_error_s"] = fmt(r["abs_error"], 3)
@@ -414,7 +415,7 @@ def _vehicle_figures(vehicle, a, validation, manifests):
 
 #: claim-table columns a reader can filter on: (column, label)
 FILTERS = (("paper_short", "paper"), ("stage", "stage"), ("role", "role"), ("kind", "kind"),
-           ("status_class", "status"))
+           ("status_key", "status"))
 #: notes longer than this are folded (details/summary) in the HTML and cut in the PDF
 NOTE_FOLD = 160
 
@@ -456,7 +457,7 @@ def claim_filters(validation: pd.DataFrame) -> list[dict]:
     for key, lab in FILTERS:
         vals = sorted({str(r.get(key) or (V.NO_STAGE if key == "stage" else "")) for r in rows} - {""},
                       key=_stage_key if key == "stage" else str)
-        out.append({"key": key.replace("_short", "").replace("_class", ""), "label": lab, "values": vals})
+        out.append({"key": key.replace("_short", "").replace("_key", ""), "label": lab, "values": vals})
     return out
 
 

@@ -142,9 +142,18 @@ def synthetic_validation():
         ("D000-HOVER-SUM", "000_27c1057f1b7fbc65.txt", "Balance and Stability Analysis", "T_fan + T_duct", "θ = 0", 91.0, "N", "audit", 0.5, "r", ""),
         ("D000-T3-TFAN2", "000_27c1057f1b7fbc65.txt", "Table 3", "T_fan", "V = 2 m/s", 65.2, "N", "validation", 1, "r", ""),
         ("V001-STRUCT", "001_bd6a073d72f04a84.txt", "sec. 5.0", "trim converged", "", 1.0, "1", "validation", 0, "B", ""),
+        ("V001-EIG13-3RE", "001_bd6a073d72f04a84.txt", "sec. 7.0", "pair at 13 m/s: real part", "", -2.0, "rad s-1",
+         "calibration", 0.05, "r", ""),
+        ("V001-EIG13-3IM", "001_bd6a073d72f04a84.txt", "sec. 7.0", "pair at 13 m/s: imaginary part", "", 3.0, "rad s-1",
+         "calibration", 0.05, "r", ""),
     ], columns=[c for c in V.CLAIM_COLUMNS if c not in ("kind", "figure", "figure_panel", "figure_x")])
-    c["kind"] = ["quantitative"] * 6 + ["structural"]
-    c["figure"], c["figure_panel"], c["figure_x"] = "", "", ""
+    c["kind"] = ["quantitative"] * 6 + ["structural"] + ["quantitative"] * 2
+    # where the figures show them: a point (power at 0.1 m/s), a level without abscissa (max
+    # elevon), a place on the abscissa (speed of the V_R minimum), a root (re/im pair), a true/false row
+    c["figure"] = ["vertigo-trim", "vertigo-trim", "vertigo-trim", "", "", "", "vertigo-trim",
+                   "vertigo-poles", "vertigo-poles"]
+    c["figure_panel"] = ["power", "delta_m", "V_R", "", "", "", "alpha", "eig_13", "eig_13"]
+    c["figure_x"] = [0.1, np.nan, 4.5, np.nan, np.nan, np.nan, np.nan, np.nan, np.nan]
     c = c[list(V.CLAIM_COLUMNS)]
     ex = {
         "V001-P-HOVER": lambda a: (float(a["vertigo/trim"]["power"][0]), "eta fitted"),
@@ -154,6 +163,8 @@ def synthetic_validation():
         "D000-HOVER-SUM": lambda a: (float(a["ducted/audit"]["weight_implied"]), "72.3 + 18.7"),
         "D000-T3-TFAN2": lambda a: (float(a["ducted/trim_hover"]["T_fan"][0]), "hover model only"),
         "V001-STRUCT": lambda a: (1.0, "true by the solver tolerance"),
+        "V001-EIG13-3RE": lambda a: (float(a["vertigo/modes"]["eig_real"].isel(V=-1, mode=2)), "Iy fitted"),
+        "V001-EIG13-3IM": lambda a: (float(a["vertigo/modes"]["eig_imag"].isel(V=-1, mode=2)), "Iy fitted"),
     }
     arts = synthetic_artifacts()
     got = V.run_extractors(ex, arts)
@@ -214,6 +225,7 @@ def test_full_report_html_is_self_contained(full_report):
     # misses highlighted
     assert 'class="claim-row status-nr" data-claim-id="V001-CL-DAMP"' in html
     assert 'data-claim-id="V001-P-HOVER" data-status="fitted, met"' in html
+    assert 'data-claim-id="V001-EIG13-3RE" data-status="fitted, missed"' in html
     # summary counts the held-out claims only
     s = {x["vehicle"]: x for x in ctx["sections"]}
     assert s["vertigo"]["counts"]["headline"]["n"] == 3          # the structural claim is not counted
@@ -229,8 +241,10 @@ def test_full_report_html_is_self_contained(full_report):
         assert m and m.group(1).strip() == text
         assert text.startswith(f"{int((held['status'] == 'pass').sum())} of {len(held)} held-out")
         assert f"{int((held['status'] == 'fail').sum())} fail" in text
-    # audit shown separately
-    assert 'id="ducted-audit-claims"' in html and "D000-HOVER-SUM" in html
+    # the claims table can be filtered by paper, stage, role (audit among them), kind and status
+    assert [f["key"] for f in ctx["filters"]] == ["paper", "stage", "role", "kind", "status"]
+    assert {"audit", "calibration", "validation"} <= set(ctx["filters"][2]["values"])
+    assert 'data-role="audit"' in html and "D000-HOVER-SUM" in html
     # errata, assumptions, identified values, provenance
     assert "E-D1" in html
     assert "vertigo.params.rho" in html and "ducted.wing.CLa" in html and "vertigo.params.mass" not in html
@@ -285,9 +299,11 @@ def test_missing_required_artifact_fails_without_writing(tmp_path):
 
 
 def test_failure_while_rendering_leaves_nothing(tmp_path, monkeypatch):
+    from report import pdf as pdf_mod
+
     def boom(html):
         raise RuntimeError("pdf engine failed")
-    monkeypatch.setattr(build_mod, "render_pdf", boom)
+    monkeypatch.setattr(pdf_mod, "render_pdf", boom)
     with pytest.raises(RuntimeError):
         make(tmp_path)
     assert list(tmp_path.iterdir()) == []
@@ -350,11 +366,15 @@ def test_benchmarks_and_data_check(tmp_path):
 
 
 def test_pdf_is_written_and_paginated(full_report):
-    from weasyprint import HTML
+    from report import pdf as pdf_mod
     ctx, html_path, pdf_path = full_report
     data = pdf_path.read_bytes()
     assert data[:5] == b"%PDF-"
-    doc = HTML(filename=str(html_path)).render()
+    printed = build_mod.render_html(ctx, "print")
+    assert "<script" not in printed.split("</style>", 1)[1].split("<script>\n  /* Marks", 1)[0]  # no table script
+    assert 'id="claims-table"' not in printed and 'class="claims condensed"' in printed
+    assert 'class="config-compact"' in printed
+    doc = pdf_mod.document(printed)
     assert len(doc.pages) >= 4
     text = []
 
@@ -392,6 +412,7 @@ class _Params:
 
 
 def _fake_snakemake(tmp_path, artifacts, optional):
+    """The three report jobs' snakemake objects: (figures per vehicle, html, pdf), and the artifact paths."""
     import json
     res = tmp_path / "results"
     paths = []
@@ -414,38 +435,60 @@ def _fake_snakemake(tmp_path, artifacts, optional):
         errata.append(pub / f"errata_{v}.csv")
     (tmp_path / "benchmarks").mkdir()
     (tmp_path / "benchmarks/validate.tsv").write_text("s\th:m:s\tmax_rss\n1.5\t0:00:01\t100\n")
-    sm = _Params(
-        input=_Files(validation=val, data_check=check, claims=claims, errata=errata, artifacts=paths),
-        output=_Files(html=tmp_path / "out/report.html", pdf=tmp_path / "out/report.pdf"),
+    manifests = [res / f"report/figures_{v}.json" for v in ("vertigo", "ducted")]
+    figs = [_Params(input=_Files(validation=val, artifacts=[p for p in paths if p.parent.name == v]),
+                    output=_Files([res / f"report/figures_{v}.json"]), params=_Params(optional=optional),
+                    wildcards=_Params(vehicle=v), log=_Files([tmp_path / f"logs/report_figures_{v}.log"]),
+                    rule="report_figures") for v in ("vertigo", "ducted")]
+    html = _Params(
+        input=_Files(validation=val, data_check=check, claims=claims, errata=errata, artifacts=paths,
+                     figures=manifests, sections=[]),
+        output=_Files(html=tmp_path / "out/report.html", print_html=res / "report/print.html"),
         params=_Params(config=CONFIG, vehicles=["vertigo", "ducted"], optional=optional, title="script test",
-                       benchmarks=str(tmp_path / "benchmarks"), own_benchmark=str(tmp_path / "benchmarks/report.tsv")),
-        log=_Files([tmp_path / "logs/report.log"]), rule="report")
-    return sm, paths
+                       sections={}, benchmarks=str(tmp_path / "benchmarks"),
+                       own_benchmarks=[str(tmp_path / "benchmarks/report_html.tsv")]),
+        log=_Files([tmp_path / "logs/report_html.log"]), rule="report_html")
+    pdf = _Params(input=_Files(print_html=res / "report/print.html"), output=_Files(pdf=tmp_path / "out/report.pdf"),
+                  log=_Files([tmp_path / "logs/report_pdf.log"]), rule="report_pdf")
+    return (figs, html, pdf), paths
 
 
-def _run_script(sm):
+def _run_script(sm, script="report.py"):
     import runpy
-    runpy.run_path(str(build_mod.Path(__file__).resolve().parents[2] / "workflow/scripts/report.py"),
+    runpy.run_path(str(build_mod.Path(__file__).resolve().parents[2] / "workflow/scripts" / script),
                    init_globals={"snakemake": sm}, run_name="__snakemake__")
 
 
-def test_report_script_end_to_end(tmp_path):
+def test_report_scripts_end_to_end(tmp_path):
+    """report_figures (per vehicle) -> report_html -> report_pdf, as the rules run them."""
+    import json
     arts = {k: v for k, v in synthetic_artifacts().items() if k != "vertigo/sim_transition"}
-    sm, paths = _fake_snakemake(tmp_path, arts, optional=OPTIONAL)
-    sm.input.artifacts.append(str(tmp_path / "results/vertigo/sim_transition.nc"))   # listed, not produced
-    _run_script(sm)
+    (figs, html_sm, pdf_sm), paths = _fake_snakemake(tmp_path, arts, optional=OPTIONAL)
+    figs[0].input.artifacts.append(str(tmp_path / "results/vertigo/sim_transition.nc"))   # listed, not produced
+    html_sm.input.artifacts.append(str(tmp_path / "results/vertigo/sim_transition.nc"))
+    for f in figs:
+        _run_script(f, "report_figures.py")
+    manifest = json.loads((tmp_path / "results/report/figures_vertigo.json").read_text())
+    trim = [f for f in manifest if f["key"] == "trim"][0]
+    assert {m["claim_id"] for m in trim["markers"]} == {"V001-P-HOVER", "V001-DM-MAX", "V001-VR-MIN"}
+    assert [f["key"] for f in manifest if "missing" in f] == ["tunnel", "lift_law", "schedule_check", "sim_transition"]
+    _run_script(html_sm)
     html = (tmp_path / "out/report.html").read_text()
-    assert (tmp_path / "out/report.pdf").read_bytes()[:5] == b"%PDF-"
     assert "script test" in html and "results/vertigo/sim_transition.nc" in html and "is missing" in html
     assert "validate" in html and "1.5" in html                        # the benchmark table
     assert "data/published/claims_vertigo.csv" in html                 # input hashes
+    assert trim["src"] in html                                         # the figure drawn once, embedded as is
+    _run_script(pdf_sm, "report_pdf.py")
+    assert (tmp_path / "out/report.pdf").read_bytes()[:5] == b"%PDF-"
 
 
 def test_report_script_fails_cleanly_without_a_required_artifact(tmp_path, capsys):
-    sm, paths = _fake_snakemake(tmp_path, synthetic_artifacts(), optional=OPTIONAL)
+    (figs, html_sm, _), paths = _fake_snakemake(tmp_path, synthetic_artifacts(), optional=OPTIONAL)
+    for f in figs:
+        _run_script(f, "report_figures.py")
     (tmp_path / "results/vertigo/modes.nc").unlink()
     with pytest.raises(SystemExit) as e:
-        _run_script(sm)
+        _run_script(html_sm)
     assert e.value.code == 1
     err = capsys.readouterr().err
     assert "ERROR: required artifact 'vertigo/modes'" in err and "Traceback" not in err
