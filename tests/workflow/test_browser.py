@@ -1,4 +1,5 @@
-"""Open the report in headless Chromium: every image loads, the table has a row per claim.
+"""Open the report in headless Chromium: every image loads, the table has a row per claim, and
+the claims table's filters leave the expected rows.
 
 Uses the report's own load script, which sets data-images-total / -loaded / -ok
 and data-claim-rows on <body>; read back through --dump-dom.  Skipped only when
@@ -88,3 +89,30 @@ def test_built_report_in_browser(tmp_path):
         pytest.skip("report/report.html has not been built yet (run `snakemake --cores 2`)")
     n = len(pd.read_csv(table))
     check_in_browser(report, n, ROOT / "report/screenshot.png", tmp_path)
+
+
+def visible_rows(dom: str) -> list[str]:
+    """Claim ids of the table rows the page's script left visible (no ``hidden`` attribute)."""
+    rows = re.findall(r'<tr id="claim-[^"]+" class="claim-row[^"]*"([^>]*)>', dom)
+    return [re.search(r'data-claim-id="([^"]+)"', r).group(1) for r in rows if not re.search(r"\bhidden\b", r)]
+
+
+@needs_chromium
+@pytest.mark.parametrize("query, expect", [
+    ("paper=001;role=validation", lambda v: v.paper.str.startswith("001") & (v.role == "validation")),
+    ("status=fitted, missed", lambda v: v.status.str.startswith("fitted, missed")),
+    ("paper=000;q=t_fan", lambda v: v.paper.str.startswith("000") & v.quantity.str.lower().str.contains("t_fan")),
+    ("kind=structural", lambda v: v.kind == "structural"),
+])
+def test_claims_table_filters_in_browser(tmp_path, query, expect):
+    """The table's own script filters the rows (filters set from the address, as a reader's link does)."""
+    _, html_path, _ = make(tmp_path, pdf=False)
+    val = synthetic_validation()
+    want = sorted(val.loc[expect(val), "claim_id"])
+    assert 0 < len(want) < len(val)
+    res = chromium(["--virtual-time-budget=10000", "--dump-dom", html_path.resolve().as_uri() + "#claims:" + query],
+                   tmp_path / "profile")
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert sorted(visible_rows(res.stdout)) == want
+    assert int(body_attrs(res.stdout)["data-visible-rows"]) == len(want)
+    assert f"{len(want)} of {len(val)} claims" in res.stdout

@@ -493,3 +493,124 @@ def test_report_script_fails_cleanly_without_a_required_artifact(tmp_path, capsy
     err = capsys.readouterr().err
     assert "ERROR: required artifact 'vertigo/modes'" in err and "Traceback" not in err
     assert not (tmp_path / "out").exists() or list((tmp_path / "out").iterdir()) == []
+
+
+# ----------------------------------------------------------------- the paper's values on the figures
+def _artists(fig, claim_id):
+    """Every artist of ``fig`` drawn for the claim (gid 'claim:<id>')."""
+    return [a for ax in fig.axes for a in ax.get_children() if a.get_gid() == f"claim:{claim_id}"]
+
+
+def _errorbar_data(fig, claim_id):
+    """(x, y, yerr) of the claim's error-bar marker, read back from the matplotlib containers."""
+    out = []
+    for ax in fig.axes:
+        for c in ax.containers:
+            if c[0] is not None and c[0].get_gid() == f"claim:{claim_id}":
+                line, caps, bars = c
+                xy = line.get_xydata()
+                segs = bars[-1].get_segments() if bars else []
+                half = [abs(sg[1][1] - sg[0][1]) / 2 for sg in segs]
+                out.append((xy, half))
+    return out
+
+
+def test_marker_sits_at_the_published_value():
+    """Each overlay marker is where the claim's published value is (read back from the figure's data)."""
+    from report import markers
+    val = synthetic_validation()
+    arts = synthetic_artifacts()
+    ms = markers.claim_markers(val, "vertigo-trim")
+    fig = figures.trim_figure(arts["vertigo/trim"], markers=ms)
+    drawn = {m.claim_id: m for m in fig.claim_markers}
+    row = val.set_index("claim_id").loc["V001-P-HOVER"]
+    # the point: at (figure_x, published) with the tolerance as the error bar
+    (xy, half), = _errorbar_data(fig, "V001-P-HOVER")
+    assert xy.tolist() == [[float(row["figure_x"]), float(row["published"])]]
+    assert half == pytest.approx([float(row["tolerance"])])
+    assert drawn["V001-P-HOVER"].verdict == markers.verdict_of(row["status"])
+    # the level without an abscissa: a horizontal line at the published value
+    lines = [a for a in _artists(fig, "V001-DM-MAX") if hasattr(a, "get_ydata")]
+    assert lines and all(np.allclose(a.get_ydata(), 14.0) for a in lines)
+    assert drawn["V001-DM-MAX"].shape == "hline"
+    # the place on the abscissa (speed of the V_R minimum): a vertical line at 4.5 m/s
+    lines = [a for a in _artists(fig, "V001-VR-MIN") if hasattr(a, "get_xdata")]
+    assert lines and all(np.allclose(a.get_xdata(), 4.5) for a in lines)
+    # a true/false claim is listed, not drawn
+    assert "V001-STRUCT" not in drawn and [m.claim_id for m in fig.claim_listed] == ["V001-STRUCT"]
+    # and the verdict colour follows the status
+    line = [c[0] for ax in fig.axes for c in ax.containers if c[0].get_gid() == "claim:V001-P-HOVER"][0]
+    from matplotlib.colors import to_hex
+    assert to_hex(line.get_color()) == markers.VERDICT_COLORS[drawn["V001-P-HOVER"].verdict].lower()
+
+
+def test_pole_markers_pair_real_and_imaginary_rows():
+    from report import markers
+    val = synthetic_validation()
+    ms = markers.claim_markers(val, "vertigo-poles")
+    assert len(ms) == 1 and ms[0].shape == "pole" and ms[0].claim_ids == ("V001-EIG13-3RE", "V001-EIG13-3IM")
+    fig = figures.pole_map_figure(synthetic_artifacts()["vertigo/modes"], markers=ms)
+    (xy, half), *_ = _errorbar_data(fig, "V001-EIG13-3")
+    assert xy.tolist() == [[-2.0, 3.0], [-2.0, -3.0]]       # the published root and its conjugate
+    assert ms[0].verdict == "fail"                           # 'fitted, missed' is drawn as a miss
+    assert "V001-EIG13-3RE" in ms[0].tooltip and "-2 + 3i" in ms[0].tooltip
+
+
+def test_marker_shapes_follow_the_units():
+    from report import markers
+    m = markers.Marker("X", "power", 10.0, 0.5, "m s-1", "fail", "fail", figure_x=10.0)
+    assert markers.shape(m, "m s-1", "W") == "vline"
+    m.unit, m.figure_x = "W", float("nan")
+    assert markers.shape(m, "m s-1", "W") == "hline"
+    m.figure_x = 13.0
+    assert markers.shape(m, "m s-1", "W") == "point"
+    m.unit = "s"
+    assert markers.shape(m, "m s-1", "W") == "listed"
+    m.unit, m.quantity = "m", "total altitude variation"
+    assert markers.shape(m, "s", "m") == "range"
+    assert markers.verdict_of("fitted, missed (residual 1, tolerance 0.1)") == "fail"
+    assert markers.verdict_of("shown") == "other" and markers.verdict_of("pass") == "pass"
+
+
+def test_markers_reach_the_html_at_the_published_value(full_report):
+    """The HTML's tooltip anchors carry the claim, its published value and tolerance, inside the image."""
+    ctx, html_path, _ = full_report
+    html = html_path.read_text()
+    val = synthetic_validation().set_index("claim_id")
+    anchors = re.findall(r'<a class="mk"[^>]*>', html)
+    got = {re.search(r'data-claim-id="([^"]+)"', a).group(1): a for a in anchors}
+    assert {"V001-P-HOVER", "V001-DM-MAX", "V001-VR-MIN", "V001-EIG13-3"} <= set(got)
+    a = got["V001-P-HOVER"]
+    assert float(re.search(r'data-y="([^"]+)"', a).group(1)) == float(val.loc["V001-P-HOVER", "published"])
+    assert float(re.search(r'data-yerr="([^"]+)"', a).group(1)) == float(val.loc["V001-P-HOVER", "tolerance"])
+    assert "title=\"1. V001-P-HOVER: hover power = 170" in a
+    left = float(re.search(r"left: ([0-9.]+)%", a).group(1))
+    top = float(re.search(r"top: ([0-9.]+)%", a).group(1))
+    assert 0 < left < 100 and 0 < top < 100
+    # and the list under the figure names every claim of the figure with its status
+    trim = [f for s in ctx["sections"] for f in s["figures"] if f["id"] == "fig-vertigo-trim"][0]
+    assert [m["claim_id"] for m in trim["markers"] + trim["listed"]] == \
+        ["V001-P-HOVER", "V001-DM-MAX", "V001-VR-MIN", "V001-STRUCT"]
+
+
+def test_optional_sections_are_included_when_present(tmp_path, monkeypatch):
+    """A helper's section: report/<name>.py (context) + templates/_<name>.html.j2; absent ones skipped."""
+    import shutil
+    import sys
+    import types
+    tdir = tmp_path / "templates"
+    shutil.copytree(build_mod.TEMPLATES, tdir)
+    (tdir / "_demo.html.j2").write_text('<h2>{{ number }}. {{ section.ctx.title }}</h2><p id="demo">{{ section.ctx.n }} rows</p>')
+    mod = types.ModuleType("report.demo")
+    mod.context = lambda inputs, validation, config: {"title": "Demo section", "n": len(validation),
+                                                      "inputs": dict(inputs)}
+    monkeypatch.setitem(sys.modules, "report.demo", mod)
+    monkeypatch.setattr(build_mod, "TEMPLATES", tdir)
+    monkeypatch.setattr(build_mod, "SECTIONS", [("demo", "_demo.html.j2"), ("absent_helper", "_absent.html.j2")])
+    val = synthetic_validation()
+    ctx = build_mod.context({}, val, {**CONFIG, "vehicles": []}, PROV, expected=[], sections={"demo": {"t": "x.csv"}})
+    assert [x["name"] for x in ctx["extra_sections"]] == ["demo"]
+    assert ctx["extra_sections"][0]["ctx"]["inputs"] == {"t": "x.csv"}
+    html = build_mod.render_html(ctx)
+    assert f'<p id="demo">{len(val)} rows</p>' in html and "1. Demo section" in html
+    assert 'href="#section-demo"' in html
