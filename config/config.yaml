@@ -57,6 +57,11 @@ vertigo:
     tol: 1.0e-10     # residual 2-norm required for a point to count as converged
     max_iter: 200
 
+  tunnel:
+    # the sec. 3 wind-tunnel condition (rule tunnel -> results/vertigo/tunnel.nc): lift = weight and
+    # drag = 0 balanced on the speed grid of vertigo.trim, flaps fixed, pitching moment left unbalanced
+    delta_m: {value: 0.0, unit: degree, source: paper, ref: "001 sec. 3.0: flaps set at 0 deg for the whole test"}
+
   dynamics:
     # parameters of the nonlinear model that the equilibrium does not need;
     # identified in `identify` from the 13 m/s eigenvalues (claims V001-EIG13-*)

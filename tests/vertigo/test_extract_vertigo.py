@@ -88,6 +88,16 @@ def trim_ds():
     return ds
 
 
+def tunnel_ds():
+    """The tunnel sweep: the trim fixture's curves (flaps fixed, so delta_m = 0) and the unbalanced
+    moment M_cg, positive except at the unconverged point."""
+    ds = trim_ds()
+    ds["M_cg"] = ("V", 0.01 * ds["delta_m"].values)
+    ds["M_cg"][BAD] = -1.0
+    ds["delta_m"] = ds["delta_m"] * 0.0
+    return ds
+
+
 def modes_ds(eigs_by_V: dict):
     Vs = sorted(eigs_by_V)
     lam = np.array([eigs_by_V[v] for v in Vs], dtype=complex)
@@ -130,7 +140,8 @@ def lqr_ds(unstable_at=None):
 
 
 def full_artifacts():
-    return {"vertigo/aero": aero_ds(), "vertigo/trim": trim_ds(), "vertigo/modes": smooth_modes(),
+    return {"vertigo/aero": aero_ds(), "vertigo/trim": trim_ds(), "vertigo/tunnel": tunnel_ds(),
+            "vertigo/modes": smooth_modes(),
             "vertigo/lqr": lqr_ds(), "vertigo/sim_transition": sim_ds()}
 
 
@@ -174,6 +185,14 @@ def _half_unit_of_last_digit(text: str) -> float:
     return 0.5 * 10.0 ** exp
 
 
+#: rule G (data/published/README.md): half the paper's grid step, converted with the paper's alpha(V)
+GRID_TOLERANCE = {
+    "V001-VR-MIN-V": 0.2 / 2, "V001-TUNNEL-VMAX": 1.0 / 2, "V001-P-MIN-V": 1.0 / 2,
+    "V001-VR-MIN-ALPHA": (50 - 20) / (9 - 4) * 0.2 / 2, "V001-AW-MAX-ALPHA": (50 - 20) / (9 - 4) * 0.2 / 2,
+    "V001-P-MIN-ALPHA": (20 - 13) / (13 - 9) * 1.0 / 2,
+}
+
+
 def test_tolerance_policy(claims):
     """Each tolerance follows the rule its reason names (data/published/README.md)."""
     for _, r in claims.iterrows():
@@ -188,8 +207,12 @@ def test_tolerance_policy(claims):
             assert val == 0 and tol in (1e-6, 0.01), r["claim_id"]
         elif rule == "B":
             assert tol == 0 and val == int(val), r["claim_id"]
+        elif rule == "G":
+            # at least half the paper's grid step, and never tighter than P for the printed number
+            assert tol >= _half_unit_of_last_digit(r["value"]) - 1e-12, r["claim_id"]
+            assert tol == pytest.approx(GRID_TOLERANCE[r["claim_id"]]), r["claim_id"]
         else:
-            pytest.fail(f"{r['claim_id']}: tolerance_reason must start with P:, A:, Z: or B:, got {rule!r}")
+            pytest.fail(f"{r['claim_id']}: tolerance_reason must start with P:, A:, Z:, B: or G:, got {rule!r}")
         assert tol > 0 or rule == "B", r["claim_id"]
 
 
@@ -225,7 +248,8 @@ def test_errata_table():
 # ----------------------------------------------------------------------------- missing artifacts
 
 @pytest.mark.parametrize("cid, name", [
-    ("V001-CM-ZERO", "vertigo/aero"), ("V001-P-MIN", "vertigo/trim"), ("V001-EIG13-2", "vertigo/modes"),
+    ("V001-CM-ZERO", "vertigo/aero"), ("V001-P-MIN", "vertigo/tunnel"), ("V001-AW-MAX", "vertigo/trim"),
+    ("V001-EIG13-2", "vertigo/modes"),
     ("V001-CL-STABLE-ALL", "vertigo/lqr"), ("V001-SIM-ALT-VAR", "vertigo/sim_transition"),
 ])
 def test_missing_artifact(cid, name):
@@ -237,7 +261,7 @@ def test_missing_artifact(cid, name):
 
 def test_missing_variable_and_attribute():
     arts = full_artifacts()
-    arts["vertigo/trim"] = arts["vertigo/trim"].drop_vars("power")
+    arts["vertigo/tunnel"] = arts["vertigo/tunnel"].drop_vars("power")
     value, note = run("V001-P-MIN", arts)
     assert value is None and "power" in note
     value, note = run("V001-CM-ZERO", {"vertigo/aero": aero_ds(selected=None)})
@@ -284,7 +308,7 @@ def test_external_coefficients():
 # ----------------------------------------------------------------------------- trim
 
 def test_trim_extrema_and_filtering():
-    arts = {"vertigo/trim": trim_ds()}
+    arts = {"vertigo/trim": trim_ds(), "vertigo/tunnel": tunnel_ds()}
     assert run("V001-P-MIN", arts)[0] == pytest.approx(90.0, abs=1e-9)
     assert run("V001-P-MIN-V", arts)[0] == pytest.approx(8.0, abs=1e-9)
     assert run("V001-P-MIN-ALPHA", arts)[0] == pytest.approx(90.0 - 6.5 * 8.0, abs=1e-9)
@@ -309,21 +333,58 @@ def test_trim_extrema_and_filtering():
 
 
 def test_propeller_force_decomposition():
-    arts = {"vertigo/trim": trim_ds()}
+    arts = {"vertigo/trim": trim_ds(), "vertigo/tunnel": tunnel_ds()}
     assert run("V001-PROP-HALF40", arts)[0] == pytest.approx(0.5, abs=1e-9)
     assert run("V001-PROPX-MAX-ALPHA", arts)[0] == pytest.approx(40.0, abs=1e-9)
     assert run("V001-PROPZ-INCREASING", arts)[0] == 1.0
     ds = trim_ds()
     ds["thrust"][0] = 1.01 * W  # hover point: thrust above the weight
-    assert run("V001-PROP-HOVER-GT-W", {"vertigo/trim": ds})[0] == 1.0
+    assert run("V001-PROP-HOVER-GT-W", {"vertigo/tunnel": ds})[0] == 1.0
     ds["thrust"][0] = 0.99 * W
-    assert run("V001-PROP-HOVER-GT-W", {"vertigo/trim": ds})[0] == 0.0
+    assert run("V001-PROP-HOVER-GT-W", {"vertigo/tunnel": ds})[0] == 0.0
 
 
 def test_speed_without_sweep_point():
     ds = trim_ds().sel(V=slice(None, 6.0))
-    value, note = run("V001-REG-ALPHA13", {"vertigo/trim": ds})
+    value, note = run("V001-REG-ALPHA13", {"vertigo/tunnel": ds})
     assert value is None and "within" in note
+
+
+SECTION3 = ("V001-REG-ALPHA13", "V001-REG-ALPHA9", "V001-REG-ALPHA4", "V001-P-MIN", "V001-P-MIN-V",
+            "V001-P-MIN-ALPHA", "V001-P-MAX-AT-HOVER", "V001-P-13", "V001-PROP-HALF40", "V001-PROP-HOVER-GT-W",
+            "V001-DM-POSITIVE")
+
+
+def test_tunnel_claims_read_the_tunnel_sweep():
+    """The section-3 claims (flaps 0, moment unbalanced) read vertigo/tunnel and never the trimmed sweep;
+    the section-5 claims read vertigo/trim."""
+    from vtolstudy.claims.verdict import run_extractors
+    tun = tunnel_ds()
+    tun["power"] = tun["power"] + 7.0          # a tunnel sweep distinguishable from the trim sweep
+    tun["alpha"] = tun["alpha"] + 3.0
+    got = run_extractors(ev.EXTRACTORS, {"vertigo/trim": trim_ds(), "vertigo/tunnel": tun})
+    for cid in SECTION3:
+        assert got[cid].read == ("vertigo/tunnel",), cid
+    for cid in ("V001-AW-MAX", "V001-DM-MAX", "V001-VR-MIN-V", "V001-PROPX-MAX-ALPHA", "V001-P-HOVER"):
+        assert got[cid].read == ("vertigo/trim",), cid
+    assert got["V001-P-MIN"].value == pytest.approx(97.0)
+    assert got["V001-REG-ALPHA9"].value == pytest.approx(93.0 - 6.5 * 9.0)
+    # without the tunnel sweep the section-3 claims have no value, whatever the trim sweep says
+    only_trim = run_extractors(ev.EXTRACTORS, {"vertigo/trim": trim_ds()})
+    assert all(only_trim[cid].value is None for cid in SECTION3)
+
+
+def test_regime_boundary_is_an_inequality():
+    """V001-REG-ALPHA4: alpha >= 48 deg below 4 m/s and <= 52 deg from 4 m/s up."""
+    Vs = np.array([0.1, 2.0, 3.9, 4.1, 8.0])
+
+    def ds(alpha):
+        d = xr.Dataset({"alpha": ("V", np.asarray(alpha, float)), "converged": ("V", np.ones(5, bool))},
+                       coords={"V": Vs})
+        return {"vertigo/tunnel": d}
+    assert run("V001-REG-ALPHA4", ds([88, 70, 49, 51, 20]))[0] == 1.0
+    assert run("V001-REG-ALPHA4", ds([88, 70, 47, 45, 20]))[0] == 0.0   # 47 deg below 4 m/s
+    assert run("V001-REG-ALPHA4", ds([88, 70, 60, 53, 20]))[0] == 0.0   # 53 deg at 4.1 m/s
 
 
 # ----------------------------------------------------------------------------- modes
@@ -420,3 +481,21 @@ def test_audits_closed_forms():
     assert run("V001-CM-STALL-GAP", {})[0] == 8.0
     assert run("V001-FZ-WEIGHT", {})[0] == pytest.approx(1.6 * 9.80665 / 10)
     assert run("V001-NSTATES-13", {})[0] == 14.0
+
+
+def test_hover_root_audit_algebra_by_hand():
+    """The pendulum cubic's coefficients from known derivatives, and back (V001-EIG01-SIGN)."""
+    from vtolstudy.vertigo.extract.audits import hover_cubic_implications
+    g = 9.81
+    Zw, Zq, Mw, Mq = -2.0, 0.0, 3.0, -1.0           # physically signed
+    A = np.array([[Zw, Zq, -g], [Mw, Mq, 0.0], [0.0, 1.0, 0.0]])
+    d = hover_cubic_implications(np.linalg.eigvals(A), g)
+    assert d["S1"] == pytest.approx(Zw + Mq) and d["S2"] == pytest.approx(Zw * Mq - Zq * Mw)
+    assert d["M_w"] == pytest.approx(Mw) and d["physical"]
+    assert sorted(np.real(d["Zw_Mq_if_Zq0"])) == pytest.approx([-2.0, -1.0])
+    # the printed set: heave -1.46, cubic {-5.38, 1.2 +- 2.03i} -> S2 = -7.3511, Z_q >= 2.41 needed
+    d = hover_cubic_implications([-5.38, 1.2 + 2.03j, 1.2 - 2.03j], g)
+    assert d["S1"] == pytest.approx(-2.98) and d["S2"] == pytest.approx(-7.3511)
+    assert d["M_w"] == pytest.approx(29.917642 / g) and not d["physical"]
+    assert d["Zq_needed"] == pytest.approx(7.3511 / (29.917642 / g))
+    assert run("V001-EIG01-SIGN", {})[0] == 0.0

@@ -54,13 +54,14 @@ VALIDATION_COLUMNS = ("claim_id", "paper", "location", "quantity", "condition", 
                       "figure_x")
 
 #: pipeline order of the artifacts; a claim's stage is the most downstream one it reads
-STAGE_ORDER = ("aero", "propulsion", "bemt", "trim", "trim_alt", "trim_hover", "identified", "linear",
+STAGE_ORDER = ("aero", "propulsion", "bemt", "trim", "tunnel", "trim_alt", "trim_hover", "identified", "linear",
                "modes", "lqr", "schedule_check", "audit", "sim_transition", "sim_pitch_pulse")
 STAGE_LABELS = {
     "aero": "calibrate (aerodynamics)",
     "propulsion": "identify propulsion",
     "bemt": "BEMT propulsion",
     "trim": "trim (equilibrium)",
+    "tunnel": "tunnel condition (flaps 0, moment unbalanced)",
     "trim_alt": "trim (other lift law)",
     "trim_hover": "hover trim",
     "identified": "identify (dynamics)",
@@ -336,7 +337,8 @@ def join(claims: pd.DataFrame, extracted: Mapping[str, Extracted | tuple],
                 status = "fail"
                 note = _join_notes(f"misses by {abs_err:.4g}{unit} (tolerance {tol:.4g})",
                                    e.note or claim_note, erratum)
-        if status_class(status) in ("fail", "not reproducible", "fitted, missed") and (causes or {}).get(cid):
+        if ((status_class(status) in ("fail", "not reproducible", "fitted, missed") or role == "cross-check")
+                and (causes or {}).get(cid)):
             note = _join_notes(note, "cause: " + causes[cid])
         rows.append({
             "claim_id": cid, "paper": _text(c["paper"]), "location": _text(c["location"]),

@@ -2,7 +2,7 @@
 
 #: artifacts each vehicle contributes to the validation and the report
 REPORT_ARTIFACTS = {
-    "vertigo": ["aero", "propulsion", "trim", "trim_alt", "identified", "linear", "modes", "lqr",
+    "vertigo": ["aero", "propulsion", "trim", "tunnel", "trim_alt", "identified", "linear", "modes", "lqr",
                 "schedule_check", "sim_transition"],
     "ducted": ["bemt", "trim_hover", "linear", "modes", "lqr", "audit", "sim_pitch_pulse"],
 }

@@ -64,6 +64,26 @@ rule trim:
         "../scripts/trim.py"
 
 
+rule tunnel:
+    input:
+        aero="results/vertigo/aero.nc",
+        propulsion="results/vertigo/propulsion.nc",
+    output:
+        "results/vertigo/tunnel.nc",
+    params:
+        params=lambda w: values_of(slice_of("vertigo", "params")),
+        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
+        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        trim=lambda w: slice_of("vertigo", "trim"),
+        tunnel=lambda w: slice_of("vertigo", "tunnel"),
+    log:
+        "logs/vertigo/tunnel.log",
+    benchmark:
+        "benchmarks/out/vertigo_tunnel.tsv"
+    script:
+        "../scripts/tunnel.py"
+
+
 rule identify:
     input:
         trim="results/vertigo/trim.nc",

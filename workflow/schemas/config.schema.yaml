@@ -35,7 +35,7 @@ properties:
   # ---- vertigo (owner: lead) ----
   vertigo:
     type: object
-    required: [params, aero, propulsion, trim]
+    required: [params, aero, propulsion, trim, tunnel]
     properties:
       params:
         type: object
@@ -88,6 +88,12 @@ properties:
           V_step: {type: number, exclusiveMinimum: 0}
           tol: {type: number, exclusiveMinimum: 0}
           max_iter: {type: integer, minimum: 1}
+        additionalProperties: false
+      tunnel:
+        type: object
+        required: [delta_m]
+        properties:
+          delta_m: {$ref: "#/definitions/param"}
         additionalProperties: false
       dynamics:
         type: object

@@ -40,7 +40,8 @@ from vtolstudy.vertigo.extract.aero import (
     ld_max, ld_max_alpha
 )
 from vtolstudy.vertigo.extract.audits import (
-    audit_kv_gt_pi, audit_kv_wingref, audit_nstates, audit_refarea, audit_stall_gap, audit_weight
+    audit_hover_roots_physical, audit_kv_gt_pi, audit_kv_wingref, audit_nstates, audit_refarea, audit_stall_gap,
+    audit_weight
 )
 from vtolstudy.vertigo.extract.base import NOT_REPRODUCIBLE
 from vtolstudy.vertigo.extract.modes import (
@@ -49,6 +50,11 @@ from vtolstudy.vertigo.extract.modes import (
 from vtolstudy.vertigo.extract.sim import (
     _sim_at_switch, _sim_first, sim_alt_var, sim_aw0_minus_theta0, sim_aw_end, sim_aw_max_lt20, sim_modes,
     sim_osc_damped, sim_t_hover, sim_t_switch, sim_theta_smooth
+)
+from vtolstudy.vertigo.extract.tunnel import (
+    tunnel_alpha_at, tunnel_moment_positive, tunnel_power_13, tunnel_power_max_at_hover, tunnel_power_min,
+    tunnel_power_min_V, tunnel_power_min_alpha, tunnel_prop_half_40, tunnel_prop_hover_gt_weight,
+    tunnel_regime_boundary
 )
 from vtolstudy.vertigo.extract.trim import (
     _alpha_at, aw_max, aw_max_alpha, aw_nostall, dm_max, dm_positive, dm_slope_inversion, dm_within_30,
@@ -67,6 +73,7 @@ EXTRACTORS: dict = {
     "V001-CM-STALL-GAP": audit_stall_gap,
     "V001-FZ-WEIGHT": audit_weight,
     "V001-NSTATES-13": audit_nstates,
+    "V001-EIG01-SIGN": audit_hover_roots_physical,
     # aerodynamics
     "V001-CL-ZERO": cl_zero,
     "V001-KP": _external_coefficient("Kp"),
@@ -80,19 +87,21 @@ EXTRACTORS: dict = {
     "V001-CM-SLOPE-NEG": cm_slope_negative,
     "V001-CM-ZERO": cm_zero,
     "V001-CM-ZERO-STABLE": cm_zero_stable,
-    # powered equilibrium (trim)
-    "V001-REG-ALPHA13": _alpha_at(13.0),
-    "V001-REG-ALPHA9": _alpha_at(9.0),
-    "V001-REG-ALPHA4": _alpha_at(4.0),
-    "V001-P-MIN": power_min,
-    "V001-P-MIN-V": power_min_V,
-    "V001-P-MIN-ALPHA": power_min_alpha,
+    # section 3: the wind-tunnel condition (tunnel.nc: flaps 0, moment unbalanced)
+    "V001-REG-ALPHA13": tunnel_alpha_at(13.0),
+    "V001-REG-ALPHA9": tunnel_alpha_at(9.0),
+    "V001-REG-ALPHA4": tunnel_regime_boundary,
+    "V001-P-MIN": tunnel_power_min,
+    "V001-P-MIN-V": tunnel_power_min_V,
+    "V001-P-MIN-ALPHA": tunnel_power_min_alpha,
+    "V001-P-MAX-AT-HOVER": tunnel_power_max_at_hover,
+    "V001-P-13": tunnel_power_13,
+    "V001-PROP-HALF40": tunnel_prop_half_40,
+    "V001-PROP-HOVER-GT-W": tunnel_prop_hover_gt_weight,
+    "V001-DM-POSITIVE": tunnel_moment_positive,
+    # calibration of eta: fitted on the trimmed hover point (identify_propulsion), judged there
     "V001-P-HOVER": power_hover,
-    "V001-P-MAX-AT-HOVER": power_max_at_hover,
-    "V001-P-13": power_13,
-    "V001-PROP-HALF40": prop_half_40,
-    "V001-PROP-HOVER-GT-W": prop_hover_gt_weight,
-    "V001-DM-POSITIVE": dm_positive,
+    # section 5: trimmed level flight (trim.nc)
     "V001-TRIM-CONVERGED": trim_converged,
     "V001-TRIM-RELERR": trim_relerr,
     "V001-AW-MAX": aw_max,
@@ -149,11 +158,27 @@ _LOW_ALPHA = ("the equilibrium pitch is lower than the paper's at every speed: t
 _POWER = ("one constant efficiency eta (fitted at hover) times the ideal actuator-disk power; the paper's "
           "fixed small-pitch propeller loses efficiency at high advance ratio (sec. 3.1: 'power increases "
           "sharply toward fast flight'), which the model does not have")
-_HOVER_EIG = ("the two dynamic parameters (Iy, Cm_q) are fitted to the 13 m/s eigenvalues only (2 parameters "
+_HOVER_EIG = ("erratum E001-EIG01-HOVER: the printed set -5.38, 1.2 +- 2.03i, -1.46, 0 is not the spectrum "
+              "of any hover model with Z_w <= 0, M_q <= 0 and Z_q ~ u* ~ 0 (it implies Z_w M_q - Z_q M_w = -7.35, "
+              "i.e. a positive damping derivative or Z_q >= 2.4 m/s, audit V001-EIG01-SIGN), so no physically "
+              "signed model can reproduce it; besides, the two dynamic parameters (Iy, Cm_q) are fitted to the 13 m/s eigenvalues only (2 parameters "
               "for 4 numbers: cost and reduced chi-square in identified.nc) and nothing else of the hover "
               "dynamics is given by the paper; the unstable oscillatory pair at hover is reproduced "
               "qualitatively")
+_TUNNEL_ALPHA = ("at the tunnel condition (flaps 0, moment unbalanced) the elevon lift of the trim is gone and the "
+                 "attitude rises by 3-6 deg, but it stays below the measured one; what remains are the "
+                 "wing-in-slipstream lift (the linear lift law with the printed K_p on the disk reference and the "
+                 "momentum-theory slipstream V_R, both as in the paper) and the propeller normal force, whose law is "
+                 "ours (the paper's formula is not printed) with k_N fitted to the 14 deg elevon maximum of the trim; "
+                 "not analysed further")
+_EIG13 = ("two parameters (Iy, Cm_q) cannot place four numbers: the other 13 m/s derivatives come from the "
+          "trimmed model (the N_p law is ours, the paper's is not printed), and the least-squares compromise leaves "
+          "reduced chi-square ~812 with Cm_q = -0.24 +- 0.33 (137 % relative standard error, flagged); the "
+          "paper's inertia and damping are not printed")
 CAUSES = {
+    "V001-EIG13-1": _EIG13, "V001-EIG13-2": _EIG13, "V001-EIG13-3RE": _EIG13, "V001-EIG13-3IM": _EIG13,
+    "V001-EIG01-SIGN": "the printed hover roots imply Z_w M_q - Z_q M_w = -7.35 (or Z_w + M_q = +0.94 with the other "
+                       "heave root): a positive damping derivative or Z_q >= 2.4 m/s, 700 times the kinematic u*",
     "V001-KP": "the compared value is the external inverse-Zimmerman wing fitted on the disk reference: a flat plate "
                "without fuselage at Re ~1e5, not Vertigo itself",
     "V001-KV": "the external wing's vortex lift (K_v = 2.75 on its own area, close to pi) is far above the printed "
@@ -165,9 +190,9 @@ CAUSES = {
                         "alpha = 9.1 deg); the printed 8 deg is read off the measured curve",
     "V001-CM-SLOPE-NEG": "with the printed x_p, x_e and any chord, Lamar's eq. 3 moved to the CG peaks near 7.5 deg; "
                          "the measured slope change at 15 deg is separation, which eq. 3 does not model",
-    "V001-REG-ALPHA13": _LOW_ALPHA,
-    "V001-REG-ALPHA9": _LOW_ALPHA,
-    "V001-REG-ALPHA4": _LOW_ALPHA,
+    "V001-REG-ALPHA13": _TUNNEL_ALPHA,
+    "V001-REG-ALPHA9": _TUNNEL_ALPHA,
+    "V001-REG-ALPHA4": "the attitude below 4 m/s is lower than the paper's 50 deg boundary: " + _TUNNEL_ALPHA,
     "V001-AW-MAX": "follows the lower equilibrium pitch: " + _LOW_ALPHA,
     "V001-AW-MAX-ALPHA": "follows the lower equilibrium pitch: " + _LOW_ALPHA,
     "V001-VR-MIN-V": "follows the lower equilibrium pitch: " + _LOW_ALPHA,
@@ -175,7 +200,7 @@ CAUSES = {
     "V001-PROPX-MAX-ALPHA": "follows the lower equilibrium pitch: " + _LOW_ALPHA,
     "V001-P-13": _POWER,
     "V001-P-MIN-V": _POWER,
-    "V001-P-MIN-ALPHA": _POWER + "; and the lower equilibrium pitch (see V001-REG-ALPHA13)",
+    "V001-P-MIN-ALPHA": _POWER + "; and the lower tunnel attitude (see V001-REG-ALPHA13)",
     "V001-EIG01-1": _HOVER_EIG,
     "V001-EIG01-2RE": _HOVER_EIG,
     "V001-EIG01-2IM": _HOVER_EIG,

@@ -14,6 +14,12 @@ Result = tuple  # (float | None, str)
 
 AERO, TRIM, MODES, LQR, SIM = (
     "vertigo/aero", "vertigo/trim", "vertigo/modes", "vertigo/lqr", "vertigo/sim_transition")
+#: the sec. 3.0 wind-tunnel condition (flaps fixed, moment unbalanced): the section-3 claims read it
+TUNNEL = "vertigo/tunnel"
+#: V001-REG-ALPHA4 (sec. 3.1, "the last part starts from 50 deg ... where speed is lower than 4 m/s"):
+#: the boundary 50 deg with the A rule's +-2 deg for an approximate angle ('approximately between 20
+#: and 50 deg'): alpha >= 48 deg below 4 m/s and alpha <= 52 deg from 4 m/s up
+REGIME_ALPHA, REGIME_V, REGIME_MARGIN = 50.0, 4.0, 2.0
 
 #: largest distance (m s-1) between a claim's speed and the sweep point used for it
 #: (half the paper's 0.2 m s-1 step, plus float slack): no search across the sweep.
@@ -41,6 +47,8 @@ PAPER_NUMBERS = {
     "cm_zero_alpha": (15.0, "degree", "sec. 2.1.3"),
     # sec. 6.1: [u,v,w], [p,q,r], [x,y,z], [LQ0,Q1,Q2,Q3,Q4] as printed
     "control_state_groups": ((3, 3, 3, 5), "1", "sec. 6.1"),
+    # sec. 7.0 eq. lambda_0.1: the printed open-loop roots at 0.1 m/s (the complex pair as one root)
+    "hover_roots": ((-5.38, complex(1.2, 2.03), -1.46, 0.0), "rad s-1", "sec. 7.0 eq. lambda_0.1"),
 }
 
 _NR_TUNNEL = "wind-tunnel measurement of Vertigo; the pipeline has no Vertigo wind-tunnel data"
@@ -64,7 +72,7 @@ NOT_REPRODUCIBLE = {
     "V001-ELEVON-EFF-DROP": "the elevon effectiveness is a constant in the model; " + _NR_TUNNEL,
     "V001-MODEL-VALID": "range of agreement of the model with Vertigo data; " + _NR_TUNNEL,
     "V001-TUNNEL-VMAX": "the model has no motor power limit; " + _NR_TUNNEL,
-    "V001-FX-OSC": "balance measurement scatter; the trim enforces zero horizontal force by construction",
+    "V001-FX-OSC": "balance measurement scatter; the tunnel sweep enforces zero horizontal force by construction",
 }
 
 

@@ -15,13 +15,13 @@ from vtolstudy.vertigo.extract.base import PAPER_NUMBERS, TRIM, _attr, _nearest,
 _TRIM_VARS = ("alpha", "alpha_w", "thrust", "delta_m", "N_p", "power", "V_R", "converged")
 
 
-def _trim(artifacts, *names) -> xr.Dataset:
-    """Converged points of the trim sweep, sorted by V."""
-    ds = need(artifacts, TRIM)
-    variables(ds, TRIM, "converged", *names)
+def _trim(artifacts, *names, art=TRIM) -> xr.Dataset:
+    """Converged points of the trim sweep (or of the sweep ``art``, e.g. the tunnel), sorted by V."""
+    ds = need(artifacts, art)
+    variables(ds, art, "converged", *names)
     conv = np.asarray(ds["converged"].values).astype(bool)
     if not conv.any():
-        raise Unavailable(f"artifact {TRIM} has no converged point")
+        raise Unavailable(f"artifact {art} has no converged point")
     return ds.isel(V=np.flatnonzero(conv)).sortby("V")
 
 
@@ -29,11 +29,11 @@ def _trim(artifacts, *names) -> xr.Dataset:
 V_INTERP_GAP = 0.5
 
 
-def _trim_at(artifacts, V, var):
+def _trim_at(artifacts, V, var, art=TRIM):
     """Trim `var` at airspeed V: the sweep point itself, else linear interpolation between
     the converged points bracketing V (gap <= V_INTERP_GAP), else the end point within
     V_MATCH_TOL (e.g. 12.9 for 13 m s-1). Returns (value, description of the point used)."""
-    ds = _trim(artifacts, var)
+    ds = _trim(artifacts, var, art=art)
     Vs = ds["V"].values.astype(float)
     y = ds[var].values.astype(float)
     j = int(np.argmin(np.abs(Vs - V)))
@@ -44,7 +44,7 @@ def _trim_at(artifacts, V, var):
         if Vs[k] - Vs[k - 1] <= V_INTERP_GAP:
             return float(np.interp(V, Vs[k - 1:k + 1], y[k - 1:k + 1])), (
                 f"V = {V:g} m s-1 (interpolated between {Vs[k - 1]:g} and {Vs[k]:g})")
-    i = _nearest(Vs, V, TRIM + " (converged)")
+    i = _nearest(Vs, V, art + " (converged)")
     return float(y[i]), f"V = {Vs[i]:g} m s-1 (nearest converged point to {V:g})"
 
 
@@ -57,9 +57,9 @@ def _alpha_at(V_claim: float) -> Callable:
     return fn
 
 
-def _argext(artifacts, var, kind):
+def _argext(artifacts, var, kind, art=TRIM):
     """(V*, value*, alpha*, ds) at the min or max over V of `var`, parabolic refinement."""
-    ds = _trim(artifacts, var, "alpha")
+    ds = _trim(artifacts, var, "alpha", art=art)
     V = ds["V"].values.astype(float)
     y = ds[var].values.astype(float)
     i = int(np.argmin(y) if kind == "min" else np.argmax(y))
@@ -106,17 +106,17 @@ def power_13(artifacts):
     return v, f"trim power at {where}"
 
 
-def _prop_forces(artifacts):
+def _prop_forces(artifacts, art=TRIM):
     """(ds, F_vertical, F_horizontal) of the propellers (N) over the converged sweep."""
-    ds = _trim(artifacts, "thrust", "N_p", "alpha")
+    ds = _trim(artifacts, "thrust", "N_p", "alpha", art=art)
     a = np.radians(ds["alpha"].values.astype(float))
     T = ds["thrust"].values.astype(float)
     N = ds["N_p"].values.astype(float)
     return ds, T * np.sin(a) + N * np.cos(a), T * np.cos(a) - N * np.sin(a)
 
 
-def _weight(ds):
-    return float(_attr(ds, TRIM, "mass")) * float(_attr(ds, TRIM, "g"))
+def _weight(ds, art=TRIM):
+    return float(_attr(ds, art, "mass")) * float(_attr(ds, art, "g"))
 
 
 @extractor
