@@ -307,7 +307,7 @@ def test_claims_table_and_extractors_cover_each_other():
     assert set(NOT_REPRODUCIBLE) <= set(claims["claim_id"])
     assert (claims["paper"] == "000_27c1057f1b7fbc65.txt").all()
     assert set(claims.loc[claims.role == "calibration", "claim_id"]) == {"D000-HOV-TFAN", "D000-HOV-TDUCT", "D000-HOV-THDUCT"}
-    assert claims["tolerance_reason"].str.match(r"^[PAZB]: ").all()
+    assert claims["tolerance_reason"].str.match(r"^[PAZBG]: ").all()
     assert ((claims["tolerance"] == 0) == claims["tolerance_reason"].str.startswith("B:")).all()
     errata = pd.read_csv(REPO / "data" / "published" / "errata_ducted.csv")
     assert list(errata.columns) == ["erratum_id", "paper", "location", "printed", "corrected", "evidence"]
