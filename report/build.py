@@ -362,19 +362,29 @@ def _stability_finding(ds, re, im, what):
 
 
 def headline_findings(summ: Mapping, rows: pd.DataFrame, n_largest: int = 6) -> list[str]:
-    """The headline sentence (``summary()["text"]``, verbatim) and the largest misses of the counted
-    claims, each with its cause (the note's ``cause:`` part), substantive ones first."""
+    """The headline sentence (``summary()["text"]``, verbatim), then the largest misses of the counted
+    claims, each with its cause (the note's ``cause:`` part): substantive misses (of the model) first,
+    then those whose cause is an erratum of the paper, each group by relative error."""
     out = [summ["text"]]
     cnt = V.counted(rows)
     fails = cnt[cnt["status"] == "fail"]
     if len(fails):
-        worst = fails.assign(r=fails["rel_error"].fillna(np.inf)).sort_values("r", ascending=False, kind="stable")
+        cause = fails["note"].astype(str).map(lambda n: n.split("cause: ", 1)[1] if "cause: " in n else "")
+        paper = cause.str.contains("erratum ", regex=False)
+        worst = fails.assign(r=fails["rel_error"].fillna(np.inf), paper=paper, cause=cause).sort_values(
+            ["paper", "r"], ascending=[True, False], kind="stable")
         items = []
         for r in worst.head(n_largest).itertuples():
-            cause = str(r.note).split("cause: ", 1)[1] if "cause: " in str(r.note) else "cause not analysed"
             size = pct(r.rel_error) or (fmt(r.abs_error, 3) + " " + str(r.unit))
-            items.append(f"{r.claim_id} (off by {size}): {cause}")
-        out.append(f"Largest misses of the counted claims ({len(fails)} in all): " + " | ".join(items) + ".")
+            items.append(f"{r.claim_id} (off by {size}): {r.cause or 'cause not analysed'}")
+        out.append(f"Largest misses of the counted claims ({len(fails)} in all; model misses first, then misses "
+                   "caused by an erratum of the paper): " + " | ".join(items) + ".")
+    if summ.get("missed_calibrations"):
+        out.append("Missed calibrations: " + "; ".join(
+            f"{m['claim_id']} {fmt(m['reproduced'], 4)} vs {fmt(m['published'], 4)} {m['unit']} "
+            f"(tolerance {fmt(m['tolerance'], 3)})" for m in summ["missed_calibrations"]) + ".")
+    if summ.get("flagged_fits"):
+        out.append("Fit quality flags: " + "; ".join(summ["flagged_fits"]) + ".")
     return out
 
 

@@ -93,3 +93,20 @@ def test_vertigo_fit_quality_reads_the_artifacts():
     assert len(recs) == 1 and recs[0]["chi2_reduced"] == pytest.approx(811.6)
     assert [p["name"] for p in recs[0]["params"] if p["flagged"]] == ["Cm_q"]
     assert math.isnan(fit_quality({"vertigo/propulsion": xr.Dataset({"k_N": sc(0.4, "1")})})[0]["cost"])
+
+
+def test_findings_lead_with_model_misses_and_give_causes():
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+    from report.build import headline_findings
+    c = table([("M-SMALL", "quantitative", "validation", 10.0, 0.1), ("M-PAPER", "quantitative", "validation", 1.0, 0.01),
+               ("M-XC", "quantitative", "cross-check", 1.0, 0.01), ("M-BIG", "quantitative", "validation", 10.0, 0.1)])
+    causes = {"M-SMALL": "thrust law", "M-PAPER": "erratum E1: printed roots impossible", "M-XC": "other wing",
+              "M-BIG": "no power limit"}
+    out = V.join(c, {"M-SMALL": (11.0, ""), "M-PAPER": (5.0, ""), "M-XC": (9.0, ""), "M-BIG": (20.0, "")}, causes=causes)
+    lines = headline_findings(V.summary(out), out)
+    assert lines[0] == V.summary(out)["text"]
+    miss = lines[1]
+    assert miss.index("M-BIG") < miss.index("M-SMALL") < miss.index("M-PAPER")   # model misses first
+    assert "no power limit" in miss and "erratum E1" in miss and "M-XC" not in miss   # cross-checks not listed

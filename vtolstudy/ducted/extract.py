@@ -462,3 +462,35 @@ def fit_quality(artifacts) -> list[dict]:
         {"mass": (sc("mass"), sc("mass_stderr")), "arm_ratio": (sc("arm_ratio"), sc("arm_ratio_stderr"))},
         cost=ds.attrs.get("fit_cost"), n_targets=2, units={"mass": "kg", "arm_ratio": "1"},
         method="scipy.optimize.least_squares; theta_duct = 90 deg carries no information at theta = 0")]
+
+
+_TABLE2_HOVER = ("the paper's Table 2 derivatives, used as printed, give a stable hover with roots -3.13, -0.79, "
+                 "-0.19 +- 0.27i (erratum E000-HOV-EIGS): the printed roots and the stability statements do not "
+                 "follow from the paper's own table (erratum E000-HOV-STABILITY)")
+#: analysed cause of every miss, appended to the note ("cause: ...")
+CAUSES = {
+    **{f"D000-HOV-EIG{i}-{p}": _TABLE2_HOVER for i in (1, 2, 3, 4) for p in ("RE", "IM")},
+    "D000-HOV-NZERO": "the states [du, dw, dq, dtheta] hold no position or heading, so no structural zero root; "
+                      + _TABLE2_HOVER,
+    "D000-HOV-2DEG-PERIOD": "the convergent pair of Table 2's model at theta* = 2 deg is slow (Im 0.21 rad/s, period "
+                            "30 s); " + _TABLE2_HOVER,
+    "D000-HOV-NEG-UNSTABLE": _TABLE2_HOVER,
+    "D000-HOV-ROUTH": _TABLE2_HOVER,
+    "D000-TETHER-GROWS": "a pitch-only tether leaves the roots 0 and M_q/I_y of Table 2, so the perturbation is neutral, "
+                         "not growing; " + _TABLE2_HOVER,
+    "D000-EXP-PERIOD": "the hover pair of Table 2 has a 23 s period; the paper's 7.1 s is 2 pi/0.88 of Table 4's 2 m/s "
+                       "transition pair, not of a hover root (erratum E000-PERIOD-088)",
+    "D000-EXP-CALC-PERIOD": "2 pi/0.88 = 7.14 s is Table 4's 2 m/s transition pair, not the hover model's (erratum "
+                            "E000-PERIOD-088)",
+    "D000-EXP-CITED-IMAG": "0.88 rad/s is the imaginary part of Table 4's 2 m/s transition pair (erratum E000-PERIOD-088)",
+    "D000-T4-NEIG": "Table 4 lists 3 'dominant' roots per speed for a 4-state model; the fourth is given nowhere",
+    "D000-TR-NEIG": "the text's 'two complex pairs and one real root' are 5 roots for 4 states (erratum E000-TR-NEIG)",
+    "D000-TR-LOW-TAU-MIN": "Table 4 at 2 m/s gives 2.2 s, just outside '2-5 s' read with the A rule",
+    "D000-TR-LOW-TAU-MAX": "Table 4 at 2 m/s gives 8.3 s (1/0.12), beyond the text's 5 s",
+    "D000-TR-SP-WN-MIN": "Table 4's 5 m/s pair has |lambda| = 2.28 rad/s, below the text's ~3 rad/s",
+    "D000-TR-ZETA-05": "Table 4's pairs give damping ratios 0.149-0.153, not 0.35-0.62 (erratum E000-TR-ZETA)",
+    "D000-TR-ZETA-20": "Table 4's pairs give damping ratios 0.149-0.153, not 0.35-0.62 (erratum E000-TR-ZETA)",
+    "D000-EQ-B-ZTH-GSIN": "the printed B has the opposite sign of the m g sin(theta*) term (erratum E000-B-Z-THETA)",
+    "D000-EQ-B-XTH-MW": "the m w* term belongs to the q column, not theta (erratum E000-B-X-THETA)",
+    "D000-EQ-B-ZTH-MU": "the m u* term belongs to the q column, not theta (erratum E000-B-Z-THETA)",
+}

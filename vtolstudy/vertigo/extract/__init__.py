@@ -176,6 +176,10 @@ _EIG13 = ("two parameters (Iy, Cm_q) cannot place four numbers: the other 13 m/s
           "reduced chi-square ~812 with Cm_q = -0.24 +- 0.33 (137 % relative standard error, flagged); the "
           "paper's inertia and damping are not printed")
 CAUSES = {
+    "V001-KV-GT-PI": "the printed K_v = 1.25 is smaller than pi (erratum E001-KV-PI)",
+    "V001-KV-WINGREF": "on the wing area K_v is 1.02, smaller still, so the reference area cannot explain the "
+                       "departure from pi (erratum E001-KV-PI)",
+    "V001-NSTATES-13": "the printed quaternion list has five components Q0..Q4 (erratum E001-QUAT-5)",
     "V001-EIG13-1": _EIG13, "V001-EIG13-2": _EIG13, "V001-EIG13-3RE": _EIG13, "V001-EIG13-3IM": _EIG13,
     "V001-EIG01-SIGN": "the printed hover roots imply Z_w M_q - Z_q M_w = -7.35 (or Z_w + M_q = +0.94 with the other "
                        "heave root): a positive damping derivative or Z_q >= 2.4 m/s, 700 times the kinematic u*",
