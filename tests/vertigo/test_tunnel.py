@@ -6,7 +6,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 from vtolstudy.vertigo.aero import cm_total
-from vtolstudy.vertigo.trim import complete_state, residuals, solve_point, speed_grid, sweep
+from vtolstudy.vertigo.trim import complete_state, residuals, speed_grid, sweep
 from vtolstudy.vertigo.tunnel import (
     pitching_moment, solve_tunnel_point, tunnel_dataset, tunnel_residuals, tunnel_sweep
 )

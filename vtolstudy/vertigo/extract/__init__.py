@@ -57,10 +57,8 @@ from vtolstudy.vertigo.extract.tunnel import (
     tunnel_regime_boundary
 )
 from vtolstudy.vertigo.extract.trim import (
-    _alpha_at, aw_max, aw_max_alpha, aw_nostall, dm_max, dm_positive, dm_slope_inversion, dm_within_30,
-    power_13, power_hover, power_max_at_hover, power_min, power_min_V, power_min_alpha, prop_half_40,
-    prop_hover_gt_weight, propx_max_alpha, propz_increasing, trim_converged, trim_relerr, vr_min_V,
-    vr_min_alpha
+    aw_max, aw_max_alpha, aw_nostall, dm_max, dm_slope_inversion, dm_within_30, power_hover, propx_max_alpha,
+    propz_increasing, trim_converged, trim_relerr, vr_min_V, vr_min_alpha
 )
 
 # ----------------------------------------------------------------------------- registry

@@ -2,7 +2,6 @@
 """
 from __future__ import annotations
 
-from typing import Callable
 
 import numpy as np
 import xarray as xr
@@ -48,15 +47,6 @@ def _trim_at(artifacts, V, var, art=TRIM):
     return float(y[i]), f"V = {Vs[i]:g} m s-1 (nearest converged point to {V:g})"
 
 
-def _alpha_at(V_claim: float) -> Callable:
-    @extractor
-    def fn(artifacts):
-        v, where = _trim_at(artifacts, V_claim, "alpha")
-        return v, f"trim alpha at {where}"
-    fn.__name__ = f"alpha_at_{V_claim:g}"
-    return fn
-
-
 def _argext(artifacts, var, kind, art=TRIM):
     """(V*, value*, alpha*, ds) at the min or max over V of `var`, parabolic refinement."""
     ds = _trim(artifacts, var, "alpha", art=art)
@@ -69,41 +59,9 @@ def _argext(artifacts, var, kind, art=TRIM):
 
 
 @extractor
-def power_min(artifacts):
-    V, P, a, _ = _argext(artifacts, "power", "min")
-    return P, f"min trim power {P:.4g} W at V = {V:.3g} m s-1, alpha = {a:.3g} deg"
-
-
-@extractor
-def power_min_V(artifacts):
-    V, P, a, _ = _argext(artifacts, "power", "min")
-    return V, f"argmin over V of trim power ({P:.4g} W) at V = {V:.3g} m s-1"
-
-
-@extractor
-def power_min_alpha(artifacts):
-    V, P, a, _ = _argext(artifacts, "power", "min")
-    return a, f"trim alpha at the argmin of power (V = {V:.3g} m s-1): {a:.3g} deg"
-
-
-@extractor
 def power_hover(artifacts):
     v, where = _trim_at(artifacts, 0.1, "power")
     return v, f"trim power at {where} (the tunnel's hover is 0 m s-1)"
-
-
-@extractor
-def power_max_at_hover(artifacts):
-    ds = _trim(artifacts, "power")
-    i = int(np.argmax(ds["power"].values))
-    V = ds["V"].values
-    return float(i == 0), f"argmax of trim power at V = {V[i]:g} m s-1; lowest converged speed {V[0]:g} m s-1"
-
-
-@extractor
-def power_13(artifacts):
-    v, where = _trim_at(artifacts, 13.0, "power")
-    return v, f"trim power at {where}"
 
 
 def _prop_forces(artifacts, art=TRIM):
@@ -117,37 +75,6 @@ def _prop_forces(artifacts, art=TRIM):
 
 def _weight(ds, art=TRIM):
     return float(_attr(ds, art, "mass")) * float(_attr(ds, art, "g"))
-
-
-@extractor
-def prop_half_40(artifacts):
-    ds, Fz, _ = _prop_forces(artifacts)
-    a = ds["alpha"].values.astype(float)
-    order = np.argsort(a)
-    if not (a.min() <= 40.0 <= a.max()):
-        raise Unavailable(f"artifact {TRIM}: converged alpha spans [{a.min():.3g}, {a.max():.3g}] deg, not 40 deg")
-    mono = bool(np.all(np.diff(a) < 0) or np.all(np.diff(a) > 0))
-    frac = float(np.interp(40.0, a[order], (Fz / _weight(ds))[order]))
-    return frac, ("(T sin alpha + N_p cos alpha)/(m g) interpolated at alpha = 40 deg"
-                  + ("" if mono else "; alpha is not monotonic in V over the sweep"))
-
-
-@extractor
-def prop_hover_gt_weight(artifacts):
-    ds = _trim(artifacts, "thrust")
-    T0, W = float(ds["thrust"].values[0]), _weight(ds)
-    return float(T0 > W), f"trim thrust {T0:.4g} N at V = {float(ds['V'].values[0]):g} m s-1 vs weight {W:.4g} N"
-
-
-@extractor
-def dm_positive(artifacts):
-    ds = _trim(artifacts, "delta_m", "alpha")
-    m = ds["alpha"].values <= 50.0
-    if not m.any():
-        raise Unavailable(f"artifact {TRIM} has no converged point with alpha <= 50 deg")
-    dm = ds["delta_m"].values[m]
-    n_bad = int(np.sum(dm <= 0))
-    return float(n_bad == 0), f"{n_bad} of {dm.size} converged points with alpha <= 50 deg have delta_m <= 0 (min {dm.min():.3g} deg)"
 
 
 @extractor
