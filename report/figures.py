@@ -112,12 +112,12 @@ TUNNEL_PANELS = (
     ("alpha", ("alpha",), r"aircraft AoA $\alpha$ (Fig. 11)"),
     ("power", ("power",), "electrical power (Fig. 12)"),
     ("forces", ("thrust", "N_p"), "propeller forces"),
-    ("N_p_share", ("N_p_share",), "propellers' share of the vertical force (Fig. 13)"),
+    ("N_p_share", ("prop_vertical_share", "N_p_share"), "propellers' share of the vertical force (Fig. 13)"),
     ("M_cg", ("M_cg",), "pitching moment at the CG, flaps at 0"),
     ("V_R", ("V_R",), "slipstream velocity $V_R$"),
 )
 #: marker panel -> variable of the artifact (when the names differ)
-PANEL_ALIASES = {"z": "altitude", "Cm": "Cm_cg", "theta_duct": "theta_duct"}
+PANEL_ALIASES = {"z": "altitude", "Cm": "Cm_cg", "N_p_share": "prop_vertical_share"}
 
 
 def _panel_of(name: str, panels) -> str | None:
@@ -317,7 +317,7 @@ def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "t
     panels = sorted(panels, key=lambda n: (TH_ORDER.index(n) if n in TH_ORDER else len(TH_ORDER), n))
     ncols = max(1, min(ncols, len(panels)))
     nrows = math.ceil(len(panels) / ncols)
-    fig, axes = style.figure(nrows, ncols, height=2.0 * nrows + 0.4)
+    fig, axes = style.figure(nrows, ncols, height=1.8 * nrows + 0.45)
     axes = np.atleast_1d(axes).ravel()
     t = sim[dim].values
     switch = sim.attrs.get("switch_time")

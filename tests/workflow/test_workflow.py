@@ -113,7 +113,7 @@ def test_trim_edit_reruns_trim_and_dependants_not_calibration(built):
     finally:
         _edit(built, lambda c: c["vertigo"]["trim"].__setitem__("V_step", 0.5))
     assert {"trim", "trim_alt", "identify", "linearize", "modes", "lqr", "schedule_check", "simulate", "validate",
-            "report"} <= jobs
+            "report_figures", "report_html", "report_pdf"} <= jobs
     assert not jobs & {"check_data", "calibrate", "bemt", "trim_hover", "hover_linear", "ducted_audit"}
 
 
@@ -123,7 +123,7 @@ def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
         jobs = planned_jobs(built)
     finally:
         _edit(built, lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("theta", 100.0))
-    assert jobs == {"lqr", "schedule_check", "simulate", "validate", "report"}
+    assert jobs == {"lqr", "schedule_check", "simulate", "validate", "report_figures", "report_html", "report_pdf"}
     assert planned_jobs(built) == set()
 
 

@@ -12,20 +12,14 @@ REPORT_ARTIFACTS = {
 }
 
 
-#: artifacts a vehicle contributes when another rule file defines the rule that makes them
-#: (artifact name -> rule name), e.g. the tunnel-condition sweep
-LATER_ARTIFACTS = {"vertigo": {"tunnel": "tunnel"}}
 #: inputs of the report's optional sections (report/build.py SECTIONS): a rule file of another
 #: part of the study adds ``REPORT_SECTION_INPUTS["<name>"] = {"key": "path", ...}``
 REPORT_SECTION_INPUTS = globals().get("REPORT_SECTION_INPUTS", {})
 
 
 def vehicle_artifacts(v):
-    """Artifact names of vehicle ``v`` (the fixed list and those whose rule exists)."""
-    names = list(REPORT_ARTIFACTS[v])
-    defined = {r.name for r in workflow.rules}
-    names += [a for a, r in LATER_ARTIFACTS.get(v, {}).items() if r in defined and a not in names]
-    return names
+    """Artifact names of vehicle ``v``."""
+    return list(REPORT_ARTIFACTS[v])
 
 
 def report_vehicles():
