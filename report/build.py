@@ -1,22 +1,24 @@
-"""Build the report (HTML, and PDF with WeasyPrint) from artifacts and the validation table.
+"""Build the report from artifacts, the validation table and the figure manifests.
 
 Entry point :func:`build_report`; everything it needs comes in as arguments, so
-tests call it with synthetic datasets.  Both files are written to temporary
-names and renamed only once both are complete: a failed build leaves no
-half-written report.
+tests call it with synthetic datasets.  Two renderings of one template: "screen"
+(report/report.html: the interactive claims table) and "print" (the input of the
+PDF, see :mod:`report.pdf`).  Every file is written to a temporary name and renamed
+only once all are complete: a failed build leaves no half-written report.  The
+figures come drawn (:mod:`report.figspecs`, rule ``report_figures``); this module
+imports neither matplotlib nor WeasyPrint unless asked to draw or lay out itself.
+
+Optional sections of other parts of the study: see :data:`SECTIONS`.
 """
 from __future__ import annotations
 
-import base64
 import importlib
 import json
 import math
 import os
 import re
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 import jinja2
 import markupsafe
@@ -26,6 +28,10 @@ import xarray as xr
 import yaml
 
 from report import data as D
+from report.claims import (FILTERS, NOTE_FOLD, STATUS_CLASS, _audit_artifact_rows, _claim_row,  # noqa: F401
+                           _fold, _stage_key, all_claims, claim_filters, vehicle_tables)
+from report.inputs import (ReportError, artifact_name, data_check_rows, load_artifacts,  # noqa: F401
+                           load_benchmarks, read_figures, read_validation)
 from report.text import fmt, paper_short, pct, slug  # noqa: F401 (re-exported)
 from vtolstudy.claims import verdict as V
 from vtolstudy.claims.provenance import config_hash
@@ -46,108 +52,6 @@ IDENTIFIED = (
     ("ducted/trim_hover", ("mass", "ratio", "arm_ratio", "k", "l_ratio", "l_fan", "l_duct")),
 )
 
-STATUS_CLASS = {"pass": "pass", "fail": "fail", "not reproducible": "nr", "fitted, met": "fitted",
-                "fitted, missed": "fail", "shown": "shown"}
-
-
-class ReportError(ValueError):
-    """A report input is missing or malformed (message names it)."""
-
-
-# ----------------------------------------------------------------- loading
-def load_artifacts(paths: Mapping[str, str | os.PathLike], optional: Iterable[str] = ()) -> dict:
-    """Open every artifact ``{name: path}`` (name like ``"vertigo/trim"``).
-
-    A missing file is ``None`` when the name is in ``optional``; otherwise
-    :class:`ReportError` names it.  Datasets are loaded into memory.
-    """
-    optional = set(optional)
-    out = {}
-    for name in sorted(paths):
-        p = Path(paths[name])
-        if not p.is_file():
-            if name in optional:
-                out[name] = None
-                continue
-            raise ReportError(f"required artifact '{name}' ({p}) is missing; build it first "
-                              f"(or list it under report.optional_artifacts)")
-        with xr.open_dataset(p, engine="netcdf4") as ds:
-            out[name] = ds.load()
-    return out
-
-
-def artifact_name(path: str | os.PathLike) -> str:
-    """``results/vertigo/trim.nc`` -> ``vertigo/trim``."""
-    p = Path(path)
-    return f"{p.parent.name}/{p.stem}"
-
-
-TEXT_COLUMNS = ("quantity", "condition", "unit", "note", "location", "paper", "stage", "vehicle", "kind",
-                "figure", "figure_panel", "role", "status")
-
-
-def read_validation(path: str | os.PathLike) -> pd.DataFrame:
-    """results/validation.csv as a DataFrame: claim ids as text, empty text cells as ''."""
-    df = pd.read_csv(path, dtype={"claim_id": str}, keep_default_na=False, na_values=[""])
-    for c in TEXT_COLUMNS:
-        if c in df:
-            df[c] = df[c].fillna("").astype(str)
-    return df
-
-
-def read_figures(paths: Iterable[str | os.PathLike]) -> dict[str, list[dict]]:
-    """The figure manifests ``results/report/figures_<vehicle>.json`` by vehicle."""
-    out = {}
-    for p in paths:
-        p = Path(p)
-        if not p.stem.startswith("figures_"):
-            raise ReportError(f"figure manifest '{p}' is not named figures_<vehicle>.json")
-        out[p.stem[len("figures_"):]] = json.loads(p.read_text(encoding="utf-8"))
-    return out
-
-
-def load_benchmarks(paths: Iterable[str | os.PathLike]) -> list[dict]:
-    """Rows of Snakemake ``benchmark:`` files, in the order the jobs started: rule
-    (file stem), seconds, h:m:s, max RSS (MB), CPU time (s), when the file was
-    written (UTC, = job end) and that minus the wall time (= job start)."""
-    rows = []
-    for p in sorted(Path(x) for x in paths):
-        try:
-            df = pd.read_csv(p, sep="\t")
-        except (pd.errors.EmptyDataError, pd.errors.ParserError) as e:
-            rows.append({"rule": p.stem, "file": str(p), "error": f"unreadable: {e}"})
-            continue
-        if df.empty:
-            continue
-        r = df.iloc[-1]
-        end = pd.Timestamp(p.stat().st_mtime, unit="s", tz="UTC")
-        s = float(r.get("s", math.nan))
-        start = end - pd.Timedelta(seconds=s) if math.isfinite(s) else None
-        rows.append({
-            "rule": p.stem, "file": str(p), "s": s, "hms": str(r.get("h:m:s", "")),
-            "max_rss": r.get("max_rss", ""), "cpu_time": r.get("cpu_time", ""),
-            "started_utc": start.strftime("%Y-%m-%d %H:%M:%S") if start is not None else "",
-            "finished_utc": end.strftime("%Y-%m-%d %H:%M:%S"),
-        })
-    return sorted(rows, key=lambda r: (r.get("started_utc") or r.get("finished_utc") or "", r["rule"]))
-
-
-def data_check_rows(data_check: Mapping | list | None) -> list[dict]:
-    """Rows {path, expected, actual, ok, schema} of results/data_check.json."""
-    if not data_check:
-        return []
-    items = data_check.get("resources", data_check) if isinstance(data_check, Mapping) else data_check
-    if isinstance(items, Mapping):
-        items = [dict(v, path=k) if isinstance(v, Mapping) else {"path": k, "actual_sha256": v}
-                 for k, v in items.items()]
-    rows = []
-    for it in items:
-        exp = it.get("expected_sha256", it.get("expected", ""))
-        act = it.get("actual_sha256", it.get("sha256", it.get("actual", "")))
-        rows.append({"path": str(it.get("path", it.get("name", ""))), "expected": exp, "actual": act,
-                     "hash_ok": it.get("hash_ok", (exp == act) if exp and act else ""),
-                     "schema_ok": it.get("schema_ok", "n/a")})
-    return sorted(rows, key=lambda r: r["path"])
 
 
 # ----------------------------------------------------------------- findings
@@ -312,73 +216,6 @@ def identified_values(artifacts: Mapping[str, xr.Dataset | None]) -> list[dict]:
     return rows
 
 
-# ----------------------------------------------------------------- tables
-def _claim_row(r) -> dict:
-    d = {k: ("" if (isinstance(v, float) and math.isnan(v)) else v) for k, v in r.items()}
-    d["status_key"] = V.status_class(r["status"])
-    d["status_class"] = STATUS_CLASS.get(d["status_key"], "nr")
-    d["published_s"] = fmt(r["published"])
-    d["reproduced_s"] = fmt(r["reproduced"])
-    d["abs_error_s"] = fmt(r["abs_error"], 3)
-    d["rel_error_s"] = pct(r["rel_error"])
-    d["tolerance_s"] = fmt(r["tolerance"], 3)
-    d["paper_short"] = paper_short(r["paper"])
-    d["anchor"] = "claim-" + slug(r["claim_id"])
-    return d
-
-
-def _stage_key(stage: str):
-    labels = list(V.STAGE_LABELS.values())
-    return (labels.index(stage) if stage in labels else len(labels), stage)
-
-
-def vehicle_tables(vehicle: str, rows: pd.DataFrame):
-    """(groups, audit, locations): validation + calibration rows grouped by stage in
-    pipeline order; audit rows; per paper the locations with their claims."""
-    recs = [_claim_row(r) for _, r in rows.iterrows()]
-    for d in recs:
-        d["loc_anchor"] = f"loc-{vehicle}-{slug(d['paper_short'])}-{slug(d['location'])}"
-    main = [d for d in recs if d["role"] != "audit"]
-    audit = [d for d in recs if d["role"] == "audit"]
-    stages = sorted({d.get("stage") or V.NO_STAGE for d in main}, key=_stage_key)
-    groups = [{"stage": s, "rows": [d for d in main if (d.get("stage") or V.NO_STAGE) == s]} for s in stages]
-    papers: dict[str, dict[str, dict]] = {}
-    for d in recs:
-        locs = papers.setdefault(d["paper"], {})
-        loc = locs.setdefault(d["location"], {"location": d["location"], "anchor": d["loc_anchor"], "claims": []})
-        loc["claims"].append(d)
-    locations = [{"paper": p, "paper_short": paper_short(p),
-                  "locations": [papers[p][k] for k in sorted(papers[p], key=_natural)]}
-                 for p in sorted(papers)]
-    return groups, audit, locations
-
-
-def _natural(s: str):
-    return [int(t) if t.isdigit() else t.lower() for t in re.split(r"(\d+)", str(s))]
-
-
-def _audit_artifact_rows(ds: xr.Dataset | None, max_size: int = 12) -> list[dict]:
-    """Scalars and small arrays (<= max_size values) of audit.nc: {name, value, units, long_name}."""
-    if ds is None:
-        return []
-    rows = []
-    for n in sorted(ds.data_vars):
-        v = ds[n]
-        num = np.issubdtype(v.dtype, np.number) or v.dtype == bool
-        if v.ndim == 0:
-            val = fmt(v.values) if num else str(v.values)
-        elif v.size <= max_size and v.ndim == 1:
-            d = v.dims[0]
-            labels = ds[d].values if d in ds.coords else range(v.size)
-            val = "; ".join(f"{fmt(c) if not isinstance(c, str) else c}: {fmt(x) if num else x}"
-                            for c, x in zip(labels, np.asarray(v.values)))
-        else:
-            continue
-        rows.append({"name": n + (f" ({', '.join(v.dims)})" if v.ndim else ""), "value": val,
-                     "units": v.attrs.get("units", ""), "long_name": v.attrs.get("long_name", "")})
-    return rows
-
-
 # ----------------------------------------------------------------- build
 def _fit_quality(vehicle, artifacts) -> list[dict]:
     """The vehicle's fit-quality records (``vtolstudy.<vehicle>.extract.fit_quality``), [] if none."""
@@ -421,54 +258,6 @@ def _vehicle_figures(vehicle, a, validation, manifests):
     for i, f in enumerate(figs, start=1):
         f["number"] = i
     return figs
-
-
-#: claim-table columns a reader can filter on: (column, label)
-FILTERS = (("paper_short", "paper"), ("stage", "stage"), ("role", "role"), ("kind", "kind"),
-           ("status_key", "status"))
-#: notes longer than this are folded (details/summary) in the HTML and cut in the PDF
-NOTE_FOLD = 160
-
-
-def _fold(text: str, n: int = NOTE_FOLD) -> str:
-    text = str(text or "")
-    if len(text) <= n:
-        return text
-    cut = text[:n].rsplit(" ", 1)[0]
-    return cut + " …"
-
-
-def all_claims(validation: pd.DataFrame, sections: list[dict]) -> list[dict]:
-    """Every claim row (both papers, table order) with its figure link (id of the report figure)."""
-    fig_of = {}
-    for s in sections:
-        for f in s["figures"]:
-            if f.get("figure_id") and "missing" not in f:
-                fig_of[f["figure_id"]] = (f["id"], f"{s['vehicle']} {f['number']}")
-    out = []
-    for _, r in validation.iterrows():
-        d = _claim_row(r)
-        d["loc_anchor"] = f"loc-{d.get('vehicle', '')}-{slug(d['paper_short'])}-{slug(d['location'])}"
-        d["stage"] = d.get("stage") or V.NO_STAGE
-        d["kind"] = d.get("kind") or ""
-        fid = str(d.get("figure") or "")
-        d["figure_anchor"], d["figure_label"] = fig_of.get(fid, ("", ""))
-        d["note_short"] = _fold(d.get("note", ""))
-        d["search"] = " ".join(str(d.get(k, "")) for k in ("claim_id", "quantity", "condition", "location", "note",
-                                                          "status", "role", "kind", "stage")).lower()
-        out.append(d)
-    return out
-
-
-def claim_filters(validation: pd.DataFrame) -> list[dict]:
-    """The filter menus: ``[{key, label, values}]`` (distinct values, sorted)."""
-    rows = [_claim_row(r) for _, r in validation.iterrows()]
-    out = []
-    for key, lab in FILTERS:
-        vals = sorted({str(r.get(key) or (V.NO_STAGE if key == "stage" else "")) for r in rows} - {""},
-                      key=_stage_key if key == "stage" else str)
-        out.append({"key": key.replace("_short", "").replace("_key", ""), "label": lab, "values": vals})
-    return out
 
 
 #: optional report sections: (name, template). ``report/<name>.py`` provides

@@ -72,7 +72,8 @@ def section_inputs():
     return sorted({f for d in REPORT_SECTION_INPUTS.values() for f in d.values()})
 
 
-REPORT_CODE = ["report/build.py", "report/data.py", "report/text.py", "report/markers.py"]
+REPORT_CODE = ["report/build.py", "report/claims.py", "report/data.py", "report/inputs.py", "report/markers.py",
+               "report/text.py"]
 FIGURE_CODE = REPORT_CODE + ["report/figspecs.py", "report/figures.py", "report/overlay.py", "report/style.py"]
 
 
