@@ -13,7 +13,8 @@ REPORT_ARTIFACTS = {
 
 
 #: inputs of the report's optional sections (report/build.py SECTIONS): a rule file of another
-#: part of the study adds ``REPORT_SECTION_INPUTS["<name>"] = {"key": "path", ...}``
+#: part of the study adds ``globals().setdefault("REPORT_SECTION_INPUTS", {})["<name>"] = {"key": "path"}``
+#: (works whether that file is included before or after this one)
 REPORT_SECTION_INPUTS = globals().get("REPORT_SECTION_INPUTS", {})
 
 
