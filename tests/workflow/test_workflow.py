@@ -102,6 +102,45 @@ def test_every_variable_has_units_and_long_name(built):
     assert not missing, missing
 
 
+def test_headline_in_the_report_equals_the_validation_counts(built):
+    """The HTML headline is summary()'s sentence and its numbers are the counts of validation.csv
+    (role validation, kind quantitative or qualitative); structural claims are not in them."""
+    import pandas as pd
+    val = pd.read_csv(built / "results/validation.csv")
+    html = (built / "report/report.html").read_text()
+    for veh, rows in val.groupby("vehicle"):
+        held = rows[(rows["role"] == "validation") & rows["kind"].isin(["quantitative", "qualitative"])]
+        n_struct = int(((rows["role"] == "validation") & (rows["kind"] == "structural")).sum())
+        m = re.search(rf'id="{veh}-headline">([^<]+)<', html)
+        assert m, veh
+        text = m.group(1)
+        assert text.startswith(f"{int((held['status'] == 'pass').sum())} of {len(held)} held-out"), text
+        assert f"({int((held['status'] == 'fail').sum())} fail, " in text
+        assert f"{int((held['status'] == 'not reproducible').sum())} not reproducible)" in text
+        assert f"{n_struct} structural claim" in text
+
+
+def test_tunnel_sweep_feeds_the_section3_claims(built):
+    import pandas as pd
+    with xr.open_dataset(built / "results/vertigo/tunnel.nc") as tun, \
+            xr.open_dataset(built / "results/vertigo/trim.nc") as trim:
+        assert tun.sizes["V"] == trim.sizes["V"] and bool(tun["converged"].all())
+        assert float(abs(tun["delta_m"]).max()) == 0.0 and "M_cg" in tun
+    val = pd.read_csv(built / "results/validation.csv").set_index("claim_id")
+    for cid in ("V001-REG-ALPHA13", "V001-P-MIN", "V001-PROP-HALF40", "V001-DM-POSITIVE"):
+        assert val.loc[cid, "stage"].startswith("tunnel condition"), cid
+    assert val.loc["V001-AW-MAX", "stage"].startswith("trim")
+
+
+def test_tunnel_edit_reruns_only_the_tunnel_and_validation(built):
+    _edit(built, lambda c: c["vertigo"]["tunnel"]["delta_m"].__setitem__("value", 1.0))
+    try:
+        jobs = planned_jobs(built)
+    finally:
+        _edit(built, lambda c: c["vertigo"]["tunnel"]["delta_m"].__setitem__("value", 0.0))
+    assert jobs == {"tunnel", "validate", "report"}
+
+
 def test_rerun_without_edit_does_nothing(built):
     assert planned_jobs(built) == set()
 
@@ -112,8 +151,8 @@ def test_trim_edit_reruns_trim_and_dependants_not_calibration(built):
         jobs = planned_jobs(built)
     finally:
         _edit(built, lambda c: c["vertigo"]["trim"].__setitem__("V_step", 0.5))
-    assert {"trim", "trim_alt", "identify", "linearize", "modes", "lqr", "schedule_check", "simulate", "validate",
-            "report"} <= jobs
+    assert {"trim", "trim_alt", "tunnel", "identify", "linearize", "modes", "lqr", "schedule_check", "simulate",
+            "validate", "report"} <= jobs
     assert not jobs & {"check_data", "calibrate", "bemt", "trim_hover", "hover_linear", "ducted_audit"}
 
 
