@@ -100,10 +100,10 @@ def _fold(text: str, n: int = NOTE_FOLD) -> str:
 def all_claims(validation: pd.DataFrame, sections: list[dict]) -> list[dict]:
     """Every claim row (both papers, table order) with its figure link (id of the report figure)."""
     fig_of = {}
-    for s in sections:
+    for k, s in enumerate(sections, start=1):
         for f in s["figures"]:
             if f.get("figure_id") and "missing" not in f:
-                fig_of[f["figure_id"]] = (f["id"], f"{s['vehicle']} {f['number']}")
+                fig_of[f["figure_id"]] = (f["id"], f"{k}.{f['number']}")
     out = []
     for _, r in validation.iterrows():
         d = _claim_row(r)

@@ -580,6 +580,7 @@ def test_markers_reach_the_html_at_the_published_value(full_report):
     anchors = re.findall(r'<a class="mk"[^>]*>', html)
     got = {re.search(r'data-claim-id="([^"]+)"', a).group(1): a for a in anchors}
     assert {"V001-P-HOVER", "V001-DM-MAX", "V001-VR-MIN", "V001-EIG13-3"} <= set(got)
+    assert html.count('<a href="#fig-vertigo-trim">fig. 1.3</a>') == 4     # the claims table links each to its figure
     a = got["V001-P-HOVER"]
     assert float(re.search(r'data-y="([^"]+)"', a).group(1)) == float(val.loc["V001-P-HOVER", "published"])
     assert float(re.search(r'data-yerr="([^"]+)"', a).group(1)) == float(val.loc["V001-P-HOVER", "tolerance"])
