@@ -264,7 +264,7 @@ def _vehicle_figures(vehicle, a, validation, manifests):
 #: ``context(inputs, validation, config) -> dict | None`` (None: nothing to show) and
 #: ``report/templates/_<name>.html.j2`` renders it (the context is ``section.ctx``).  A
 #: section whose module or template is absent is skipped, so each helper adds its own
-#: line here and its own two files.
+#: line here (if not already listed) and its own two files.
 SECTIONS: list[tuple[str, str]] = [
     ("variants", "_variants.html.j2"),
     ("uq", "_uq.html.j2"),
@@ -276,10 +276,11 @@ SECTIONS: list[tuple[str, str]] = [
 def optional_sections(inputs: Mapping[str, Mapping], validation: pd.DataFrame, config: Mapping,
                       sections: Iterable[tuple[str, str]] | None = None) -> list[dict]:
     """Contexts of the optional sections that are present: ``[{name, template, ctx}]``."""
-    out = []
+    out, seen = [], set()
     for name, template in (SECTIONS if sections is None else sections):
-        if not (TEMPLATES / template).is_file():
-            continue
+        if name in seen or not (TEMPLATES / template).is_file():
+            continue                      # listed twice (two helpers added the same line), or absent
+        seen.add(name)
         try:
             module = importlib.import_module(f"report.{name}")
         except ModuleNotFoundError as e:

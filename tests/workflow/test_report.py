@@ -607,7 +607,8 @@ def test_optional_sections_are_included_when_present(tmp_path, monkeypatch):
                                                       "inputs": dict(inputs)}
     monkeypatch.setitem(sys.modules, "report.demo", mod)
     monkeypatch.setattr(build_mod, "TEMPLATES", tdir)
-    monkeypatch.setattr(build_mod, "SECTIONS", [("demo", "_demo.html.j2"), ("absent_helper", "_absent.html.j2")])
+    monkeypatch.setattr(build_mod, "SECTIONS", [("demo", "_demo.html.j2"), ("absent_helper", "_absent.html.j2"),
+                                                ("demo", "_demo.html.j2")])
     val = synthetic_validation()
     ctx = build_mod.context({}, val, {**CONFIG, "vehicles": []}, PROV, expected=[], sections={"demo": {"t": "x.csv"}})
     assert [x["name"] for x in ctx["extra_sections"]] == ["demo"]
