@@ -26,6 +26,8 @@ vertigo:
     # lift law of the equilibrium: linear (Fig. 19, C_L = C_La*alpha_w + C_Ldm*dm, C_La = K_p)
     # or polhamus (eq. 1 plus C_Ldm*dm)
     lift_law: linear
+    # elevon lift C_Ldm*dm in the lift law (Fig. 19, 4th equation): true; false is a diagnostic only
+    elevon_lift: true
     paper:
       Kp:    {value: 2.6,   unit: rad-1, source: paper, ref: "001 eq. 1, sec. 2.1.1"}
       Kv:    {value: 1.25,  unit: rad-1, source: paper, ref: "001 eq. 1, sec. 2.1.1"}
@@ -44,6 +46,15 @@ vertigo:
       alpha_min_deg: 0.0
 
   propulsion:
+    # normal-force law: kN_momentum (below) | glauert (the paper's sec. 4.2 law reduced with the
+    # paper's data: N_p = k_N T (V sin a / w0) ((V cos a + w)/w0) B(V/w0); k_N is then Glauert's
+    # coefficient 0.365 (2/pi) C_T^2/eta_p, fitted to the same claim)
+    normal_force_law: kN_momentum
+    # N_p at the propeller hub: the in-plane velocity there is w - x_prop*q, so N_p damps pitch
+    # (changes A only; no equilibrium has q != 0). Default true since issue 10: the paper's force acts
+    # "at the centre of the propellers" (sec. 3.4) and "is opposed to the tangential speed component"
+    # (sec. 4.2); the tangential speed at the hub includes x_prop*q
+    hub_pitch_rate: true
     # N_p = k_N * (T / 2w) * V sin(alpha): the in-plane momentum of the flow through
     # the disk that the propeller removes (mass flow rho*A*V' = T/2w), k_N fitted
     k_N:  {value: 0.5, unit: "1", source: identified, bounds: [0.0, 3.0], note: "initial guess; fitted to the maximum elevon deflection (claim V001-DM-MAX)"}
@@ -69,19 +80,21 @@ vertigo:
     Cm_q: {value: -1.0, unit: rad-1, source: identified, bounds: [-50.0, 0.0], note: "pitch damping, M_q = rho A l^2 V_R Cm_q q / 4"}
     fit_speed: 13.0          # m s-1, the trim point whose eigenvalues are fitted
     # what the command delta_x is: thrust (N, the thrust itself, as Fig. 19 writes it) or
-    # power (W: the thrust then falls with the axial inflow, as a fixed-throttle propeller's does)
-    thrust_input: thrust
+    # power (W: the thrust then falls with the axial inflow, as a fixed-throttle propeller's does).
+    # Default power since issue 10: "Voltage was held constant at 11.1 V for both motors" (sec. 3.2),
+    # "the same throttle to both motors" (sec. 1.0): delta_x is a throttle at constant voltage
+    thrust_input: power
     starts: [[0.01, -0.1], [0.03, -1.0], [0.1, -5.0], [0.3, -20.0]]   # (Iy, Cm_q) multi-start, deterministic
-
-# ---- report (owner: report helper) ----
 
   lqr:
     # one Q and one R for every design point (paper sec. 8); the paper does not print them.
     # Bryson's rule: 1/(acceptable excursion)^2 with du = dw = 1 m/s, dq = 0.5 rad/s,
     # dtheta = 0.1 rad, dT = 5 N, d(dm) = 0.5 rad; z gets a weak weight (time constant
     # of tens of seconds) so every closed loop is strictly stable without holding altitude.
+    # delta_x is the electrical power (thrust_input: power): dT = 5 N at hover is dP = 1.5 (P/T) dT
+    # = 1.5 (170 W / 15.7 N) 5 N = 80 W, so R = 1/80^2 = 1.5e-4 W-2 (0.04 N-2 for the thrust command)
     Q_diag: {u: 1.0, w: 1.0, q: 4.0, theta: 100.0, z: 1.0e-4}
-    R_diag: {delta_x: 0.04, delta_m: 4.0}
+    R_diag: {delta_x: 1.5e-4, delta_m: 4.0}
     source: assumed
     note: "Bryson's rule weights; the paper gives no Q, R"
 
@@ -97,10 +110,48 @@ vertigo:
     noise_std: {}          # per-state sensor noise, e.g. {q: 0.01, theta: 0.005} (rad s-1, rad); empty = none
     noise_seed: 20081     # fixed seed of the sensor noise
     sample_time: 0.02      # s, output step and noise hold
+    # hand-over to the hover controller at the switch: abrupt (gain and reference step to hover) |
+    # blend (bumpless: reference continues along the trim table from V_switch to hover and the gain
+    # blends to the hover gain over `window`, cosine weight). Default blend since issue 10 (sec. 9.0:
+    # "At 3 m s-1 a commutation method is applied", "one short oscillation phase")
+    handover:
+      mode: blend
+      window: {value: 4.0, unit: s, source: assumed, note: "the ramp's rate (10 m/s in 13 s) continued from 3 m/s to hover takes 3.8 s"}
     method: RK45
     rtol: 1.0e-8
     atol: 1.0e-10
     max_step: 0.02         # s
+
+  # Model variants (issue 10): name -> overrides of the blocks above, merged key by key (a tagged
+  # parameter is replaced whole). Each runs the chain under results/vertigo/variants/<name>/ and gets
+  # its own validation table; only `default` (the config itself, no override) feeds the headline.
+  # The report's ablation table shows every variant. Defaults and their argument: config/README.md.
+  variants:
+    default: {}
+    lift_polhamus:
+      note: "the other lift law in the equilibrium: eq. 1 (Polhamus) plus C_Ldm dm (was rule trim_alt)"
+      aero: {lift_law: polhamus}
+    np_glauert:
+      note: "the paper's own N_p law (Glauert, sec. 4.2), reduced with the paper's data; coefficient fitted to V001-DM-MAX"
+      propulsion: {normal_force_law: glauert}
+    np_cg:
+      note: "N_p without the hub pitch-rate term (the in-plane velocity of the CG): the behaviour before issue 10"
+      propulsion: {hub_pitch_rate: false}
+    thrust_command:
+      note: "delta_x is the thrust itself (Fig. 19's T), no inflow dependence: the behaviour before issue 10"
+      dynamics: {thrust_input: thrust}
+      lqr: {R_diag: {delta_x: 0.04}}
+    no_elevon_lift:
+      note: "diagnostic only: the lift law without C_Ldm dm (the paper's Fig. 19 has it)"
+      aero: {elevon_lift: false}
+    external_coefficients:
+      note: "the coefficient set fitted to the external inverse-Zimmerman wind-tunnel data"
+      aero: {coefficient_set: external}
+    abrupt_handover:
+      note: "the hover controller takes over in one step at the switch (gain and reference): the behaviour before issue 10"
+      simulate: {handover: {mode: abrupt}}
+
+# ---- report (owner: report helper) ----
 
 report:
   title: "vtolstudy: reproduction of two VTOL flight-dynamics studies"

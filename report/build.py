@@ -266,6 +266,9 @@ def _vehicle_figures(vehicle, a, validation, manifests):
 #: section whose module or template is absent is skipped, so each helper adds its own
 #: line here (if not already listed) and its own two files.
 SECTIONS: list[tuple[str, str]] = [
+    # ("uq", "_uq.html.j2"), ("history", "_history.html.j2"), ...: one line per part of the study
+    # (the model variants, issue 10, have their own include: context()["variants"])
+]] = [
     ("variants", "_variants.html.j2"),
     ("uq", "_uq.html.j2"),
     ("history", "_history.html.j2"),
@@ -291,6 +294,15 @@ def optional_sections(inputs: Mapping[str, Mapping], validation: pd.DataFrame, c
         if ctx is not None:
             out.append({"name": name, "template": template, "ctx": ctx})
     return out
+
+
+def _variants_section(artifacts, validation, config):
+    """The model-variants section (report/variants.py, issue 10), or None.  It still draws its own
+    figures here (matplotlib, loaded only when the variant artifacts are present)."""
+    if not any(str(n).startswith("vertigo/variants/") and a is not None for n, a in artifacts.items()):
+        return None
+    from report import variants
+    return variants.from_config(artifacts, validation, config)
 
 
 def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame, config: Mapping,
@@ -351,6 +363,7 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
         "identified": [{**r, "value_s": fmt(r["value"], 5), "stderr_s": fmt(r["stderr"], 3)}
                        for r in identified_values(artifacts)],
         "missing_optional": missing_optional,
+        "variants": _variants_section(artifacts, validation, config),  # issue 10 (report/variants.py)
         "errata_ids": sorted({str(e["erratum_id"]) for df in (errata or {}).values() if df is not None
                               for _, e in df.iterrows()}),
         "prov": {

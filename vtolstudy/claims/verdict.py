@@ -378,7 +378,11 @@ def summary(validation: pd.DataFrame, fits: Iterable[Mapping] | None = None) -> 
     residual, tolerance, unit}]``, ``"fits"`` (the fit-quality records given, see
     :func:`vtolstudy.claims.fits.fit_record`), ``"flagged_fits"`` (their flags) and
     ``"text"`` (the headline sentence).}
+    Only the default model variant counts: rows whose ``variant`` column (when present) is not
+    ``default`` are left out.
     """
+    if "variant" in validation.columns:
+        validation = validation[validation["variant"].fillna("default").astype(str).isin(["default", ""])]
     classes = validation["status"].map(status_class)
     cnt = counted(validation)
     cc = classes.loc[cnt.index]

@@ -13,7 +13,8 @@ order u, w, q, theta, z and names every row and column.
 
 Forces are those of the equilibrium model (Fig. 19): propeller thrust along
 the body x axis, the wing in the slipstream V_R at the effective angle
-alpha_w, the normal force N_p, gravity; plus a pitch-damping moment
+alpha_w, the normal force N_p (at the propeller hub when ``VertigoParams.np_hub``: the
+in-plane velocity there is w - x_prop q, so N_p also damps pitch), gravity; plus a pitch-damping moment
 M_q = 1/4 rho A l^2 V_R Cm_q q (the paper gives none: Cm_q and the pitch
 inertia I_y are identified from the 13 m/s eigenvalues). Every trim point of
 the Fig. 19 system is an equilibrium of this model (tested).
@@ -30,7 +31,7 @@ import xarray as xr
 
 from .aero import WingCoefficients, cm_total, drag_coefficient, lift_coefficient
 from .propeller import induced_ratio
-from .trim import VertigoParams
+from .trim import VertigoParams, elevon_lift_input, normal_force_of
 
 STATES = ("u", "w", "q", "theta", "z")
 INPUTS = ("delta_x", "delta_m")
@@ -63,10 +64,12 @@ def _induced_ratio_cs(v, alpha):
     exactly to first order (implicit-function theorem), because the real
     root satisfies f = 0.
     """
+    if not (np.iscomplexobj(v) or np.iscomplexobj(alpha)):
+        if np.ndim(v) == 0 and np.ndim(alpha) == 0:  # the simulation's path: plain floats
+            return induced_ratio(float(v), min(max(float(alpha), -np.pi / 2), np.pi / 2))
+        return induced_ratio(v, np.clip(alpha, -np.pi / 2, np.pi / 2))
     vr, ar = np.real(v), np.real(alpha)
     x0 = induced_ratio(vr, np.clip(ar, -np.pi / 2, np.pi / 2))
-    if not (np.iscomplexobj(v) or np.iscomplexobj(alpha)):
-        return x0
     c = np.cos(alpha)
     f = x0**4 + 2 * v * c * x0**3 + v**2 * x0**2 - 1.0
     df = 4 * x0**3 + 6 * v * c * x0**2 + 2 * v**2 * x0
@@ -95,17 +98,22 @@ def thrust_of(x, c_in, p: VertigoParams, dyn: DynamicParams | None = None):
     ur, Vr, ar, Pr = (float(np.real(t)) for t in (u, V, alpha, P))
     if not Pr > 0:
         raise ValueError(f"power command must be > 0 W, got {Pr}")
-    # start from the momentum-theory thrust at the static induced velocity, then Newton
-    T = max((p.eta * Pr) ** (2.0 / 3.0) * (2 * p.rho * p.disk_area) ** (1.0 / 3.0), 1e-6)
-    for _ in range(50):
-        f = _power_residual(T, ur, Vr, ar, Pr, p)
-        h = 1e-7 * T
-        df = (_power_residual(T + h, ur, Vr, ar, Pr, p) - _power_residual(T - h, ur, Vr, ar, Pr, p)) / (2 * h)
-        Tn = max(T - f / df, 0.5 * T)
+    # start from the momentum-theory thrust at the static induced velocity, then the secant method
+    # (one residual per step; the residual is smooth and monotone in T near the root)
+    T0 = max((p.eta * Pr) ** (2.0 / 3.0) * (2 * p.rho * p.disk_area) ** (1.0 / 3.0), 1e-6)
+    f0 = _power_residual(T0, ur, Vr, ar, Pr, p)
+    T = T0 * (1.0 - 1e-3)
+    f = _power_residual(T, ur, Vr, ar, Pr, p)
+    for _ in range(60):
+        if f == f0:
+            break
+        Tn = max(T - f * (T - T0) / (f - f0), 0.5 * T)
         if abs(Tn - T) <= 1e-14 * T:
             T = Tn
             break
+        T0, f0 = T, f
         T = Tn
+        f = _power_residual(T, ur, Vr, ar, Pr, p)
     if not np.iscomplexobj(V) and not np.iscomplexobj(P):
         return T
     h = 1e-7 * T
@@ -141,11 +149,13 @@ def forces(x, c_in, p: VertigoParams, coef: WingCoefficients, dyn: DynamicParams
     VR = np.sqrt(ax**2 + az**2)
     alpha_w = np.arctan(az / ax)  # angle of V_R to the thrust line (= alpha - alpha_s)
     alpha_s = alpha - alpha_w
-    CL = lift_coefficient(alpha_w, dm, coef, p.lift_law)
+    CL = lift_coefficient(alpha_w, elevon_lift_input(dm, p), coef, p.lift_law)
     CD = drag_coefficient(CL, coef)
     qd = 0.5 * p.rho * VR**2
     L, D = qd * A * CL, qd * A * CD
-    Np = p.k_N * T / (2 * wi) * az
+    # in-plane velocity at the hub: w - x_prop q (the z component of omega x r, r = (x_prop, 0, 0))
+    v_plane = az - p.x_prop * q if p.np_hub else az
+    Np = normal_force_of(T, wi, V, alpha, p, v_plane)
     X = T - D * np.cos(alpha_w) + L * np.sin(alpha_w)
     Z = -D * np.sin(alpha_w) - L * np.cos(alpha_w) - Np
     M = qd * p.ref_length * A * cm_total(alpha_w, dm, coef, p.x_cg, p.ref_length) + p.x_prop * Np

@@ -22,6 +22,23 @@ def values_of(tagged):
     return {k: (v["value"] if isinstance(v, dict) and "value" in v else v) for k, v in tagged.items()}
 
 
+def vertigo_model(vcfg, dynamic=True):
+    """The Vertigo model options of a vertigo config block (see vtolstudy.vertigo.params.MODEL_OPTIONS):
+    normal_force_law and elevon_lift (every stage), hub_pitch_rate (the dynamic stages only: it
+    changes no equilibrium, so trim and identify_propulsion do not rerun when it changes)."""
+    out = {"normal_force_law": vcfg["propulsion"].get("normal_force_law", "kN_momentum"),
+           "elevon_lift": vcfg["aero"].get("elevon_lift", True)}
+    if dynamic:
+        out["hub_pitch_rate"] = vcfg["propulsion"].get("hub_pitch_rate", False)
+    return out
+
+
+def propulsion_static(vcfg):
+    """vertigo.propulsion without hub_pitch_rate (the equilibrium stages' slice: the hub term changes
+    no equilibrium, so identify_propulsion and trim do not depend on it)."""
+    return {k: v for k, v in vcfg["propulsion"].items() if k != "hub_pitch_rate"}
+
+
 def enabled(vehicle):
     return vehicle in config.get("vehicles", [])
 
@@ -47,3 +64,95 @@ def datapackage_path(name):
         if r["name"] == name:
             return "data/" + r["path"]
     raise ValueError(f"data/datapackage.json has no resource named '{name}'")
+
+
+# ---- model variants (issue 10; rules in variants.smk) ----
+import copy as _copy
+
+#: artifacts a variant's validation table reads (the Vertigo extractors' inputs)
+VARIANT_VALIDATION_STAGES = ("aero", "trim", "modes", "lqr", "sim_transition")
+#: the vertigo blocks a variant may override
+VARIANT_BLOCKS = ("params", "aero", "propulsion", "trim", "dynamics", "lqr", "simulate")
+
+
+def variant_names():
+    """'default' first, then the declared variants in config order."""
+    declared = list((config.get("vertigo", {}).get("variants") or {}))
+    return ["default"] + [v for v in declared if v != "default"]
+
+
+def variant_overrides(name):
+    """The override mapping of variant ``name`` (without its note); {} for the default."""
+    over = dict((config["vertigo"].get("variants") or {}).get(name) or {})
+    over.pop("note", None)
+    return over
+
+
+def merge_overrides(base, over):
+    """``base`` with ``over`` merged key by key. A tagged parameter (a mapping with 'value') or any
+    non-mapping replaces the base entry whole (a partial tag would keep a stale source); other
+    mappings merge recursively. Returns a new structure."""
+    out = _copy.deepcopy(base)
+    for k, v in over.items():
+        if isinstance(v, dict) and "value" not in v and isinstance(out.get(k), dict):
+            out[k] = merge_overrides(out[k], v)
+        else:
+            out[k] = _copy.deepcopy(v)
+    return out
+
+
+_VARIANT_CACHE = {}
+
+
+def variant_config(name):
+    """The vertigo config block of variant ``name``: the default block (without `variants`) with the
+    variant's overrides merged; validated against the schema like the default, the message naming
+    the variant."""
+    if name not in _VARIANT_CACHE:
+        base = {k: v for k, v in config["vertigo"].items() if k != "variants"}
+        if name != "default" and name not in (config["vertigo"].get("variants") or {}):
+            raise ValueError(f"vertigo.variants has no variant '{name}'; declared: {', '.join(variant_names())}")
+        merged = merge_overrides(base, variant_overrides(name))
+        try:
+            validate({**{k: v for k, v in config.items() if k != "vertigo"}, "vertigo": merged},
+                     str(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"))
+        except Exception as e:
+            raise ValueError(f"vertigo.variants.{name}: the merged config is invalid: {e}") from None
+        _VARIANT_CACHE[name] = merged
+    return _VARIANT_CACHE[name]
+
+
+#: config keys each artifact of the Vertigo chain depends on (its own rule's slice and every upstream one)
+def _stage_slices(vcfg, stage):
+    a = vcfg["aero"]
+    calib = (vcfg["params"], a["paper"], a["chord"], a["external"], a["coefficient_set"])
+    if stage == "aero":
+        return calib
+    static = calib + (propulsion_static(vcfg), a["lift_law"], vertigo_model(vcfg, dynamic=False), vcfg["trim"])
+    if stage in ("propulsion", "trim"):
+        return static
+    dyn = static + (vcfg.get("dynamics"), vertigo_model(vcfg))
+    if stage in ("identified", "linear", "modes"):
+        return dyn
+    if stage == "lqr":
+        return dyn + (vcfg.get("lqr"),)
+    if stage == "sim_transition":
+        return dyn + (vcfg.get("lqr"), vcfg.get("simulate"))
+    raise ValueError(f"unknown Vertigo stage '{stage}'")
+
+
+def variant_artifact(name, stage):
+    """Path of artifact ``stage`` of variant ``name``: the main chain's (results/vertigo/<stage>.nc) for
+    the default and whenever the variant's config slices of that stage and every upstream stage equal
+    the default's; else results/vertigo/variants/<name>/<stage>.nc."""
+    if name == "default" or _stage_slices(variant_config(name), stage) == _stage_slices(variant_config("default"), stage):
+        return f"results/vertigo/{stage}.nc"
+    return f"results/vertigo/variants/{name}/{stage}.nc"
+
+
+def check_variants():
+    """Refuse a non-empty 'default' override and validate every variant before any job runs."""
+    if variant_overrides("default"):
+        raise ValueError("vertigo.variants.default must be empty: the default variant is the config itself")
+    for v in variant_names():
+        variant_config(v)

@@ -11,6 +11,30 @@ REPORT_ARTIFACTS = {
     "ducted": ["bemt", "trim_hover", "linear", "modes", "lqr", "audit", "sim_pitch_pulse"],
 }
 
+#: artifacts that live elsewhere than results/<vehicle>/<name>.nc: name -> function giving the path.
+#: trim_alt (the other lift law) is the trim of variant lift_polhamus (issue 10); the ablation table and
+#: every variant's trim and transition are read by the report's variants section.
+ARTIFACT_PATHS = {
+    "vertigo/trim_alt": lambda: variant_artifact("lift_polhamus", "trim") if "lift_polhamus" in variant_names()
+    else "results/vertigo/trim_alt.nc",
+}
+
+
+def variant_report_artifacts():
+    """{name: path} of the variants section: the ablation table and each variant's trim and transition."""
+    if "vertigo" not in config["vehicles"] or len(variant_names()) < 2:
+        return {}
+    out = {"vertigo/variants/ablation": "results/vertigo/variants/ablation.nc"}
+    for v in variant_names():
+        for s in ("trim", "sim_transition"):
+            out[f"vertigo/variants/{v}/{s}"] = variant_artifact(v, s)
+    return out
+
+
+def artifact_aliases():
+    """{path: artifact name} of the report artifacts that are not results/<vehicle>/<name>.nc."""
+    return {f(): n for n, f in ARTIFACT_PATHS.items()}
+
 
 #: inputs of the report's optional sections (report/build.py SECTIONS): a rule file of another
 #: part of the study adds ``globals().setdefault("REPORT_SECTION_INPUTS", {})["<name>"] = {"key": "path"}``
@@ -33,7 +57,8 @@ def report_vehicles():
 
 def report_artifacts():
     """results/<vehicle>/<name>.nc of every enabled vehicle (all built before validate/report)."""
-    return [f"results/{v}/{a}.nc" for v in report_vehicles() for a in vehicle_artifacts(v)]
+    return [ARTIFACT_PATHS[f"{v}/{a}"]() if f"{v}/{a}" in ARTIFACT_PATHS else f"results/{v}/{a}.nc"
+            for v in report_vehicles() for a in vehicle_artifacts(v)]
 
 
 def claims_files():
@@ -60,6 +85,7 @@ rule validate:
         "results/validation.csv",
     params:
         vehicles=lambda w: report_vehicles(),
+        aliases=lambda w: artifact_aliases(),
     log:
         "logs/validate.log",
     benchmark:
@@ -81,7 +107,8 @@ FIGURE_CODE = REPORT_CODE + ["report/figspecs.py", "report/figures.py", "report/
 rule report_figures:
     input:
         validation="results/validation.csv",
-        artifacts=lambda w: [f"results/{w.vehicle}/{a}.nc" for a in vehicle_artifacts(w.vehicle)],
+        artifacts=lambda w: [ARTIFACT_PATHS[f"{w.vehicle}/{a}"]() if f"{w.vehicle}/{a}" in ARTIFACT_PATHS
+                             else f"results/{w.vehicle}/{a}.nc" for a in vehicle_artifacts(w.vehicle)],
         code=FIGURE_CODE,
     output:
         "results/report/figures_{vehicle}.json",
@@ -89,6 +116,7 @@ rule report_figures:
         vehicle="[a-z_]+",
     params:
         optional=lambda w: report_optional(),
+        aliases=lambda w: artifact_aliases(),
     log:
         "logs/report_figures_{vehicle}.log",
     benchmark:
@@ -107,7 +135,8 @@ rule report_html:
         figures=lambda w: [f"results/report/figures_{v}.json" for v in report_vehicles()],
         sections=lambda w: section_inputs(),
         template=["report/templates/report.html.j2", "report/templates/_claims_table.html.j2"],
-        code=REPORT_CODE,
+        variants=lambda w: sorted(set(variant_report_artifacts().values())),
+        code=REPORT_CODE + ["report/variants.py", "report/style.py"],
     output:
         html="report/report.html",
         print_html="results/report/print.html",
@@ -116,6 +145,8 @@ rule report_html:
         vehicles=lambda w: report_vehicles(),
         optional=lambda w: report_optional(),
         sections=lambda w: REPORT_SECTION_INPUTS,
+        aliases=lambda w: artifact_aliases(),
+        variant_artifacts=lambda w: variant_report_artifacts(),
         title=lambda w: config.get("report", {}).get("title", "vtolstudy report"),
         benchmarks="benchmarks/out",
         own_benchmarks=["benchmarks/out/report_html.tsv", "benchmarks/out/report_pdf.tsv"],

@@ -33,9 +33,10 @@ rule identify_propulsion:
         "results/vertigo/propulsion.nc",
     params:
         params=lambda w: values_of(slice_of("vertigo", "params")),
-        propulsion=lambda w: slice_of("vertigo", "propulsion"),
+        propulsion=lambda w: propulsion_static(config["vertigo"]),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"], dynamic=False),
         trim=lambda w: slice_of("vertigo", "trim"),
     log:
         "logs/vertigo/identify_propulsion.log",
@@ -55,6 +56,7 @@ rule trim:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"], dynamic=False),
         trim=lambda w: slice_of("vertigo", "trim"),
     log:
         "logs/vertigo/trim.log",
@@ -96,6 +98,7 @@ rule identify:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"]),
         dynamics=lambda w: slice_of("vertigo", "dynamics"),
     log:
         "logs/vertigo/identify.log",
@@ -117,6 +120,7 @@ rule linearize:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"]),
     log:
         "logs/vertigo/linearize.log",
     benchmark:
@@ -138,6 +142,7 @@ rule simulate:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"]),
         simulate=lambda w: slice_of("vertigo", "simulate"),
     log:
         "logs/vertigo/simulate.log",
@@ -145,25 +150,6 @@ rule simulate:
         "benchmarks/out/vertigo_simulate.tsv"
     script:
         "../scripts/simulate.py"
-
-
-rule trim_alt:
-    input:
-        aero="results/vertigo/aero.nc",
-        propulsion="results/vertigo/propulsion.nc",
-    output:
-        "results/vertigo/trim_alt.nc",
-    params:
-        params=lambda w: values_of(slice_of("vertigo", "params")),
-        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
-        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
-        trim=lambda w: slice_of("vertigo", "trim"),
-    log:
-        "logs/vertigo/trim_alt.log",
-    benchmark:
-        "benchmarks/out/vertigo_trim_alt.tsv"
-    script:
-        "../scripts/trim_alt.py"
 
 
 rule schedule_check:
@@ -179,6 +165,7 @@ rule schedule_check:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"]),
         refine=10,
         tol=lambda w: slice_of("vertigo", "trim", "tol"),
     log:

@@ -19,7 +19,8 @@ from report import build, figspecs  # noqa: E402
 def main(snakemake):
     log = _common.setup_log(snakemake)
     vehicle = snakemake.wildcards.vehicle
-    paths = {build.artifact_name(f): f for f in snakemake.input.artifacts}
+    aliases = dict(getattr(snakemake.params, "aliases", None) or {})  # {path: name}, e.g. trim_alt = a variant's trim
+    paths = {aliases.get(f, build.artifact_name(f)): f for f in snakemake.input.artifacts}
     optional = set(snakemake.params.optional)
     # an artifact made by a rule of another part of the study (e.g. the tunnel sweep) is optional here
     try:
