@@ -268,11 +268,6 @@ def _vehicle_figures(vehicle, a, validation, manifests):
 SECTIONS: list[tuple[str, str]] = [
     # ("uq", "_uq.html.j2"), ("history", "_history.html.j2"), ...: one line per part of the study
     # (the model variants, issue 10, have their own include: context()["variants"])
-]] = [
-    ("variants", "_variants.html.j2"),
-    ("uq", "_uq.html.j2"),
-    ("history", "_history.html.j2"),
-    ("vehicles", "_vehicles.html.j2"),
 ]
 
 
