@@ -173,8 +173,9 @@ FIGURES: dict[str, list[FigureSpec]] = {
                    "Equilibrium with either lift law",
                    lambda a: (f"The equilibrium sweep with the lift law of the study "
                               f"('{a['trim'].attrs.get('lift_law', '')}', solid) and with the other one "
-                              f"('{a['trim_alt'].attrs.get('lift_law', '')}', dashed; same identified k_N and "
-                              f"eta): pitch, effective wing AoA, elevon and electrical power against V. The "
+                              f"('{a['trim_alt'].attrs.get('lift_law', '')}', dashed: model variant lift_polhamus, "
+                              f"its k_N and eta fitted to the same calibration claims): pitch, effective wing AoA, "
+                              f"elevon and electrical power against V. The "
                               f"validation table judges the solid one (config vertigo.aero.lift_law).")),
         FigureSpec("schedule_check", "", ("schedule_check",),
                    lambda a, m: figures.schedule_check_figure(a["schedule_check"]),
