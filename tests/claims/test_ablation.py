@@ -48,6 +48,8 @@ def test_kind_column_keeps_quantitative_and_qualitative_only():
 def test_headline_counts_default_variant_only():
     d = _table([14.0, 120.0, 1.0, 1.22], ["fitted, met", "fail", "pass", "pass"])
     v = _table([14.0, 100.0, 1.0, 1.22], ["fitted, met", "pass", "pass", "pass"], "x")
+    for t in (d, v):
+        t["kind"] = "quantitative"
     both = pd.concat([d, v], ignore_index=True)
     assert summary(both) == summary(d)
-    assert summary(both)["validation"]["n"] == 2
+    assert summary(both)["roles"]["validation"]["n"] == 2 and summary(both)["headline"]["n"] == 2
