@@ -142,7 +142,8 @@ def test_tunnel_edit_reruns_only_the_tunnel_and_validation(built):
         jobs = planned_jobs(built)
     finally:
         _edit(built, lambda c: c["vertigo"]["tunnel"]["delta_m"].__setitem__("value", 0.0))
-    assert jobs == {"tunnel", "validate", "report_figures", "report_html", "report_pdf"}
+    # the ablation table's default column is validation.csv: it follows
+    assert jobs == {"tunnel", "validate", "variants_ablation", "report_figures", "report_html", "report_pdf"}
 
 
 def test_rerun_without_edit_does_nothing(built):
