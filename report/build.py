@@ -1,22 +1,24 @@
-"""Build the report (HTML, and PDF with WeasyPrint) from artifacts and the validation table.
+"""Build the report from artifacts, the validation table and the figure manifests.
 
 Entry point :func:`build_report`; everything it needs comes in as arguments, so
-tests call it with synthetic datasets.  Both files are written to temporary
-names and renamed only once both are complete: a failed build leaves no
-half-written report.
+tests call it with synthetic datasets.  Two renderings of one template: "screen"
+(report/report.html: the interactive claims table) and "print" (the input of the
+PDF, see :mod:`report.pdf`).  Every file is written to a temporary name and renamed
+only once all are complete: a failed build leaves no half-written report.  The
+figures come drawn (:mod:`report.figspecs`, rule ``report_figures``); this module
+imports neither matplotlib nor WeasyPrint unless asked to draw or lay out itself.
+
+Optional sections of other parts of the study: see :data:`SECTIONS`.
 """
 from __future__ import annotations
 
-import base64
 import importlib
 import json
 import math
 import os
 import re
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 import jinja2
 import markupsafe
@@ -25,7 +27,12 @@ import pandas as pd
 import xarray as xr
 import yaml
 
-from report import figures, style, variants  # variants: issue 10
+from report import data as D
+from report.claims import (FILTERS, NOTE_FOLD, STATUS_CLASS, _audit_artifact_rows, _claim_row,  # noqa: F401
+                           _fold, _stage_key, all_claims, claim_filters, vehicle_tables)
+from report.inputs import (ReportError, artifact_name, data_check_rows, load_artifacts,  # noqa: F401
+                           load_benchmarks, read_figures, read_validation)
+from report.text import fmt, paper_short, pct, slug  # noqa: F401 (re-exported)
 from vtolstudy.claims import verdict as V
 from vtolstudy.claims.provenance import config_hash
 
@@ -45,300 +52,11 @@ IDENTIFIED = (
     ("ducted/trim_hover", ("mass", "ratio", "arm_ratio", "k", "l_ratio", "l_fan", "l_duct")),
 )
 
-STATUS_CLASS = {"pass": "pass", "fail": "fail", "not reproducible": "nr", "fitted, met": "fitted",
-                "fitted, missed": "fail", "shown": "shown"}
-
-
-class ReportError(ValueError):
-    """A report input is missing or malformed (message names it)."""
-
-
-# ----------------------------------------------------------------- loading
-def load_artifacts(paths: Mapping[str, str | os.PathLike], optional: Iterable[str] = ()) -> dict:
-    """Open every artifact ``{name: path}`` (name like ``"vertigo/trim"``).
-
-    A missing file is ``None`` when the name is in ``optional``; otherwise
-    :class:`ReportError` names it.  Datasets are loaded into memory.
-    """
-    optional = set(optional)
-    out = {}
-    for name in sorted(paths):
-        p = Path(paths[name])
-        if not p.is_file():
-            if name in optional:
-                out[name] = None
-                continue
-            raise ReportError(f"required artifact '{name}' ({p}) is missing; build it first "
-                              f"(or list it under report.optional_artifacts)")
-        with xr.open_dataset(p, engine="netcdf4") as ds:
-            out[name] = ds.load()
-    return out
-
-
-def artifact_name(path: str | os.PathLike) -> str:
-    """``results/vertigo/trim.nc`` -> ``vertigo/trim``."""
-    p = Path(path)
-    return f"{p.parent.name}/{p.stem}"
-
-
-def load_benchmarks(paths: Iterable[str | os.PathLike]) -> list[dict]:
-    """Rows of Snakemake ``benchmark:`` files, in the order the jobs started: rule
-    (file stem), seconds, h:m:s, max RSS (MB), CPU time (s), when the file was
-    written (UTC, = job end) and that minus the wall time (= job start)."""
-    rows = []
-    for p in sorted(Path(x) for x in paths):
-        try:
-            df = pd.read_csv(p, sep="\t")
-        except (pd.errors.EmptyDataError, pd.errors.ParserError) as e:
-            rows.append({"rule": p.stem, "file": str(p), "error": f"unreadable: {e}"})
-            continue
-        if df.empty:
-            continue
-        r = df.iloc[-1]
-        end = pd.Timestamp(p.stat().st_mtime, unit="s", tz="UTC")
-        s = float(r.get("s", math.nan))
-        start = end - pd.Timedelta(seconds=s) if math.isfinite(s) else None
-        rows.append({
-            "rule": p.stem, "file": str(p), "s": s, "hms": str(r.get("h:m:s", "")),
-            "max_rss": r.get("max_rss", ""), "cpu_time": r.get("cpu_time", ""),
-            "started_utc": start.strftime("%Y-%m-%d %H:%M:%S") if start is not None else "",
-            "finished_utc": end.strftime("%Y-%m-%d %H:%M:%S"),
-        })
-    return sorted(rows, key=lambda r: (r.get("started_utc") or r.get("finished_utc") or "", r["rule"]))
-
-
-def data_check_rows(data_check: Mapping | list | None) -> list[dict]:
-    """Rows {path, expected, actual, ok, schema} of results/data_check.json."""
-    if not data_check:
-        return []
-    items = data_check.get("resources", data_check) if isinstance(data_check, Mapping) else data_check
-    if isinstance(items, Mapping):
-        items = [dict(v, path=k) if isinstance(v, Mapping) else {"path": k, "actual_sha256": v}
-                 for k, v in items.items()]
-    rows = []
-    for it in items:
-        exp = it.get("expected_sha256", it.get("expected", ""))
-        act = it.get("actual_sha256", it.get("sha256", it.get("actual", "")))
-        rows.append({"path": str(it.get("path", it.get("name", ""))), "expected": exp, "actual": act,
-                     "hash_ok": it.get("hash_ok", (exp == act) if exp and act else ""),
-                     "schema_ok": it.get("schema_ok", "n/a")})
-    return sorted(rows, key=lambda r: r["path"])
-
-
-# ----------------------------------------------------------------- formatting
-def fmt(x, digits: int = 4) -> str:
-    """Number as text with ``digits`` significant figures; '' for NaN/None."""
-    if x is None:
-        return ""
-    if isinstance(x, (bool, np.bool_)):
-        return str(bool(x))
-    try:
-        f = float(x)
-    except (TypeError, ValueError):
-        return str(x)
-    if math.isnan(f):
-        return ""
-    if math.isinf(f):
-        return "∞" if f > 0 else "−∞"
-    if f != 0 and (abs(f) >= 1e6 or abs(f) < 1e-4):
-        return f"{f:.{digits - 1}e}"
-    return f"{f:.{digits}g}"
-
-
-def pct(x) -> str:
-    try:
-        f = float(x)
-    except (TypeError, ValueError):
-        return ""
-    return "" if math.isnan(f) else f"{100 * f:.3g} %"
-
-
-def slug(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9]+", "-", str(text)).strip("-").lower() or "x"
-
-
-def paper_short(paper: str) -> str:
-    """'001_bd6a073d72f04a84.txt' -> '001' (the seed number); else the text."""
-    m = re.match(r"^(\d{3})", str(paper))
-    return m.group(1) if m else str(paper)
-
-
-def png_data_uri(fig) -> str:
-    return "data:image/png;base64," + base64.b64encode(style.png_bytes(fig)).decode("ascii")
-
-
-# ----------------------------------------------------------------- figures
-@dataclass
-class FigureSpec:
-    key: str
-    needs: tuple[str, ...]          # artifact names (without vehicle) that must be present
-    draw: Callable                  # (artifacts of this vehicle by short name) -> Figure
-    title: str
-    caption: Callable | str         # str or (artifacts) -> str
-    table: Callable | None = None   # (artifacts) -> list[dict]
-    uses: tuple[str, ...] = field(default_factory=tuple)  # optional extra artifacts
-
-
-def _n_converged(ds, dim):
-    if "converged" in ds:
-        c = np.asarray(ds["converged"].values).astype(bool)
-        return f"{int(c.sum())} of {c.size} points converged"
-    return f"{ds.sizes[dim]} points"
-
-
-def _aero_caption(a):
-    ds = a["aero"]
-    sets = ", ".join(str(s) for s in ds["set"].values) if "set" in ds.dims else "model"
-    amin, amax = float(ds["alpha"].min()), float(ds["alpha"].max())
-    sel = ds.attrs.get("selected_set", "")
-    return (f"Lift, drag, lift-to-drag ratio and pitching moment at the CG against the angle of attack "
-            f"({amin:g}° to {amax:g}°, disk-area reference): solid lines are the models (Polhamus eq. 1, "
-            f"polar eq. 2, Lamar eq. 3) with each coefficient set ({sets}), dashed the linear lift law of "
-            f"Fig. 19; markers are the digitized wind-tunnel points of the external inverse-Zimmerman wing "
-            f"to which the 'external' set is fitted (compare the paper's Figs 4-9). "
-            + (f"Trim and everything after it use the '{sel}' set. " if sel else "")
-            + "The table gives the coefficients with their standard errors.")
-
-
-def _trim_caption(a):
-    ds = a["trim"]
-    return (f"Equilibrium transition (level flight, Fig. 19 system) against the aircraft angle of attack, "
-            f"V = {float(ds['V'].min()):g} to {float(ds['V'].max()):g} m/s ({_n_converged(ds, 'V')}; "
-            f"crosses mark unconverged points): equilibrium speed, effective wing AoA, elevon deflection, "
-            f"slipstream velocity V_R with V, electrical power and propeller forces (paper Figs 12, 20-24).")
-
-
-def _poles_caption(kind, dim_label):
-    def cap(a):
-        ds = a["modes"]
-        dim = figures.sweep_dim(ds["eig_real"])
-        s = ds[dim].values
-        return (f"{kind} poles of the linearized longitudinal model over {dim_label} "
-                f"({dim} = {s.min():g} to {s.max():g} {ds[dim].attrs.get('units', '')}, {s.size} points), "
-                f"colour = {dim} (as the paper's Fig. 25); the circles mark both ends of the sweep. "
-                f"Right: zoom on the slow poles near the imaginary axis. The table lists damping and "
-                f"frequency of every mode at both ends.")
-    return cap
-
-
-def _cl_caption(dim_label):
-    def cap(a):
-        ds = a["lqr"]
-        dim = figures.sweep_dim(ds["cl_eig_real"])
-        return (f"Closed-loop poles (A - B K with the LQR gains) over {dim_label} "
-                f"({ds.sizes[dim]} points, colour = {dim}); grey: open-loop poles when modes.nc is present.")
-    return cap
-
-
-def _sim_caption(text):
-    def cap(a):
-        key = [k for k in a if k.startswith("sim_")][0]
-        t = a[key]["time"].values
-        return f"{text} ({t.min():g} to {t.max():g} s, {t.size} samples)."
-    return cap
-
-
-def _pulse_caption(a):
-    ds = a["sim_pitch_pulse"]
-    t = ds["time"].values
-    parts = [f"{d}: " + ", ".join(str(x) for x in ds[d].values) for d in ("case", "loop") if d in ds.coords]
-    pulse = ds.attrs.get("pulse_deg")
-    return (f"Response of the hover linear model to a {f'{float(pulse):g}° ' if pulse is not None else ''}pitch "
-            f"disturbance ({t.min():g} to {t.max():g} s" + (f"; {'; '.join(parts)}" if parts else "")
-            + "); compare the tethered hover test of the paper (period about 7 s).")
-
-
-def _pole_draw(kind):
-    def draw(a):
-        if kind == "modes":
-            return figures.pole_map_figure(a["modes"], "modes.nc", title="open loop")
-        return figures.pole_map_figure(a["lqr"], "lqr.nc", re="cl_eig_real", im="cl_eig_imag",
-                                       background=a.get("modes"), title="closed loop")
-    return draw
-
-
-MODE_COLUMNS = (("sweep", "sweep end"), ("mode", "mode"), ("label", "label"), ("dominant_state", "dominant state"),
-                ("eig_real", "Re λ [rad/s]"), ("eig_imag", "Im λ [rad/s]"), ("wn", "ω_n [rad/s]"), ("zeta", "ζ"),
-                ("period", "period [s]"), ("t_double_half", "t_2 (+) / t_½ (−) [s]"))
-
-
-def _mode_table(a):
-    rows = figures.mode_table(a["modes"])
-    return {"columns": [c[1] for c in MODE_COLUMNS],
-            "numeric": [k in ("eig_real", "eig_imag", "wn", "zeta", "period", "t_double_half") for k, _ in MODE_COLUMNS],
-            "rows": [[fmt(r[k], 4) if isinstance(r[k], float) else r[k] for k, _ in MODE_COLUMNS] for r in rows]}
-
-
-def _coefficient_table(a):
-    rows = figures.coefficient_table(a["aero"])
-    if not rows:
-        return None
-    sets = [k for k in rows[0] if k != "coefficient"]
-    return {"columns": ["coefficient"] + [f"{s} set (value ± std. error)" for s in sets],
-            "numeric": [False] + [True] * len(sets),
-            "rows": [[r["coefficient"]] + [r[s] for s in sets] for r in rows]}
-
-
-FIGURES: dict[str, list[FigureSpec]] = {
-    "vertigo": [
-        FigureSpec("aero", ("aero",), lambda a: figures.aero_figure(a["aero"]),
-                   "Aerodynamic coefficients", _aero_caption, table=_coefficient_table),
-        FigureSpec("trim", ("trim",), lambda a: figures.trim_figure(a["trim"]),
-                   "Equilibrium transition", _trim_caption),
-        FigureSpec("modes", ("modes",), _pole_draw("modes"), "Longitudinal modes during transition",
-                   _poles_caption("Open-loop", "the airspeed"), table=_mode_table),
-        FigureSpec("lqr", ("lqr",), _pole_draw("lqr"), "Closed-loop poles", _cl_caption("the airspeed"),
-                   uses=("modes",)),
-        FigureSpec("lift_law", ("trim", "trim_alt"),
-                   lambda a: figures.lift_law_figure(a["trim"], a["trim_alt"]),
-                   "Equilibrium with either lift law",
-                   lambda a: (f"The equilibrium sweep with the lift law of the study "
-                              f"('{a['trim'].attrs.get('lift_law', '')}', solid) and with the other one "
-                              f"('{a['trim_alt'].attrs.get('lift_law', '')}', dashed: model variant lift_polhamus, its k_N "
-                              f"and eta fitted to the same calibration claims): pitch, effective wing AoA, elevon and electrical power against V. The "
-                              f"validation table judges the solid one (config vertigo.aero.lift_law).")),
-        FigureSpec("schedule_check", ("schedule_check",),
-                   lambda a: figures.schedule_check_figure(a["schedule_check"]),
-                   "Stability between design points",
-                   lambda a: (f"Frozen-point closed loops A(V) - B(V) K(V) with the linearly interpolated gain "
-                              f"on a grid {int(a['schedule_check'].attrs.get('fp_refine', 10))} times finer "
-                              f"than the design grid, the plant linearised at its own equilibrium at every "
-                              f"fine speed (as the paper's Fig. 29): worst real part "
-                              f"{float(a['schedule_check']['fp_worst_max_real']):.4g} rad/s, smallest damping "
-                              f"{float(a['schedule_check']['fp_worst_min_zeta']):.3g}.")),
-        FigureSpec("sim_transition", ("sim_transition",),
-                   lambda a: figures.time_history_figure(a["sim_transition"], "sim_transition.nc"),
-                   "Transition time histories",
-                   _sim_caption("Nonlinear closed-loop transition with the gain-scheduled LQR: airspeed, "
-                                "pitch, effective wing AoA, altitude, elevon, thrust and controller mode")),
-    ],
-    "ducted": [
-        FigureSpec("bemt", ("bemt",), lambda a: figures.bemt_figure(a["bemt"], "bemt.nc"),
-                   "Thrust against rotor speed",
-                   "BEMT thrust at the characteristic radial station against rotor speed for the lift fan and "
-                   "the thrust duct, one line per axial freestream speed (colour)."),
-        FigureSpec("trim_hover", ("trim_hover",),
-                   lambda a: figures.sweep_panels_figure(a["trim_hover"], "theta", "trim_hover.nc",
-                                                         titles={"N": "thrusts", "degree": "angles"}),
-                   "Hover balance against pitch",
-                   lambda a: (f"Hover equilibrium (three balance equations of the paper) against the pitch "
-                              f"attitude: fan and duct thrusts and duct deflection "
-                              f"({_n_converged(a['trim_hover'], 'theta')}).")),
-        FigureSpec("modes", ("modes",), _pole_draw("modes"), "Hover root locus over pitch",
-                   _poles_caption("Open-loop", "the hover pitch attitude"), table=_mode_table),
-        FigureSpec("lqr", ("lqr",), _pole_draw("lqr"), "Closed-loop poles",
-                   _cl_caption("the hover pitch attitude"), uses=("modes",)),
-        FigureSpec("sim_pitch_pulse", ("sim_pitch_pulse",),
-                   lambda a: figures.time_history_figure(a["sim_pitch_pulse"], "sim_pitch_pulse.nc"),
-                   "Pitch pulse response",
-                   _pulse_caption),
-    ],
-}
 
 
 # ----------------------------------------------------------------- findings
 def _stability_finding(ds, re, im, what):
-    dim = figures.sweep_dim(ds[re])
+    dim = D.sweep_dim(ds[re])
     R = np.asarray(ds[re].transpose(dim, ...).values, dtype=float)
     s = ds[dim].values
     keep = np.isfinite(R).any(axis=1)
@@ -396,7 +114,7 @@ def findings(vehicle: str, a: Mapping[str, xr.Dataset | None], rows: pd.DataFram
     try:
         if vehicle == "vertigo" and a.get("trim") is not None:
             tr = a["trim"]
-            ok = figures._converged_mask(tr, "V")
+            ok = D.converged_mask(tr, "V")
             if ok.any():
                 dm = np.abs(tr["delta_m"].values[ok])
                 i = int(np.nanargmax(dm))
@@ -498,72 +216,6 @@ def identified_values(artifacts: Mapping[str, xr.Dataset | None]) -> list[dict]:
     return rows
 
 
-# ----------------------------------------------------------------- tables
-def _claim_row(r) -> dict:
-    d = {k: ("" if (isinstance(v, float) and math.isnan(v)) else v) for k, v in r.items()}
-    d["status_class"] = STATUS_CLASS.get(V.status_class(r["status"]), "nr")
-    d["published_s"] = fmt(r["published"])
-    d["reproduced_s"] = fmt(r["reproduced"])
-    d["abs_error_s"] = fmt(r["abs_error"], 3)
-    d["rel_error_s"] = pct(r["rel_error"])
-    d["tolerance_s"] = fmt(r["tolerance"], 3)
-    d["paper_short"] = paper_short(r["paper"])
-    d["anchor"] = "claim-" + slug(r["claim_id"])
-    return d
-
-
-def _stage_key(stage: str):
-    labels = list(V.STAGE_LABELS.values())
-    return (labels.index(stage) if stage in labels else len(labels), stage)
-
-
-def vehicle_tables(vehicle: str, rows: pd.DataFrame):
-    """(groups, audit, locations): validation + calibration rows grouped by stage in
-    pipeline order; audit rows; per paper the locations with their claims."""
-    recs = [_claim_row(r) for _, r in rows.iterrows()]
-    for d in recs:
-        d["loc_anchor"] = f"loc-{vehicle}-{slug(d['paper_short'])}-{slug(d['location'])}"
-    main = [d for d in recs if d["role"] != "audit"]
-    audit = [d for d in recs if d["role"] == "audit"]
-    stages = sorted({d.get("stage") or V.NO_STAGE for d in main}, key=_stage_key)
-    groups = [{"stage": s, "rows": [d for d in main if (d.get("stage") or V.NO_STAGE) == s]} for s in stages]
-    papers: dict[str, dict[str, dict]] = {}
-    for d in recs:
-        locs = papers.setdefault(d["paper"], {})
-        loc = locs.setdefault(d["location"], {"location": d["location"], "anchor": d["loc_anchor"], "claims": []})
-        loc["claims"].append(d)
-    locations = [{"paper": p, "paper_short": paper_short(p),
-                  "locations": [papers[p][k] for k in sorted(papers[p], key=_natural)]}
-                 for p in sorted(papers)]
-    return groups, audit, locations
-
-
-def _natural(s: str):
-    return [int(t) if t.isdigit() else t.lower() for t in re.split(r"(\d+)", str(s))]
-
-
-def _audit_artifact_rows(ds: xr.Dataset | None, max_size: int = 12) -> list[dict]:
-    """Scalars and small arrays (<= max_size values) of audit.nc: {name, value, units, long_name}."""
-    if ds is None:
-        return []
-    rows = []
-    for n in sorted(ds.data_vars):
-        v = ds[n]
-        num = np.issubdtype(v.dtype, np.number) or v.dtype == bool
-        if v.ndim == 0:
-            val = fmt(v.values) if num else str(v.values)
-        elif v.size <= max_size and v.ndim == 1:
-            d = v.dims[0]
-            labels = ds[d].values if d in ds.coords else range(v.size)
-            val = "; ".join(f"{fmt(c) if not isinstance(c, str) else c}: {fmt(x) if num else x}"
-                            for c, x in zip(labels, np.asarray(v.values)))
-        else:
-            continue
-        rows.append({"name": n + (f" ({', '.join(v.dims)})" if v.ndim else ""), "value": val,
-                     "units": v.attrs.get("units", ""), "long_name": v.attrs.get("long_name", "")})
-    return rows
-
-
 # ----------------------------------------------------------------- build
 def _fit_quality(vehicle, artifacts) -> list[dict]:
     """The vehicle's fit-quality records (``vtolstudy.<vehicle>.extract.fit_quality``), [] if none."""
@@ -593,10 +245,71 @@ def _artifact_meta(name, ds, optional):
     return d
 
 
+def _vehicle_figures(vehicle, a, validation, manifests):
+    """The vehicle's figure entries, numbered; drawn here when no manifest is given."""
+    if manifests is not None and vehicle in manifests:
+        figs = [dict(f) for f in manifests[vehicle]]
+    else:
+        from report import figspecs   # matplotlib: only when the figures were not drawn by their rule
+        try:
+            figs = figspecs.draw_vehicle(vehicle, a, validation)
+        except figspecs.FigureError as e:
+            raise ReportError(str(e)) from e
+    for i, f in enumerate(figs, start=1):
+        f["number"] = i
+    return figs
+
+
+#: optional report sections: (name, template). ``report/<name>.py`` provides
+#: ``context(inputs, validation, config) -> dict | None`` (None: nothing to show) and
+#: ``report/templates/_<name>.html.j2`` renders it (the context is ``section.ctx``).  A
+#: section whose module or template is absent is skipped, so each helper adds its own
+#: line here (if not already listed) and its own two files.
+SECTIONS: list[tuple[str, str]] = [
+    # ("uq", "_uq.html.j2"), ("history", "_history.html.j2"), ...: one line per part of the study
+    # (the model variants, issue 10, have their own include: context()["variants"])
+]
+
+
+def optional_sections(inputs: Mapping[str, Mapping], validation: pd.DataFrame, config: Mapping,
+                      sections: Iterable[tuple[str, str]] | None = None) -> list[dict]:
+    """Contexts of the optional sections that are present: ``[{name, template, ctx}]``."""
+    out, seen = [], set()
+    for name, template in (SECTIONS if sections is None else sections):
+        if name in seen or not (TEMPLATES / template).is_file():
+            continue                      # listed twice (two helpers added the same line), or absent
+        seen.add(name)
+        try:
+            module = importlib.import_module(f"report.{name}")
+        except ModuleNotFoundError as e:
+            if e.name in (f"report.{name}", "report"):
+                continue
+            raise
+        ctx = module.context(inputs.get(name, {}), validation, config)
+        if ctx is not None:
+            out.append({"name": name, "template": template, "ctx": ctx})
+    return out
+
+
+def _variants_section(artifacts, validation, config):
+    """The model-variants section (report/variants.py, issue 10), or None.  It still draws its own
+    figures here (matplotlib, loaded only when the variant artifacts are present)."""
+    if not any(str(n).startswith("vertigo/variants/") and a is not None for n, a in artifacts.items()):
+        return None
+    from report import variants
+    return variants.from_config(artifacts, validation, config)
+
+
 def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame, config: Mapping,
             provenance: Mapping, *, optional: Iterable[str] = (), expected: Iterable[str] | None = None,
-            errata: Mapping[str, pd.DataFrame] | None = None, title: str | None = None) -> dict:
-    """Everything the template needs (figures rendered to data URIs).
+            errata: Mapping[str, pd.DataFrame] | None = None, title: str | None = None,
+            figures: Mapping[str, list[dict]] | None = None,
+            sections: Mapping[str, Mapping] | None = None) -> dict:
+    """Everything the template needs.
+
+    ``figures``: per vehicle the manifest entries of :func:`report.figspecs.draw_vehicle`
+    (the ``report_figures`` rule's output); when None they are drawn here (tests).
+    ``sections``: inputs of the optional sections (see :data:`SECTIONS`), ``{name: inputs}``.
 
     Raises :class:`ReportError` when a required artifact (in ``expected`` and not
     in ``optional``) is absent or ``None``, or when the validation table lacks a column.
@@ -611,32 +324,17 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
     if not need <= set(validation.columns):
         raise ReportError(f"validation table lacks column(s) {sorted(need - set(validation.columns))}")
     vehicles = list(config.get("vehicles") or sorted({n.split('/')[0] for n in expected}))
+    extra_inputs = sections
     sections = []
     for v in vehicles:
         a = {n.split("/", 1)[1]: artifacts.get(n) for n in expected if n.startswith(v + "/")}
         rows = validation[validation["vehicle"] == v]
         counts = V.summary(rows, fits=_fit_quality(v, artifacts))
         groups, audit, locations = vehicle_tables(v, rows)
-        figs = []
-        for i, spec in enumerate(FIGURES.get(v, []), start=1):
-            fid = f"fig-{v}-{spec.key}"
-            missing = [n for n in spec.needs if a.get(n) is None]
-            fd = {"id": fid, "number": i, "title": spec.title, "needs": [f"results/{v}/{n}.nc" for n in spec.needs]}
-            if missing:
-                fd["missing"] = [f"results/{v}/{n}.nc" for n in missing]
-            else:
-                av = {n: a.get(n) for n in (*spec.needs, *spec.uses)}
-                try:
-                    fd["src"] = png_data_uri(spec.draw(av))
-                    fd["caption"] = spec.caption(av) if callable(spec.caption) else spec.caption
-                    table = spec.table(av) if spec.table is not None else None
-                    if table:
-                        fd["table"] = table
-                except (KeyError, ValueError) as e:
-                    raise ReportError(f"figure '{spec.title}' of {v}: {e}") from e
-            figs.append(fd)
+        figs = _vehicle_figures(v, a, validation, figures)
         sections.append({
             "vehicle": v, "title": VEHICLE_TITLES.get(v, v), "counts": counts,
+            "paper_short": paper_short(rows["paper"].iloc[0]) if len(rows) else v,
             "findings": findings(v, a, rows),
             "errata": _errata_rows((errata or {}).get(v)),
             "groups": groups, "audit": audit, "locations": locations, "figures": figs,
@@ -645,18 +343,22 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
             "n_claims": int(len(rows)),
             "artifacts": [_artifact_meta(f"{v}/{n}", a[n], optional) for n in sorted(a)],
         })
-    cfg_yaml = yaml.safe_dump(json.loads(json.dumps(config, default=str)), sort_keys=False,
-                              allow_unicode=True, width=100)
+    plain = json.loads(json.dumps(config, default=str))
+    cfg_yaml = yaml.safe_dump(plain, sort_keys=False, allow_unicode=True, width=100)
+    cfg_compact = yaml.safe_dump(plain, sort_keys=False, allow_unicode=True, width=120, default_flow_style=None)
     missing_optional = [n for n in expected if artifacts.get(n) is None]
     return {
         "title": title or "vtolstudy: reproduction of two VTOL flight-dynamics studies",
         "sections": sections,
+        "claims": all_claims(validation, sections),
+        "filters": claim_filters(validation),
+        "extra_sections": optional_sections(extra_inputs or {}, validation, config),
         "n_claims": int(len(validation)),
         "assumptions": config_assumptions(config),
         "identified": [{**r, "value_s": fmt(r["value"], 5), "stderr_s": fmt(r["stderr"], 3)}
                        for r in identified_values(artifacts)],
         "missing_optional": missing_optional,
-        "variants": variants.from_config(artifacts, validation, config),  # issue 10 (report/variants.py)
+        "variants": _variants_section(artifacts, validation, config),  # issue 10 (report/variants.py)
         "errata_ids": sorted({str(e["erratum_id"]) for df in (errata or {}).values() if df is not None
                               for _, e in df.iterrows()}),
         "prov": {
@@ -665,6 +367,7 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
             "command": provenance.get("command", ""),
             "config_sha256": config_hash(config),
             "config_yaml": cfg_yaml,
+            "config_compact": cfg_compact,
             "inputs": data_check_rows(provenance.get("data_check")),
             "other_inputs": sorted((provenance.get("input_sha256") or {}).items()),
             "versions": sorted((provenance.get("versions") or {}).items()),
@@ -683,19 +386,18 @@ def link_errata(text, ids) -> markupsafe.Markup:
     return markupsafe.Markup(out)
 
 
-def render_html(ctx: Mapping) -> str:
+def render_html(ctx: Mapping, mode: str = "screen") -> str:
+    """The report as HTML: ``mode`` "screen" (interactive claims table, inline JS) or
+    "print" (condensed tables, compact config appendix; the input of the PDF)."""
+    if mode not in ("screen", "print"):
+        raise ValueError(f"render mode '{mode}' unknown; allowed: screen, print")
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              autoescape=jinja2.select_autoescape(["html", "j2"]),
                              undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
     env.filters["link_errata"] = link_errata
     env.filters["slug"] = slug
-    return env.get_template(TEMPLATE).render(**ctx)
-
-
-def render_pdf(html: str) -> bytes:
-    """PDF bytes of the HTML (WeasyPrint; the print CSS of the template paginates it)."""
-    from weasyprint import HTML
-    return HTML(string=html, base_url=str(TEMPLATES)).write_pdf()
+    env.filters["fold"] = _fold
+    return env.get_template(TEMPLATE).render(**ctx, mode=mode)
 
 
 def _atomic_write(path: Path, data: bytes) -> Path:
@@ -706,11 +408,27 @@ def _atomic_write(path: Path, data: bytes) -> Path:
     return tmp
 
 
+def write_all(files: Mapping[str | os.PathLike, bytes]) -> None:
+    """Write every file, or none: temporary names first, renamed once all are written."""
+    tmps = []
+    try:
+        for path, data in files.items():
+            tmps.append((_atomic_write(Path(path), data), Path(path)))
+    except BaseException:
+        for t, _ in tmps:
+            t.unlink(missing_ok=True)
+        raise
+    for t, final in tmps:
+        os.replace(t, final)
+
+
 def build_report(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame, config: Mapping,
-                 provenance: Mapping, out_html, out_pdf=None, *, optional: Iterable[str] = (),
+                 provenance: Mapping, out_html, out_pdf=None, *, out_print=None, optional: Iterable[str] = (),
                  expected: Iterable[str] | None = None, errata: Mapping[str, pd.DataFrame] | None = None,
-                 title: str | None = None) -> dict:
-    """Render report HTML (and PDF when ``out_pdf``); nothing is written unless all succeed.
+                 title: str | None = None, figures: Mapping[str, list[dict]] | None = None,
+                 sections: Mapping[str, Mapping] | None = None) -> dict:
+    """Render the report HTML (and its print version ``out_print``, and the PDF when
+    ``out_pdf``); nothing is written unless all succeed.
 
     artifacts : ``{"vertigo/trim": Dataset | None, ...}``; None = not produced.
     validation : results/validation.csv as a DataFrame (``VALIDATION_COLUMNS``).
@@ -720,22 +438,19 @@ def build_report(artifacts: Mapping[str, xr.Dataset | None], validation: pd.Data
         (:func:`load_benchmarks`)}; every key optional.
     optional, expected : artifact names that may be missing / that the report reads
         (default: the keys of ``artifacts``).
+    figures : per vehicle the figure manifest (drawn here when None).
 
     Returns the template context (for tests).  Raises :class:`ReportError`.
     """
     ctx = context(artifacts, validation, config, provenance, optional=optional, expected=expected,
-                  errata=errata, title=title)
-    html = render_html(ctx)
-    pdf = render_pdf(html) if out_pdf is not None else None
-    tmps = []
-    try:
-        tmps.append((_atomic_write(Path(out_html), html.encode("utf-8")), Path(out_html)))
-        if pdf is not None:
-            tmps.append((_atomic_write(Path(out_pdf), pdf), Path(out_pdf)))
-    except BaseException:
-        for t, _ in tmps:
-            t.unlink(missing_ok=True)
-        raise
-    for t, final in tmps:
-        os.replace(t, final)
+                  errata=errata, title=title, figures=figures, sections=sections)
+    files = {out_html: render_html(ctx, "screen").encode("utf-8")}
+    if out_print is not None or out_pdf is not None:
+        printed = render_html(ctx, "print")
+        if out_print is not None:
+            files[out_print] = printed.encode("utf-8")
+        if out_pdf is not None:
+            from report import pdf   # WeasyPrint: only when a PDF is asked for
+            files[out_pdf] = pdf.render_pdf(printed)
+    write_all(files)
     return ctx

@@ -143,8 +143,9 @@ def test_tunnel_edit_reruns_only_the_tunnel_and_validation(built):
     finally:
         _edit(built, lambda c: c["vertigo"]["tunnel"]["delta_m"].__setitem__("value", 0.0))
     # the variants whose upstream differs from the default rerun their own tunnel sweep; nothing upstream reruns
-    assert {"tunnel", "validate", "report"} <= jobs
-    assert jobs <= {"tunnel", "variant_tunnel", "variant_validate", "variants_ablation", "validate", "report"}
+    assert {"tunnel", "validate", "report_html"} <= jobs
+    assert jobs <= {"tunnel", "variant_tunnel", "variant_validate", "variants_ablation", "validate",
+                    "report_figures", "report_html", "report_pdf"}
 
 
 def test_rerun_without_edit_does_nothing(built):
@@ -158,7 +159,7 @@ def test_trim_edit_reruns_trim_and_dependants_not_calibration(built):
     finally:
         _edit(built, lambda c: c["vertigo"]["trim"].__setitem__("V_step", 0.5))
     assert {"trim", "variant_trim", "tunnel", "identify", "linearize", "modes", "lqr", "schedule_check", "simulate",
-            "validate", "report"} <= jobs
+            "validate", "report_figures", "report_html", "report_pdf"} <= jobs
     assert not jobs & {"check_data", "calibrate", "bemt", "trim_hover", "hover_linear", "ducted_audit"}
 
 
@@ -169,7 +170,8 @@ def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
     finally:
         _edit(built, lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("theta", 100.0))
     # every variant that does not override the weights inherits them: its lqr and what follows rerun too
-    assert jobs == {"lqr", "schedule_check", "simulate", "validate", "report", "variant_lqr", "variant_simulate",
+    assert jobs == {"lqr", "schedule_check", "simulate", "validate", "report_figures", "report_html", "report_pdf",
+                    "variant_lqr", "variant_simulate",
                     "variant_validate", "variants_ablation"}
     assert planned_jobs(built) == set()
 
@@ -195,8 +197,9 @@ def test_variant_override_reruns_that_variant_only(built):
         jobs = planned_variant_jobs(built)
     finally:
         _edit(built, lambda c: c["vertigo"]["variants"]["np_cg"].pop("simulate"))
+    # the figures do not depend on the variants: only the HTML (the variants section) and the PDF rerun
     assert jobs == {("variant_simulate", "np_cg"), ("variant_validate", "np_cg"), ("variants_ablation", ""),
-                    ("report", "")}
+                    ("report_html", ""), ("report_pdf", "")}
     assert planned_jobs(built) == set()
 
 
