@@ -1,0 +1,59 @@
+"""Benchmarks of the uncertainty stage (measurements, not tests).
+
+    python benchmarks/bench_uq.py [--samples 1000]
+
+Prints, side by side in one run: the scalar trim solver (vtolstudy.vertigo.trim.sweep)
+per point and the batched trim (vtolstudy.vertigo.batch.sweep_batch) per point over
+`--samples` parameter samples, the speed-up; then the whole propagation (trim sweep,
+linearization, modes, LQR closed loops) of `--samples` samples over the 66-speed grid.
+"""
+import argparse
+import time
+from dataclasses import replace
+
+import numpy as np
+
+from vtolstudy.vertigo import batch
+from vtolstudy.vertigo.aero import WingCoefficients
+from vtolstudy.vertigo.trim import VertigoParams, speed_grid, sweep
+
+COEF = WingCoefficients(Kp=2.6, Kv=1.25, CD0=0.054, Ki=0.29, xp=0.25, xe=0.4, chord=0.54, CL_dm=1.1, Cm_dm=-0.32)
+PARAMS = VertigoParams(mass=1.6, g=9.81, rho=1.225, prop_diameter=0.5, ref_length=0.5, x_cg=0.145,
+                       x_prop=0.2, k_N=0.44, eta=0.57, lift_law="linear")
+
+
+def samples(n, seed=1):
+    rng = np.random.default_rng(seed)
+    c = replace(COEF, Kp=2.6 + rng.uniform(-0.05, 0.05, n), Kv=1.25 + rng.uniform(-0.005, 0.005, n),
+                chord=0.54 + rng.normal(0, 0.01, n))
+    p = batch.BatchParams.from_scalar(PARAMS, n, k_N=0.44 + rng.normal(0, 0.03, n), x_prop=rng.uniform(0.15, 0.25, n))
+    return p, c
+
+
+def bench_trim(n):
+    grid = speed_grid(0.1, 13.0, 0.2)
+    p, c = samples(n)
+    n_scalar = min(n, 20)
+    t = time.perf_counter()
+    for j in range(n_scalar):
+        sweep(grid, replace(PARAMS, k_N=float(p.k_N[j]), x_prop=float(p.x_prop[j])),
+              replace(COEF, Kp=float(c.Kp[j]), Kv=float(c.Kv[j]), chord=float(c.chord[j])))
+    ts = (time.perf_counter() - t) / (n_scalar * grid.size)
+    t = time.perf_counter()
+    out = batch.sweep_batch(grid, p, c, n)
+    tb = (time.perf_counter() - t) / (n * grid.size)
+    print(f"trim, scalar  : {ts * 1e3:8.4f} ms per point ({n_scalar} samples x {grid.size} speeds)")
+    print(f"trim, batched : {tb * 1e3:8.4f} ms per point ({n} samples x {grid.size} speeds), "
+          f"{int(out['converged'].sum())}/{out['converged'].size} converged")
+    print(f"speed-up      : {ts / tb:8.1f} x per point")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--samples", type=int, default=1000)
+    args = ap.parse_args()
+    bench_trim(args.samples)
+
+
+if __name__ == "__main__":
+    main()

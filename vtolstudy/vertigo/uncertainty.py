@@ -1,0 +1,170 @@
+"""Uncertain inputs of the Vertigo study: declaration, laws and sampling.
+
+An input is a named model parameter with a law:
+
+- ``fit``: normal, mean and covariance from a calibration artifact; parameters whose
+  covariance block is shared (e.g. Iy and Cm_q of identified.nc, or Kp and Kv of an
+  external fit) are sampled jointly (one group, Cholesky factor of the block);
+- ``printed``: a paper value known to its printed precision h (half a unit of the last
+  printed digit): ``dist: uniform`` on [v - h, v + h], or ``dist: normal`` with the same
+  variance (sigma = h / sqrt 3);
+- ``range``: an assumed parameter, uniform on [low, high].
+
+Samples are drawn in the unit hypercube (one dimension per scalar input) by Latin
+hypercube or a scrambled Sobol sequence (scipy.stats.qmc) and mapped by the inverse
+CDFs; :func:`transform` is that map, shared with the Saltelli design of the Sobol
+indices (vtolstudy.vertigo.sensitivity). Deterministic for a given seed.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.stats import norm, qmc
+
+LAWS = ("fit", "printed", "range")
+METHODS = ("lhs", "sobol")
+
+
+@dataclass(frozen=True)
+class Group:
+    """One independent block of inputs: names, law, and the parameters of its distribution.
+
+    uniform: low, high (arrays of len(names)); normal: mean (k,), cov (k, k).
+    """
+
+    names: tuple
+    kind: str  # "uniform" | "normal"
+    low: np.ndarray | None = None
+    high: np.ndarray | None = None
+    mean: np.ndarray | None = None
+    cov: np.ndarray | None = None
+    law: str = ""
+    note: str = ""
+
+    @property
+    def label(self) -> str:
+        return "+".join(self.names)
+
+
+def build_groups(spec: dict, nominal: dict, printed: dict, fit_blocks: list) -> list[Group]:
+    """Groups of the declared inputs, in the order of ``spec``.
+
+    spec: {name: {law: fit|printed|range, dist: uniform|normal (printed), low, high (range)}}.
+    nominal: {name: value} the model's nominal values; printed: {name: h} the half-widths of
+    the printed precision; fit_blocks: list of (names tuple, mean (k,), cov (k, k)) from the
+    calibration artifacts (a name appears in at most one block).
+    Raises ValueError naming the input and what is allowed.
+    """
+    where = "vertigo.uncertainty.inputs"
+    block_of = {}
+    for names, mean, cov in fit_blocks:
+        for j, nm in enumerate(names):
+            block_of[nm] = (tuple(names), np.asarray(mean, float), np.asarray(cov, float))
+    groups, done = [], set()
+    for name, s in spec.items():
+        if name in done:
+            continue
+        law = s.get("law")
+        if law not in LAWS:
+            raise ValueError(f"{where}.{name}.law '{law}' is not known; allowed: {', '.join(LAWS)}")
+        if name not in nominal:
+            raise ValueError(f"{where}.{name}: no such model parameter; allowed: {', '.join(sorted(nominal))}")
+        if law == "fit":
+            if name not in block_of:
+                raise ValueError(f"{where}.{name}: law 'fit' needs a fit covariance, but no calibration artifact "
+                                 f"gives one for {name} (fitted: {', '.join(sorted(block_of)) or 'none'})")
+            names, mean, cov = block_of[name]
+            others = [n for n in names if n != name]
+            for o in others:
+                if spec.get(o, {}).get("law") != "fit":
+                    raise ValueError(f"{where}.{name} is fitted jointly with {o}: declare {o} with law 'fit' too "
+                                     f"(correlated fit parameters are sampled together)")
+            if np.any(np.linalg.eigvalsh(0.5 * (cov + cov.T)) < -1e-12 * np.abs(cov).max()):
+                raise ValueError(f"{where}.{name}: the fit covariance of {names} is not positive semidefinite")
+            groups.append(Group(names, "normal", mean=mean, cov=0.5 * (cov + cov.T), law="fit"))
+            done.update(names)
+        elif law == "printed":
+            h = printed.get(name)
+            if h is None or not h > 0:
+                raise ValueError(f"{where}.{name}: law 'printed' needs a printed value; {name} has none")
+            dist = s.get("dist", "uniform")
+            v = float(nominal[name])
+            if dist == "uniform":
+                groups.append(Group((name,), "uniform", low=np.array([v - h]), high=np.array([v + h]), law="printed"))
+            elif dist == "normal":
+                groups.append(Group((name,), "normal", mean=np.array([v]), cov=np.array([[h * h / 3.0]]), law="printed"))
+            else:
+                raise ValueError(f"{where}.{name}.dist '{dist}' is not known; allowed: uniform, normal")
+            done.add(name)
+        else:
+            lo, hi = s.get("low"), s.get("high")
+            if lo is None or hi is None or not float(lo) < float(hi):
+                raise ValueError(f"{where}.{name}: law 'range' needs low < high, got low={lo}, high={hi}")
+            groups.append(Group((name,), "uniform", low=np.array([float(lo)]), high=np.array([float(hi)]),
+                                law="range", note=str(s.get("note", ""))))
+            done.add(name)
+    return groups
+
+
+def dimension(groups) -> int:
+    return sum(len(g.names) for g in groups)
+
+
+def transform(u: np.ndarray, groups) -> dict:
+    """Map points u (n, d) of the unit hypercube to input values {name: (n,)} by inverse CDFs.
+
+    A normal group of k inputs takes k columns: z = Phi^-1(u), x = mean + L z with L the
+    Cholesky factor (or the symmetric square root, for a singular block) of its covariance.
+    """
+    u = np.asarray(u, dtype=float)
+    if u.ndim != 2 or u.shape[1] != dimension(groups):
+        raise ValueError(f"unit samples must have shape (n, {dimension(groups)}), got {u.shape}")
+    out, j = {}, 0
+    eps = 1e-12
+    for g in groups:
+        k = len(g.names)
+        cols = np.clip(u[:, j:j + k], eps, 1 - eps)
+        if g.kind == "uniform":
+            x = g.low + cols * (g.high - g.low)
+        else:
+            z = norm.ppf(cols)
+            x = g.mean + z @ _sqrt(g.cov).T
+        for i, nm in enumerate(g.names):
+            out[nm] = x[:, i].copy()
+        j += k
+    return out
+
+
+def _sqrt(cov):
+    try:
+        return np.linalg.cholesky(cov)
+    except np.linalg.LinAlgError:
+        w, v = np.linalg.eigh(cov)
+        return v @ np.diag(np.sqrt(np.clip(w, 0, None)))
+
+
+def unit_samples(n: int, d: int, seed: int, method: str = "lhs") -> np.ndarray:
+    """n points in [0, 1)^d: 'lhs' (scipy.stats.qmc.LatinHypercube) or 'sobol' (scrambled Sobol)."""
+    if method not in METHODS:
+        raise ValueError(f"vertigo.uncertainty.method '{method}' is not known; allowed: {', '.join(METHODS)}")
+    if not (isinstance(n, (int, np.integer)) and n >= 2):
+        raise ValueError(f"vertigo.uncertainty.n_samples must be an integer >= 2, got {n}")
+    if method == "lhs":
+        return qmc.LatinHypercube(d=d, seed=np.random.default_rng(seed)).random(n)
+    eng = qmc.Sobol(d=d, scramble=True, seed=np.random.default_rng(seed))
+    m = int(np.ceil(np.log2(n)))
+    return eng.random_base2(m)[:n]
+
+
+def draw(groups, n: int, seed: int, method: str = "lhs") -> dict:
+    """n input samples {name: (n,)} of the groups (deterministic for a seed)."""
+    return transform(unit_samples(n, dimension(groups), seed, method), groups)
+
+
+def chunk_slices(n: int, chunks: int) -> list[slice]:
+    """Contiguous sample ranges of ``chunks`` near-equal chunks (the scatter of the propagation)."""
+    if not (isinstance(chunks, (int, np.integer)) and 1 <= chunks <= n):
+        raise ValueError(f"vertigo.uncertainty.chunks must be an integer in [1, n_samples={n}], got {chunks}")
+    edges = np.linspace(0, n, chunks + 1).round().astype(int)
+    return [slice(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:])]
