@@ -93,31 +93,36 @@ def _replace(coef: WingCoefficients, **kw) -> WingCoefficients:
     return WingCoefficients(**d)
 
 
-def fit_polhamus(alpha_deg, CL, Kp0=2.0, Kv0=1.0):
-    """Least-squares (Kp, Kv) of eq. (1) to CL(alpha) points; returns values, stderrs, residuals."""
+def fit_polhamus(alpha_deg, CL, Kp0=2.0, Kv0=1.0, with_cov=False):
+    """Least-squares (Kp, Kv) of eq. (1) to CL(alpha) points; returns values, stderrs, residuals
+    (and the 2x2 covariance if with_cov)."""
     a = np.radians(np.asarray(alpha_deg, dtype=float))
     y = np.asarray(CL, dtype=float)
     if a.size < 3:
         raise ValueError("at least 3 lift points are needed to fit Kp, Kv")
     sol = least_squares(lambda p: polhamus_cl(a, p[0], p[1]) - y, [Kp0, Kv0], xtol=1e-14, ftol=1e-14, gtol=1e-14)
-    return sol.x, _stderr(sol, a.size), sol.fun
+    return (sol.x, _stderr(sol, a.size), sol.fun) + ((_covariance(sol, a.size),) if with_cov else ())
 
 
-def fit_polar(CL, CD):
-    """Least-squares (CD0, Ki) of eq. (2) to (CL, CD) pairs."""
+def fit_polar(CL, CD, with_cov=False):
+    """Least-squares (CD0, Ki) of eq. (2) to (CL, CD) pairs (and the 2x2 covariance if with_cov)."""
     CL = np.asarray(CL, dtype=float)
     y = np.asarray(CD, dtype=float)
     sol = least_squares(lambda p: p[0] + p[1] * CL**2 - y, [0.05, 0.3], xtol=1e-14, ftol=1e-14, gtol=1e-14)
-    return sol.x, _stderr(sol, CL.size), sol.fun
+    return (sol.x, _stderr(sol, CL.size), sol.fun) + ((_covariance(sol, CL.size),) if with_cov else ())
+
+
+def _covariance(sol, n):
+    """Covariance of the fitted parameters from the Jacobian at the optimum: s^2 (J^T J)^-1."""
+    J = sol.jac
+    dof = max(n - J.shape[1], 1)
+    s2 = 2 * sol.cost / dof
+    return np.linalg.pinv(J.T @ J) * s2
 
 
 def _stderr(sol, n):
     """Standard errors from the Jacobian at the optimum: sqrt(diag(s^2 (J^T J)^-1))."""
-    J = sol.jac
-    dof = max(n - J.shape[1], 1)
-    s2 = 2 * sol.cost / dof
-    cov = np.linalg.pinv(J.T @ J) * s2
-    return np.sqrt(np.diag(cov))
+    return np.sqrt(np.diag(_covariance(sol, n)))
 
 
 def external_fit(table, aspect_ratio, alpha_min_deg, alpha_max_deg, area_ratio):
@@ -137,11 +142,14 @@ def external_fit(table, aspect_ratio, alpha_min_deg, alpha_max_deg, area_ratio):
     cd = sub[sub["coefficient"] == "CD"].sort_values("alpha_deg")
     in_range = lambda d: d[(d["alpha_deg"] >= alpha_min_deg) & (d["alpha_deg"] <= alpha_max_deg)]
     clf, cdf = in_range(cl), in_range(cd)
-    (Kp, Kv), (sKp, sKv), rCL = fit_polhamus(clf["alpha_deg"], clf["value"])
+    (Kp, Kv), (sKp, sKv), rCL, cCL = fit_polhamus(clf["alpha_deg"], clf["value"], with_cov=True)
     CL_at_cd = np.interp(cdf["alpha_deg"], cl["alpha_deg"], cl["value"])
-    (CD0, Ki), (sCD0, sKi), rCD = fit_polar(CL_at_cd, cdf["value"])
+    (CD0, Ki), (sCD0, sKi), rCD, cCD = fit_polar(CL_at_cd, cdf["value"], with_cov=True)
     r = area_ratio
+    sCL, sCD = np.array([r, r]), np.array([r, 1.0 / r])
     return {
+        # joint covariance blocks of the two fits (disk reference): (names, matrix)
+        "covariance": [(("Kp", "Kv"), cCL * np.outer(sCL, sCL)), (("CD0", "Ki"), cCD * np.outer(sCD, sCD))],
         "values": {"Kp": Kp * r, "Kv": Kv * r, "CD0": CD0 * r, "Ki": Ki / r},
         "stderr": {"Kp": sKp * r, "Kv": sKv * r, "CD0": sCD0 * r, "Ki": sKi / r},
         "wing_values": {"Kp": Kp, "Kv": Kv, "CD0": CD0, "Ki": Ki},
@@ -152,10 +160,14 @@ def external_fit(table, aspect_ratio, alpha_min_deg, alpha_max_deg, area_ratio):
     }
 
 
-def aero_dataset(sets: dict, stderrs: dict, x_cg, ref_length, external: dict, area_ratio, selected: str):
+def aero_dataset(sets: dict, stderrs: dict, x_cg, ref_length, external: dict, area_ratio, selected: str,
+                 covariances: dict | None = None):
     """Assemble aero.nc: coefficient table, model curves over alpha, digitized data.
 
-    sets/stderrs: {set_name: {coefficient: value}}. Curves: CL (Polhamus,
+    sets/stderrs: {set_name: {coefficient: value}}. covariances: {set_name: [(names, matrix)]},
+    the joint covariance blocks of the fitted coefficients of each set (stored as
+    ``covariance`` (set, coefficient, coefficient_in), zero outside the blocks, with the
+    flag ``fitted`` (set, coefficient); a printed coefficient is not fitted). Curves: CL (Polhamus,
     eq. 1, the sec. 2 model), CL_linear (Fig. 19 law, slope Kp), CD (eq. 2 with
     Polhamus CL), LD and Cm_cg (Lamar, eq. 3 moved to the CG), alpha from -10
     to 90 deg by 0.5 deg, dm = 0.
@@ -191,6 +203,17 @@ def aero_dataset(sets: dict, stderrs: dict, x_cg, ref_length, external: dict, ar
             "alpha": ("alpha", alpha, {"units": "degree", "long_name": "angle of attack"}),
         },
     )
+    cov = np.zeros((len(names), len(COEFFICIENTS), len(COEFFICIENTS)))
+    fitted = np.zeros((len(names), len(COEFFICIENTS)), dtype=bool)
+    for i, s in enumerate(names):
+        for block, M in (covariances or {}).get(s, []):
+            idx = [COEFFICIENTS.index(b) for b in block]
+            cov[i][np.ix_(idx, idx)] = np.asarray(M, dtype=float)
+            fitted[i, idx] = True
+    ds["covariance"] = (("set", "coefficient", "coefficient_in"), cov, {
+        "units": "1", "long_name": "covariance of the fitted coefficients (joint blocks of each fit; zero outside them)"})
+    ds["fitted"] = (("set", "coefficient"), fitted, {"units": "1", "long_name": "coefficient fitted (True) or printed/config (False)"})
+    ds = ds.assign_coords(coefficient_in=("coefficient_in", list(COEFFICIENTS), {"long_name": "coefficient name (column)"}))
     cla, clv = external["cl_points"]
     cda, cdv = external["cd_points"]
     ds["ext_alpha_CL"] = ("ext_cl_point", cla, {"units": "degree", "long_name": "digitized angle of attack (lift curve)"})

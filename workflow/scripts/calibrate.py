@@ -28,7 +28,7 @@ def main(snakemake):
         table = pd.read_csv(snakemake.input.wings)
         ratio = wing_to_disk_area_ratio(prm["wing_area"], prm["prop_diameter"])
         ext = external_fit(table, ext_cfg["aspect_ratio"], ext_cfg["alpha_min_deg"], ext_cfg["alpha_max_deg"], ratio)
-        sets, errs, fits = {}, {}, {}
+        sets, errs, fits, covs = {}, {}, {}, {}
         base = {k: float(v) for k, v in paper.items()}
         for name, over in (("paper", {}), ("external", ext["values"])):
             vals = {**base, **{k: float(v) for k, v in over.items()}, "chord": float(chord_cfg["value"])}
@@ -43,10 +43,11 @@ def main(snakemake):
                 e.update({k: float(v) for k, v in ext["stderr"].items()})
             e["chord"] = fit["stderr"]
             errs[name] = e
+            covs[name] = ([] if name == "paper" else list(ext["covariance"])) + [(("chord",), [[fit["stderr"] ** 2]])]
             fits[name] = fit
             log.info("%s set: %s; chord %.4f +- %.4f m (Cm stable slope: %s)", name,
                      {k: round(v, 4) for k, v in vals.items()}, fit["value"], fit["stderr"], fit["stable_slope"])
-        ds = aero_dataset(sets, errs, prm["x_cg"], prm["ref_length"], ext, ratio, P.selected)
+        ds = aero_dataset(sets, errs, prm["x_cg"], prm["ref_length"], ext, ratio, P.selected, covs)
     except ValueError as exc:
         _common.fail(str(exc))
     ds.attrs.update({

@@ -1,0 +1,76 @@
+"""Propagation per sample equals the scalar pipeline; vectorised claim values equal the extractors."""
+from dataclasses import asdict
+
+import numpy as np
+import pytest
+
+from vtolstudy.linear.lqr import lqr_gain
+from vtolstudy.vertigo import propagate as PR
+from vtolstudy.vertigo import uq_claims
+from vtolstudy.vertigo.dynamics import DynamicParams, linearize, trim_state
+from vtolstudy.vertigo.extract import EXTRACTORS
+from vtolstudy.vertigo.trim import speed_grid, sweep
+
+Q = np.diag([1.0, 1.0, 4.0, 100.0, 1e-4])
+R = np.diag([0.04, 4.0])
+GRID = speed_grid(0.1, 13.0, 0.6)
+
+
+@pytest.fixture
+def nominal(params, coef):
+    return {**{k: getattr(params, k) for k in PR.PHYSICAL}, **asdict(coef), "Iy": 0.05, "Cm_q": -2.0}
+
+
+@pytest.fixture
+def prop(nominal):
+    rng = np.random.default_rng(3)
+    n = 6
+    values = {"Kp": 2.6 + rng.uniform(-0.05, 0.05, n), "x_prop": rng.uniform(0.15, 0.25, n),
+              "Iy": 0.05 * (1 + 0.1 * rng.standard_normal(n)), "mass": 1.6 + rng.uniform(-0.05, 0.05, n)}
+    return values, PR.propagate(values, nominal, GRID, Q, R)
+
+
+def test_propagation_equals_scalar_pipeline(prop, nominal, params, coef):
+    from dataclasses import replace
+    values, ds = prop
+    for j in (0, 3):
+        p = replace(params, x_prop=float(values["x_prop"][j]), mass=float(values["mass"][j]))
+        c = replace(coef, Kp=float(values["Kp"][j]))
+        dyn = DynamicParams(float(values["Iy"][j]), nominal["Cm_q"])
+        pts = sweep(GRID, p, c)
+        for i in (0, 7, GRID.size - 1):
+            z = pts[i].z
+            assert ds["alpha"].values[j, i] == pytest.approx(np.degrees(z[1]), abs=1e-8)
+            x0, u0 = trim_state(GRID[i], z[1], z[0], z[8], p, dyn)
+            A, B = linearize(x0, u0, p, c, dyn)
+            lam = np.sort_complex(np.linalg.eigvals(A))
+            got = ds["eig_real"].values[j, i] + 1j * ds["eig_imag"].values[j, i]
+            assert np.max(np.abs(np.sort_complex(got) - lam)) <= 1e-6 * max(1, np.abs(lam).max())
+            K, _, cl = lqr_gain(A, B, Q, R)[:3]
+            gotc = ds["cl_eig_real"].values[j, i] + 1j * ds["cl_eig_imag"].values[j, i]
+            assert np.max(np.abs(np.sort_complex(gotc) - np.sort_complex(cl))) <= 1e-6 * np.abs(cl).max()
+
+
+def test_vectorised_claims_equal_extractors(prop):
+    _, ds = prop
+    fast = uq_claims.sample_claims(ds, EXTRACTORS)
+    for j in range(ds.sizes["sample"]):
+        arts = PR.pseudo_artifacts(ds, j)
+        for k, cid in enumerate(uq_claims.CLAIMS):
+            if cid == "cl_worst_real":
+                ref = float(np.nanmax(ds["cl_eig_real"].values[j]))
+            else:
+                ref = EXTRACTORS[cid](arts)[0]
+            if ref is None:  # not reproducible on this grid (e.g. no point within 0.101 m/s of 4 m/s)
+                assert np.isnan(fast[j, k]), cid
+                continue
+            assert fast[j, k] == pytest.approx(ref, rel=1e-9, abs=1e-9), cid
+
+
+def test_unconverged_sample_goes_through_the_extractor(prop):
+    _, ds = prop
+    ds = ds.copy(deep=True)
+    ds["converged"].values[2, 4] = False  # one failed point: that sample uses the extractors
+    out = uq_claims.sample_claims(ds, EXTRACTORS)
+    k = uq_claims.CLAIMS.index("V001-P-MIN")
+    assert out[2, k] == pytest.approx(EXTRACTORS["V001-P-MIN"](PR.pseudo_artifacts(ds, 2))[0])

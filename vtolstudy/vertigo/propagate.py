@@ -1,0 +1,164 @@
+"""Propagation of the uncertain inputs through the Vertigo study, vectorised over samples.
+
+For every sample of the inputs (vtolstudy.vertigo.uncertainty): the trim sweep
+(vtolstudy.vertigo.batch), the linearization at every converged point (complex-step
+derivatives of vtolstudy.vertigo.dynamics.state_derivative on arrays of all samples and
+speeds at once, the scalar model's own function), the open-loop modes and the LQR
+closed-loop poles (vtolstudy.linear.batch). The reproduced value of each claim per sample
+is in vtolstudy.vertigo.uq_claims (the claims' extractors on per-sample pseudo-artifacts,
+:func:`pseudo_artifacts`, and their vectorised equivalents).
+Only thrust_input = "thrust" is vectorised (the power form solves the thrust per point).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from vtolstudy.linear.batch import lqr_batch, sorted_eigvals
+
+from .aero import WingCoefficients
+from .batch import PHYSICAL, BatchParams, sweep_batch
+from .dynamics import INPUTS, STATES, state_derivative
+from .trim import electrical_power, normal_force
+
+COEFFS = ("Kp", "Kv", "CD0", "Ki", "xp", "xe", "chord", "CL_dm", "Cm_dm")
+DYNAMIC = ("Iy", "Cm_q")
+#: every parameter an input may name
+PARAMETERS = PHYSICAL + COEFFS + DYNAMIC
+TRIM_VARS = ("alpha", "alpha_w", "delta_m", "thrust", "power", "V_R", "N_p")
+@dataclass(frozen=True)
+class BatchDynamics:
+    """DynamicParams with array fields (pitch inertia Iy kg m2, damping Cm_q per rad)."""
+
+    Iy: np.ndarray
+    Cm_q: np.ndarray
+    thrust_input: str = "thrust"
+
+
+def models(values: dict, nominal: dict, n: int, lift_law: str):
+    """(BatchParams, WingCoefficients, BatchDynamics) of n samples: ``values`` {name: (n,)} over
+    the ``nominal`` {name: float} of every name in PARAMETERS."""
+    missing = [k for k in PARAMETERS if k not in nominal]
+    if missing:
+        raise ValueError(f"nominal values missing for {missing}")
+    full = {k: np.broadcast_to(np.asarray(values.get(k, nominal[k]), dtype=float), (n,)).copy() for k in PARAMETERS}
+    p = BatchParams(**{k: full[k] for k in PHYSICAL}, lift_law=lift_law)
+    c = WingCoefficients(**{k: full[k] for k in COEFFS})
+    if np.any(full["Iy"] <= 0):
+        raise ValueError("pitch inertia Iy must be > 0 kg m2 in every sample (widen nothing: check its law)")
+    return p, c, BatchDynamics(full["Iy"], full["Cm_q"])
+
+
+def linearize_batch(x0, u0, p, c, dyn, h=1e-30):
+    """A (N, 5, 5), B (N, 5, 2) by complex steps; x0 (5, N), u0 (2, N), parameters of shape (N,)."""
+    N = x0.shape[1]
+    A = np.empty((N, 5, 5))
+    B = np.empty((N, 5, 2))
+    for j in range(7):
+        x = x0.astype(complex)
+        u = u0.astype(complex)
+        if j < 5:
+            x[j] += 1j * h
+        else:
+            u[j - 5] += 1j * h
+        d = np.imag(state_derivative(x, u, p, c, dyn)) / h
+        (A if j < 5 else B)[:, :, j if j < 5 else j - 5] = d.T
+    return A, B
+
+
+def _tile(obj, cls, names, nV):
+    return cls(**{k: np.tile(np.asarray(getattr(obj, k)), nV) for k in names},
+               **({"lift_law": obj.lift_law} if cls is BatchParams else {}))
+
+
+def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=1e-10, max_iter=50) -> xr.Dataset:
+    """Trim, linearization, modes and LQR closed loops of every sample.
+
+    values: {input name: (n,)} drawn inputs; nominal: {parameter: float} for the rest.
+    V_grid: (n_V,) m s-1. Q (5, 5), R (2, 2): LQR weights in linear.nc's state/input order.
+    Returns a Dataset over (sample, V[, mode]) with the inputs drawn (``input_<name>``), the
+    trim variables (degrees, N, W, m s-1), residual, converged, open-loop and closed-loop
+    eigenvalues, lqr_ok; a failed point is NaN and flagged, never dropped.
+    """
+    V_grid = np.asarray(V_grid, dtype=float)
+    n = int(np.size(next(iter(values.values())))) if values else 1
+    p, c, dyn = models(values, nominal, n, lift_law)
+    sw = sweep_batch(V_grid, p, c, n, tol, max_iter)
+    nV = V_grid.size
+    Z = sw["Z"]  # (nV, 10, n)
+    T, a, CD, CL, w, a_s, w0, VR, dm, aw = (Z[:, k, :] for k in range(10))
+    Vm = V_grid[:, None] * np.ones((1, n))
+    conv = sw["converged"]
+    # linearise every converged (V, sample) at once, flattened V-major
+    pt, ct = _tile(p, BatchParams, PHYSICAL, nV), _tile(c, WingCoefficients, COEFFS, nV)
+    dt = BatchDynamics(np.tile(dyn.Iy, nV), np.tile(dyn.Cm_q, nV))
+    flat = conv.ravel()
+    idx = np.flatnonzero(flat)
+    A = np.full((nV * n, 5, 5), np.nan)
+    B = np.full((nV * n, 5, 2), np.nan)
+    if idx.size:
+        Vf, af, Tf, dmf = Vm.ravel()[idx], a.ravel()[idx], T.ravel()[idx], dm.ravel()[idx]
+        x0 = np.stack([Vf * np.cos(af), Vf * np.sin(af), 0 * Vf, af, 0 * Vf])
+        u0 = np.stack([Tf, dmf])
+        A[idx], B[idx] = linearize_batch(x0, u0, pt.take(idx), _take(ct, idx),
+                                         BatchDynamics(dt.Iy[idx], dt.Cm_q[idx]))
+    ol = np.full((nV * n, 5), np.nan + 1j * np.nan)
+    if idx.size:
+        ol[idx] = sorted_eigvals(A[idx])
+    K, _, cl, lqr_ok = lqr_batch(A, B, Q, R)
+    shape = (nV, n)
+    sv = ("sample", "V")
+    deg = np.degrees
+
+    def var(x, units, long, dims=sv):
+        x = np.asarray(x)
+        if x.ndim >= 2 and x.shape[:2] == shape:
+            x = np.swapaxes(x, 0, 1)
+        return (dims, x, {"units": units, "long_name": long})
+
+    ds = xr.Dataset(
+        {
+            "alpha": var(deg(a), "degree", "trim angle of attack"),
+            "alpha_w": var(deg(aw), "degree", "trim effective wing angle of attack"),
+            "delta_m": var(deg(dm), "degree", "trim elevon deflection"),
+            "thrust": var(T, "N", "trim thrust"),
+            "power": var(electrical_power(T, w, Vm, a, p.eta[None, :]), "W", "trim electrical power"),
+            "V_R": var(VR, "m s-1", "slipstream velocity"),
+            "N_p": var(normal_force(T, w, Vm, a, p.k_N[None, :]), "N", "propeller normal force"),
+            "residual": var(sw["residual"], "1", "2-norm of the Fig. 19 residual vector"),
+            "converged": var(conv, "1", "trim point converged (residual <= tol, physical root)"),
+            "iterations": var(sw["iterations"], "1", "Newton iterations (all attempts)"),
+            "eig_real": var(ol.real.reshape(nV, n, 5), "rad s-1", "open-loop eigenvalue, real part", sv + ("mode",)),
+            "eig_imag": var(ol.imag.reshape(nV, n, 5), "rad s-1", "open-loop eigenvalue, imaginary part", sv + ("mode",)),
+            "cl_eig_real": var(cl.real.reshape(nV, n, 5), "rad s-1", "LQR closed-loop eigenvalue, real part", sv + ("mode",)),
+            "cl_eig_imag": var(cl.imag.reshape(nV, n, 5), "rad s-1", "LQR closed-loop eigenvalue, imaginary part", sv + ("mode",)),
+            "lqr_ok": var(lqr_ok.reshape(nV, n), "1", "Riccati equation solved (stable invariant subspace found)"),
+        },
+        coords={"V": ("V", V_grid, {"units": "m s-1", "long_name": "airspeed"}),
+                "mode": ("mode", np.arange(5), {"units": "1", "long_name": "eigenvalue index (sorted by real part)"})},
+    )
+    for k in PARAMETERS:
+        if k in values:
+            ds[f"input_{k}"] = ("sample", np.asarray(values[k], dtype=float), {"units": "SI", "long_name": f"drawn value of {k}"})
+    for name in ("mass", "g"):
+        ds.attrs[name] = float(nominal[name])
+    ds.attrs["lift_law"] = lift_law
+    return ds
+
+
+def _take(c: WingCoefficients, idx):
+    return WingCoefficients(**{k: np.asarray(getattr(c, k))[idx] for k in COEFFS})
+
+
+def pseudo_artifacts(ds: xr.Dataset, j: int) -> dict:
+    """The artifacts {"vertigo/trim", "vertigo/modes", "vertigo/lqr"} of sample j, as the extractors read them."""
+    s = ds.isel(sample=j)
+    mass = float(s["input_mass"]) if "input_mass" in s else ds.attrs["mass"]
+    g = float(s["input_g"]) if "input_g" in s else ds.attrs["g"]
+    trim = s[list(TRIM_VARS) + ["converged", "residual"]]
+    trim.attrs.update({"mass": mass, "g": g})
+    modes = s[["eig_real", "eig_imag"]]
+    lqr = s[["cl_eig_real", "cl_eig_imag"]]
+    return {"vertigo/trim": trim, "vertigo/modes": modes, "vertigo/lqr": lqr}
