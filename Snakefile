@@ -15,6 +15,7 @@ include: "workflow/rules/data.smk"
 include: "workflow/rules/vertigo.smk"
 include: "workflow/rules/ducted.smk"
 include: "workflow/rules/modes.smk"
+include: "workflow/rules/uq.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/variants.smk"
 

@@ -81,6 +81,38 @@ vertigo:
     thrust_input: power
     starts: [[0.01, -0.1], [0.03, -1.0], [0.1, -5.0], [0.3, -20.0]]   # (Iy, Cm_q) multi-start, deterministic
 
+  # uncertainty propagation and global sensitivity (rules uq_chunk, uq_gather, uq_sobol;
+  # results/vertigo/uq/). Laws: fit (normal with the covariance of the calibration artifact,
+  # correlated fit parameters jointly), printed (the printed precision, half a unit of the last
+  # digit: uniform, or normal with the same variance), range (uniform on [low, high], assumed).
+  uncertainty:
+    n_samples: 1000        # propagation samples
+    seed: 20111            # of the sampling (LHS / Sobol scrambling) and of the Sobol design
+    method: lhs            # lhs | sobol (scipy.stats.qmc)
+    chunks: 2              # propagation jobs (scatter); the gathered result does not depend on it
+    sobol:
+      base_samples: 64     # Saltelli base samples N (power of 2): N (k + 2) runs for k factors
+      bootstrap: 200       # bootstrap resamples of the confidence intervals
+      conf_level: 0.95
+    inputs:
+      Kp:     {law: printed, dist: uniform}
+      Kv:     {law: printed, dist: uniform}
+      CD0:    {law: printed, dist: uniform}
+      Ki:     {law: printed, dist: uniform}
+      xp:     {law: printed, dist: uniform}
+      xe:     {law: printed, dist: uniform}
+      CL_dm:  {law: printed, dist: uniform}
+      Cm_dm:  {law: printed, dist: uniform}
+      chord:  {law: fit}
+      k_N:    {law: fit}
+      eta:    {law: fit}
+      Iy:     {law: fit}
+      Cm_q:   {law: fit}
+      mass:   {law: printed, dist: uniform}
+      x_cg:   {law: printed, dist: uniform}
+      x_prop: {law: range, low: 0.15, high: 0.25, source: assumed, note: "the arm of N_p is not printed (Fig. 2 is not in the text); +-5 cm around the assumed 0.20 m"}
+
+
   lqr:
     # one Q and one R for every design point (paper sec. 8); the paper does not print them.
     # Bryson's rule: 1/(acceptable excursion)^2 with du = dw = 1 m/s, dq = 0.5 rad/s,

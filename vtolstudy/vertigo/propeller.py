@@ -82,14 +82,18 @@ def induced_ratio(v, alpha, iters: int = 60):
     c = np.clip(c, 0.0, 1.0)
     lo = induced_ratio_closed_form(v, 0)
     x = induced_ratio_closed_form(v, 90).astype(float)
+    active = np.ones(x.shape, dtype=bool)
     for _ in range(iters):
         f = x**4 + 2 * v * c * x**3 + v**2 * x**2 - 1.0
         df = 4 * x**3 + 6 * v * c * x**2 + 2 * v**2 * x
         xn = x - f / df
         xn = np.where(xn < lo, 0.5 * (lo + x), xn)
-        done = np.all(np.abs(xn - x) <= 2e-16 * x)
-        x = xn
-        if done:
+        # an element stops at its own convergence (as the scalar path does), so its root does
+        # not depend on which other elements share the array
+        conv = np.abs(xn - x) <= 2e-16 * x
+        x = np.where(active, xn, x)
+        active &= ~conv
+        if not active.any():
             break
     return x
 

@@ -168,3 +168,53 @@ def chunk_slices(n: int, chunks: int) -> list[slice]:
         raise ValueError(f"vertigo.uncertainty.chunks must be an integer in [1, n_samples={n}], got {chunks}")
     edges = np.linspace(0, n, chunks + 1).round().astype(int)
     return [slice(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:])]
+
+
+def model_inputs(params_cfg: dict, aero, propulsion, identified, coefficient_set: str):
+    """(nominal, printed, fit_blocks) of every model parameter, from the config and the artifacts.
+
+    params_cfg: the tagged ``vertigo.params`` block ({name: {value, unit, source, ...}});
+    aero, propulsion, identified: the datasets of aero.nc, propulsion.nc, identified.nc.
+    nominal: {name: value}; printed: {name: half-width} for the paper's printed values (config
+    parameters with source paper, and the unfitted coefficients of the selected set, whose aero.nc
+    stderr is half the last printed digit); fit_blocks: [(names, mean, cov)] from aero.nc
+    ``covariance`` (fitted coefficients), propulsion.nc (k_N, eta) and identified.nc
+    ``covariance`` (Iy, Cm_q jointly).
+    """
+    from .calibrate import COEFFICIENTS, printed_precision
+
+    nominal, printed, blocks = {}, {}, []
+    for k, v in params_cfg.items():
+        if isinstance(v, dict) and "value" in v:
+            nominal[k] = float(v["value"])
+            if v.get("source") == "paper":
+                printed[k] = printed_precision(v["value"])
+    sets = [str(s) for s in aero["set"].values]
+    if coefficient_set not in sets:
+        raise ValueError(f"vertigo.aero.coefficient_set '{coefficient_set}' is not in aero.nc ({', '.join(sets)})")
+    a = aero.sel(set=coefficient_set)
+    val = {c: float(a["value"].sel(coefficient=c)) for c in COEFFICIENTS}
+    nominal.update(val)
+    if "covariance" not in aero or "fitted" not in aero:
+        raise ValueError("aero.nc has no 'covariance'/'fitted' variables: rerun the calibrate rule")
+    fitted = {c: bool(a["fitted"].sel(coefficient=c)) for c in COEFFICIENTS}
+    for c in COEFFICIENTS:
+        if not fitted[c]:
+            printed[c] = float(a["stderr"].sel(coefficient=c))
+    cov = a["covariance"].values
+    seen = set()
+    for i, c in enumerate(COEFFICIENTS):  # connected blocks of the covariance among fitted coefficients
+        if not fitted[c] or c in seen:
+            continue
+        block = [j for j, d in enumerate(COEFFICIENTS) if fitted[d] and (j == i or cov[i, j] != 0)]
+        names = tuple(COEFFICIENTS[j] for j in block)
+        seen.update(names)
+        blocks.append((names, np.array([val[n] for n in names]), cov[np.ix_(block, block)]))
+    for k in ("k_N", "eta"):
+        nominal[k] = float(propulsion[k])
+        blocks.append(((k,), np.array([nominal[k]]), np.array([[float(propulsion[f"{k}_stderr"]) ** 2]])))
+    if "covariance" not in identified:
+        raise ValueError("identified.nc has no 'covariance' of (Iy, Cm_q): rerun the identify rule")
+    nominal["Iy"], nominal["Cm_q"] = float(identified["Iy"]), float(identified["Cm_q"])
+    blocks.append((("Iy", "Cm_q"), np.array([nominal["Iy"], nominal["Cm_q"]]), identified["covariance"].values))
+    return nominal, printed, blocks

@@ -49,6 +49,24 @@ def all_targets():
     return targets
 
 
+def uq_enabled():
+    """The uncertainty stage runs when Vertigo is enabled and vertigo.uncertainty is given."""
+    return enabled("vertigo") and "uncertainty" in config.get("vertigo", {})
+
+
+def uq_chunk_files():
+    """results/vertigo/uq/chunk_{i}.nc for i < vertigo.uncertainty.chunks."""
+    n = int(config["vertigo"]["uncertainty"]["chunks"])
+    return expand("results/vertigo/uq/chunk_{i}.nc", i=range(n))
+
+
+def uq_targets():
+    """The uncertainty artifacts (empty when the stage is off)."""
+    if not uq_enabled():
+        return []
+    return ["results/vertigo/uq/propagation.nc", "results/vertigo/uq/sobol.nc"]
+
+
 def datapackage_files():
     """Paths of every resource listed in data/datapackage.json (sorted)."""
     with open("data/datapackage.json") as f:

@@ -190,6 +190,41 @@ properties:
               propertyNames: {enum: [V_start, V_switch, ramp_duration, duration, shape, max_power, thrust_min, actuator_tau,
                                      noise_std, noise_seed, sample_time, method, rtol, atol, max_step, handover]}
           additionalProperties: false
+      uncertainty:
+        type: object
+        description: "uncertainty propagation and Sobol indices (config/README.md, vtolstudy.vertigo.uncertainty)"
+        required: [n_samples, seed, method, chunks, sobol, inputs]
+        properties:
+          n_samples: {type: integer, minimum: 2}
+          seed: {type: integer, minimum: 0}
+          method: {type: string, enum: [lhs, sobol]}
+          chunks: {type: integer, minimum: 1}
+          sobol:
+            type: object
+            required: [base_samples, bootstrap, conf_level]
+            properties:
+              base_samples: {type: integer, minimum: 2}
+              bootstrap: {type: integer, minimum: 10}
+              conf_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+            additionalProperties: false
+          inputs:
+            type: object
+            minProperties: 1
+            propertyNames: {enum: [mass, g, rho, prop_diameter, ref_length, x_cg, x_prop, k_N, eta,
+                                   Kp, Kv, CD0, Ki, xp, xe, chord, CL_dm, Cm_dm, Iy, Cm_q]}
+            additionalProperties:
+              type: object
+              required: [law]
+              properties:
+                law: {type: string, enum: [fit, printed, range]}
+                dist: {type: string, enum: [uniform, normal]}
+                low: {type: number}
+                high: {type: number}
+                source: {type: string, enum: [paper, assumed, identified, external]}
+                ref: {type: string}
+                note: {type: string}
+              additionalProperties: false
+        additionalProperties: false
     additionalProperties: false
 
   # ---- ducted (owner: ducted-fan helper) ----

@@ -1,0 +1,73 @@
+# Uncertainty propagation (scatter-gather over chunks of samples) and Sobol indices (Vertigo).
+# Config: vertigo.uncertainty (config/README.md). Outputs under results/vertigo/uq/.
+
+
+rule uq_chunk:
+    input:
+        aero="results/vertigo/aero.nc",
+        propulsion="results/vertigo/propulsion.nc",
+        identified="results/vertigo/identified.nc",
+    output:
+        "results/vertigo/uq/chunk_{i}.nc",
+    params:
+        uncertainty=lambda w: slice_of("vertigo", "uncertainty"),
+        params=lambda w: slice_of("vertigo", "params"),
+        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
+        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        trim=lambda w: slice_of("vertigo", "trim"),
+        lqr=lambda w: slice_of("vertigo", "lqr"),
+    wildcard_constraints:
+        i="[0-9]+",
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=20,
+    log:
+        "logs/vertigo/uq_chunk_{i}.log",
+    benchmark:
+        "benchmarks/out/vertigo_uq_chunk_{i}.tsv"
+    script:
+        "../scripts/uq_chunk.py"
+
+
+rule uq_gather:
+    input:
+        chunks=uq_chunk_files(),
+    output:
+        "results/vertigo/uq/propagation.nc",
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    log:
+        "logs/vertigo/uq_gather.log",
+    benchmark:
+        "benchmarks/out/vertigo_uq_gather.tsv"
+    script:
+        "../scripts/uq_gather.py"
+
+
+rule uq_sobol:
+    input:
+        aero="results/vertigo/aero.nc",
+        propulsion="results/vertigo/propulsion.nc",
+        identified="results/vertigo/identified.nc",
+    output:
+        "results/vertigo/uq/sobol.nc",
+    params:
+        uncertainty=lambda w: slice_of("vertigo", "uncertainty"),
+        params=lambda w: slice_of("vertigo", "params"),
+        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
+        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        trim=lambda w: slice_of("vertigo", "trim"),
+        lqr=lambda w: slice_of("vertigo", "lqr"),
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=30,
+    log:
+        "logs/vertigo/uq_sobol.log",
+    benchmark:
+        "benchmarks/out/vertigo_uq_sobol.tsv"
+    script:
+        "../scripts/uq_sobol.py"

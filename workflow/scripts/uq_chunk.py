@@ -1,0 +1,49 @@
+"""uq_chunk: propagate one chunk of the uncertainty samples -> results/vertigo/uq/chunk_{i}.nc.
+
+Every chunk draws the same n_samples from the seed and keeps its own contiguous slice, so the
+gathered result does not depend on the chunk count."""
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+import _common  # noqa: E402
+import _uq  # noqa: E402
+import numpy as np  # noqa: E402
+
+from vtolstudy.vertigo.extract import EXTRACTORS  # noqa: E402
+from vtolstudy.vertigo.propagate import propagate  # noqa: E402
+from vtolstudy.vertigo.uncertainty import chunk_slices, draw  # noqa: E402
+from vtolstudy.vertigo.uq_claims import CLAIMS, sample_claims  # noqa: E402
+
+
+def main(snakemake):
+    log = _common.setup_log(snakemake)
+    P = snakemake.params
+    U = P.uncertainty
+    i = int(snakemake.wildcards.i)
+    try:
+        groups, nominal, grid, Q, R = _uq.load(snakemake.input, P)
+        sl = chunk_slices(U["n_samples"], U["chunks"])
+        if i >= len(sl):
+            raise ValueError(f"chunk {i} does not exist: vertigo.uncertainty.chunks = {U['chunks']}")
+        values = {k: v[sl[i]] for k, v in draw(groups, U["n_samples"], U["seed"], U["method"]).items()}
+    except ValueError as exc:
+        _common.fail(str(exc))
+    ds = propagate(values, nominal, grid, Q, R, P.lift_law, P.trim["tol"])
+    ds = ds.assign_coords(sample=("sample", np.arange(sl[i].start, sl[i].stop),
+                                  {"units": "1", "long_name": "sample index (global)"}))
+    ds["claim_value"] = (("sample", "claim"), sample_claims(ds, EXTRACTORS), {
+        "units": "claim unit", "long_name": "reproduced value of the claim in the sample (claim's extractor)"})
+    ds = ds.assign_coords(claim=("claim", list(CLAIMS)))
+    conv = ds["converged"].values
+    log.info("chunk %d: samples %d-%d, %d of %d trim points converged, LQR solved at %d", i, sl[i].start,
+             sl[i].stop - 1, int(conv.sum()), conv.size, int(ds["lqr_ok"].values.sum()))
+    ds.attrs.update({"chunk": i, "chunks": U["chunks"], "n_samples": U["n_samples"], "seed": U["seed"],
+                     "method": U["method"], "factors": ",".join(g.label for g in groups)})
+    cfg = {"uncertainty": U, "params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set,
+           "trim": P.trim, "lqr": P.lqr}
+    _common.write_nc(ds, snakemake.output[0], _common.provenance(
+        snakemake, f"Vertigo uncertainty propagation, chunk {i}", "vertigo", cfg))
+
+
+main(snakemake)  # noqa: F821
