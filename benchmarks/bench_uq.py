@@ -34,18 +34,39 @@ def bench_trim(n):
     grid = speed_grid(0.1, 13.0, 0.2)
     p, c = samples(n)
     n_scalar = min(n, 20)
-    t = time.perf_counter()
+    t, tc = time.perf_counter(), time.process_time()
     for j in range(n_scalar):
         sweep(grid, replace(PARAMS, k_N=float(p.k_N[j]), x_prop=float(p.x_prop[j])),
               replace(COEF, Kp=float(c.Kp[j]), Kv=float(c.Kv[j]), chord=float(c.chord[j])))
-    ts = (time.perf_counter() - t) / (n_scalar * grid.size)
-    t = time.perf_counter()
+    ts, tsc = ((time.perf_counter() - t) / (n_scalar * grid.size), (time.process_time() - tc) / (n_scalar * grid.size))
+    t, tc = time.perf_counter(), time.process_time()
     out = batch.sweep_batch(grid, p, c, n)
-    tb = (time.perf_counter() - t) / (n * grid.size)
-    print(f"trim, scalar  : {ts * 1e3:8.4f} ms per point ({n_scalar} samples x {grid.size} speeds)")
-    print(f"trim, batched : {tb * 1e3:8.4f} ms per point ({n} samples x {grid.size} speeds), "
+    tb, tbc = (time.perf_counter() - t) / (n * grid.size), (time.process_time() - tc) / (n * grid.size)
+    print(f"trim, scalar  : {ts * 1e3:8.4f} ms per point wall, {tsc * 1e3:8.4f} ms CPU ({n_scalar} samples x {grid.size} speeds)")
+    print(f"trim, batched : {tb * 1e3:8.4f} ms per point wall, {tbc * 1e3:8.4f} ms CPU ({n} samples x {grid.size} speeds), "
           f"{int(out['converged'].sum())}/{out['converged'].size} converged")
-    print(f"speed-up      : {ts / tb:8.1f} x per point")
+    print(f"speed-up      : {ts / tb:8.1f} x per point (wall), {tsc / tbc:8.1f} x (CPU)")
+
+
+def bench_propagation(n):
+    from dataclasses import asdict
+
+    from vtolstudy.vertigo.extract import EXTRACTORS
+    from vtolstudy.vertigo.propagate import PHYSICAL, propagate
+    from vtolstudy.vertigo.uq_claims import sample_claims
+
+    grid = speed_grid(0.1, 13.0, 0.2)
+    p, c = samples(n)
+    values = {"k_N": p.k_N, "x_prop": p.x_prop, "Kp": c.Kp, "Kv": c.Kv, "chord": c.chord}
+    nominal = {**{k: getattr(PARAMS, k) for k in PHYSICAL}, **asdict(COEF), "Iy": 0.05, "Cm_q": -2.0}
+    Q, R = np.diag([1.0, 1.0, 4.0, 100.0, 1e-4]), np.diag([0.04, 4.0])
+    t, tc = time.perf_counter(), time.process_time()
+    ds = propagate(values, nominal, grid, Q, R)
+    t1, tc1 = time.perf_counter(), time.process_time()
+    sample_claims(ds, EXTRACTORS)
+    t2, tc2 = time.perf_counter(), time.process_time()
+    print(f"propagation   : {t1 - t:8.2f} s wall, {tc1 - tc:8.2f} s CPU for {n} samples x {grid.size} speeds "
+          f"(trim, linearization, modes, LQR); claim values {t2 - t1:.2f} s wall, {tc2 - tc1:.2f} s CPU")
 
 
 def main():
@@ -53,6 +74,7 @@ def main():
     ap.add_argument("--samples", type=int, default=1000)
     args = ap.parse_args()
     bench_trim(args.samples)
+    bench_propagation(args.samples)
 
 
 if __name__ == "__main__":

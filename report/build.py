@@ -25,6 +25,7 @@ import xarray as xr
 import yaml
 
 from report import figures, style, variants  # variants: issue 10
+from report import uq as uq_section
 from vtolstudy.claims import verdict as V
 from vtolstudy.claims.provenance import config_hash
 
@@ -630,6 +631,7 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
                        for r in identified_values(artifacts)],
         "missing_optional": missing_optional,
         "variants": variants.from_config(artifacts, validation, config),  # issue 10 (report/variants.py)
+        "uq": uq_section.context(artifacts, validation),  # uncertainty stage (report/uq.py), None when off
         "errata_ids": sorted({str(e["erratum_id"]) for df in (errata or {}).values() if df is not None
                               for _, e in df.iterrows()}),
         "prov": {

@@ -74,3 +74,22 @@ def test_unconverged_sample_goes_through_the_extractor(prop):
     out = uq_claims.sample_claims(ds, EXTRACTORS)
     k = uq_claims.CLAIMS.index("V001-P-MIN")
     assert out[2, k] == pytest.approx(EXTRACTORS["V001-P-MIN"](PR.pseudo_artifacts(ds, 2))[0])
+
+
+def test_chunked_and_unchunked_propagations_are_identical(nominal):
+    """The scatter: every sample's result does not depend on which samples share its batch."""
+    import xarray as xr
+
+    from vtolstudy.vertigo import uncertainty as U
+    spec = {"Kp": {"law": "printed"}, "x_prop": {"law": "range", "low": 0.15, "high": 0.25},
+            "Iy": {"law": "fit"}, "Cm_q": {"law": "fit"}}
+    groups = U.build_groups(spec, nominal, {"Kp": 0.05}, [(("Iy", "Cm_q"), [0.05, -2.0], [[1e-5, 0], [0, 1e-2]])])
+    values = U.draw(groups, 7, seed=5)
+    whole = PR.propagate(values, nominal, GRID, Q, R)
+    parts = [PR.propagate({k: v[s] for k, v in values.items()}, nominal, GRID, Q, R) for s in U.chunk_slices(7, 3)]
+    gathered = xr.concat(parts, dim="sample")
+    for name in whole.data_vars:
+        assert np.array_equal(whole[name].values, gathered[name].values, equal_nan=whole[name].dtype.kind == "f"), name
+    fw = uq_claims.sample_claims(whole, EXTRACTORS)
+    fg = np.concatenate([uq_claims.sample_claims(p, EXTRACTORS) for p in parts])
+    assert np.array_equal(fw, fg, equal_nan=True)

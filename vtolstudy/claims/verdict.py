@@ -28,6 +28,7 @@ import re
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 
+import numpy as np
 import pandas as pd
 
 CLAIM_COLUMNS = ("claim_id", "paper", "location", "quantity", "condition", "value", "unit",
@@ -318,4 +319,35 @@ def summary(validation: pd.DataFrame) -> dict:
         for s in STATUSES:
             d[s] = int((sub["status"] == s).sum())
         out[role] = d
+    return out
+
+
+#: columns the uncertainty stage adds to validation.csv (empty where the propagation has no band)
+UNCERTAINTY_COLUMNS = ("q025", "q50", "q975", "in_band95")
+
+
+def add_uncertainty_bands(table: pd.DataFrame, claim_ids: Iterable[str], quantiles) -> pd.DataFrame:
+    """validation table + q025, q50, q975 (2.5/50/97.5 % quantiles of the reproduced value over the
+    uncertainty samples) and in_band95 (the published value inside [q025, q975]: True/False), for the
+    claims in ``claim_ids`` (quantiles: (n, 3) in that order, NaN rows = no band); other rows empty.
+    A claim without a finite band gets empty cells, never a verdict."""
+    out = table.copy()
+    q = {str(c): row for c, row in zip(claim_ids, np.asarray(quantiles, dtype=float).reshape(-1, 3))}
+    cols = {c: [] for c in UNCERTAINTY_COLUMNS}
+    for cid, pub in zip(out["claim_id"].astype(str), out["published"]):
+        row = q.get(cid)
+        if row is None or not np.all(np.isfinite(row)):
+            for c in UNCERTAINTY_COLUMNS:
+                cols[c].append(None)
+            continue
+        cols["q025"].append(float(row[0]))
+        cols["q50"].append(float(row[1]))
+        cols["q975"].append(float(row[2]))
+        try:
+            p = float(pub)
+        except (TypeError, ValueError):
+            p = float("nan")
+        cols["in_band95"].append(bool(row[0] <= p <= row[2]) if np.isfinite(p) else None)
+    for c in UNCERTAINTY_COLUMNS:
+        out[c] = pd.Series(cols[c], index=out.index, dtype=object)
     return out

@@ -46,7 +46,7 @@ def enabled(vehicle):
 def all_targets():
     """Everything `snakemake --cores 2` builds: the report and the artifacts it reads."""
     targets = ["results/validation.csv", "report/report.html", "report/report.pdf"]
-    return targets
+    return targets + uq_targets()
 
 
 def uq_enabled():

@@ -66,6 +66,7 @@ rule validate:
         claims=claims_files(),
         errata=errata_files(),
         artifacts=report_artifacts(),
+        uq=uq_targets(),
     output:
         "results/validation.csv",
     params:
@@ -87,8 +88,10 @@ rule report:
         errata=errata_files(),
         artifacts=report_artifacts(),
         variants=lambda w: sorted(set(variant_report_artifacts().values())),
+        uq=uq_targets(),
         template="report/templates/report.html.j2",
-        code=["report/build.py", "report/figures.py", "report/style.py"],
+        code=["report/build.py", "report/figures.py", "report/style.py", "report/uq.py",
+              "report/templates/_uq.html.j2"],
     output:
         html="report/report.html",
         pdf="report/report.pdf",

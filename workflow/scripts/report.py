@@ -41,6 +41,10 @@ def main(snakemake):
         artifacts.update(build.load_artifacts(variant_paths, optional=set(variant_paths)))
     except build.ReportError as e:
         _common.fail(str(e))
+    try:  # uncertainty stage (optional input): results/vertigo/uq/*.nc -> "vertigo/uq/<name>"
+        artifacts.update(build.load_artifacts({f"vertigo/uq/{Path(f).stem}": f for f in snakemake.input.get("uq", [])}))
+    except build.ReportError as e:
+        _common.fail(str(e))
     for n in sorted(k for k, v in artifacts.items() if v is None):
         log.warning("optional artifact %s is missing; the report says so", n)
 

@@ -81,6 +81,13 @@ def main(snakemake):
 
     out = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(V.VALIDATION_COLUMNS))
     out["variant"] = variant  # the model variant (issue 10); the headline counts 'default' only
+    uq = [p for p in getattr(snakemake.input, "uq", []) if Path(p).is_file()]
+    if uq:  # uncertainty bands of the claims the propagation covers (vtolstudy.vertigo.uq_claims)
+        with xr.open_dataset(uq[0], engine="netcdf4") as prop:
+            ids = [str(c) for c in prop["claim"].values]
+            q = prop["claim_q"].sel(quantile=[0.025, 0.5, 0.975]).values
+        out = V.add_uncertainty_bands(out, ids, q)
+        log.info("uncertainty bands for %d claims from %s", int(out["q50"].notna().sum()), uq[0])
     dup = out["claim_id"][out["claim_id"].duplicated()].tolist()
     if dup:
         _common.fail(f"claim id(s) {sorted(set(dup))} appear in more than one claims file; ids must be unique")

@@ -1,0 +1,163 @@
+"""Report section of the uncertainty stage: bands, pole clouds, Sobol bars, explained misses.
+
+Reads results/vertigo/uq/propagation.nc and sobol.nc (``artifacts`` keys
+``vertigo/uq/propagation``, ``vertigo/uq/sobol``), the nominal trim.nc and the validation
+table (with the q025, q50, q975, in_band95 columns). Returns the context of
+templates/_uq.html.j2, or None when the stage did not run.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from report import style
+
+PROP, SOBOL = "vertigo/uq/propagation", "vertigo/uq/sobol"
+TRIM_PANELS = (("alpha", "alpha (deg)"), ("alpha_w", "alpha_w (deg)"), ("delta_m", "delta_m (deg)"),
+               ("power", "power (W)"))
+TOP_FACTORS = 6
+
+
+def _png(fig) -> str:
+    import base64
+    return "data:image/png;base64," + base64.b64encode(style.png_bytes(fig)).decode("ascii")
+
+
+def _band(ds: xr.Dataset, var: str):
+    y = np.where(ds["converged"].values, ds[var].values, np.nan)
+    with np.errstate(all="ignore"):
+        return np.nanquantile(y, [0.025, 0.5, 0.975], axis=0)
+
+
+def trim_bands_figure(prop: xr.Dataset, trim: xr.Dataset | None):
+    fig, axes = style.figure(nrows=2, ncols=2, height=4.6)
+    V = prop["V"].values
+    for ax, (var, label) in zip(np.ravel(axes), TRIM_PANELS):
+        lo, med, hi = _band(prop, var)
+        ax.fill_between(V, lo, hi, color=style.COLORS[0], alpha=0.25, linewidth=0, label="95 % band")
+        ax.plot(V, med, color=style.COLORS[0], label="median")
+        if trim is not None and var in trim:
+            ax.plot(trim["V"].values, trim[var].values, color=style.COLORS[1], linestyle="--", label="nominal run")
+        ax.set_xlabel("V (m/s)")
+        ax.set_ylabel(label)
+    np.ravel(axes)[0].legend()
+    return fig
+
+
+def pole_cloud_figure(prop: xr.Dataset, published: Mapping[str, list]):
+    fig, axes = style.figure(nrows=1, ncols=3, height=2.8)
+    V = prop["V"].values
+    for ax, (Vc, key, title) in zip(axes[:2], ((0.1, "hover", "open loop, V = 0.1 m/s"),
+                                              (13.0, "13", "open loop, V = 13 m/s"))):
+        j = int(np.argmin(np.abs(V - Vc)))
+        re, im = prop["eig_real"].values[:, j].ravel(), prop["eig_imag"].values[:, j].ravel()
+        ax.scatter(re, im, s=2, alpha=0.25, color=style.COLORS[0], linewidths=0, label="samples")
+        pts = published.get(key, [])
+        if pts:
+            ax.scatter([p.real for p in pts], [p.imag for p in pts], marker="x", color=style.COLORS[1], s=30,
+                       label="published")
+        ax.set_title(title)
+        ax.set_xlabel("Re (rad/s)")
+        ax.axvline(0, color="0.5", linewidth=0.6)
+    axes[0].set_ylabel("Im (rad/s)")
+    axes[0].legend()
+    re, im = prop["cl_eig_real"].values.ravel(), prop["cl_eig_imag"].values.ravel()
+    ax = axes[2]
+    ax.scatter(re, im, s=1, alpha=0.1, color=style.COLORS[2], linewidths=0)
+    ax.axvline(0, color="0.5", linewidth=0.6)
+    ax.set_title("LQR closed loop, all speeds")
+    ax.set_xlabel("Re (rad/s)")
+    return fig
+
+
+def sobol_figure(sob: xr.Dataset):
+    outs = [str(o) for o in sob["output"].values]
+    ncol = 3
+    nrow = int(np.ceil(len(outs) / ncol))
+    fig, axes = style.figure(nrows=nrow, ncols=ncol, height=1.45 * nrow)
+    fac = np.array([str(f) for f in sob["factor"].values])
+    for ax, (k, out) in zip(np.ravel(axes), enumerate(outs)):
+        st, s1 = sob["ST"].values[k], sob["S1"].values[k]
+        if not np.all(np.isfinite(st)):
+            ax.set_title(f"{out}: no indices", fontsize=7)
+            ax.axis("off")
+            continue
+        top = np.argsort(-st)[:TOP_FACTORS][::-1]
+        y = np.arange(top.size)
+        ax.barh(y, st[top], xerr=sob["ST_conf"].values[k][top], color=style.COLORS[0], alpha=0.45,
+                label="total", error_kw={"elinewidth": 0.6})
+        ax.barh(y, s1[top], height=0.45, xerr=sob["S1_conf"].values[k][top], color=style.COLORS[1],
+                label="first order", error_kw={"elinewidth": 0.6})
+        ax.set_yticks(y, fac[top], fontsize=6.5)
+        ax.set_xlim(0, 1.05)
+        ax.set_title(out, fontsize=7.5)
+        ax.tick_params(axis="x", labelsize=6.5)
+    for ax in np.ravel(axes)[len(outs):]:
+        ax.axis("off")
+    np.ravel(axes)[0].legend(fontsize=6)
+    return fig
+
+
+def _published_roots(validation: pd.DataFrame) -> dict:
+    """Published open-loop roots {hover: [...], 13: [...]} from the claims table's EIG01/EIG13 rows."""
+    v = validation.set_index(validation["claim_id"].astype(str))
+    out = {}
+    for key, prefix in (("hover", "V001-EIG01-"), ("13", "V001-EIG13-")):
+        pts = []
+        for cid in v.index:
+            if not cid.startswith(prefix) or cid.endswith("IM"):
+                continue
+            re = float(v.loc[cid, "published"])
+            im_id = cid[:-2] + "IM" if cid.endswith("RE") else None
+            im = float(v.loc[im_id, "published"]) if im_id and im_id in v.index else 0.0
+            pts += [complex(re, im), complex(re, -im)] if im else [complex(re, 0)]
+        out[key] = pts
+    return out
+
+
+def _verdict_class(status: str, in_band) -> str:
+    if in_band is None or (isinstance(in_band, float) and np.isnan(in_band)) or in_band == "":
+        return ""
+    inside = str(in_band).lower() == "true"
+    if status == "fail":
+        return "miss explained by input uncertainty" if inside else "model-form error (outside the 95 % band)"
+    if status == "pass":
+        return "pass, consistent with the band" if inside else "pass, but outside the 95 % band"
+    return "fitted, inside the band" if inside else "fitted, outside the band"
+
+
+def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame) -> dict | None:
+    prop, sob = artifacts.get(PROP), artifacts.get(SOBOL)
+    if prop is None or "q50" not in validation:
+        return None
+    rows = []
+    for _, r in validation[validation["q50"].notna()].iterrows():
+        cls = _verdict_class(str(r["status"]), r["in_band95"])
+        rows.append({"claim_id": r["claim_id"], "quantity": r["quantity"], "unit": r["unit"], "role": r["role"],
+                     "published": r["published"], "reproduced": r["reproduced"], "status": r["status"],
+                     "q025": float(r["q025"]), "q50": float(r["q50"]), "q975": float(r["q975"]),
+                     "in_band95": r["in_band95"], "class": cls})
+    val = [r for r in rows if r["role"] == "validation"]
+    explained = [r["claim_id"] for r in val if r["class"].startswith("miss explained")]
+    model_form = [r["claim_id"] for r in val if r["class"].startswith("model-form")]
+    conv = prop["converged"].values
+    figs = [{"id": "fig-vertigo-uq-trim", "title": "Trim sweep: 95 % bands from the input uncertainty",
+             "src": _png(trim_bands_figure(prop, artifacts.get("vertigo/trim")))},
+            {"id": "fig-vertigo-uq-poles", "title": "Pole clouds over the samples (published roots as crosses)",
+             "src": _png(pole_cloud_figure(prop, _published_roots(validation)))}]
+    if sob is not None:
+        figs.append({"id": "fig-vertigo-uq-sobol", "title": "Sobol indices of the headline outputs (bars: total, "
+                     "inner bars: first order; whiskers: bootstrap 95 % intervals)", "src": _png(sobol_figure(sob))})
+    return {
+        "n_samples": int(prop.sizes["sample"]), "n_V": int(prop.sizes["V"]),
+        "method": str(prop.attrs.get("method", "")), "seed": prop.attrs.get("seed", ""),
+        "factors": str(prop.attrs.get("factors", "")).replace(",", ", "),
+        "converged": int(conv.sum()), "points": int(conv.size),
+        "lqr_ok": int(prop["lqr_ok"].values.sum()),
+        "rows": rows, "explained": explained, "model_form": model_form, "figures": figs,
+        "sobol_runs": int(sob.attrs.get("runs", 0)) if sob is not None else 0,
+        "sobol_base": int(sob.attrs.get("base_samples", 0)) if sob is not None else 0,
+    }
