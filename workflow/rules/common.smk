@@ -5,6 +5,23 @@ import hashlib as _hashlib
 
 
 
+def _commit_once():
+    """Resolve the study's git commit once, at parse time on the submitting host, and hand it to
+    every job through the environment (workflow/scripts/_common.py reads it): jobs need no git."""
+    import os
+    import sys
+
+    if os.environ.get("VTOLSTUDY_GIT_COMMIT"):
+        return
+    sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
+    from _git import resolve_git_commit
+
+    os.environ["VTOLSTUDY_GIT_COMMIT"] = resolve_git_commit()
+
+
+_commit_once()
+
+
 def slice_of(*keys):
     """Return the config sub-tree at ``keys`` (a plain, JSON-serialisable value).
 

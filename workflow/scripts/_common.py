@@ -4,13 +4,16 @@ from __future__ import annotations
 import hashlib
 import importlib.metadata
 import logging
-import subprocess
+import os
 import sys
 from pathlib import Path
 
 import xarray as xr
 
 from vtolstudy.claims.provenance import PACKAGES, cf_attrs
+
+sys.path.insert(0, str(Path(__file__).parent))
+from _git import resolve_git_commit  # noqa: E402
 
 PAPERS = {
     "vertigo": "001_bd6a073d72f04a84.txt: Bataille et al., Development of a VTOL mini UAV for multi-tasking missions (ISAE/ONERA)",
@@ -26,15 +29,17 @@ def sha256_file(path) -> str:
     return h.hexdigest()
 
 
+#: environment variable carrying the commit resolved once at parse time (workflow/rules/common.smk),
+#: so that a job on a cluster node never needs git
+COMMIT_ENV = "VTOLSTUDY_GIT_COMMIT"
+
+
 def git_commit() -> str:
-    try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True)
-        commit = out.stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True).stdout.strip()
-        return commit + ("+dirty" if dirty else "")
-    except Exception:
-        return "unknown"
+    """The commit of the study: $VTOLSTUDY_GIT_COMMIT when set (every Snakemake job), else asked of git."""
+    env = os.environ.get(COMMIT_ENV)
+    if env:
+        return env
+    return resolve_git_commit()
 
 
 def versions() -> dict:
