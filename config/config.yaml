@@ -91,7 +91,7 @@ vertigo:
     method: lhs            # lhs | sobol (scipy.stats.qmc)
     chunks: 2              # propagation jobs (scatter); the gathered result does not depend on it
     sobol:
-      base_samples: 64     # Saltelli base samples N (power of 2): N (k + 2) runs for k factors
+      base_samples: 256    # Saltelli base samples N (power of 2): N (k + 2) runs for k factors
       bootstrap: 200       # bootstrap resamples of the confidence intervals
       conf_level: 0.95
     inputs:

@@ -36,6 +36,8 @@ def _small_config(cfg: dict) -> dict:
     # that shares the default's trim (reuse of upstream artifacts)
     cfg["vertigo"]["variants"] = {k: v for k, v in cfg["vertigo"]["variants"].items()
                                   if k in ("default", "lift_polhamus", "np_cg")}
+    cfg["vertigo"]["uncertainty"].update({"n_samples": 64, "chunks": 2})   # the uq stage, small
+    cfg["vertigo"]["uncertainty"]["sobol"].update({"base_samples": 16, "bootstrap": 20})
     return cfg
 
 
