@@ -22,6 +22,11 @@ def _commit_once():
 _commit_once()
 
 
+# passed on to every job (cluster executors included): provenance reads it, no job calls git
+envvars:
+    "VTOLSTUDY_GIT_COMMIT",
+
+
 def slice_of(*keys):
     """Return the config sub-tree at ``keys`` (a plain, JSON-serialisable value).
 
@@ -63,7 +68,7 @@ def enabled(vehicle):
 def all_targets():
     """Everything `snakemake --cores 2` builds: the report and the artifacts it reads."""
     targets = ["results/validation.csv", "report/report.html", "report/report.pdf"]
-    return targets + uq_targets()
+    return [*targets, *uq_targets()]
 
 
 def uq_enabled():
@@ -88,7 +93,7 @@ def datapackage_files():
     """Paths of every resource listed in data/datapackage.json (sorted)."""
     with open("data/datapackage.json") as f:
         pkg = _json.load(f)
-    return sorted("data/" + r["path"] for r in pkg["resources"])
+    return sorted(f"data/{r['path']}" for r in pkg["resources"])
 
 
 def datapackage_path(name):
@@ -97,7 +102,7 @@ def datapackage_path(name):
         pkg = _json.load(f)
     for r in pkg["resources"]:
         if r["name"] == name:
-            return "data/" + r["path"]
+            return f"data/{r['path']}"
     raise ValueError(f"data/datapackage.json has no resource named '{name}'")
 
 
