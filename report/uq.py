@@ -68,7 +68,7 @@ def pole_cloud_figure(prop: xr.Dataset, published: Mapping[str, list]):
     ax = axes[2]
     ax.scatter(re, im, s=1, alpha=0.1, color=style.COLORS[2], linewidths=0)
     ax.axvline(0, color="0.5", linewidth=0.6)
-    ax.set_title("LQR closed loop, all speeds")
+    ax.set_title("LQR closed loop, all V")
     ax.set_xlabel("Re (rad/s)")
     return fig
 

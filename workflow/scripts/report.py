@@ -42,7 +42,7 @@ def main(snakemake):
     except build.ReportError as e:
         _common.fail(str(e))
     try:  # uncertainty stage (optional input): results/vertigo/uq/*.nc -> "vertigo/uq/<name>"
-        artifacts.update(build.load_artifacts({f"vertigo/uq/{Path(f).stem}": f for f in snakemake.input.get("uq", [])}))
+        artifacts.update(build.load_artifacts({f"vertigo/uq/{Path(f).stem}": f for f in getattr(snakemake.input, "uq", [])}))
     except build.ReportError as e:
         _common.fail(str(e))
     for n in sorted(k for k, v in artifacts.items() if v is None):
