@@ -87,3 +87,24 @@ def test_cluster_generic_equals_local(tmp_path):
         assert commits == ("test-commit-resolved-at-parse-time",) * 2  # the jobs took it from the environment
     _run(other, "--cores", "2", UQ[0], env=env)
     _same(local / UQ[0], other / UQ[0])
+
+
+def test_stage_off_without_its_block(tmp_path):
+    _project(tmp_path, chunks=2)
+    path = tmp_path / "config" / "config.yaml"
+    cfg = yaml.safe_load(path.read_text())
+    del cfg["vertigo"]["uncertainty"]
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    out = _run(tmp_path, "-n", "--cores", "1").stdout
+    assert "uq_chunk" not in out and "uq_sobol" not in out and "validate" in out
+
+
+def test_bad_uncertainty_declaration_is_named(tmp_path):
+    _project(tmp_path, chunks=2)
+    path = tmp_path / "config" / "config.yaml"
+    cfg = yaml.safe_load(path.read_text())
+    cfg["vertigo"]["uncertainty"]["inputs"]["Kp"] = {"law": "guess"}
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "1"], cwd=tmp_path,
+                          capture_output=True, text=True)
+    assert proc.returncode != 0 and "guess" in proc.stdout + proc.stderr

@@ -77,8 +77,8 @@ def uq_enabled():
 
 
 def uq_chunk_files():
-    """results/vertigo/uq/chunk_{i}.nc for i < vertigo.uncertainty.chunks."""
-    n = int(config["vertigo"]["uncertainty"]["chunks"])
+    """results/vertigo/uq/chunk_{i}.nc for i < vertigo.uncertainty.chunks (none when the block is absent)."""
+    n = int(config.get("vertigo", {}).get("uncertainty", {}).get("chunks", 0))
     return expand("results/vertigo/uq/chunk_{i}.nc", i=range(n))
 
 
