@@ -13,7 +13,7 @@ def _commit_once():
 
     if os.environ.get("VTOLSTUDY_GIT_COMMIT"):
         return
-    sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
+    sys.path.append(str(Path(workflow.basedir) / "workflow" / "scripts"))
     from _git import resolve_git_commit
 
     os.environ["VTOLSTUDY_GIT_COMMIT"] = resolve_git_commit()
@@ -80,6 +80,12 @@ def uq_chunk_files():
     """results/vertigo/uq/chunk_{i}.nc for i < vertigo.uncertainty.chunks (none when the block is absent)."""
     n = int(config.get("vertigo", {}).get("uncertainty", {}).get("chunks", 0))
     return expand("results/vertigo/uq/chunk_{i}.nc", i=range(n))
+
+
+def uq_slice(*keys):
+    """The keys of vertigo.uncertainty a uq rule reads (so that, e.g., a Sobol setting does not rerun the chunks)."""
+    block = slice_of("vertigo", "uncertainty")
+    return {k: block[k] for k in keys}
 
 
 def uq_targets():

@@ -10,7 +10,7 @@ rule uq_chunk:
     output:
         "results/vertigo/uq/chunk_{i}.nc",
     params:
-        uncertainty=lambda w: slice_of("vertigo", "uncertainty"),
+        uncertainty=lambda w: uq_slice("n_samples", "seed", "method", "chunks", "inputs"),
         params=lambda w: slice_of("vertigo", "params"),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
@@ -55,7 +55,7 @@ rule uq_sobol:
     output:
         "results/vertigo/uq/sobol.nc",
     params:
-        uncertainty=lambda w: slice_of("vertigo", "uncertainty"),
+        uncertainty=lambda w: uq_slice("seed", "sobol", "inputs"),
         params=lambda w: slice_of("vertigo", "params"),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),

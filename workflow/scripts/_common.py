@@ -12,7 +12,8 @@ import xarray as xr
 
 from vtolstudy.claims.provenance import PACKAGES, cf_attrs
 
-sys.path.insert(0, str(Path(__file__).parent))
+if str(Path(__file__).parent) not in sys.path:  # appended, never first: 'report' must stay the package
+    sys.path.append(str(Path(__file__).parent))
 from _git import resolve_git_commit  # noqa: E402
 
 PAPERS = {
