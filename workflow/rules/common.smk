@@ -82,6 +82,11 @@ def uq_chunk_files():
     return expand("results/vertigo/uq/chunk_{i}.nc", i=range(n))
 
 
+def uq_sobol_chunk_files():
+    """results/vertigo/uq/sobol_runs_{i}.nc: the Saltelli design runs split like the propagation."""
+    return [f.replace("chunk_", "sobol_runs_") for f in uq_chunk_files()]
+
+
 def uq_slice(*keys):
     """The keys of vertigo.uncertainty a uq rule reads (so that, e.g., a Sobol setting does not rerun the chunks)."""
     block = slice_of("vertigo", "uncertainty")

@@ -47,8 +47,37 @@ rule uq_gather:
         "../scripts/uq_gather.py"
 
 
+rule uq_sobol_chunk:
+    input:
+        aero="results/vertigo/aero.nc",
+        propulsion="results/vertigo/propulsion.nc",
+        identified="results/vertigo/identified.nc",
+    output:
+        "results/vertigo/uq/sobol_runs_{i}.nc",
+    params:
+        uncertainty=lambda w: uq_slice("seed", "chunks", "sobol", "inputs"),
+        params=lambda w: slice_of("vertigo", "params"),
+        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
+        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        trim=lambda w: slice_of("vertigo", "trim"),
+        lqr=lambda w: slice_of("vertigo", "lqr"),
+    wildcard_constraints:
+        i="[0-9]+",
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=30,
+    log:
+        "logs/vertigo/uq_sobol_chunk_{i}.log",
+    benchmark:
+        "benchmarks/out/vertigo_uq_sobol_chunk_{i}.tsv"
+    script:
+        "../scripts/uq_sobol_chunk.py"
+
+
 rule uq_sobol:
     input:
+        runs=uq_sobol_chunk_files(),
         aero="results/vertigo/aero.nc",
         propulsion="results/vertigo/propulsion.nc",
         identified="results/vertigo/identified.nc",
@@ -63,8 +92,8 @@ rule uq_sobol:
         lqr=lambda w: slice_of("vertigo", "lqr"),
     threads: 1
     resources:
-        mem_mb=3000,
-        runtime=30,
+        mem_mb=2000,
+        runtime=10,
     log:
         "logs/vertigo/uq_sobol.log",
     benchmark:

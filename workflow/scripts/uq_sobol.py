@@ -1,4 +1,5 @@
-"""uq_sobol: Sobol first-order and total indices of the headline outputs -> results/vertigo/uq/sobol.nc."""
+"""uq_sobol: gather the Saltelli design runs (sobol_runs_*.nc) -> Sobol first-order and total indices
+of the headline outputs with bootstrap intervals, results/vertigo/uq/sobol.nc."""
 import sys
 from pathlib import Path
 
@@ -6,15 +7,13 @@ sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 import _uq  # noqa: E402
 import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
 
-from vtolstudy.vertigo.extract import EXTRACTORS  # noqa: E402
-from vtolstudy.vertigo.propagate import propagate  # noqa: E402
-from vtolstudy.vertigo.sensitivity import design, indices, sobol_dataset  # noqa: E402
-from vtolstudy.vertigo.uq_claims import HEADLINE, sample_claims  # noqa: E402
+from vtolstudy.vertigo.sensitivity import indices, sobol_dataset  # noqa: E402
+from vtolstudy.vertigo.uq_claims import HEADLINE  # noqa: E402
 
 UNITS = {"V001-REG-ALPHA13": "degree", "V001-AW-MAX": "degree", "V001-AW-MAX-ALPHA": "degree",
          "V001-DM-MAX": "degree", "V001-P-MIN": "W", "V001-P-MIN-V": "m s-1", "cl_worst_real": "rad s-1"}
-BATCH = 1024  # model runs per propagation call (memory bound)
 
 
 def main(snakemake):
@@ -22,28 +21,29 @@ def main(snakemake):
     P = snakemake.params
     S = P.uncertainty["sobol"]
     try:
-        groups, nominal, grid, Q, R = _uq.load(snakemake.input, P)
-        _, values = design(groups, S["base_samples"], P.uncertainty["seed"])
+        groups, *_ = _uq.load(snakemake.input, P)
     except ValueError as exc:
         _common.fail(str(exc))
-    runs = next(iter(values.values())).size
-    log.info("Saltelli design: %d base samples x (%d factors + 2) = %d runs", S["base_samples"], len(groups), runs)
-    Y = np.full((runs, len(HEADLINE)), np.nan)
-    for a in range(0, runs, BATCH):
-        part = {k: v[a:a + BATCH] for k, v in values.items()}
-        ds = propagate(part, nominal, grid, Q, R, P.lift_law, P.trim["tol"])
-        Y[a:a + BATCH] = sample_claims(ds, EXTRACTORS, HEADLINE)
+    parts = []
+    for p in snakemake.input.runs:
+        with xr.open_dataset(p, engine="netcdf4") as ds:
+            parts.append(ds.load())
+    runs = xr.concat(parts, dim="run").sortby("run")
+    n = int(parts[0].attrs["runs"])
+    if not np.array_equal(runs["run"].values, np.arange(n)) or list(runs["output"].values) != list(HEADLINE):
+        _common.fail(f"uq_sobol: the design chunks do not cover runs 0..{n - 1} of the headline outputs; rerun uq_sobol_chunk")
+    Y = runs["Y"].values
+    log.info("Saltelli design: %d base samples x (%d factors + 2) = %d runs", S["base_samples"], len(groups), n)
     res = indices(groups, Y, S["bootstrap"], S["conf_level"], seed=P.uncertainty["seed"])
     out = sobol_dataset(groups, HEADLINE, Y, res, S["base_samples"], S["bootstrap"], S["conf_level"],
                         units=[UNITS.get(h, "rad s-1") for h in HEADLINE])
-    for h, s1, st in zip(HEADLINE, res["S1"], res["ST"]):
+    for h, st in zip(HEADLINE, res["ST"]):
         if np.all(np.isfinite(st)):
             top = np.argsort(-st)[:3]
             log.info("%s: largest total indices %s", h, ", ".join(f"{groups[k].label} {st[k]:.2f}" for k in top))
         else:
             log.warning("%s: no indices (a run without a value)", h)
-    cfg = {"uncertainty": P.uncertainty, "params": P.params, "lift_law": P.lift_law,
-           "coefficient_set": P.coefficient_set, "trim": P.trim, "lqr": P.lqr}
+    cfg = {"uncertainty": P.uncertainty, "params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set}
     _common.write_nc(out, snakemake.output[0], _common.provenance(snakemake, "Vertigo Sobol indices", "vertigo", cfg))
 
 

@@ -1,0 +1,51 @@
+"""uq_sobol_chunk: the headline outputs of one chunk of the Saltelli design runs
+-> results/vertigo/uq/sobol_runs_{i}.nc (scatter of uq_sobol)."""
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+import _common  # noqa: E402
+import _uq  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from vtolstudy.vertigo.extract import EXTRACTORS  # noqa: E402
+from vtolstudy.vertigo.propagate import propagate  # noqa: E402
+from vtolstudy.vertigo.sensitivity import design  # noqa: E402
+from vtolstudy.vertigo.uncertainty import chunk_slices  # noqa: E402
+from vtolstudy.vertigo.uq_claims import HEADLINE, sample_claims  # noqa: E402
+
+BATCH = 1024  # model runs per propagation call (memory bound)
+
+
+def main(snakemake):
+    log = _common.setup_log(snakemake)
+    P = snakemake.params
+    U = P.uncertainty
+    i = int(snakemake.wildcards.i)
+    try:
+        groups, nominal, grid, Q, R = _uq.load(snakemake.input, P)
+        _, values = design(groups, U["sobol"]["base_samples"], U["seed"])
+        runs = next(iter(values.values())).size
+        sl = chunk_slices(runs, min(U["chunks"], runs))
+        if i >= len(sl):
+            raise ValueError(f"Sobol chunk {i} does not exist: vertigo.uncertainty.chunks = {U['chunks']}")
+    except ValueError as exc:
+        _common.fail(str(exc))
+    idx = np.arange(sl[i].start, sl[i].stop)
+    Y = np.full((idx.size, len(HEADLINE)), np.nan)
+    for a in range(0, idx.size, BATCH):
+        part = {k: v[idx[a:a + BATCH]] for k, v in values.items()}
+        ds = propagate(part, nominal, grid, Q, R, P.lift_law, P.trim["tol"])
+        Y[a:a + BATCH] = sample_claims(ds, EXTRACTORS, HEADLINE)
+    log.info("Sobol chunk %d: runs %d-%d of %d, %d without a value", i, idx[0], idx[-1], runs, int((~np.isfinite(Y)).sum()))
+    out = xr.Dataset({"Y": (("run", "output"), Y, {"units": "output unit", "long_name": "headline output of each design run"})},
+                     coords={"run": ("run", idx, {"units": "1", "long_name": "run index in the Saltelli design"}),
+                             "output": ("output", list(HEADLINE))})
+    out.attrs.update({"runs": runs, "chunk": i})
+    cfg = {"uncertainty": U, "params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set,
+           "trim": P.trim, "lqr": P.lqr}
+    _common.write_nc(out, snakemake.output[0], _common.provenance(snakemake, f"Vertigo Sobol design runs, chunk {i}", "vertigo", cfg))
+
+
+main(snakemake)  # noqa: F821
