@@ -19,6 +19,11 @@ PROP, SOBOL = "vertigo/uq/propagation", "vertigo/uq/sobol"
 TRIM_PANELS = (("alpha", "alpha (deg)"), ("alpha_w", "alpha_w (deg)"), ("delta_m", "delta_m (deg)"),
                ("power", "power (W)"))
 TOP_FACTORS = 6
+#: published points drawn on the band panels: claim -> (panel, speed in m/s or the claim giving it)
+PUBLISHED_POINTS = {"V001-REG-ALPHA13": ("alpha", 13.0), "V001-REG-ALPHA9": ("alpha", 9.0),
+                    "V001-REG-ALPHA4": ("alpha", 4.0), "V001-P-MIN": ("power", "V001-P-MIN-V"),
+                    "V001-P-13": ("power", 13.0), "V001-P-HOVER": ("power", 0.1),
+                    "V001-VR-MIN-ALPHA": ("alpha", "V001-VR-MIN-V")}
 
 
 def _png(fig) -> str:
@@ -32,8 +37,25 @@ def _band(ds: xr.Dataset, var: str):
         return np.nanquantile(y, [0.025, 0.5, 0.975], axis=0)
 
 
-def trim_bands_figure(prop: xr.Dataset, trim: xr.Dataset | None):
+def _published_points(validation: pd.DataFrame | None) -> dict:
+    """{panel: [(V, value, claim_id)]} of the published values with a known speed."""
+    out = {}
+    if validation is None:
+        return out
+    pub = dict(zip(validation["claim_id"].astype(str), validation["published"]))
+    for cid, (panel, where) in PUBLISHED_POINTS.items():
+        try:
+            y = float(pub[cid])
+            V = float(pub[where]) if isinstance(where, str) else float(where)
+        except (KeyError, TypeError, ValueError):
+            continue
+        out.setdefault(panel, []).append((V, y, cid))
+    return out
+
+
+def trim_bands_figure(prop: xr.Dataset, trim: xr.Dataset | None, validation: pd.DataFrame | None = None):
     fig, axes = style.figure(nrows=2, ncols=2, height=4.6)
+    points = _published_points(validation)
     V = prop["V"].values
     for ax, (var, label) in zip(np.ravel(axes), TRIM_PANELS):
         lo, med, hi = _band(prop, var)
@@ -41,6 +63,10 @@ def trim_bands_figure(prop: xr.Dataset, trim: xr.Dataset | None):
         ax.plot(V, med, color=style.COLORS[0], label="median")
         if trim is not None and var in trim:
             ax.plot(trim["V"].values, trim[var].values, color=style.COLORS[1], linestyle="--", label="nominal run")
+        pts = points.get(var, [])
+        if pts:
+            ax.scatter([p[0] for p in pts], [p[1] for p in pts], marker="x", color="k", s=25, zorder=5,
+                       label="published")
         ax.set_xlabel("V (m/s)")
         ax.set_ylabel(label)
     np.ravel(axes)[0].legend()
@@ -144,8 +170,9 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
     explained = [r["claim_id"] for r in val if r["class"].startswith("miss explained")]
     model_form = [r["claim_id"] for r in val if r["class"].startswith("model-form")]
     conv = prop["converged"].values
-    figs = [{"id": "fig-vertigo-uq-trim", "title": "Trim sweep: 95 % bands from the input uncertainty",
-             "src": _png(trim_bands_figure(prop, artifacts.get("vertigo/trim")))},
+    figs = [{"id": "fig-vertigo-uq-trim", "title": "Trim sweep: 95 % bands from the input uncertainty "
+             "(crosses: published values at a stated speed)",
+             "src": _png(trim_bands_figure(prop, artifacts.get("vertigo/trim"), validation))},
             {"id": "fig-vertigo-uq-poles", "title": "Pole clouds over the samples (published roots as crosses)",
              "src": _png(pole_cloud_figure(prop, _published_roots(validation)))}]
     if sob is not None:
