@@ -6,7 +6,6 @@ import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 from vtolstudy.vertigo import batch
-from vtolstudy.vertigo.aero import WingCoefficients
 from vtolstudy.vertigo.trim import residuals, speed_grid, sweep
 
 GRID = speed_grid(0.1, 13.0, 0.8)

@@ -20,7 +20,7 @@ from vtolstudy.linear.batch import lqr_batch, sorted_eigvals
 
 from .aero import WingCoefficients
 from .batch import PHYSICAL, BatchParams, sweep_batch
-from .dynamics import INPUTS, STATES, state_derivative
+from .dynamics import state_derivative
 from .trim import electrical_power, normal_force
 
 COEFFS = ("Kp", "Kv", "CD0", "Ki", "xp", "xe", "chord", "CL_dm", "Cm_dm")
@@ -47,7 +47,8 @@ def models(values: dict, nominal: dict, n: int, lift_law: str):
     p = BatchParams(**{k: full[k] for k in PHYSICAL}, lift_law=lift_law)
     c = WingCoefficients(**{k: full[k] for k in COEFFS})
     if np.any(full["Iy"] <= 0):
-        raise ValueError("pitch inertia Iy must be > 0 kg m2 in every sample (widen nothing: check its law)")
+        raise ValueError("pitch inertia Iy must be > 0 kg m2 in every sample; the law of "
+                         "vertigo.uncertainty.inputs.Iy gives a value <= 0")
     return p, c, BatchDynamics(full["Iy"], full["Cm_q"])
 
 
