@@ -97,3 +97,16 @@ def test_sobol_groups_a_correlated_block():
     res = sensitivity.indices(g, np.stack([Y, np.where(np.arange(Y.size) == 3, np.nan, Y)], axis=1), bootstrap=50)
     assert res["ST"][0][1] > 0.9 and abs(res["ST"][0][2]) < 0.05
     assert np.all(np.isnan(res["S1"][1]))
+
+
+def test_log_space_fit_block_keeps_signs_and_reproduces_its_covariance():
+    cov = np.array([[0.04, 0.05], [0.05, 0.09]])
+    mean = np.array([np.log(0.05), np.log(2.0 + 1e-6)])
+    g = U.build_groups({"Iy": {"law": "fit"}, "Cm_q": {"law": "fit"}}, NOMINAL, {},
+                       [(("Iy", "Cm_q"), mean, cov, ("exp", "negexp:1e-06"))])
+    n = 4096
+    s = U.draw(g, n, seed=9)
+    assert np.all(s["Iy"] > 0) and np.all(s["Cm_q"] < 0)
+    Z = np.stack([np.log(s["Iy"]), np.log(-s["Cm_q"] + 1e-6)], axis=1)
+    se = np.sqrt((np.outer(np.diag(cov), np.diag(cov)) + cov**2) / n)
+    assert np.all(np.abs(np.cov(Z.T) - cov) <= 4 * se)

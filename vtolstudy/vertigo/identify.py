@@ -109,7 +109,8 @@ def fit_dynamics(system_of, targets, starts, bounds):
     starts : list of (Iy, Cm_q) initial guesses (deterministic multi-start).
     bounds : ((Iy_lo, Iy_hi), (Cmq_lo, Cmq_hi)) with Iy_lo > 0, Cmq_hi <= 0.
     The fit runs in (log Iy, log(-Cm_q + 1e-6)) so both stay physical.
-    Returns dict: Iy, Cm_q, stderr of each, their covariance (2x2, first order), cost, residuals, jacobian rank and
+    Returns dict: Iy, Cm_q, stderr of each, their covariance (2x2, first order; covariance_log in the fit's
+    parameters log Iy, log(-Cm_q + log_offset)), cost, residuals, jacobian rank and
     singular values, matched eigenvalues, all eigenvalues at the optimum.
     """
     from scipy.optimize import least_squares
@@ -155,7 +156,7 @@ def fit_dynamics(system_of, targets, starts, bounds):
     return {
         "Iy": Iy, "Cm_q": Cmq,
         "Iy_stderr": Iy * se_log[0], "Cm_q_stderr": (-Cmq + eps) * se_log[1], "chi2_reduced": float(chi2_red),
-        "covariance": cov,
+        "covariance": cov, "covariance_log": cov_log, "log_offset": eps,
         "cost": float(best.cost), "residuals": res, "jac_rank": rank, "jac_singular_values": sv,
         "n_params": 2, "n_residuals": int(res.size), "matched": matched, "eigenvalues": eigs,
         "success": bool(best.success), "at_bound": bool(np.any(np.isclose(best.x, lb) | np.isclose(best.x, ub))),

@@ -2,9 +2,10 @@
 
 An input is a named model parameter with a law:
 
-- ``fit``: normal, mean and covariance from a calibration artifact; parameters whose
-  covariance block is shared (e.g. Iy and Cm_q of identified.nc, or Kp and Kv of an
-  external fit) are sampled jointly (one group, Cholesky factor of the block);
+- ``fit``: normal in the fit's own parameters, mean and covariance from a calibration
+  artifact; parameters whose covariance block is shared (e.g. Iy and Cm_q of identified.nc,
+  fitted as log Iy and log(-Cm_q), hence log-normal; or Kp and Kv of an external fit) are
+  sampled jointly (one group, Cholesky factor of the block);
 - ``printed``: a paper value known to its printed precision h (half a unit of the last
   printed digit): ``dist: uniform`` on [v - h, v + h], or ``dist: normal`` with the same
   variance (sigma = h / sqrt 3);
@@ -41,6 +42,9 @@ class Group:
     cov: np.ndarray | None = None
     law: str = ""
     note: str = ""
+    #: per name, the map from the fit's parameter to the model's: "" (identity), "exp" (x = e^z),
+    #: or "negexp:<offset>" (x = -(e^z - offset)); the normal law holds for the fit's parameters
+    maps: tuple = ()
 
     @property
     def label(self) -> str:
@@ -58,9 +62,11 @@ def build_groups(spec: dict, nominal: dict, printed: dict, fit_blocks: list) -> 
     """
     where = "vertigo.uncertainty.inputs"
     block_of = {}
-    for names, mean, cov in fit_blocks:
-        for j, nm in enumerate(names):
-            block_of[nm] = (tuple(names), np.asarray(mean, float), np.asarray(cov, float))
+    for blk in fit_blocks:
+        names, mean, cov = blk[:3]
+        maps = tuple(blk[3]) if len(blk) > 3 else ("",) * len(names)
+        for nm in names:
+            block_of[nm] = (tuple(names), np.asarray(mean, float), np.asarray(cov, float), maps)
     groups, done = [], set()
     for name, s in spec.items():
         if name in done:
@@ -74,7 +80,7 @@ def build_groups(spec: dict, nominal: dict, printed: dict, fit_blocks: list) -> 
             if name not in block_of:
                 raise ValueError(f"{where}.{name}: law 'fit' needs a fit covariance, but no calibration artifact "
                                  f"gives one for {name} (fitted: {', '.join(sorted(block_of)) or 'none'})")
-            names, mean, cov = block_of[name]
+            names, mean, cov, maps = block_of[name]
             others = [n for n in names if n != name]
             for o in others:
                 if spec.get(o, {}).get("law") != "fit":
@@ -82,7 +88,7 @@ def build_groups(spec: dict, nominal: dict, printed: dict, fit_blocks: list) -> 
                                      f"(correlated fit parameters are sampled together)")
             if np.any(np.linalg.eigvalsh(0.5 * (cov + cov.T)) < -1e-12 * np.abs(cov).max()):
                 raise ValueError(f"{where}.{name}: the fit covariance of {names} is not positive semidefinite")
-            groups.append(Group(names, "normal", mean=mean, cov=0.5 * (cov + cov.T), law="fit"))
+            groups.append(Group(names, "normal", mean=mean, cov=0.5 * (cov + cov.T), law="fit", maps=maps))
             done.update(names)
         elif law == "printed":
             h = printed.get(name)
@@ -131,9 +137,19 @@ def transform(u: np.ndarray, groups) -> dict:
             z = norm.ppf(cols)
             x = g.mean + z @ _sqrt(g.cov).T
         for i, nm in enumerate(g.names):
-            out[nm] = x[:, i].copy()
+            out[nm] = _apply_map(x[:, i], g.maps[i] if g.maps else "")
         j += k
     return out
+
+
+def _apply_map(z, m: str):
+    if m == "":
+        return z.copy()
+    if m == "exp":
+        return np.exp(z)
+    if m.startswith("negexp:"):
+        return -(np.exp(z) - float(m.split(":", 1)[1]))
+    raise ValueError(f"unknown parameter map '{m}'")
 
 
 def _sqrt(cov):
@@ -179,7 +195,7 @@ def model_inputs(params_cfg: dict, aero, propulsion, identified, coefficient_set
     parameters with source paper, and the unfitted coefficients of the selected set, whose aero.nc
     stderr is half the last printed digit); fit_blocks: [(names, mean, cov)] from aero.nc
     ``covariance`` (fitted coefficients), propulsion.nc (k_N, eta) and identified.nc
-    ``covariance`` (Iy, Cm_q jointly).
+    ``covariance_log`` (Iy, Cm_q jointly, normal in the fit's parameters log Iy, log(-Cm_q)).
     """
     from .calibrate import COEFFICIENTS, printed_precision
 
@@ -213,8 +229,11 @@ def model_inputs(params_cfg: dict, aero, propulsion, identified, coefficient_set
     for k in ("k_N", "eta"):
         nominal[k] = float(propulsion[k])
         blocks.append(((k,), np.array([nominal[k]]), np.array([[float(propulsion[f"{k}_stderr"]) ** 2]])))
-    if "covariance" not in identified:
-        raise ValueError("identified.nc has no 'covariance' of (Iy, Cm_q): rerun the identify rule")
+    if "covariance_log" not in identified:
+        raise ValueError("identified.nc has no 'covariance_log' of (log Iy, log(-Cm_q)): rerun the identify rule")
     nominal["Iy"], nominal["Cm_q"] = float(identified["Iy"]), float(identified["Cm_q"])
-    blocks.append((("Iy", "Cm_q"), np.array([nominal["Iy"], nominal["Cm_q"]]), identified["covariance"].values))
+    # the fit's own parameters (log Iy, log(-Cm_q + offset)) are normal: Iy stays > 0, Cm_q < 0
+    off = float(identified["covariance_log"].attrs.get("log_offset", 1e-6))
+    blocks.append((("Iy", "Cm_q"), np.array([np.log(nominal["Iy"]), np.log(-nominal["Cm_q"] + off)]),
+                   identified["covariance_log"].values, ("exp", f"negexp:{off!r}")))
     return nominal, printed, blocks

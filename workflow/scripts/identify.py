@@ -61,6 +61,9 @@ def main(snakemake):
         "Cm_q_stderr": ((), fit["Cm_q_stderr"], {"units": "rad-1", "long_name": "standard error of Cm_q"}),
         "covariance": (("dyn_parameter", "dyn_parameter_in"), fit["covariance"], {
             "units": "SI (kg m2, rad-1 products)", "long_name": "covariance of (Iy, Cm_q), first order from the log-space fit"}),
+        "covariance_log": (("parameter", "parameter_in"), fit["covariance_log"], {
+            "units": "1", "long_name": "covariance of the fit parameters (log Iy, log(-Cm_q + log_offset)); "
+            "the law that keeps Iy > 0 and Cm_q < 0", "log_offset": fit["log_offset"]}),
         "cost": ((), fit["cost"], {"units": "1", "long_name": "0.5 * sum of squared tolerance-scaled residuals at the optimum"}),
         "chi2_reduced": ((), fit["chi2_reduced"], {"units": "1", "long_name": "reduced chi-square (errors scaled by it when > 1)"}),
         "residuals": ("residual", fit["residuals"], {"units": "1", "long_name": "tolerance-scaled residuals (real, imag per target)"}),
@@ -71,6 +74,7 @@ def main(snakemake):
         "matched_real": ("target", np.array([m.real for m in fit["matched"]]), {"units": "rad s-1", "long_name": "model eigenvalue matched to each target, real part"}),
         "matched_imag": ("target", np.array([abs(m.imag) for m in fit["matched"]]), {"units": "rad s-1", "long_name": "model eigenvalue matched to each target, |imaginary part|"}),
     }, coords={"target": ("target", [t["claims"] for t in targets]), "parameter": ("parameter", ["log Iy", "log(-Cm_q)"]),
+               "parameter_in": ("parameter_in", ["log Iy", "log(-Cm_q)"]),
                "dyn_parameter": ("dyn_parameter", ["Iy", "Cm_q"]), "dyn_parameter_in": ("dyn_parameter_in", ["Iy", "Cm_q"])})
     ds.attrs.update({"fit_speed": V, "thrust_input": mode, "success": int(fit["success"]), "at_bound": int(fit["at_bound"]),
                      "well_posed": int(fit["jac_rank"] == 2 and not fit["at_bound"])})
