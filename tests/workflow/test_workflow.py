@@ -129,9 +129,10 @@ def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
         jobs = planned_jobs(built)
     finally:
         _edit(built, lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("theta", 100.0))
-    # every variant that does not override the weights inherits them: its lqr and what follows rerun too
+    # every variant that does not override the weights inherits them: its lqr and what follows rerun too;
+    # the uncertainty stage designs the same LQR for every sample, so it reruns too
     assert jobs == {"lqr", "schedule_check", "simulate", "validate", "report", "variant_lqr", "variant_simulate",
-                    "variant_validate", "variants_ablation"}
+                    "variant_validate", "variants_ablation", "uq_chunk", "uq_gather", "uq_sobol_chunk", "uq_sobol"}
     assert planned_jobs(built) == set()
 
 
