@@ -30,13 +30,16 @@ def prop(nominal):
     return values, PR.propagate(values, nominal, GRID, Q, R)
 
 
-def test_propagation_equals_scalar_pipeline(prop, nominal, params, coef):
+@pytest.mark.parametrize("thrust_input, hub", [("thrust", False), ("power", True)])
+def test_propagation_equals_scalar_pipeline(prop, nominal, params, coef, thrust_input, hub):
     from dataclasses import replace
     values, ds = prop
+    if (thrust_input, hub) != ("thrust", False):
+        ds = PR.propagate(values, nominal, GRID, Q, R, model={"hub_pitch_rate": hub}, thrust_input=thrust_input)
     for j in (0, 3):
-        p = replace(params, x_prop=float(values["x_prop"][j]), mass=float(values["mass"][j]))
+        p = replace(params, x_prop=float(values["x_prop"][j]), mass=float(values["mass"][j]), np_hub=hub)
         c = replace(coef, Kp=float(values["Kp"][j]))
-        dyn = DynamicParams(float(values["Iy"][j]), nominal["Cm_q"])
+        dyn = DynamicParams(float(values["Iy"][j]), nominal["Cm_q"], thrust_input)
         pts = sweep(GRID, p, c)
         for i in (0, 7, GRID.size - 1):
             z = pts[i].z

@@ -22,9 +22,11 @@ import numpy as np
 
 from .aero import WingCoefficients, cm_total, drag_coefficient, lift_coefficient
 from .dynamics import _induced_ratio_cs
-from .trim import UNKNOWNS, VertigoParams, normal_force
+from .trim import NP_LAWS, UNKNOWNS, VertigoParams, elevon_lift_input, normal_force_of
 
 PHYSICAL = ("mass", "g", "rho", "prop_diameter", "ref_length", "x_cg", "x_prop", "k_N", "eta")
+#: model options of VertigoParams (one value for all samples)
+OPTIONS = ("lift_law", "np_law", "np_hub", "elevon_lift")
 
 
 @dataclass(frozen=True)
@@ -41,6 +43,9 @@ class BatchParams:
     k_N: np.ndarray
     eta: np.ndarray
     lift_law: str = "linear"
+    np_law: str = "kN_momentum"
+    np_hub: bool = False
+    elevon_lift: bool = True
 
     def __post_init__(self):
         for name in ("mass", "g", "rho", "prop_diameter", "ref_length"):
@@ -54,6 +59,8 @@ class BatchParams:
             raise ValueError("vertigo.propulsion.eta must lie in (0, 1] in every sample")
         if self.lift_law not in ("linear", "polhamus"):
             raise ValueError(f"vertigo.aero.lift_law '{self.lift_law}' is not known; allowed: linear, polhamus")
+        if self.np_law not in NP_LAWS:
+            raise ValueError(f"vertigo.propulsion.normal_force_law '{self.np_law}' is not known; allowed: {', '.join(NP_LAWS)}")
 
     @property
     def disk_area(self):
@@ -66,12 +73,13 @@ class BatchParams:
         for f in PHYSICAL:
             v = np.asarray(overrides.get(f, getattr(p, f)), dtype=float)
             vals[f] = np.broadcast_to(v, (n,)).copy() if n is not None else v
-        return cls(**vals, lift_law=overrides.get("lift_law", p.lift_law))
+        opts = {k: overrides.get(k, getattr(p, k)) for k in OPTIONS}
+        return cls(**vals, **opts)
 
     def take(self, idx) -> "BatchParams":
         """The samples ``idx`` (scalars broadcast stay scalars)."""
         return BatchParams(**{f: (np.asarray(getattr(self, f))[idx] if np.ndim(getattr(self, f)) else getattr(self, f))
-                              for f in PHYSICAL}, lift_law=self.lift_law)
+                              for f in PHYSICAL}, **{k: getattr(self, k) for k in OPTIONS})
 
 
 def take_coefficients(c: WingCoefficients, idx) -> WingCoefficients:
@@ -93,7 +101,7 @@ def explicit_state(T, alpha, dm, V, p: BatchParams, c: WingCoefficients):
     VR = np.sqrt(ax**2 + az**2)
     a_s = np.arctan(az / ax)  # ax > 0 for V >= 0 and 0 <= alpha <= 90 deg
     aw = alpha - a_s
-    CL = lift_coefficient(aw, dm, c, p.lift_law)
+    CL = lift_coefficient(aw, elevon_lift_input(dm, p), c, p.lift_law)
     CD = drag_coefficient(CL, c)
     return np.stack(np.broadcast_arrays(T, alpha, CD, CL, w, a_s, w0, VR, dm, aw))
 
@@ -104,7 +112,7 @@ def reduced_residuals(y, V, p: BatchParams, c: WingCoefficients):
     A = p.disk_area
     qA = 0.5 * p.rho * VR**2 * A
     wt = p.mass * p.g
-    Np = p.k_N * T / (2.0 * w) * V * np.sin(a)
+    Np = normal_force_of(T, w, V, a, p)
     return np.stack([
         T - qA * CD * np.cos(aw) + qA * CL * np.sin(aw) - wt * np.sin(a),
         wt * np.cos(a) - qA * CD * np.sin(aw) - qA * CL * np.cos(aw) - Np,
@@ -118,7 +126,7 @@ def full_residuals(Z, V, p: BatchParams, c: WingCoefficients):
     A = p.disk_area
     q = 0.5 * p.rho * VR**2
     wt = p.mass * p.g
-    Np = normal_force(T, w, V, a, p.k_N)
+    Np = normal_force_of(T, w, V, a, p)
     with np.errstate(divide="ignore", invalid="ignore"):
         x = np.where(w0 != 0, w / w0, np.inf)
         v = np.where(w0 != 0, V / w0, np.inf)
@@ -126,7 +134,7 @@ def full_residuals(Z, V, p: BatchParams, c: WingCoefficients):
             T - q * A * CD * np.cos(aw) + q * A * CL * np.sin(aw) - wt * np.sin(a),
             wt * np.cos(a) - q * A * CD * np.sin(aw) - q * A * CL * np.cos(aw) - Np,
             CD - drag_coefficient(CL, c),
-            CL - lift_coefficient(aw, dm, c, p.lift_law),
+            CL - lift_coefficient(aw, elevon_lift_input(dm, p), c, p.lift_law),
             x**4 + 2 * x**3 * v * np.cos(a) + x**2 * v**2 - 1.0,
             a_s - np.arcsin(np.clip(2 * w * np.sin(a) / VR, -1, 1)),
             w0 - np.sqrt(np.maximum(T, 0.0) / (2 * p.rho * A)),

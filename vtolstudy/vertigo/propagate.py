@@ -7,7 +7,9 @@ speeds at once, the scalar model's own function), the open-loop modes and the LQ
 closed-loop poles (vtolstudy.linear.batch). The reproduced value of each claim per sample
 is in vtolstudy.vertigo.uq_claims (the claims' extractors on per-sample pseudo-artifacts,
 :func:`pseudo_artifacts`, and their vectorised equivalents).
-Only thrust_input = "thrust" is vectorised (the power form solves the thrust per point).
+With thrust_input = "power" the A, B of the power command follow from those of the thrust
+command by the chain rule through the implicit thrust T(u, w, P) of T (u + w_i(T)) = eta P
+(vtolstudy.vertigo.dynamics.thrust_of), its derivatives by complex steps on arrays.
 """
 from __future__ import annotations
 
@@ -20,8 +22,8 @@ from vtolstudy.linear.batch import lqr_batch, sorted_eigvals
 
 from .aero import WingCoefficients
 from .batch import PHYSICAL, BatchParams, sweep_batch
-from .dynamics import state_derivative
-from .trim import electrical_power, normal_force
+from .dynamics import _atan2_cs, _power_residual, state_derivative
+from .trim import electrical_power, normal_force_of
 
 COEFFS = ("Kp", "Kv", "CD0", "Ki", "xp", "xe", "chord", "CL_dm", "Cm_dm")
 DYNAMIC = ("Iy", "Cm_q")
@@ -37,23 +39,59 @@ class BatchDynamics:
     thrust_input: str = "thrust"
 
 
-def models(values: dict, nominal: dict, n: int, lift_law: str):
+def models(values: dict, nominal: dict, n: int, lift_law: str, model: dict | None = None, thrust_input="thrust"):
     """(BatchParams, WingCoefficients, BatchDynamics) of n samples: ``values`` {name: (n,)} over
-    the ``nominal`` {name: float} of every name in PARAMETERS."""
+    the ``nominal`` {name: float} of every name in PARAMETERS; ``model``: the model options
+    {normal_force_law, hub_pitch_rate, elevon_lift} (vtolstudy.vertigo.params.MODEL_OPTIONS)."""
+    from .params import MODEL_OPTIONS
+    model = dict(model or {})
+    unknown = sorted(set(model) - set(MODEL_OPTIONS))
+    if unknown:
+        raise ValueError(f"model options {unknown} are not known; allowed: {', '.join(MODEL_OPTIONS)}")
+    opts = {field: model.get(key, default) for key, (field, default) in MODEL_OPTIONS.items()}
     missing = [k for k in PARAMETERS if k not in nominal]
     if missing:
         raise ValueError(f"nominal values missing for {missing}")
     full = {k: np.broadcast_to(np.asarray(values.get(k, nominal[k]), dtype=float), (n,)).copy() for k in PARAMETERS}
-    p = BatchParams(**{k: full[k] for k in PHYSICAL}, lift_law=lift_law)
+    p = BatchParams(**{k: full[k] for k in PHYSICAL}, lift_law=lift_law, **opts)
     c = WingCoefficients(**{k: full[k] for k in COEFFS})
     if np.any(full["Iy"] <= 0):
         raise ValueError("pitch inertia Iy must be > 0 kg m2 in every sample; the law of "
                          "vertigo.uncertainty.inputs.Iy gives a value <= 0")
-    return p, c, BatchDynamics(full["Iy"], full["Cm_q"])
+    if thrust_input not in ("thrust", "power"):
+        raise ValueError(f"vertigo.dynamics.thrust_input '{thrust_input}' is not known; allowed: thrust, power")
+    return p, c, BatchDynamics(full["Iy"], full["Cm_q"], thrust_input)
 
 
 def linearize_batch(x0, u0, p, c, dyn, h=1e-30):
-    """A (N, 5, 5), B (N, 5, 2) by complex steps; x0 (5, N), u0 (2, N), parameters of shape (N,)."""
+    """A (N, 5, 5), B (N, 5, 2) by complex steps; x0 (5, N), u0 (2, N) = (thrust N, elevon rad) at the
+    trim, parameters of shape (N,). With dyn.thrust_input = "power" the returned A, B are those of the
+    power command (W): A_P = A_T + B_T[:, 0] dT/dx, B_P[:, 0] = B_T[:, 0] dT/dP, with T(u, w, P) the
+    implicit thrust of T (u + w_i(T)) = eta P (derivatives by complex steps on arrays)."""
+    A, B = _linearize_thrust(x0, u0, p, c, BatchDynamics(dyn.Iy, dyn.Cm_q, "thrust"), h)
+    if dyn.thrust_input == "thrust":
+        return A, B
+    T = u0[0]
+    u, w = x0[0], x0[1]
+
+    def g(Tc, uc, wc):
+        V = np.sqrt(uc**2 + wc**2)
+        alpha = _atan2_cs(wc, uc) if np.iscomplexobj(V) else np.arctan2(wc, uc)
+        return _power_residual(Tc, uc, V, alpha, 0.0, p)  # T (u + w_i(T)); the eta P term is constant
+
+    gT = np.imag(g(T + 1j * h * T, u + 0j, w + 0j)) / (h * T)
+    gu = np.imag(g(T + 0j, u + 1j * h, w + 0j)) / h
+    gw = np.imag(g(T + 0j, u + 0j, w + 1j * h)) / h
+    dTdx = np.zeros((T.size, 5))
+    dTdx[:, 0], dTdx[:, 1] = -gu / gT, -gw / gT
+    bT = B[:, :, 0].copy()
+    A = A + bT[:, :, None] * dTdx[:, None, :]
+    B = B.copy()
+    B[:, :, 0] = bT * (np.asarray(p.eta) / gT)[:, None]
+    return A, B
+
+
+def _linearize_thrust(x0, u0, p, c, dyn, h):
     N = x0.shape[1]
     A = np.empty((N, 5, 5))
     B = np.empty((N, 5, 2))
@@ -70,22 +108,24 @@ def linearize_batch(x0, u0, p, c, dyn, h=1e-30):
 
 
 def _tile(obj, cls, names, nV):
-    return cls(**{k: np.tile(np.asarray(getattr(obj, k)), nV) for k in names},
-               **({"lift_law": obj.lift_law} if cls is BatchParams else {}))
+    opts = {k: getattr(obj, k) for k in ("lift_law", "np_law", "np_hub", "elevon_lift")} if cls is BatchParams else {}
+    return cls(**{k: np.tile(np.asarray(getattr(obj, k)), nV) for k in names}, **opts)
 
 
-def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=1e-10, max_iter=50) -> xr.Dataset:
+def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=1e-10, max_iter=50,
+              model: dict | None = None, thrust_input: str = "thrust") -> xr.Dataset:
     """Trim, linearization, modes and LQR closed loops of every sample.
 
     values: {input name: (n,)} drawn inputs; nominal: {parameter: float} for the rest.
-    V_grid: (n_V,) m s-1. Q (5, 5), R (2, 2): LQR weights in linear.nc's state/input order.
+    V_grid: (n_V,) m s-1. Q (5, 5), R (2, 2): LQR weights in linear.nc's state/input order (delta_x in
+    the unit of ``thrust_input``: N or W). model: the model options (see :func:`models`).
     Returns a Dataset over (sample, V[, mode]) with the inputs drawn (``input_<name>``), the
     trim variables (degrees, N, W, m s-1), residual, converged, open-loop and closed-loop
     eigenvalues, lqr_ok; a failed point is NaN and flagged, never dropped.
     """
     V_grid = np.asarray(V_grid, dtype=float)
     n = int(np.size(next(iter(values.values())))) if values else 1
-    p, c, dyn = models(values, nominal, n, lift_law)
+    p, c, dyn = models(values, nominal, n, lift_law, model, thrust_input)
     sw = sweep_batch(V_grid, p, c, n, tol, max_iter)
     nV = V_grid.size
     Z = sw["Z"]  # (nV, 10, n)
@@ -94,7 +134,7 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
     conv = sw["converged"]
     # linearise every converged (V, sample) at once, flattened V-major
     pt, ct = _tile(p, BatchParams, PHYSICAL, nV), _tile(c, WingCoefficients, COEFFS, nV)
-    dt = BatchDynamics(np.tile(dyn.Iy, nV), np.tile(dyn.Cm_q, nV))
+    dt = BatchDynamics(np.tile(dyn.Iy, nV), np.tile(dyn.Cm_q, nV), dyn.thrust_input)
     flat = conv.ravel()
     idx = np.flatnonzero(flat)
     A = np.full((nV * n, 5, 5), np.nan)
@@ -104,7 +144,7 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
         x0 = np.stack([Vf * np.cos(af), Vf * np.sin(af), 0 * Vf, af, 0 * Vf])
         u0 = np.stack([Tf, dmf])
         A[idx], B[idx] = linearize_batch(x0, u0, pt.take(idx), _take(ct, idx),
-                                         BatchDynamics(dt.Iy[idx], dt.Cm_q[idx]))
+                                         BatchDynamics(dt.Iy[idx], dt.Cm_q[idx], dyn.thrust_input))
     ol = np.full((nV * n, 5), np.nan + 1j * np.nan)
     if idx.size:
         ol[idx] = sorted_eigvals(A[idx])
@@ -127,7 +167,7 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
             "thrust": var(T, "N", "trim thrust"),
             "power": var(electrical_power(T, w, Vm, a, p.eta[None, :]), "W", "trim electrical power"),
             "V_R": var(VR, "m s-1", "slipstream velocity"),
-            "N_p": var(normal_force(T, w, Vm, a, p.k_N[None, :]), "N", "propeller normal force"),
+            "N_p": var(normal_force_of(T, w, Vm, a, _row(p)), "N", "propeller normal force"),
             "residual": var(sw["residual"], "1", "2-norm of the Fig. 19 residual vector"),
             "converged": var(conv, "1", "trim point converged (residual <= tol, physical root)"),
             "iterations": var(sw["iterations"], "1", "Newton iterations (all attempts)"),
@@ -146,7 +186,15 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
     for name in ("mass", "g"):
         ds.attrs[name] = float(nominal[name])
     ds.attrs["lift_law"] = lift_law
+    ds.attrs["thrust_input"] = thrust_input
+    ds.attrs["model_options"] = str(sorted((model or {}).items()))
     return ds
+
+
+def _row(p: BatchParams) -> BatchParams:
+    """The parameters as rows (1, n), to broadcast against (n_V, n) arrays."""
+    return BatchParams(**{k: np.asarray(getattr(p, k))[None, :] for k in PHYSICAL},
+                       **{k: getattr(p, k) for k in ("lift_law", "np_law", "np_hub", "elevon_lift")})
 
 
 def _take(c: WingCoefficients, idx):

@@ -22,14 +22,14 @@ def main(snakemake):
     U = P.uncertainty
     i = int(snakemake.wildcards.i)
     try:
-        groups, nominal, grid, Q, R = _uq.load(snakemake.input, P)
+        groups, nominal, grid, Q, R, opts = _uq.load(snakemake.input, P)
         sl = chunk_slices(U["n_samples"], U["chunks"])
         if i >= len(sl):
             raise ValueError(f"chunk {i} does not exist: vertigo.uncertainty.chunks = {U['chunks']}")
         values = {k: v[sl[i]] for k, v in draw(groups, U["n_samples"], U["seed"], U["method"]).items()}
     except ValueError as exc:
         _common.fail(str(exc))
-    ds = propagate(values, nominal, grid, Q, R, P.lift_law, P.trim["tol"])
+    ds = propagate(values, nominal, grid, Q, R, P.lift_law, P.trim["tol"], **opts)
     ds = ds.assign_coords(sample=("sample", np.arange(sl[i].start, sl[i].stop),
                                   {"units": "1", "long_name": "sample index (global)"}))
     ds["claim_value"] = (("sample", "claim"), sample_claims(ds, EXTRACTORS), {
@@ -41,7 +41,7 @@ def main(snakemake):
     ds.attrs.update({"chunk": i, "chunks": U["chunks"], "n_samples": U["n_samples"], "seed": U["seed"],
                      "method": U["method"], "factors": ",".join(g.label for g in groups)})
     cfg = {"uncertainty": U, "params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set,
-           "trim": P.trim, "lqr": P.lqr}
+           "trim": P.trim, "lqr": P.lqr, "model": getattr(P, "model", None)}
     _common.write_nc(ds, snakemake.output[0], _common.provenance(
         snakemake, f"Vertigo uncertainty propagation, chunk {i}", "vertigo", cfg))
 

@@ -24,7 +24,7 @@ def main(snakemake):
     U = P.uncertainty
     i = int(snakemake.wildcards.i)
     try:
-        groups, nominal, grid, Q, R = _uq.load(snakemake.input, P)
+        groups, nominal, grid, Q, R, opts = _uq.load(snakemake.input, P)
         _, values = design(groups, U["sobol"]["base_samples"], U["seed"])
         runs = next(iter(values.values())).size
         sl = chunk_slices(runs, min(U["chunks"], runs))
@@ -36,7 +36,7 @@ def main(snakemake):
     Y = np.full((idx.size, len(HEADLINE)), np.nan)
     for a in range(0, idx.size, BATCH):
         part = {k: v[idx[a:a + BATCH]] for k, v in values.items()}
-        ds = propagate(part, nominal, grid, Q, R, P.lift_law, P.trim["tol"])
+        ds = propagate(part, nominal, grid, Q, R, P.lift_law, P.trim["tol"], **opts)
         Y[a:a + BATCH] = sample_claims(ds, EXTRACTORS, HEADLINE)
     log.info("Sobol chunk %d: runs %d-%d of %d, %d without a value", i, idx[0], idx[-1], runs, int((~np.isfinite(Y)).sum()))
     out = xr.Dataset({"Y": (("run", "output"), Y, {"units": "output unit", "long_name": "headline output of each design run"})},
@@ -44,7 +44,7 @@ def main(snakemake):
                              "output": ("output", list(HEADLINE))})
     out.attrs.update({"runs": runs, "chunk": i})
     cfg = {"uncertainty": U, "params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set,
-           "trim": P.trim, "lqr": P.lqr}
+           "trim": P.trim, "lqr": P.lqr, "model": getattr(P, "model", None)}
     _common.write_nc(out, snakemake.output[0], _common.provenance(snakemake, f"Vertigo Sobol design runs, chunk {i}", "vertigo", cfg))
 
 
