@@ -4,6 +4,7 @@ from snakemake.utils import validate, min_version
 
 min_version("9.0")
 
+
 configfile: "config/config.yaml"
 
 
@@ -24,6 +25,6 @@ check_variants()
 
 
 rule all:
+    default_target: True
     input:
         all_targets(),
-    default_target: True

@@ -4,10 +4,10 @@ import json as _json
 import hashlib as _hashlib
 
 
-
 def _commit_once():
     """Resolve the study's git commit once, at parse time on the submitting host, and hand it to
-    every job through the environment (workflow/scripts/_common.py reads it): jobs need no git."""
+    every job through the environment (workflow/scripts/_common.py reads it): jobs need no git.
+    """
     import os
     import sys
 
@@ -47,9 +47,12 @@ def values_of(tagged):
 def vertigo_model(vcfg, dynamic=True):
     """The Vertigo model options of a vertigo config block (see vtolstudy.vertigo.params.MODEL_OPTIONS):
     normal_force_law and elevon_lift (every stage), hub_pitch_rate (the dynamic stages only: it
-    changes no equilibrium, so trim and identify_propulsion do not rerun when it changes)."""
-    out = {"normal_force_law": vcfg["propulsion"].get("normal_force_law", "kN_momentum"),
-           "elevon_lift": vcfg["aero"].get("elevon_lift", True)}
+    changes no equilibrium, so trim and identify_propulsion do not rerun when it changes).
+    """
+    out = {
+        "normal_force_law": vcfg["propulsion"].get("normal_force_law", "kN_momentum"),
+        "elevon_lift": vcfg["aero"].get("elevon_lift", True),
+    }
     if dynamic:
         out["hub_pitch_rate"] = vcfg["propulsion"].get("hub_pitch_rate", False)
     return out
@@ -165,8 +168,13 @@ def variant_config(name):
             raise ValueError(f"vertigo.variants has no variant '{name}'; declared: {', '.join(variant_names())}")
         merged = merge_overrides(base, variant_overrides(name))
         try:
-            validate({**{k: v for k, v in config.items() if k != "vertigo"}, "vertigo": merged},
-                     str(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"))
+            validate(
+                {
+                    **{k: v for k, v in config.items() if k != "vertigo"},
+                    "vertigo": merged,
+                },
+                str(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"),
+            )
         except Exception as e:
             raise ValueError(f"vertigo.variants.{name}: the merged config is invalid: {e}") from None
         _VARIANT_CACHE[name] = merged
@@ -176,10 +184,21 @@ def variant_config(name):
 #: config keys each artifact of the Vertigo chain depends on (its own rule's slice and every upstream one)
 def _stage_slices(vcfg, stage):
     a = vcfg["aero"]
-    calib = (vcfg["params"], a["paper"], a["chord"], a["external"], a["coefficient_set"])
+    calib = (
+        vcfg["params"],
+        a["paper"],
+        a["chord"],
+        a["external"],
+        a["coefficient_set"],
+    )
     if stage == "aero":
         return calib
-    static = calib + (propulsion_static(vcfg), a["lift_law"], vertigo_model(vcfg, dynamic=False), vcfg["trim"])
+    static = calib + (
+        propulsion_static(vcfg),
+        a["lift_law"],
+        vertigo_model(vcfg, dynamic=False),
+        vcfg["trim"],
+    )
     if stage in ("propulsion", "trim"):
         return static
     dyn = static + (vcfg.get("dynamics"), vertigo_model(vcfg))
@@ -196,7 +215,9 @@ def variant_artifact(name, stage):
     """Path of artifact ``stage`` of variant ``name``: the main chain's (results/vertigo/<stage>.nc) for
     the default and whenever the variant's config slices of that stage and every upstream stage equal
     the default's; else results/vertigo/variants/<name>/<stage>.nc."""
-    if name == "default" or _stage_slices(variant_config(name), stage) == _stage_slices(variant_config("default"), stage):
+    if name == "default" or _stage_slices(variant_config(name), stage) == _stage_slices(
+        variant_config("default"), stage
+    ):
         return f"results/vertigo/{stage}.nc"
     return f"results/vertigo/variants/{name}/{stage}.nc"
 
@@ -207,3 +228,125 @@ def check_variants():
         raise ValueError("vertigo.variants.default must be empty: the default variant is the config itself")
     for v in variant_names():
         variant_config(v)
+
+
+# ---- moved from ducted.smk (helpers of its rules)
+def _ducted_file(key):
+    return lambda w: slice_of("ducted", "data", key)
+
+
+# ---- moved from ducted.smk (helpers of its rules)
+def _generic_names():
+    names = sorted(config.get("generic_vehicles", None) or {})
+    bad = [n for n in names if not _re.fullmatch(r"[A-Za-z0-9_]+", n) or n in ("vertigo", "ducted")]
+    if bad:
+        raise ValueError(
+            f"config generic_vehicles: names {bad} are not allowed (letters, digits, _ only; "
+            f"'vertigo' and 'ducted' are the paper vehicles)"
+        )
+    return names
+
+
+# ---- moved from ducted.smk (helpers of its rules)
+def _generic_entry(name):
+    return (config.get("generic_vehicles", None) or {})[name]
+
+
+# ---- moved from ducted.smk (helpers of its rules)
+def _generic_file(w):
+    entry = _generic_entry(w.gvehicle)
+    if "file" not in entry:
+        raise ValueError(f"config generic_vehicles.{w.gvehicle}.file is missing (a CSV path under data/)")
+    return entry["file"]
+
+
+# ---- moved from modes.smk (helpers of its rules)
+def _vehicle_block(vehicle, key, required=True):
+    """config[vehicle][key] (paper vehicles) or config.generic_vehicles[vehicle][key];
+    a clear message when the vehicle or the block is missing."""
+    generic = config.get("generic_vehicles", None) or {}
+    if vehicle in config and isinstance(config[vehicle], dict):
+        block, where = config[vehicle], vehicle
+    elif vehicle in generic:
+        block, where = generic[vehicle], f"generic_vehicles.{vehicle}"
+    else:
+        raise ValueError(f"config has no block '{vehicle}' (neither a paper vehicle nor an entry of generic_vehicles)")
+    if key not in block:
+        if required:
+            raise ValueError(f"config {where}.{key} is missing (needed by rule {key} for results/{vehicle}/)")
+        return {}
+    return block[key]
+
+
+# ---- moved from report.smk (helpers of its rules)
+def variant_report_artifacts():
+    """{name: path} of the variants section: the ablation table and each variant's trim and transition."""
+    if "vertigo" not in config["vehicles"] or len(variant_names()) < 2:
+        return {}
+    out = {"vertigo/variants/ablation": "results/vertigo/variants/ablation.nc"}
+    for v in variant_names():
+        for s in ("trim", "sim_transition"):
+            out[f"vertigo/variants/{v}/{s}"] = variant_artifact(v, s)
+    return out
+
+
+# ---- moved from report.smk (helpers of its rules)
+def artifact_aliases():
+    """{path: artifact name} of the report artifacts that are not results/<vehicle>/<name>.nc."""
+    return {f(): n for n, f in ARTIFACT_PATHS.items()}
+
+
+# ---- moved from report.smk (helpers of its rules)
+def report_vehicles():
+    """Enabled vehicles, in config order (each must be a kind the report knows)."""
+    unknown = [v for v in config["vehicles"] if v not in REPORT_ARTIFACTS]
+    if unknown:
+        raise ValueError(f"vehicles {unknown} have no report artifacts; allowed: {sorted(REPORT_ARTIFACTS)}")
+    return list(config["vehicles"])
+
+
+# ---- moved from report.smk (helpers of its rules)
+def report_artifacts():
+    """results/<vehicle>/<name>.nc of every enabled vehicle (all built before validate/report)."""
+    return [
+        (ARTIFACT_PATHS[f"{v}/{a}"]() if f"{v}/{a}" in ARTIFACT_PATHS else f"results/{v}/{a}.nc")
+        for v in report_vehicles()
+        for a in REPORT_ARTIFACTS[v]
+    ]
+
+
+# ---- moved from report.smk (helpers of its rules)
+def claims_files():
+    return [f"data/published/claims_{v}.csv" for v in report_vehicles()]
+
+
+# ---- moved from report.smk (helpers of its rules)
+def errata_files():
+    return [f"data/published/errata_{v}.csv" for v in report_vehicles()]
+
+
+# ---- moved from report.smk (helpers of its rules)
+def report_optional():
+    """Artifact names ('vehicle/name') the report may do without: it says they are missing."""
+    enabled = set(report_vehicles())
+    return sorted(n for n in config.get("report", {}).get("optional_artifacts", []) if n.split("/", 1)[0] in enabled)
+
+
+# ---- moved from variants.smk (helpers of its rules)
+def _vcfg(w):
+    return variant_config(w.variant)
+
+
+# ---- moved from variants.smk (helpers of its rules)
+def _vpar(w):
+    return values_of(variant_config(w.variant)["params"])
+
+
+# ---- moved from variants.smk (helpers of its rules)
+def variant_aero(w):
+    return variant_artifact(w.variant, "aero")
+
+
+# ---- moved from variants.smk (helpers of its rules)
+def _variant_validation_artifacts(w):
+    return [variant_artifact(w.variant, s) for s in VARIANT_VALIDATION_STAGES]

@@ -11,5 +11,11 @@ rule check_data:
         "logs/check_data.log",
     benchmark:
         "benchmarks/out/check_data.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     script:
         "../scripts/check_data.py"

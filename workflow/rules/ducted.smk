@@ -6,22 +6,24 @@ import re as _re
 DUCTED_CLAIMS = "data/published/claims_ducted.csv"
 
 
-def _ducted_file(key):
-    return lambda w: slice_of("ducted", "data", key)
-
-
 rule trim_hover:
     input:
         claims=DUCTED_CLAIMS,
     output:
         "results/ducted/trim_hover.nc",
-    params:
-        params=lambda w: values_of(slice_of("ducted", "params")),
-        hover=lambda w: slice_of("ducted", "hover"),
     log:
         "logs/ducted/trim_hover.log",
     benchmark:
         "benchmarks/out/ducted_trim_hover.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        params=lambda w: values_of(slice_of("ducted", "params")),
+        hover=lambda w: slice_of("ducted", "hover"),
     script:
         "../scripts/ducted_trim_hover.py"
 
@@ -33,13 +35,19 @@ rule bemt:
         trim="results/ducted/trim_hover.nc",
     output:
         "results/ducted/bemt.nc",
-    params:
-        params=lambda w: values_of(slice_of("ducted", "params")),
-        bemt=lambda w: slice_of("ducted", "bemt"),
     log:
         "logs/ducted/bemt.log",
     benchmark:
         "benchmarks/out/ducted_bemt.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        params=lambda w: values_of(slice_of("ducted", "params")),
+        bemt=lambda w: slice_of("ducted", "bemt"),
     script:
         "../scripts/ducted_bemt.py"
 
@@ -52,13 +60,19 @@ rule hover_linear:
         bemt="results/ducted/bemt.nc",
     output:
         "results/ducted/linear.nc",
-    params:
-        params=lambda w: values_of(slice_of("ducted", "params")),
-        linear=lambda w: slice_of("ducted", "linear"),
     log:
         "logs/ducted/hover_linear.log",
     benchmark:
         "benchmarks/out/ducted_hover_linear.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        params=lambda w: values_of(slice_of("ducted", "params")),
+        linear=lambda w: slice_of("ducted", "linear"),
     script:
         "../scripts/ducted_linear.py"
 
@@ -73,14 +87,20 @@ rule ducted_audit:
         trim="results/ducted/trim_hover.nc",
     output:
         "results/ducted/audit.nc",
-    params:
-        params=lambda w: values_of(slice_of("ducted", "params")),
-        bemt=lambda w: slice_of("ducted", "bemt"),
-        audit=lambda w: slice_of("ducted", "audit"),
     log:
         "logs/ducted/ducted_audit.log",
     benchmark:
         "benchmarks/out/ducted_ducted_audit.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        params=lambda w: values_of(slice_of("ducted", "params")),
+        bemt=lambda w: slice_of("ducted", "bemt"),
+        audit=lambda w: slice_of("ducted", "audit"),
     script:
         "../scripts/ducted_audit.py"
 
@@ -91,37 +111,23 @@ rule sim_pitch_pulse:
         lqr="results/ducted/lqr.nc",
     output:
         "results/ducted/sim_pitch_pulse.nc",
-    params:
-        sim=lambda w: slice_of("ducted", "sim"),
     log:
         "logs/ducted/sim_pitch_pulse.log",
     benchmark:
         "benchmarks/out/ducted_sim_pitch_pulse.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        sim=lambda w: slice_of("ducted", "sim"),
     script:
         "../scripts/ducted_sim_pitch_pulse.py"
 
 
 # ---- generic linear vehicles: config generic_vehicles: {name: {kind, file, ...}} ----
-def _generic_names():
-    names = sorted(config.get("generic_vehicles", None) or {})
-    bad = [n for n in names if not _re.fullmatch(r"[A-Za-z0-9_]+", n) or n in ("vertigo", "ducted")]
-    if bad:
-        raise ValueError(f"config generic_vehicles: names {bad} are not allowed (letters, digits, _ only; "
-                         f"'vertigo' and 'ducted' are the paper vehicles)")
-    return names
-
-
-def _generic_entry(name):
-    return (config.get("generic_vehicles", None) or {})[name]
-
-
-def _generic_file(w):
-    entry = _generic_entry(w.gvehicle)
-    if "file" not in entry:
-        raise ValueError(f"config generic_vehicles.{w.gvehicle}.file is missing (a CSV path under data/)")
-    return entry["file"]
-
-
 _GENERIC = _generic_names()
 
 
@@ -130,13 +136,19 @@ rule linear_generic:
         table=_generic_file,
     output:
         "results/{gvehicle}/linear.nc",
-    params:
-        entry=lambda w: _generic_entry(w.gvehicle),
-    wildcard_constraints:
-        gvehicle="|".join(_re.escape(n) for n in _GENERIC) if _GENERIC else "(?!x)x",
     log:
         "logs/{gvehicle}/linear_generic.log",
     benchmark:
         "benchmarks/out/{gvehicle}_linear_generic.tsv"
+    wildcard_constraints:
+        gvehicle="|".join(_re.escape(n) for n in _GENERIC) if _GENERIC else "(?!x)x",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        entry=lambda w: _generic_entry(w.gvehicle),
     script:
         "../scripts/ducted_linear_generic.py"

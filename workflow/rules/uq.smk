@@ -9,23 +9,26 @@ rule uq_chunk:
         identified="results/vertigo/identified.nc",
     output:
         "results/vertigo/uq/chunk_{i}.nc",
+    log:
+        "logs/vertigo/uq_chunk_{i}.log",
+    benchmark:
+        "benchmarks/out/vertigo_uq_chunk_{i}.tsv"
+    wildcard_constraints:
+        i="[0-9]+",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=20,
     params:
         uncertainty=lambda w: uq_slice("n_samples", "seed", "method", "chunks", "inputs"),
         params=lambda w: slice_of("vertigo", "params"),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"]),
         trim=lambda w: slice_of("vertigo", "trim"),
         lqr=lambda w: slice_of("vertigo", "lqr"),
-    wildcard_constraints:
-        i="[0-9]+",
-    threads: 1
-    resources:
-        mem_mb=3000,
-        runtime=20,
-    log:
-        "logs/vertigo/uq_chunk_{i}.log",
-    benchmark:
-        "benchmarks/out/vertigo_uq_chunk_{i}.tsv"
     script:
         "../scripts/uq_chunk.py"
 
@@ -35,14 +38,16 @@ rule uq_gather:
         chunks=uq_chunk_files(),
     output:
         "results/vertigo/uq/propagation.nc",
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=10,
     log:
         "logs/vertigo/uq_gather.log",
     benchmark:
         "benchmarks/out/vertigo_uq_gather.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
     script:
         "../scripts/uq_gather.py"
 
@@ -54,23 +59,26 @@ rule uq_sobol_chunk:
         identified="results/vertigo/identified.nc",
     output:
         "results/vertigo/uq/sobol_runs_{i}.nc",
+    log:
+        "logs/vertigo/uq_sobol_chunk_{i}.log",
+    benchmark:
+        "benchmarks/out/vertigo_uq_sobol_chunk_{i}.tsv"
+    wildcard_constraints:
+        i="[0-9]+",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=30,
     params:
         uncertainty=lambda w: uq_slice("seed", "chunks", "sobol", "inputs"),
         params=lambda w: slice_of("vertigo", "params"),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"]),
         trim=lambda w: slice_of("vertigo", "trim"),
         lqr=lambda w: slice_of("vertigo", "lqr"),
-    wildcard_constraints:
-        i="[0-9]+",
-    threads: 1
-    resources:
-        mem_mb=3000,
-        runtime=30,
-    log:
-        "logs/vertigo/uq_sobol_chunk_{i}.log",
-    benchmark:
-        "benchmarks/out/vertigo_uq_sobol_chunk_{i}.tsv"
     script:
         "../scripts/uq_sobol_chunk.py"
 
@@ -83,20 +91,23 @@ rule uq_sobol:
         identified="results/vertigo/identified.nc",
     output:
         "results/vertigo/uq/sobol.nc",
+    log:
+        "logs/vertigo/uq_sobol.log",
+    benchmark:
+        "benchmarks/out/vertigo_uq_sobol.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
     params:
         uncertainty=lambda w: uq_slice("seed", "sobol", "inputs"),
         params=lambda w: slice_of("vertigo", "params"),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"]),
         trim=lambda w: slice_of("vertigo", "trim"),
         lqr=lambda w: slice_of("vertigo", "lqr"),
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=10,
-    log:
-        "logs/vertigo/uq_sobol.log",
-    benchmark:
-        "benchmarks/out/vertigo_uq_sobol.tsv"
     script:
         "../scripts/uq_sobol.py"

@@ -10,18 +10,6 @@
 VARIANT_DIR = "results/{vehicle}/variants/{variant}"
 
 
-def _vcfg(w):
-    return variant_config(w.variant)
-
-
-def _vpar(w):
-    return values_of(variant_config(w.variant)["params"])
-
-
-def variant_aero(w):
-    return variant_artifact(w.variant, "aero")
-
-
 wildcard_constraints:
     variant=r"(?!default/)(?!default$)[a-z][a-z0-9_]*",
 
@@ -32,17 +20,23 @@ rule variant_calibrate:
         wings="data/external/low_ar_wings/inverse_zimmerman_tidy.csv",
         claims=VERTIGO_CLAIMS,
     output:
-        VARIANT_DIR + "/aero.nc",
+        "results/{vehicle}/variants/{variant}/aero.nc",
+    log:
+        "logs/{vehicle}/variants/{variant}/calibrate.log",
+    wildcard_constraints:
+        vehicle="vertigo",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         params=_vpar,
         paper=lambda w: values_of(_vcfg(w)["aero"]["paper"]),
         chord=lambda w: _vcfg(w)["aero"]["chord"],
         external=lambda w: _vcfg(w)["aero"]["external"],
         selected=lambda w: _vcfg(w)["aero"]["coefficient_set"],
-    wildcard_constraints:
-        vehicle="vertigo",
-    log:
-        "logs/{vehicle}/variants/{variant}/calibrate.log",
     script:
         "../scripts/calibrate.py"
 
@@ -52,7 +46,19 @@ rule variant_identify_propulsion:
         aero=variant_aero,
         claims=VERTIGO_CLAIMS,
     output:
-        VARIANT_DIR + "/propulsion.nc",
+        "results/{vehicle}/variants/{variant}/propulsion.nc",
+    log:
+        "logs/{vehicle}/variants/{variant}/identify_propulsion.log",
+    benchmark:
+        "benchmarks/out/{vehicle}_variant_{variant}_identify_propulsion.tsv"
+    wildcard_constraints:
+        vehicle="vertigo",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         params=_vpar,
         propulsion=lambda w: propulsion_static(_vcfg(w)),
@@ -60,12 +66,6 @@ rule variant_identify_propulsion:
         coefficient_set=lambda w: _vcfg(w)["aero"]["coefficient_set"],
         model=lambda w: vertigo_model(_vcfg(w), dynamic=False),
         trim=lambda w: _vcfg(w)["trim"],
-    wildcard_constraints:
-        vehicle="vertigo",
-    log:
-        "logs/{vehicle}/variants/{variant}/identify_propulsion.log",
-    benchmark:
-        "benchmarks/out/{vehicle}_variant_{variant}_identify_propulsion.tsv"
     script:
         "../scripts/identify_propulsion.py"
 
@@ -75,19 +75,25 @@ rule variant_trim:
         aero=variant_aero,
         propulsion=lambda w: variant_artifact(w.variant, "propulsion"),
     output:
-        VARIANT_DIR + "/trim.nc",
+        "results/{vehicle}/variants/{variant}/trim.nc",
+    log:
+        "logs/{vehicle}/variants/{variant}/trim.log",
+    benchmark:
+        "benchmarks/out/{vehicle}_variant_{variant}_trim.tsv"
+    wildcard_constraints:
+        vehicle="vertigo",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         params=_vpar,
         lift_law=lambda w: _vcfg(w)["aero"]["lift_law"],
         coefficient_set=lambda w: _vcfg(w)["aero"]["coefficient_set"],
         model=lambda w: vertigo_model(_vcfg(w), dynamic=False),
         trim=lambda w: _vcfg(w)["trim"],
-    wildcard_constraints:
-        vehicle="vertigo",
-    log:
-        "logs/{vehicle}/variants/{variant}/trim.log",
-    benchmark:
-        "benchmarks/out/{vehicle}_variant_{variant}_trim.tsv"
     script:
         "../scripts/trim.py"
 
@@ -99,19 +105,25 @@ rule variant_identify:
         propulsion=lambda w: variant_artifact(w.variant, "propulsion"),
         claims=VERTIGO_CLAIMS,
     output:
-        VARIANT_DIR + "/identified.nc",
+        "results/{vehicle}/variants/{variant}/identified.nc",
+    log:
+        "logs/{vehicle}/variants/{variant}/identify.log",
+    benchmark:
+        "benchmarks/out/{vehicle}_variant_{variant}_identify.tsv"
+    wildcard_constraints:
+        vehicle="vertigo",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         params=_vpar,
         lift_law=lambda w: _vcfg(w)["aero"]["lift_law"],
         coefficient_set=lambda w: _vcfg(w)["aero"]["coefficient_set"],
         model=lambda w: vertigo_model(_vcfg(w)),
         dynamics=lambda w: _vcfg(w)["dynamics"],
-    wildcard_constraints:
-        vehicle="vertigo",
-    log:
-        "logs/{vehicle}/variants/{variant}/identify.log",
-    benchmark:
-        "benchmarks/out/{vehicle}_variant_{variant}_identify.tsv"
     script:
         "../scripts/identify.py"
 
@@ -123,18 +135,24 @@ rule variant_linearize:
         propulsion=lambda w: variant_artifact(w.variant, "propulsion"),
         identified=lambda w: variant_artifact(w.variant, "identified"),
     output:
-        VARIANT_DIR + "/linear.nc",
+        "results/{vehicle}/variants/{variant}/linear.nc",
+    log:
+        "logs/{vehicle}/variants/{variant}/linearize.log",
+    benchmark:
+        "benchmarks/out/{vehicle}_variant_{variant}_linearize.tsv"
+    wildcard_constraints:
+        vehicle="vertigo",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         params=_vpar,
         lift_law=lambda w: _vcfg(w)["aero"]["lift_law"],
         coefficient_set=lambda w: _vcfg(w)["aero"]["coefficient_set"],
         model=lambda w: vertigo_model(_vcfg(w)),
-    wildcard_constraints:
-        vehicle="vertigo",
-    log:
-        "logs/{vehicle}/variants/{variant}/linearize.log",
-    benchmark:
-        "benchmarks/out/{vehicle}_variant_{variant}_linearize.tsv"
     script:
         "../scripts/linearize.py"
 
@@ -143,15 +161,21 @@ rule variant_modes:
     input:
         lambda w: variant_artifact(w.variant, "linear"),
     output:
-        VARIANT_DIR + "/modes.nc",
-    params:
-        spec=lambda w: _vcfg(w).get("modes", {}),
-    wildcard_constraints:
-        vehicle="vertigo",
+        "results/{vehicle}/variants/{variant}/modes.nc",
     log:
         "logs/{vehicle}/variants/{variant}/modes.log",
     benchmark:
         "benchmarks/out/{vehicle}_variant_{variant}_modes.tsv"
+    wildcard_constraints:
+        vehicle="vertigo",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        spec=lambda w: _vcfg(w).get("modes", {}),
     script:
         "../scripts/modes.py"
 
@@ -160,15 +184,21 @@ rule variant_lqr:
     input:
         lambda w: variant_artifact(w.variant, "linear"),
     output:
-        VARIANT_DIR + "/lqr.nc",
-    params:
-        spec=lambda w: _vcfg(w)["lqr"],
-    wildcard_constraints:
-        vehicle="vertigo",
+        "results/{vehicle}/variants/{variant}/lqr.nc",
     log:
         "logs/{vehicle}/variants/{variant}/lqr.log",
     benchmark:
         "benchmarks/out/{vehicle}_variant_{variant}_lqr.tsv"
+    wildcard_constraints:
+        vehicle="vertigo",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        spec=lambda w: _vcfg(w)["lqr"],
     script:
         "../scripts/lqr.py"
 
@@ -181,25 +211,27 @@ rule variant_simulate:
         linear=lambda w: variant_artifact(w.variant, "linear"),
         lqr=lambda w: variant_artifact(w.variant, "lqr"),
     output:
-        VARIANT_DIR + "/sim_transition.nc",
+        "results/{vehicle}/variants/{variant}/sim_transition.nc",
+    log:
+        "logs/{vehicle}/variants/{variant}/simulate.log",
+    benchmark:
+        "benchmarks/out/{vehicle}_variant_{variant}_simulate.tsv"
+    wildcard_constraints:
+        vehicle="vertigo",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         params=_vpar,
         lift_law=lambda w: _vcfg(w)["aero"]["lift_law"],
         coefficient_set=lambda w: _vcfg(w)["aero"]["coefficient_set"],
         model=lambda w: vertigo_model(_vcfg(w)),
         simulate=lambda w: _vcfg(w)["simulate"],
-    wildcard_constraints:
-        vehicle="vertigo",
-    log:
-        "logs/{vehicle}/variants/{variant}/simulate.log",
-    benchmark:
-        "benchmarks/out/{vehicle}_variant_{variant}_simulate.tsv"
     script:
         "../scripts/simulate.py"
-
-
-def _variant_validation_artifacts(w):
-    return [variant_artifact(w.variant, s) for s in VARIANT_VALIDATION_STAGES]
 
 
 rule variant_validate:
@@ -208,17 +240,23 @@ rule variant_validate:
         errata=["data/published/errata_vertigo.csv"],
         artifacts=_variant_validation_artifacts,
     output:
-        VARIANT_DIR + "/validation.csv",
-    params:
-        vehicles=["vertigo"],
-        variant=lambda w: w.variant,
-        aliases=lambda w: {variant_artifact(w.variant, s): f"vertigo/{s}" for s in VARIANT_VALIDATION_STAGES},
-    wildcard_constraints:
-        vehicle="vertigo",
+        "results/{vehicle}/variants/{variant}/validation.csv",
     log:
         "logs/{vehicle}/variants/{variant}/validate.log",
     benchmark:
         "benchmarks/out/{vehicle}_variant_{variant}_validate.tsv"
+    wildcard_constraints:
+        vehicle="vertigo",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        vehicles=["vertigo"],
+        variant=lambda w: w.variant,
+        aliases=lambda w: {variant_artifact(w.variant, s): f"vertigo/{s}" for s in VARIANT_VALIDATION_STAGES},
     script:
         "../scripts/validate.py"
 
@@ -229,12 +267,18 @@ rule variants_ablation:
         variants=lambda w: [f"results/vertigo/variants/{v}/validation.csv" for v in variant_names() if v != "default"],
     output:
         "results/vertigo/variants/ablation.nc",
-    params:
-        variants=lambda w: variant_names(),
-        overrides=lambda w: {v: variant_overrides(v) for v in variant_names()},
     log:
         "logs/vertigo/variants/ablation.log",
     benchmark:
         "benchmarks/out/variants_ablation.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        variants=lambda w: variant_names(),
+        overrides=lambda w: {v: variant_overrides(v) for v in variant_names()},
     script:
         "../scripts/variants_ablation.py"

@@ -11,16 +11,22 @@ rule calibrate:
         claims=VERTIGO_CLAIMS,
     output:
         "results/vertigo/aero.nc",
+    log:
+        "logs/vertigo/calibrate.log",
+    benchmark:
+        "benchmarks/out/vertigo_calibrate.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         paper=lambda w: values_of(slice_of("vertigo", "aero", "paper")),
         chord=lambda w: slice_of("vertigo", "aero", "chord"),
         external=lambda w: slice_of("vertigo", "aero", "external"),
         selected=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
-    log:
-        "logs/vertigo/calibrate.log",
-    benchmark:
-        "benchmarks/out/vertigo_calibrate.tsv"
     script:
         "../scripts/calibrate.py"
 
@@ -31,6 +37,16 @@ rule identify_propulsion:
         claims=VERTIGO_CLAIMS,
     output:
         "results/vertigo/propulsion.nc",
+    log:
+        "logs/vertigo/identify_propulsion.log",
+    benchmark:
+        "benchmarks/out/vertigo_identify_propulsion.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=15,
     params:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         propulsion=lambda w: propulsion_static(config["vertigo"]),
@@ -38,10 +54,6 @@ rule identify_propulsion:
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
         model=lambda w: vertigo_model(config["vertigo"], dynamic=False),
         trim=lambda w: slice_of("vertigo", "trim"),
-    log:
-        "logs/vertigo/identify_propulsion.log",
-    benchmark:
-        "benchmarks/out/vertigo_identify_propulsion.tsv"
     script:
         "../scripts/identify_propulsion.py"
 
@@ -52,16 +64,22 @@ rule trim:
         propulsion="results/vertigo/propulsion.nc",
     output:
         "results/vertigo/trim.nc",
+    log:
+        "logs/vertigo/trim.log",
+    benchmark:
+        "benchmarks/out/vertigo_trim.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
         model=lambda w: vertigo_model(config["vertigo"], dynamic=False),
         trim=lambda w: slice_of("vertigo", "trim"),
-    log:
-        "logs/vertigo/trim.log",
-    benchmark:
-        "benchmarks/out/vertigo_trim.tsv"
     script:
         "../scripts/trim.py"
 
@@ -74,16 +92,22 @@ rule identify:
         claims=VERTIGO_CLAIMS,
     output:
         "results/vertigo/identified.nc",
+    log:
+        "logs/vertigo/identify.log",
+    benchmark:
+        "benchmarks/out/vertigo_identify.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
         model=lambda w: vertigo_model(config["vertigo"]),
         dynamics=lambda w: slice_of("vertigo", "dynamics"),
-    log:
-        "logs/vertigo/identify.log",
-    benchmark:
-        "benchmarks/out/vertigo_identify.tsv"
     script:
         "../scripts/identify.py"
 
@@ -96,15 +120,21 @@ rule linearize:
         identified="results/vertigo/identified.nc",
     output:
         "results/vertigo/linear.nc",
+    log:
+        "logs/vertigo/linearize.log",
+    benchmark:
+        "benchmarks/out/vertigo_linearize.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
         model=lambda w: vertigo_model(config["vertigo"]),
-    log:
-        "logs/vertigo/linearize.log",
-    benchmark:
-        "benchmarks/out/vertigo_linearize.tsv"
     script:
         "../scripts/linearize.py"
 
@@ -118,16 +148,22 @@ rule simulate:
         lqr="results/vertigo/lqr.nc",
     output:
         "results/vertigo/sim_transition.nc",
+    log:
+        "logs/vertigo/simulate.log",
+    benchmark:
+        "benchmarks/out/vertigo_simulate.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=20,
     params:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
         model=lambda w: vertigo_model(config["vertigo"]),
         simulate=lambda w: slice_of("vertigo", "simulate"),
-    log:
-        "logs/vertigo/simulate.log",
-    benchmark:
-        "benchmarks/out/vertigo_simulate.tsv"
     script:
         "../scripts/simulate.py"
 
@@ -141,6 +177,16 @@ rule schedule_check:
         lqr="results/vertigo/lqr.nc",
     output:
         "results/vertigo/schedule_check.nc",
+    log:
+        "logs/vertigo/schedule_check.log",
+    benchmark:
+        "benchmarks/out/vertigo_schedule_check.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=15,
     params:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
@@ -148,9 +194,5 @@ rule schedule_check:
         model=lambda w: vertigo_model(config["vertigo"]),
         refine=10,
         tol=lambda w: slice_of("vertigo", "trim", "tol"),
-    log:
-        "logs/vertigo/schedule_check.log",
-    benchmark:
-        "benchmarks/out/vertigo_schedule_check.tsv"
     script:
         "../scripts/schedule_check.py"
