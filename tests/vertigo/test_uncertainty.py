@@ -110,3 +110,11 @@ def test_log_space_fit_block_keeps_signs_and_reproduces_its_covariance():
     Z = np.stack([np.log(s["Iy"]), np.log(-s["Cm_q"] + 1e-6)], axis=1)
     se = np.sqrt((np.outer(np.diag(cov), np.diag(cov)) + cov**2) / n)
     assert np.all(np.abs(np.cov(Z.T) - cov) <= 4 * se)
+
+
+def test_fit_at_a_bound_is_projected_onto_the_feasible_set():
+    g = U.build_groups({"Iy": {"law": "fit"}, "Cm_q": {"law": "fit"}}, NOMINAL, {},
+                       [(("Iy", "Cm_q"), [0.05, 0.0], [[1e-4, 0.0], [0.0, 0.1]], ("pos", "nonpos"))])
+    s = U.draw(g, 2000, seed=4)
+    assert np.all(s["Cm_q"] <= 0) and np.all(s["Iy"] > 0)
+    assert 0.4 < np.mean(s["Cm_q"] == 0) < 0.6  # half the estimates stick at the bound

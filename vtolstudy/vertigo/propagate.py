@@ -145,9 +145,13 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
         u0 = np.stack([Tf, dmf])
         A[idx], B[idx] = linearize_batch(x0, u0, pt.take(idx), _take(ct, idx),
                                          BatchDynamics(dt.Iy[idx], dt.Cm_q[idx], dyn.thrust_input))
+    # a converged point whose linearization is not finite is flagged (linear_ok False), never dropped
+    lin_ok = flat & np.all(np.isfinite(A), axis=(1, 2)) & np.all(np.isfinite(B), axis=(1, 2))
+    A[~lin_ok], B[~lin_ok] = np.nan, np.nan
+    good = np.flatnonzero(lin_ok)
     ol = np.full((nV * n, 5), np.nan + 1j * np.nan)
-    if idx.size:
-        ol[idx] = sorted_eigvals(A[idx])
+    if good.size:
+        ol[good] = sorted_eigvals(A[good])
     K, _, cl, lqr_ok = lqr_batch(A, B, Q, R)
     shape = (nV, n)
     sv = ("sample", "V")
@@ -176,6 +180,7 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
             "cl_eig_real": var(cl.real.reshape(nV, n, 5), "rad s-1", "LQR closed-loop eigenvalue, real part", sv + ("mode",)),
             "cl_eig_imag": var(cl.imag.reshape(nV, n, 5), "rad s-1", "LQR closed-loop eigenvalue, imaginary part", sv + ("mode",)),
             "lqr_ok": var(lqr_ok.reshape(nV, n), "1", "Riccati equation solved (stable invariant subspace found)"),
+            "linear_ok": var(lin_ok.reshape(nV, n), "1", "converged point with a finite linearization"),
         },
         coords={"V": ("V", V_grid, {"units": "m s-1", "long_name": "airspeed"}),
                 "mode": ("mode", np.arange(5), {"units": "1", "long_name": "eigenvalue index (sorted by real part)"})},

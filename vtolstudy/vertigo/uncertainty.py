@@ -43,7 +43,8 @@ class Group:
     law: str = ""
     note: str = ""
     #: per name, the map from the fit's parameter to the model's: "" (identity), "exp" (x = e^z),
-    #: or "negexp:<offset>" (x = -(e^z - offset)); the normal law holds for the fit's parameters
+    #: "negexp:<offset>" (x = -(e^z - offset)), "nonpos" / "pos" (projection onto x <= 0 / x > 0);
+    #: the normal law holds for the fit's parameters
     maps: tuple = ()
 
     @property
@@ -149,6 +150,10 @@ def _apply_map(z, m: str):
         return np.exp(z)
     if m.startswith("negexp:"):
         return -(np.exp(z) - float(m.split(":", 1)[1]))
+    if m == "nonpos":  # projection onto the feasible set of a bound-constrained fit (bound 0)
+        return np.minimum(z, 0.0)
+    if m == "pos":
+        return np.maximum(z, np.finfo(float).tiny)
     raise ValueError(f"unknown parameter map '{m}'")
 
 
@@ -232,8 +237,14 @@ def model_inputs(params_cfg: dict, aero, propulsion, identified, coefficient_set
     if "covariance_log" not in identified:
         raise ValueError("identified.nc has no 'covariance_log' of (log Iy, log(-Cm_q)): rerun the identify rule")
     nominal["Iy"], nominal["Cm_q"] = float(identified["Iy"]), float(identified["Cm_q"])
-    # the fit's own parameters (log Iy, log(-Cm_q + offset)) are normal: Iy stays > 0, Cm_q < 0
-    off = float(identified["covariance_log"].attrs.get("log_offset", 1e-6))
-    blocks.append((("Iy", "Cm_q"), np.array([np.log(nominal["Iy"]), np.log(-nominal["Cm_q"] + off)]),
-                   identified["covariance_log"].values, ("exp", f"negexp:{off!r}")))
+    if int(identified.attrs.get("at_bound", 0)):
+        # a fit stopped at a bound (e.g. Cm_q = 0): its log-space covariance is meaningless; the
+        # estimator's law is the first-order normal projected onto the feasible set (Iy > 0, Cm_q <= 0)
+        blocks.append((("Iy", "Cm_q"), np.array([nominal["Iy"], nominal["Cm_q"]]), identified["covariance"].values,
+                       ("pos", "nonpos")))
+    else:
+        # the fit's own parameters (log Iy, log(-Cm_q + offset)) are normal: Iy stays > 0, Cm_q < 0
+        off = float(identified["covariance_log"].attrs.get("log_offset", 1e-6))
+        blocks.append((("Iy", "Cm_q"), np.array([np.log(nominal["Iy"]), np.log(-nominal["Cm_q"] + off)]),
+                       identified["covariance_log"].values, ("exp", f"negexp:{off!r}")))
     return nominal, printed, blocks
