@@ -4,6 +4,7 @@ from snakemake.utils import validate, min_version
 
 min_version("9.0")
 
+
 configfile: "config/config.yaml"
 
 
@@ -15,6 +16,7 @@ include: "workflow/rules/data.smk"
 include: "workflow/rules/vertigo.smk"
 include: "workflow/rules/ducted.smk"
 include: "workflow/rules/modes.smk"
+include: "workflow/rules/uq.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/variants.smk"
 
@@ -23,6 +25,6 @@ check_variants()
 
 
 rule all:
+    default_target: True
     input:
         all_targets(),
-    default_target: True

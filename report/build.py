@@ -33,6 +33,7 @@ from report.claims import (FILTERS, NOTE_FOLD, STATUS_CLASS, _audit_artifact_row
 from report.inputs import (ReportError, artifact_name, data_check_rows, load_artifacts,  # noqa: F401
                            load_benchmarks, read_figures, read_validation)
 from report.text import fmt, paper_short, pct, slug  # noqa: F401 (re-exported)
+from report import uq as uq_section  # uncertainty stage (report/uq.py)
 from vtolstudy.claims import verdict as V
 from vtolstudy.claims.provenance import config_hash
 
@@ -359,6 +360,7 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
                        for r in identified_values(artifacts)],
         "missing_optional": missing_optional,
         "variants": _variants_section(artifacts, validation, config),  # issue 10 (report/variants.py)
+        "uq": uq_section.context(artifacts, validation),  # uncertainty stage (report/uq.py), None when off
         "errata_ids": sorted({str(e["erratum_id"]) for df in (errata or {}).values() if df is not None
                               for _, e in df.iterrows()}),
         "prov": {

@@ -36,6 +36,8 @@ def _small_config(cfg: dict) -> dict:
     # that shares the default's trim (reuse of upstream artifacts)
     cfg["vertigo"]["variants"] = {k: v for k, v in cfg["vertigo"]["variants"].items()
                                   if k in ("default", "lift_polhamus", "np_cg")}
+    cfg["vertigo"]["uncertainty"].update({"n_samples": 64, "chunks": 2})   # the uq stage, small
+    cfg["vertigo"]["uncertainty"]["sobol"].update({"base_samples": 16, "bootstrap": 20})
     return cfg
 
 
@@ -169,10 +171,11 @@ def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
         jobs = planned_jobs(built)
     finally:
         _edit(built, lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("theta", 100.0))
-    # every variant that does not override the weights inherits them: its lqr and what follows rerun too
+    # every variant that does not override the weights inherits them: its lqr and what follows rerun too;
+    # the uncertainty stage designs the same LQR for every sample, so it reruns too
     assert jobs == {"lqr", "schedule_check", "simulate", "validate", "report_figures", "report_html", "report_pdf",
-                    "variant_lqr", "variant_simulate",
-                    "variant_validate", "variants_ablation"}
+                    "variant_lqr", "variant_simulate", "variant_validate", "variants_ablation",
+                    "uq_chunk", "uq_gather", "uq_sobol_chunk", "uq_sobol"}
     assert planned_jobs(built) == set()
 
 

@@ -4,6 +4,28 @@ import json as _json
 import hashlib as _hashlib
 
 
+def _commit_once():
+    """Resolve the study's git commit once, at parse time on the submitting host, and hand it to
+    every job through the environment (workflow/scripts/_common.py reads it): jobs need no git.
+    """
+    import os
+    import sys
+
+    if os.environ.get("VTOLSTUDY_GIT_COMMIT"):
+        return
+    sys.path.append(str(Path(workflow.basedir) / "workflow" / "scripts"))
+    from _git import resolve_git_commit
+
+    os.environ["VTOLSTUDY_GIT_COMMIT"] = resolve_git_commit()
+
+
+_commit_once()
+
+
+# passed on to every job (cluster executors included): provenance reads it, no job calls git
+envvars:
+    "VTOLSTUDY_GIT_COMMIT",
+
 
 def slice_of(*keys):
     """Return the config sub-tree at ``keys`` (a plain, JSON-serialisable value).
@@ -25,9 +47,12 @@ def values_of(tagged):
 def vertigo_model(vcfg, dynamic=True):
     """The Vertigo model options of a vertigo config block (see vtolstudy.vertigo.params.MODEL_OPTIONS):
     normal_force_law and elevon_lift (every stage), hub_pitch_rate (the dynamic stages only: it
-    changes no equilibrium, so trim and identify_propulsion do not rerun when it changes)."""
-    out = {"normal_force_law": vcfg["propulsion"].get("normal_force_law", "kN_momentum"),
-           "elevon_lift": vcfg["aero"].get("elevon_lift", True)}
+    changes no equilibrium, so trim and identify_propulsion do not rerun when it changes).
+    """
+    out = {
+        "normal_force_law": vcfg["propulsion"].get("normal_force_law", "kN_momentum"),
+        "elevon_lift": vcfg["aero"].get("elevon_lift", True),
+    }
     if dynamic:
         out["hub_pitch_rate"] = vcfg["propulsion"].get("hub_pitch_rate", False)
     return out
@@ -46,14 +71,43 @@ def enabled(vehicle):
 def all_targets():
     """Everything `snakemake --cores 2` builds: the report and the artifacts it reads."""
     targets = ["results/validation.csv", "report/report.html", "report/report.pdf"]
-    return targets
+    return [*targets, *uq_targets()]
+
+
+def uq_enabled():
+    """The uncertainty stage runs when Vertigo is enabled and vertigo.uncertainty is given."""
+    return enabled("vertigo") and "uncertainty" in config.get("vertigo", {})
+
+
+def uq_chunk_files():
+    """results/vertigo/uq/chunk_{i}.nc for i < vertigo.uncertainty.chunks (none when the block is absent)."""
+    n = int(config.get("vertigo", {}).get("uncertainty", {}).get("chunks", 0))
+    return expand("results/vertigo/uq/chunk_{i}.nc", i=range(n))
+
+
+def uq_sobol_chunk_files():
+    """results/vertigo/uq/sobol_runs_{i}.nc: the Saltelli design runs split like the propagation."""
+    return [f.replace("chunk_", "sobol_runs_") for f in uq_chunk_files()]
+
+
+def uq_slice(*keys):
+    """The keys of vertigo.uncertainty a uq rule reads (so that, e.g., a Sobol setting does not rerun the chunks)."""
+    block = slice_of("vertigo", "uncertainty")
+    return {k: block[k] for k in keys}
+
+
+def uq_targets():
+    """The uncertainty artifacts (empty when the stage is off)."""
+    if not uq_enabled():
+        return []
+    return ["results/vertigo/uq/propagation.nc", "results/vertigo/uq/sobol.nc"]
 
 
 def datapackage_files():
     """Paths of every resource listed in data/datapackage.json (sorted)."""
     with open("data/datapackage.json") as f:
         pkg = _json.load(f)
-    return sorted("data/" + r["path"] for r in pkg["resources"])
+    return sorted(f"data/{r['path']}" for r in pkg["resources"])
 
 
 def datapackage_path(name):
@@ -62,7 +116,7 @@ def datapackage_path(name):
         pkg = _json.load(f)
     for r in pkg["resources"]:
         if r["name"] == name:
-            return "data/" + r["path"]
+            return f"data/{r['path']}"
     raise ValueError(f"data/datapackage.json has no resource named '{name}'")
 
 
@@ -114,8 +168,13 @@ def variant_config(name):
             raise ValueError(f"vertigo.variants has no variant '{name}'; declared: {', '.join(variant_names())}")
         merged = merge_overrides(base, variant_overrides(name))
         try:
-            validate({**{k: v for k, v in config.items() if k != "vertigo"}, "vertigo": merged},
-                     str(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"))
+            validate(
+                {
+                    **{k: v for k, v in config.items() if k != "vertigo"},
+                    "vertigo": merged,
+                },
+                str(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"),
+            )
         except Exception as e:
             raise ValueError(f"vertigo.variants.{name}: the merged config is invalid: {e}") from None
         _VARIANT_CACHE[name] = merged
@@ -125,10 +184,21 @@ def variant_config(name):
 #: config keys each artifact of the Vertigo chain depends on (its own rule's slice and every upstream one)
 def _stage_slices(vcfg, stage):
     a = vcfg["aero"]
-    calib = (vcfg["params"], a["paper"], a["chord"], a["external"], a["coefficient_set"])
+    calib = (
+        vcfg["params"],
+        a["paper"],
+        a["chord"],
+        a["external"],
+        a["coefficient_set"],
+    )
     if stage == "aero":
         return calib
-    static = calib + (propulsion_static(vcfg), a["lift_law"], vertigo_model(vcfg, dynamic=False), vcfg["trim"])
+    static = calib + (
+        propulsion_static(vcfg),
+        a["lift_law"],
+        vertigo_model(vcfg, dynamic=False),
+        vcfg["trim"],
+    )
     if stage in ("propulsion", "trim"):
         return static
     if stage == "tunnel":
@@ -147,7 +217,9 @@ def variant_artifact(name, stage):
     """Path of artifact ``stage`` of variant ``name``: the main chain's (results/vertigo/<stage>.nc) for
     the default and whenever the variant's config slices of that stage and every upstream stage equal
     the default's; else results/vertigo/variants/<name>/<stage>.nc."""
-    if name == "default" or _stage_slices(variant_config(name), stage) == _stage_slices(variant_config("default"), stage):
+    if name == "default" or _stage_slices(variant_config(name), stage) == _stage_slices(
+        variant_config("default"), stage
+    ):
         return f"results/vertigo/{stage}.nc"
     return f"results/vertigo/variants/{name}/{stage}.nc"
 
@@ -158,3 +230,71 @@ def check_variants():
         raise ValueError("vertigo.variants.default must be empty: the default variant is the config itself")
     for v in variant_names():
         variant_config(v)
+
+
+# ---- moved from ducted.smk (helpers of its rules)
+def _ducted_file(key):
+    return lambda w: slice_of("ducted", "data", key)
+
+
+# ---- moved from ducted.smk (helpers of its rules)
+def _generic_names():
+    names = sorted(config.get("generic_vehicles", None) or {})
+    bad = [n for n in names if not _re.fullmatch(r"[A-Za-z0-9_]+", n) or n in ("vertigo", "ducted")]
+    if bad:
+        raise ValueError(
+            f"config generic_vehicles: names {bad} are not allowed (letters, digits, _ only; "
+            f"'vertigo' and 'ducted' are the paper vehicles)"
+        )
+    return names
+
+
+# ---- moved from ducted.smk (helpers of its rules)
+def _generic_entry(name):
+    return (config.get("generic_vehicles", None) or {})[name]
+
+
+# ---- moved from ducted.smk (helpers of its rules)
+def _generic_file(w):
+    entry = _generic_entry(w.gvehicle)
+    if "file" not in entry:
+        raise ValueError(f"config generic_vehicles.{w.gvehicle}.file is missing (a CSV path under data/)")
+    return entry["file"]
+
+
+# ---- moved from modes.smk (helpers of its rules)
+def _vehicle_block(vehicle, key, required=True):
+    """config[vehicle][key] (paper vehicles) or config.generic_vehicles[vehicle][key];
+    a clear message when the vehicle or the block is missing."""
+    generic = config.get("generic_vehicles", None) or {}
+    if vehicle in config and isinstance(config[vehicle], dict):
+        block, where = config[vehicle], vehicle
+    elif vehicle in generic:
+        block, where = generic[vehicle], f"generic_vehicles.{vehicle}"
+    else:
+        raise ValueError(f"config has no block '{vehicle}' (neither a paper vehicle nor an entry of generic_vehicles)")
+    if key not in block:
+        if required:
+            raise ValueError(f"config {where}.{key} is missing (needed by rule {key} for results/{vehicle}/)")
+        return {}
+    return block[key]
+
+
+# ---- moved from report.smk (helpers of its rules)
+def _vcfg(w):
+    return variant_config(w.variant)
+
+
+# ---- moved from variants.smk (helpers of its rules)
+def _vpar(w):
+    return values_of(variant_config(w.variant)["params"])
+
+
+# ---- moved from variants.smk (helpers of its rules)
+def variant_aero(w):
+    return variant_artifact(w.variant, "aero")
+
+
+# ---- moved from variants.smk (helpers of its rules)
+def _variant_validation_artifacts(w):
+    return [variant_artifact(w.variant, s) for s in VARIANT_VALIDATION_STAGES]

@@ -15,8 +15,11 @@ REPORT_ARTIFACTS = {
 #: trim_alt (the other lift law) is the trim of variant lift_polhamus (issue 10); the ablation table and
 #: every variant's trim and transition are read by the report's variants section.
 ARTIFACT_PATHS = {
-    "vertigo/trim_alt": lambda: variant_artifact("lift_polhamus", "trim") if "lift_polhamus" in variant_names()
-    else "results/vertigo/trim_alt.nc",
+    "vertigo/trim_alt": lambda: (
+        variant_artifact("lift_polhamus", "trim")
+        if "lift_polhamus" in variant_names()
+        else "results/vertigo/trim_alt.nc"
+    ),
 }
 
 
@@ -81,15 +84,22 @@ rule validate:
         claims=claims_files(),
         errata=errata_files(),
         artifacts=report_artifacts(),
+        uq=uq_targets(),
     output:
         "results/validation.csv",
-    params:
-        vehicles=lambda w: report_vehicles(),
-        aliases=lambda w: artifact_aliases(),
     log:
         "logs/validate.log",
     benchmark:
         "benchmarks/out/validate.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        vehicles=lambda w: report_vehicles(),
+        aliases=lambda w: artifact_aliases(),
     script:
         "../scripts/validate.py"
 
@@ -136,10 +146,17 @@ rule report_html:
         sections=lambda w: section_inputs(),
         template=["report/templates/report.html.j2", "report/templates/_claims_table.html.j2"],
         variants=lambda w: sorted(set(variant_report_artifacts().values())),
-        code=REPORT_CODE + ["report/variants.py", "report/style.py"],
+        uq=uq_targets(),
+        code=REPORT_CODE + ["report/variants.py", "report/style.py", "report/uq.py", "report/templates/_uq.html.j2"],
     output:
         html="report/report.html",
         print_html="results/report/print.html",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=20,
     params:
         config=lambda w: config,
         vehicles=lambda w: report_vehicles(),
@@ -168,5 +185,11 @@ rule report_pdf:
         "logs/report_pdf.log",
     benchmark:
         "benchmarks/out/report_pdf.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=20,
     script:
         "../scripts/report_pdf.py"
