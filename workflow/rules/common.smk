@@ -298,3 +298,107 @@ def variant_aero(w):
 # ---- moved from variants.smk (helpers of its rules)
 def _variant_validation_artifacts(w):
     return [variant_artifact(w.variant, s) for s in VARIANT_VALIDATION_STAGES]
+
+
+# ---- helpers of the report rules (report.smk)
+REPORT_ARTIFACTS = {
+    "vertigo": [
+        "aero",
+        "propulsion",
+        "trim",
+        "tunnel",
+        "trim_alt",
+        "identified",
+        "linear",
+        "modes",
+        "lqr",
+        "schedule_check",
+        "sim_transition",
+    ],
+    "ducted": ["bemt", "trim_hover", "linear", "modes", "lqr", "audit", "sim_pitch_pulse"],
+}
+
+#: artifacts that live elsewhere than results/<vehicle>/<name>.nc: name -> function giving the path.
+#: trim_alt (the other lift law) is the trim of variant lift_polhamus (issue 10); the ablation table and
+#: every variant's trim and transition are read by the report's variants section.
+ARTIFACT_PATHS = {
+    "vertigo/trim_alt": lambda: (
+        variant_artifact("lift_polhamus", "trim")
+        if "lift_polhamus" in variant_names()
+        else "results/vertigo/trim_alt.nc"
+    ),
+}
+
+
+def variant_report_artifacts():
+    """{name: path} of the variants section: the ablation table and each variant's trim and transition."""
+    if "vertigo" not in config["vehicles"] or len(variant_names()) < 2:
+        return {}
+    out = {"vertigo/variants/ablation": "results/vertigo/variants/ablation.nc"}
+    for v in variant_names():
+        for s in ("trim", "sim_transition"):
+            out[f"vertigo/variants/{v}/{s}"] = variant_artifact(v, s)
+    return out
+
+
+def artifact_aliases():
+    """{path: artifact name} of the report artifacts that are not results/<vehicle>/<name>.nc."""
+    return {f(): n for n, f in ARTIFACT_PATHS.items()}
+
+
+#: inputs of the report's optional sections (report/build.py SECTIONS): a rule file of another
+#: part of the study adds ``globals().setdefault("REPORT_SECTION_INPUTS", {})["<name>"] = {"key": "path"}``
+#: (works whether that file is included before or after this one)
+REPORT_SECTION_INPUTS = globals().get("REPORT_SECTION_INPUTS", {})
+
+
+def vehicle_artifacts(v):
+    """Artifact names of vehicle ``v``."""
+    return list(REPORT_ARTIFACTS[v])
+
+
+def report_vehicles():
+    """Enabled vehicles, in config order (each must be a kind the report knows)."""
+    unknown = [v for v in config["vehicles"] if v not in REPORT_ARTIFACTS]
+    if unknown:
+        raise ValueError(f"vehicles {unknown} have no report artifacts; allowed: {sorted(REPORT_ARTIFACTS)}")
+    return list(config["vehicles"])
+
+
+def report_artifacts():
+    """results/<vehicle>/<name>.nc of every enabled vehicle (all built before validate/report)."""
+    return [
+        ARTIFACT_PATHS[f"{v}/{a}"]() if f"{v}/{a}" in ARTIFACT_PATHS else f"results/{v}/{a}.nc"
+        for v in report_vehicles()
+        for a in vehicle_artifacts(v)
+    ]
+
+
+def claims_files():
+    return [f"data/published/claims_{v}.csv" for v in report_vehicles()]
+
+
+def errata_files():
+    return [f"data/published/errata_{v}.csv" for v in report_vehicles()]
+
+
+def report_optional():
+    """Artifact names ('vehicle/name') the report may do without: it says they are missing."""
+    enabled = set(report_vehicles())
+    return sorted(n for n in config.get("report", {}).get("optional_artifacts", []) if n.split("/", 1)[0] in enabled)
+
+
+def section_inputs():
+    """Every file of the optional report sections (flat list, for the rule's input)."""
+    return sorted({f for d in REPORT_SECTION_INPUTS.values() for f in d.values()})
+
+
+REPORT_CODE = [
+    "report/build.py",
+    "report/claims.py",
+    "report/data.py",
+    "report/inputs.py",
+    "report/markers.py",
+    "report/text.py",
+]
+FIGURE_CODE = REPORT_CODE + ["report/figspecs.py", "report/figures.py", "report/overlay.py", "report/style.py"]

@@ -103,7 +103,19 @@ rule variant_tunnel:
         aero=variant_aero,
         propulsion=lambda w: variant_artifact(w.variant, "propulsion"),
     output:
-        VARIANT_DIR + "/tunnel.nc",
+        "results/{vehicle}/variants/{variant}/tunnel.nc",
+    log:
+        "logs/{vehicle}/variants/{variant}/tunnel.log",
+    benchmark:
+        "benchmarks/out/{vehicle}_variant_{variant}_tunnel.tsv"
+    wildcard_constraints:
+        vehicle="vertigo",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         params=_vpar,
         lift_law=lambda w: _vcfg(w)["aero"]["lift_law"],
@@ -111,12 +123,6 @@ rule variant_tunnel:
         model=lambda w: vertigo_model(_vcfg(w), dynamic=False),
         trim=lambda w: _vcfg(w)["trim"],
         tunnel=lambda w: _vcfg(w)["tunnel"],
-    wildcard_constraints:
-        vehicle="vertigo",
-    log:
-        "logs/{vehicle}/variants/{variant}/tunnel.log",
-    benchmark:
-        "benchmarks/out/{vehicle}_variant_{variant}_tunnel.tsv"
     script:
         "../scripts/tunnel.py"
 

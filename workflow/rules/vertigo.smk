@@ -90,6 +90,16 @@ rule tunnel:
         propulsion="results/vertigo/propulsion.nc",
     output:
         "results/vertigo/tunnel.nc",
+    log:
+        "logs/vertigo/tunnel.log",
+    benchmark:
+        "benchmarks/out/vertigo_tunnel.tsv"
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         params=lambda w: values_of(slice_of("vertigo", "params")),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
@@ -97,10 +107,6 @@ rule tunnel:
         model=lambda w: vertigo_model(config["vertigo"], dynamic=False),
         trim=lambda w: slice_of("vertigo", "trim"),
         tunnel=lambda w: slice_of("vertigo", "tunnel"),
-    log:
-        "logs/vertigo/tunnel.log",
-    benchmark:
-        "benchmarks/out/vertigo_tunnel.tsv"
     script:
         "../scripts/tunnel.py"
 
