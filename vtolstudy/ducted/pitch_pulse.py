@@ -13,6 +13,28 @@ import numpy as np
 import xarray as xr
 
 
+def exact_trajectory(M: np.ndarray, x0: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Exact solution x(t_k) = expm(M t_k) x0 of dx/dt = M x on a uniform grid ``t`` (s,
+    t[0] = 0), shape (t.size, n), by stepping x_{k+1} = expm(M dt) x_k: one matrix exponential
+    instead of one per time, exact up to rounding (about k machine epsilons after k steps).
+    A grid that is not uniform (to 1e-9 s) gets one exponential per time."""
+    from scipy.linalg import expm
+
+    M, x0, t = np.asarray(M, dtype=float), np.asarray(x0, dtype=float), np.asarray(t, dtype=float)
+    out = np.empty((t.size, x0.size))
+    if t.size == 0:
+        return out
+    steps = np.diff(t)
+    if t[0] != 0.0 or (steps.size and np.ptp(steps) > 1e-9):
+        return np.array([expm(M * tk) @ x0 for tk in t])
+    out[0] = x0
+    if steps.size:
+        phi = expm(M * float(np.mean(steps)))
+        for k in range(1, t.size):
+            out[k] = phi @ out[k - 1]
+    return out
+
+
 def pitch_pulse_response(A: np.ndarray, B: np.ndarray, K: np.ndarray, states: Sequence[str],
                          inputs: Sequence[str], pulse_deg: float, duration: float, dt: float,
                          method: str = "DOP853", rtol: float = 1e-9, atol: float = 1e-12) -> xr.Dataset:
@@ -24,13 +46,14 @@ def pitch_pulse_response(A: np.ndarray, B: np.ndarray, K: np.ndarray, states: Se
     other state at 0, so the [q, theta] rows and columns of A, B and K are kept).
     Loops: ``open`` (c = 0) and ``closed`` (c = -K x).  Integrated by
     scipy.integrate.solve_ivp(method, rtol, atol) and checked against the exact
-    solution expm(A_cl t) x0 (``max_error_vs_expm`` attribute, state units).
+    solution expm(A_cl t) x0 at every output time (``max_error_vs_expm`` attribute, state
+    units), obtained cheaply by stepping with one transition matrix expm(A_cl dt) (see
+    ``exact_trajectory``).
 
     Returns Dataset over (time, case, loop): u, w (m s-1), q (degree s-1), theta
     (degree); over (time, case, input): the closed-loop control deviations (input units).
     """
     from scipy.integrate import solve_ivp
-    from scipy.linalg import expm
 
     states = [str(s) for s in states]
     if "theta" not in states or "q" not in states:
@@ -59,7 +82,7 @@ def pitch_pulse_response(A: np.ndarray, B: np.ndarray, K: np.ndarray, states: Se
                             rtol=rtol, atol=atol)
             if not sol.success:
                 raise ValueError(f"solve_ivp failed for the {case} {loop}-loop case: {sol.message}")
-            exact = np.array([expm(M * tk) @ x0 for tk in t])
+            exact = exact_trajectory(M, x0, t)
             err = max(err, float(np.max(np.abs(sol.y.T - exact))))
             X[:, ci, li][:, idx] = sol.y.T
             if loop == "closed":

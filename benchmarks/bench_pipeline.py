@@ -1,0 +1,317 @@
+"""Benchmark the whole pipeline in fresh copies of the repository (a measurement, not a test).
+
+    python benchmarks/bench_pipeline.py                 # 3 repeats of every scenario
+    python benchmarks/bench_pipeline.py --repeat 5 --cores 2
+    python benchmarks/bench_pipeline.py --rev main      # a committed revision instead of the work tree
+    python benchmarks/bench_pipeline.py --imports-only  # only the import time of each script
+
+Each repeat copies the tracked files (``git ls-files``, or ``git archive REV``; never results/,
+logs/ or .venv) into a new temporary folder, makes it a git repository (the artifacts record the
+commit), and runs there, with ``PYTHONPATH`` set to the copy so that its own ``vtolstudy`` is used:
+
+- ``cold``: ``snakemake --cores N`` from nothing (install excluded);
+- ``noop``: the same command again (nothing to do);
+- ``dry``: ``snakemake -n``;
+- ``lqr_edit``: one LQR weight of ``config/config.yaml`` changed (vertigo ``Q_diag.q`` x 1.1),
+  then ``snakemake --cores N`` (reruns lqr and what depends on it).
+
+For each scenario it prints the minimum / median / maximum of the wall time and of the CPU time of
+the child processes (user + sys, ``resource.getrusage(RUSAGE_CHILDREN)``): on a shared machine the
+wall time is noisy, the CPU time and the minima much less so.  Then the per-rule table from
+Snakemake's ``benchmark:`` files of the cold runs (wall ``s`` and ``cpu_time``), and each script's
+import time: ``python -X importtime`` of the Snakemake script preamble plus the script's
+module-level imports (imports done later inside a function, such as WeasyPrint in the PDF step,
+are counted where they happen, not here), with its share of the rule's wall time.
+
+Output: the tables on stdout and ``benchmarks/out/pipeline.json`` (``--out``), format in
+docs/architecture.md ("Benchmarks").
+"""
+from __future__ import annotations
+
+import argparse
+import ast
+import csv
+import io
+import json
+import os
+import platform
+import re
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import tarfile
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENARIOS = ("cold", "noop", "dry", "lqr_edit")
+#: packages whose presence in a job's imports is reported (the heavy ones)
+HEAVY = ("control", "weasyprint", "matplotlib", "pandas", "xarray", "netCDF4", "scipy.optimize",
+         "scipy.integrate", "scipy.linalg", "scipy.interpolate", "frictionless", "jinja2", "jsonschema")
+#: what the Snakemake script preamble imports before the script runs
+PREAMBLE = ["import sys", "import pickle", "from snakemake.logging import logger",
+            "from snakemake.iocontainers import Snakemake"]
+
+
+# ---------------------------------------------------------------- copies of the repository
+def make_copy(dest: Path, rev: str | None) -> None:
+    """Tracked files of the work tree (or of ``rev``) into ``dest``, made a git repository."""
+    if rev:
+        tar = subprocess.run(["git", "archive", "--format=tar", rev], cwd=ROOT, check=True,
+                             capture_output=True).stdout
+        with tarfile.open(fileobj=io.BytesIO(tar)) as t:
+            t.extractall(dest, filter="data")
+    else:
+        files = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+                               cwd=ROOT, check=True, capture_output=True, text=True).stdout.split("\0")
+        for rel in sorted(f for f in files if f):
+            src = ROOT / rel
+            if src.is_file():
+                (dest / rel).parent.mkdir(parents=True, exist_ok=True)
+                shutil.copy2(src, dest / rel)
+    git = ["git", "-c", "user.name=bench", "-c", "user.email=bench@localhost", "-c", "commit.gpgsign=false"]
+    for cmd in (["init", "-q"], ["add", "-A"], ["commit", "-q", "-m", "benchmark copy"]):
+        subprocess.run(git + cmd, cwd=dest, check=True, capture_output=True)
+
+
+def job_env(copy: Path) -> dict:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(copy) + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    env.pop("PYTHONPROFILEIMPORTTIME", None)
+    return env
+
+
+def timed(cmd: list[str], cwd: Path) -> dict:
+    """Run ``cmd``; wall (s) and CPU of the children (user + sys, s)."""
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, cwd=cwd, env=job_env(cwd), capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if proc.returncode:
+        sys.stderr.write(proc.stdout[-3000:] + proc.stderr[-3000:])
+        raise SystemExit(f"benchmark: `{' '.join(cmd)}` failed in {cwd} (exit {proc.returncode})")
+    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+    return {"wall_s": wall, "cpu_s": cpu, "output": proc.stdout + proc.stderr}
+
+
+def edit_lqr_weight(config: Path) -> str:
+    """Multiply vertigo.lqr.Q_diag.q by 1.1 in the YAML text (formatting kept); returns a label."""
+    import yaml
+
+    text = config.read_text()
+    before = yaml.safe_load(text)
+    m = re.search(r"^vertigo:\n(?:.*\n)*?  lqr:\n(?:.*\n)*?    Q_diag: \{[^}]*\bq: ([0-9.eE+-]+)", text, re.M)
+    if not m:
+        raise SystemExit("benchmark: config/config.yaml has no vertigo.lqr.Q_diag.q to edit")
+    old = float(m.group(1))
+    text = text[:m.start(1)] + repr(round(old * 1.1, 12)) + text[m.end(1):]
+    after = yaml.safe_load(text)
+    before["vertigo"]["lqr"]["Q_diag"]["q"] = after["vertigo"]["lqr"]["Q_diag"]["q"]
+    assert before == after, "the edit changed more than vertigo.lqr.Q_diag.q"
+    config.write_text(text)
+    return f"vertigo.lqr.Q_diag.q: {old} -> {after['vertigo']['lqr']['Q_diag']['q']}"
+
+
+def n_jobs(output: str) -> int | None:
+    m = re.findall(r"(\d+) of (\d+) steps \(100%\) done", output)
+    return int(m[-1][1]) if m else (0 if "Nothing to be done" in output else None)
+
+
+# ---------------------------------------------------------------- per-rule table
+def rule_files(copy: Path) -> dict[str, dict]:
+    """{rule: {benchmark: regex of its benchmark path, script: path}} from workflow/rules/*.smk."""
+    rules = {}
+    for smk in sorted((copy / "workflow" / "rules").glob("*.smk")):
+        blocks = re.split(r"^rule (\w+):\s*$", smk.read_text(), flags=re.M)
+        for name, body in zip(blocks[1::2], blocks[2::2]):
+            bench = re.search(r"^\s+benchmark:\s*\n\s+\"([^\"]+)\"", body, re.M)
+            script = re.search(r"^\s+script:\s*\n\s+\"([^\"]+)\"", body, re.M)
+            entry = {"script": str((smk.parent / script.group(1)).resolve().relative_to(copy)) if script else None}
+            if bench:
+                pattern = re.sub(r"\\\{\w+\\\}", "([A-Za-z0-9_]+)", re.escape(bench.group(1)))
+                entry["benchmark"] = pattern
+            rules[name] = entry
+    return rules
+
+
+def read_benchmarks(copy: Path, rules: dict) -> dict[str, dict]:
+    """{job label: {rule, s, cpu_time}} from benchmarks/out/*.tsv of a copy."""
+    out = {}
+    for tsv in sorted((copy / "benchmarks" / "out").rglob("*.tsv")):
+        rel = str(tsv.relative_to(copy))
+        rule = next((r for r, e in rules.items() if e.get("benchmark") and re.fullmatch(e["benchmark"], rel)), None)
+        with tsv.open() as f:
+            row = next(csv.DictReader(f, delimiter="\t"))
+        out[tsv.stem] = {"rule": rule, "s": float(row["s"]), "cpu_time": float(row.get("cpu_time") or "nan"),
+                         "max_rss_MB": float(row.get("max_rss") or "nan")}
+    return out
+
+
+# ---------------------------------------------------------------- import share
+def import_probe(script: Path) -> str:
+    """Source that does what the job does before the script's first statement that is not an
+    import: the Snakemake preamble, then the script's module-level imports and sys.path edits."""
+    tree = ast.parse(script.read_text())
+    lines = PREAMBLE + [f"__file__ = {str(script)!r}"]
+    for node in tree.body:
+        if isinstance(node, (ast.Import, ast.ImportFrom)) and not (
+                isinstance(node, ast.ImportFrom) and node.module == "__future__"):
+            lines.append(ast.unparse(node))
+        elif isinstance(node, ast.Expr) and "sys.path" in ast.unparse(node):
+            lines.append(ast.unparse(node))
+    return "\n".join(lines) + "\n"
+
+
+def import_time(copy: Path, script: Path, repeat: int) -> dict:
+    """Minimum over ``repeat`` fresh interpreters of the total import time (s) of the probe,
+    and the heavy packages it loads."""
+    probe = copy / ".import_probe.py"
+    probe.write_text(import_probe(script))
+    best, heavy = None, set()
+    for _ in range(repeat):
+        proc = subprocess.run([sys.executable, "-X", "importtime", str(probe)], cwd=copy,
+                              env=job_env(copy), capture_output=True, text=True)
+        if proc.returncode:
+            raise SystemExit(f"benchmark: the imports of {script.name} fail:\n{proc.stderr[-2000:]}")
+        total = 0
+        for line in proc.stderr.splitlines():
+            m = re.match(r"import time:\s+\d+ \|\s+(\d+) \|( +)(\S+)$", line)
+            if not m:
+                continue
+            if len(m.group(2)) == 1:                      # top level: its cumulative time
+                total += int(m.group(1))
+            if m.group(3) in HEAVY:
+                heavy.add(m.group(3))
+        best = total if best is None else min(best, total)
+    probe.unlink()
+    return {"import_s": best / 1e6, "heavy": sorted(heavy)}
+
+
+# ---------------------------------------------------------------- statistics and printing
+def stats(values: list[float]) -> dict:
+    vals = [v for v in values if v == v]
+    if not vals:
+        return {"min": None, "median": None, "max": None}
+    return {"min": min(vals), "median": statistics.median(vals), "max": max(vals)}
+
+
+def fmt(x, spec=".2f"):
+    return "-" if x is None else format(x, spec)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--repeat", type=int, default=3, help="runs of each scenario (default 3)")
+    ap.add_argument("--cores", type=int, default=2)
+    ap.add_argument("--rev", help="benchmark this git revision (git archive) instead of the work tree")
+    ap.add_argument("--scenarios", default=",".join(SCENARIOS), help=f"subset of {','.join(SCENARIOS)}")
+    ap.add_argument("--imports-only", action="store_true", help="only the import time of each script")
+    ap.add_argument("--keep", action="store_true", help="keep the temporary copies (their paths are printed)")
+    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "out" / "pipeline.json"))
+    args = ap.parse_args(argv)
+    scenarios = [s for s in args.scenarios.split(",") if s]
+    bad = sorted(set(scenarios) - set(SCENARIOS))
+    if bad:
+        ap.error(f"--scenarios: unknown {bad}; allowed: {', '.join(SCENARIOS)}")
+    if args.imports_only:
+        scenarios = []
+    snake = [sys.executable, "-m", "snakemake", "--cores", str(args.cores)]
+    runs = {s: [] for s in scenarios}
+    per_rule: dict[str, list[dict]] = {}
+    n_job = {}
+    edit_label = None
+    tmp_root = Path(tempfile.mkdtemp(prefix="vtolbench-"))
+    try:
+        for i in range(args.repeat if scenarios else 0):
+            copy = tmp_root / f"run{i}"
+            copy.mkdir()
+            make_copy(copy, args.rev)
+            rules = rule_files(copy)
+            if "cold" in scenarios or not (copy / "results").exists():
+                r = timed(snake, copy)
+                n_job["cold"] = n_jobs(r["output"])
+                if "cold" in scenarios:
+                    runs["cold"].append(r)
+                for job, row in read_benchmarks(copy, rules).items():
+                    per_rule.setdefault(job, []).append(row)
+            for s in scenarios:
+                if s == "cold":
+                    continue
+                if s == "lqr_edit":
+                    edit_label = edit_lqr_weight(copy / "config" / "config.yaml")
+                r = timed(snake + (["-n"] if s == "dry" else []), copy)
+                n_job[s] = n_jobs(r["output"])
+                runs[s].append(r)
+            print(f"repeat {i + 1}/{args.repeat}: " + ", ".join(
+                f"{s} {runs[s][-1]['wall_s']:.1f} s" for s in scenarios), file=sys.stderr, flush=True)
+        # import time of every script (in a fresh copy when no scenario ran)
+        copy = tmp_root / "imports"
+        copy.mkdir()
+        make_copy(copy, args.rev)
+        rules = rule_files(copy)
+        imports = {}
+        for rule, e in sorted(rules.items()):
+            if e.get("script"):
+                imports[rule] = {"script": e["script"], **import_time(copy, copy / e["script"], max(args.repeat, 3))}
+    finally:
+        if args.keep:
+            print(f"copies kept in {tmp_root}", file=sys.stderr)
+        else:
+            shutil.rmtree(tmp_root, ignore_errors=True)
+
+    result = {
+        "format": "vtolstudy-bench-pipeline/1",
+        "created_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "revision": args.rev or "work tree",
+        "commit": subprocess.run(["git", "rev-parse", args.rev or "HEAD"], cwd=ROOT, capture_output=True,
+                                 text=True).stdout.strip(),
+        "machine": {"cpus": os.cpu_count(), "loadavg_1min": os.getloadavg()[0], "python": platform.python_version(),
+                    "platform": platform.platform()},
+        "cores": args.cores, "repeat": args.repeat, "lqr_edit": edit_label,
+        "scenarios": {s: {"wall_s": stats([r["wall_s"] for r in runs[s]]),
+                          "cpu_s": stats([r["cpu_s"] for r in runs[s]]), "jobs": n_job.get(s)}
+                      for s in scenarios},
+        "rules": {}, "imports": {},
+    }
+    for job, rows in sorted(per_rule.items()):
+        result["rules"][job] = {"rule": rows[0]["rule"], "wall_s": stats([r["s"] for r in rows]),
+                                "cpu_s": stats([r["cpu_time"] for r in rows])}
+    for rule, imp in imports.items():
+        walls = [v["wall_s"]["min"] for v in result["rules"].values() if v["rule"] == rule]
+        share = (imp["import_s"] / min(walls)) if walls and min(walls) else None
+        result["imports"][rule] = {**imp, "rule_wall_min_s": min(walls) if walls else None, "share": share}
+
+    print(f"\nvtolstudy pipeline benchmark ({result['revision']}, {result['commit'][:10]}), "
+          f"{args.repeat} repeat(s), --cores {args.cores}, {os.cpu_count()} CPUs, "
+          f"load {result['machine']['loadavg_1min']:.1f}")
+    if scenarios:
+        print(f"\n{'scenario':<10} {'jobs':>4}  {'wall min / median / max (s)':>28}  {'CPU min / median / max (s)':>28}")
+        for s, v in result["scenarios"].items():
+            w, c = v["wall_s"], v["cpu_s"]
+            print(f"{s:<10} {fmt(v['jobs'], 'd') if v['jobs'] is not None else '-':>4}  "
+                  f"{fmt(w['min']):>8} {fmt(w['median']):>8} {fmt(w['max']):>8}    "
+                  f"{fmt(c['min']):>8} {fmt(c['median']):>8} {fmt(c['max']):>8}")
+        if edit_label:
+            print(f"(lqr_edit: {edit_label})")
+    if result["rules"]:
+        print(f"\n{'job (benchmark file)':<28} {'rule':<18} {'wall min/med/max (s)':>22} {'CPU min/med/max (s)':>22}")
+        for job, v in result["rules"].items():
+            w, c = v["wall_s"], v["cpu_s"]
+            print(f"{job:<28} {v['rule'] or '?':<18} {fmt(w['min']):>6} {fmt(w['median']):>7} {fmt(w['max']):>7} "
+                  f"{fmt(c['min']):>7} {fmt(c['median']):>7} {fmt(c['max']):>7}")
+    print(f"\n{'rule':<20} {'import (s)':>10} {'share':>6}  heavy packages loaded at start")
+    for rule, v in result["imports"].items():
+        share = "-" if v["share"] is None else f"{100 * v['share']:.0f} %"
+        print(f"{rule:<20} {v['import_s']:>10.2f} {share:>6}  {', '.join(v['heavy'])}")
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(result, indent=1, sort_keys=True) + "\n")
+    print(f"\nwritten {out}")
+
+
+if __name__ == "__main__":
+    main()
