@@ -47,7 +47,6 @@ from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
-import scipy.linalg
 import xarray as xr
 
 from vtolstudy.linear.tracking import _canonical_order, conjugate_partners, track_branches
@@ -248,6 +247,8 @@ def damp_table(A, state_names: Sequence[str] | None = None,
 
 def _balance_scale(A: np.ndarray) -> np.ndarray:
     """Diagonal scale d with D^-1 A D balanced (scipy.linalg.matrix_balance, no permutation)."""
+    import scipy.linalg   # here: the gain schedule and the stability verdict need no scipy.linalg
+
     with np.errstate(invalid="ignore"):   # scipy casts an unused permutation array
         _, (scale, _) = scipy.linalg.matrix_balance(A, permute=False, separate=True)
     return np.asarray(scale, dtype=float)

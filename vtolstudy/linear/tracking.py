@@ -6,7 +6,6 @@ from __future__ import annotations
 
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 
 def _canonical_order(eigs: np.ndarray) -> np.ndarray:
@@ -46,6 +45,8 @@ def track_branches(eigs: np.ndarray, positions: np.ndarray | None = None) -> np.
     order : (N, n) int, so that ``eigs[k, order[k]]`` is branch-ordered.  Rows of
         skipped points are the identity.
     """
+    from scipy.optimize import linear_sum_assignment   # here: importers of modes skip scipy.optimize
+
     eigs = np.asarray(eigs, dtype=complex)
     N, n = eigs.shape
     s = np.arange(N, dtype=float) if positions is None else np.asarray(positions, dtype=float)

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import numpy as np
 import xarray as xr
-from scipy.optimize import brentq, least_squares
 
 from .aero import WingCoefficients, cm_cg, drag_coefficient, lift_to_drag, polhamus_cl
 
@@ -44,6 +43,7 @@ def cm_zero_alpha(coef: WingCoefficients, x_cg: float, ref_length: float, lo_deg
     idx = np.nonzero((vals[:-1] > 0) & (vals[1:] <= 0))[0]
     if idx.size == 0:
         return float("nan")
+    from scipy.optimize import brentq   # here: importers of the coefficient table skip scipy.optimize
     return float(brentq(f, grid[idx[0]], grid[idx[0] + 1], xtol=1e-12))
 
 
@@ -100,6 +100,7 @@ def fit_polhamus(alpha_deg, CL, Kp0=2.0, Kv0=1.0, with_cov=False):
     y = np.asarray(CL, dtype=float)
     if a.size < 3:
         raise ValueError("at least 3 lift points are needed to fit Kp, Kv")
+    from scipy.optimize import least_squares   # here: importers of the coefficient table skip scipy.optimize
     sol = least_squares(lambda p: polhamus_cl(a, p[0], p[1]) - y, [Kp0, Kv0], xtol=1e-14, ftol=1e-14, gtol=1e-14)
     return (sol.x, _stderr(sol, a.size), sol.fun) + ((_covariance(sol, a.size),) if with_cov else ())
 
@@ -108,6 +109,7 @@ def fit_polar(CL, CD, with_cov=False):
     """Least-squares (CD0, Ki) of eq. (2) to (CL, CD) pairs (and the 2x2 covariance if with_cov)."""
     CL = np.asarray(CL, dtype=float)
     y = np.asarray(CD, dtype=float)
+    from scipy.optimize import least_squares   # here: importers of the coefficient table skip scipy.optimize
     sol = least_squares(lambda p: p[0] + p[1] * CL**2 - y, [0.05, 0.3], xtol=1e-14, ftol=1e-14, gtol=1e-14)
     return (sol.x, _stderr(sol, CL.size), sol.fun) + ((_covariance(sol, CL.size),) if with_cov else ())
 

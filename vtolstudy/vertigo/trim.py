@@ -15,7 +15,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
-from scipy.optimize import root
 
 from .aero import WingCoefficients, cm_total, drag_coefficient, lift_coefficient
 from .propeller import hover_induced_velocity, induced_velocity, slipstream
@@ -185,6 +184,8 @@ def solve_point(V, guess, p: VertigoParams, c: WingCoefficients, tol=1e-10, max_
     scipy's MINPACK hybrid Powell method, then Newton steps on the same
     residual (finite-difference Jacobian) until ||F||_2 <= tol.
     """
+    from scipy.optimize import root   # here, not at import: jobs that only read a trim table skip scipy.optimize
+
     sol = root(residuals, guess, args=(V, p, c), method="hybr", options={"xtol": 1e-14, "maxfev": max_iter * 20})
     z = sol.x
     r = float(np.linalg.norm(residuals(z, V, p, c)))

@@ -7,8 +7,10 @@ import logging
 import os
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import xarray as xr
+if TYPE_CHECKING:   # not at run time: check_data writes no netCDF and need not load xarray
+    import xarray as xr
 
 from vtolstudy.claims.provenance import PACKAGES, cf_attrs
 

@@ -1,7 +1,6 @@
 """Load the Vertigo model objects from the artifacts a rule received (I/O only)."""
 import xarray as xr
 
-from vtolstudy.linear.schedule import GainSchedule
 from vtolstudy.vertigo.dynamics import DynamicParams
 from vtolstudy.vertigo.params import coefficients_from_aero, vertigo_params
 
@@ -22,5 +21,7 @@ def load_model(inp, P):
 
 def load_schedule(inp):
     """The gain schedule of lqr.nc with the trim tables of linear.nc."""
+    from vtolstudy.linear.schedule import GainSchedule   # only the jobs that use a schedule load it
+
     with xr.open_dataset(inp.lqr, engine="netcdf4") as lqr, xr.open_dataset(inp.linear, engine="netcdf4") as lin:
         return GainSchedule.from_dataset(lqr.load(), lin.load())
