@@ -163,15 +163,17 @@ def import_probe(script: Path) -> str:
             lines.append(ast.unparse(node))
         elif isinstance(node, ast.Expr) and "sys.path" in ast.unparse(node):
             lines.append(ast.unparse(node))
+    lines.append("import time as _t; sys.stderr.write(f'PROBE_CPU {_t.process_time()}\\n')")
     return "\n".join(lines) + "\n"
 
 
 def import_time(copy: Path, script: Path, repeat: int) -> dict:
-    """Minimum over ``repeat`` fresh interpreters of the total import time (s) of the probe,
-    and the heavy packages it loads."""
+    """Minimum over ``repeat`` fresh interpreters of the total import time of the probe (wall,
+    from -X importtime, s) and of the probe's CPU time (interpreter start included, s), and the
+    heavy packages it loads."""
     probe = copy / ".import_probe.py"
     probe.write_text(import_probe(script))
-    best, heavy = None, set()
+    best, best_cpu, heavy = None, None, set()
     for _ in range(repeat):
         proc = subprocess.run([sys.executable, "-X", "importtime", str(probe)], cwd=copy,
                               env=job_env(copy), capture_output=True, text=True)
@@ -179,6 +181,9 @@ def import_time(copy: Path, script: Path, repeat: int) -> dict:
             raise SystemExit(f"benchmark: the imports of {script.name} fail:\n{proc.stderr[-2000:]}")
         total = 0
         for line in proc.stderr.splitlines():
+            if line.startswith("PROBE_CPU "):
+                cpu = float(line.split()[1])
+                best_cpu = cpu if best_cpu is None else min(best_cpu, cpu)
             m = re.match(r"import time:\s+\d+ \|\s+(\d+) \|( +)(\S+)$", line)
             if not m:
                 continue
@@ -188,7 +193,7 @@ def import_time(copy: Path, script: Path, repeat: int) -> dict:
                 heavy.add(m.group(3))
         best = total if best is None else min(best, total)
     probe.unlink()
-    return {"import_s": best / 1e6, "heavy": sorted(heavy)}
+    return {"import_s": best / 1e6, "import_cpu_s": best_cpu, "heavy": sorted(heavy)}
 
 
 # ---------------------------------------------------------------- statistics and printing
@@ -281,9 +286,12 @@ def main(argv=None):
         result["rules"][job] = {"rule": rows[0]["rule"], "wall_s": stats([r["s"] for r in rows]),
                                 "cpu_s": stats([r["cpu_time"] for r in rows])}
     for rule, imp in imports.items():
-        walls = [v["wall_s"]["min"] for v in result["rules"].values() if v["rule"] == rule]
-        share = (imp["import_s"] / min(walls)) if walls and min(walls) else None
-        result["imports"][rule] = {**imp, "rule_wall_min_s": min(walls) if walls else None, "share": share}
+        jobs = [v for v in result["rules"].values() if v["rule"] == rule]
+        wall = min((v["wall_s"]["min"] for v in jobs if v["wall_s"]["min"]), default=None)
+        cpu = min((v["cpu_s"]["min"] for v in jobs if v["cpu_s"]["min"]), default=None)
+        result["imports"][rule] = {**imp, "rule_wall_min_s": wall, "rule_cpu_min_s": cpu,
+                                   "share": imp["import_s"] / wall if wall else None,
+                                   "share_cpu": imp["import_cpu_s"] / cpu if cpu else None}
 
     print(f"\nvtolstudy pipeline benchmark ({result['revision']}, {result['commit'][:10]}), "
           f"{args.repeat} repeat(s), --cores {args.cores}, {os.cpu_count()} CPUs, "
@@ -303,10 +311,13 @@ def main(argv=None):
             w, c = v["wall_s"], v["cpu_s"]
             print(f"{job:<28} {v['rule'] or '?':<18} {fmt(w['min']):>6} {fmt(w['median']):>7} {fmt(w['max']):>7} "
                   f"{fmt(c['min']):>7} {fmt(c['median']):>7} {fmt(c['max']):>7}")
-    print(f"\n{'rule':<20} {'import (s)':>10} {'share':>6}  heavy packages loaded at start")
+    print(f"\n{'rule':<20} {'import wall (s)':>15} {'share':>6} {'import CPU (s)':>14} {'share':>6}  "
+          "heavy packages loaded at start")
     for rule, v in result["imports"].items():
         share = "-" if v["share"] is None else f"{100 * v['share']:.0f} %"
-        print(f"{rule:<20} {v['import_s']:>10.2f} {share:>6}  {', '.join(v['heavy'])}")
+        share_cpu = "-" if v["share_cpu"] is None else f"{100 * v['share_cpu']:.0f} %"
+        print(f"{rule:<20} {v['import_s']:>15.2f} {share:>6} {v['import_cpu_s']:>14.2f} {share_cpu:>6}  "
+              f"{', '.join(v['heavy'])}")
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(result, indent=1, sort_keys=True) + "\n")

@@ -1,3 +1,11 @@
+import os
+
+# Tiny LAPACK calls (4x4 expm, eig) slow down badly with several BLAS threads on a shared machine;
+# Snakemake gives each job one thread (OMP_NUM_THREADS = threads), and the tests do the same.
+# Set before numpy is imported (this file is loaded before the test modules).
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
 import pytest
 
 from vtolstudy.vertigo.aero import WingCoefficients
