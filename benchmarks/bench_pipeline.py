@@ -258,6 +258,10 @@ def main(argv=None):
         copy.mkdir()
         make_copy(copy, args.rev)
         rules = rule_files(copy)
+        missing = sorted(r for r, e in rules.items() if e.get("script") and not e.get("benchmark"))
+        if missing:
+            print(f"warning: rules without a benchmark: directive (not in the per-rule table): {missing}",
+                  file=sys.stderr)
         imports = {}
         for rule, e in sorted(rules.items()):
             if e.get("script"):
@@ -280,7 +284,7 @@ def main(argv=None):
         "scenarios": {s: {"wall_s": stats([r["wall_s"] for r in runs[s]]),
                           "cpu_s": stats([r["cpu_s"] for r in runs[s]]), "jobs": n_job.get(s)}
                       for s in scenarios},
-        "rules": {}, "imports": {},
+        "rules": {}, "imports": {}, "rules_without_benchmark": missing,
     }
     for job, rows in sorted(per_rule.items()):
         result["rules"][job] = {"rule": rows[0]["rule"], "wall_s": stats([r["s"] for r in rows]),
