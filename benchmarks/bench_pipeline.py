@@ -77,18 +77,27 @@ def make_copy(dest: Path, rev: str | None) -> None:
         subprocess.run(git + cmd, cwd=dest, check=True, capture_output=True)
 
 
-def job_env(copy: Path) -> dict:
+HOOK = Path(__file__).resolve().parent / "_hook"     # sitecustomize.py: per-job import timing
+
+
+def job_env(copy: Path, import_dir: Path | None = None) -> dict:
+    """The environment of a run in ``copy``: its own vtolstudy first on the path; with
+    ``import_dir``, the import-timing hook writes one record per job there."""
     env = dict(os.environ)
-    env["PYTHONPATH"] = str(copy) + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    path = [str(copy)] + ([str(HOOK)] if import_dir else []) + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else [])
+    env["PYTHONPATH"] = os.pathsep.join(path)
     env.pop("PYTHONPROFILEIMPORTTIME", None)
+    env.pop("VTOLBENCH_IMPORT_DIR", None)
+    if import_dir:
+        env["VTOLBENCH_IMPORT_DIR"] = str(import_dir)
     return env
 
 
-def timed(cmd: list[str], cwd: Path) -> dict:
+def timed(cmd: list[str], cwd: Path, import_dir: Path | None = None) -> dict:
     """Run ``cmd``; wall (s) and CPU of the children (user + sys, s)."""
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=cwd, env=job_env(cwd), capture_output=True, text=True)
+    proc = subprocess.run(cmd, cwd=cwd, env=job_env(cwd, import_dir), capture_output=True, text=True)
     wall = time.perf_counter() - t0
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode:
@@ -134,6 +143,7 @@ def rule_files(copy: Path) -> dict[str, dict]:
             if bench:
                 pattern = re.sub(r"\\\{\w+\\\}", "([A-Za-z0-9_]+)", re.escape(bench.group(1)))
                 entry["benchmark"] = pattern
+                entry["benchmark_path"] = bench.group(1)
             rules[name] = entry
     return rules
 
@@ -148,6 +158,20 @@ def read_benchmarks(copy: Path, rules: dict) -> dict[str, dict]:
             row = next(csv.DictReader(f, delimiter="\t"))
         out[tsv.stem] = {"rule": rule, "s": float(row["s"]), "cpu_time": float(row.get("cpu_time") or "nan"),
                          "max_rss_MB": float(row.get("max_rss") or "nan")}
+    return out
+
+
+def read_job_records(jobs_dir: Path, rules: dict) -> list[dict]:
+    """Records of the import hook (one per job), each labelled with its benchmark file stem."""
+    out = []
+    for f in sorted(jobs_dir.glob("*.json")):
+        rec = json.loads(f.read_text())
+        if rec["rule"] is None:                  # Snakemake itself, or another Python process
+            out.append({**rec, "job": "(snakemake)" if "snakemake" in " ".join(rec["argv"]) else "(other python)"})
+            continue
+        bench = rules.get(rec["rule"], {}).get("benchmark_path")
+        label = Path(bench.format(**rec["wildcards"])).stem if bench else rec["rule"]
+        out.append({**rec, "job": label})
     return out
 
 
@@ -227,6 +251,7 @@ def main(argv=None):
     snake = [sys.executable, "-m", "snakemake", "--cores", str(args.cores)]
     runs = {s: [] for s in scenarios}
     per_rule: dict[str, list[dict]] = {}
+    per_job: dict[str, list[dict]] = {}
     n_job = {}
     edit_label = None
     tmp_root = Path(tempfile.mkdtemp(prefix="vtolbench-"))
@@ -237,7 +262,11 @@ def main(argv=None):
             make_copy(copy, args.rev)
             rules = rule_files(copy)
             if "cold" in scenarios or not (copy / "results").exists():
-                r = timed(snake, copy)
+                jobs_dir = copy / ".bench_imports"
+                jobs_dir.mkdir()
+                r = timed(snake, copy, import_dir=jobs_dir)
+                for rec in read_job_records(jobs_dir, rules):
+                    per_job.setdefault(rec["job"], []).append(rec)
                 n_job["cold"] = n_jobs(r["output"])
                 if "cold" in scenarios:
                     runs["cold"].append(r)
@@ -287,8 +316,32 @@ def main(argv=None):
         "rules": {}, "imports": {}, "rules_without_benchmark": missing,
     }
     for job, rows in sorted(per_rule.items()):
-        result["rules"][job] = {"rule": rows[0]["rule"], "wall_s": stats([r["s"] for r in rows]),
-                                "cpu_s": stats([r["cpu_time"] for r in rows])}
+        recs = per_job.get(job, [])
+        result["rules"][job] = {
+            "rule": rows[0]["rule"], "wall_s": stats([r["s"] for r in rows]),
+            "cpu_s": stats([r["cpu_time"] for r in rows]),
+            # from the import hook: the job's own interpreter, every import (module level or lazy)
+            "process_cpu_s": stats([r["cpu_s"] for r in recs]),
+            "import_cpu_s": stats([r["import_cpu_s"] for r in recs]),
+            "import_wall_s": stats([r["import_wall_s"] for r in recs]),
+            "import_share_cpu": stats([r["import_cpu_s"] / r["cpu_s"] for r in recs if r["cpu_s"] > 0]),
+            "top_modules": sorted({m for r in recs for m in r["modules"]} & {h.split(".")[0] for h in HEAVY}),
+        }
+    # where the cold study's CPU goes (per repeat, from the import hook), then the median
+    breakdown = []
+    for i in range(len(runs.get("cold", []))):
+        recs = [recs[i] for recs in per_job.values() if len(recs) > i]
+        job_recs = [r for r in recs if r["rule"]]
+        smk = [r for r in recs if r["job"] == "(snakemake)"]
+        total = runs["cold"][i]["cpu_s"]
+        breakdown.append({
+            "total": total, "jobs": sum(r["cpu_s"] for r in job_recs),
+            "job_imports": sum(r["import_cpu_s"] for r in job_recs),
+            "report_job": sum(r["cpu_s"] for r in job_recs if r["rule"] == "report"),
+            "snakemake": sum(r["cpu_s"] for r in smk), "snakemake_imports": sum(r["import_cpu_s"] for r in smk),
+        })
+        breakdown[-1]["other"] = total - breakdown[-1]["jobs"] - breakdown[-1]["snakemake"]
+    result["cold_cpu_breakdown"] = {k: statistics.median(b[k] for b in breakdown) for k in breakdown[0]} if breakdown else {}
     for rule, imp in imports.items():
         jobs = [v for v in result["rules"].values() if v["rule"] == rule]
         wall = min((v["wall_s"]["min"] for v in jobs if v["wall_s"]["min"]), default=None)
@@ -310,12 +363,24 @@ def main(argv=None):
         if edit_label:
             print(f"(lqr_edit: {edit_label})")
     if result["rules"]:
-        print(f"\n{'job (benchmark file)':<28} {'rule':<18} {'wall min/med/max (s)':>22} {'CPU min/med/max (s)':>22}")
+        print("\ncold runs, per job: Snakemake benchmark: wall and (sampled) CPU; import hook: the job "
+              "interpreter's CPU, its import CPU (every import) and share, median over repeats")
+        print(f"{'job (benchmark file)':<28} {'wall min/med/max (s)':>22} {'CPU min/med/max (s)':>21} "
+              f"{'proc CPU':>8} {'import':>6} {'share':>6}  packages")
         for job, v in result["rules"].items():
             w, c = v["wall_s"], v["cpu_s"]
-            print(f"{job:<28} {v['rule'] or '?':<18} {fmt(w['min']):>6} {fmt(w['median']):>7} {fmt(w['max']):>7} "
-                  f"{fmt(c['min']):>7} {fmt(c['median']):>7} {fmt(c['max']):>7}")
-    print(f"\n{'rule':<20} {'import wall (s)':>15} {'share':>6} {'import CPU (s)':>14} {'share':>6}  "
+            sh = v["import_share_cpu"]["median"]
+            print(f"{job:<28} {fmt(w['min']):>6} {fmt(w['median']):>7} {fmt(w['max']):>7} "
+                  f"{fmt(c['min']):>6} {fmt(c['median']):>6} {fmt(c['max']):>6} "
+                  f"{fmt(v['process_cpu_s']['median']):>8} {fmt(v['import_cpu_s']['median']):>6} "
+                  f"{'-' if sh is None else f'{100 * sh:.0f} %':>6}  {', '.join(v['top_modules'])}")
+    if result["cold_cpu_breakdown"]:
+        b = result["cold_cpu_breakdown"]
+        print(f"\ncold study CPU (median, s): total {b['total']:.1f} = jobs {b['jobs']:.1f} (of which imports "
+              f"{b['job_imports']:.1f}, report job {b['report_job']:.1f}) + Snakemake's own process {b['snakemake']:.1f} "
+              f"(imports {b['snakemake_imports']:.1f}) + other processes (shell, git) {b['other']:.1f}")
+    print("\nmodule-level imports of each script (python -X importtime, fresh interpreters, minimum):")
+    print(f"{'rule':<20} {'import wall (s)':>15} {'share':>6} {'import CPU (s)':>14} {'share':>6}  "
           "heavy packages loaded at start")
     for rule, v in result["imports"].items():
         share = "-" if v["share"] is None else f"{100 * v['share']:.0f} %"
