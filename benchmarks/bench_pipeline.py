@@ -318,7 +318,7 @@ def main(argv=None):
     for job, rows in sorted(per_rule.items()):
         recs = per_job.get(job, [])
         result["rules"][job] = {
-            "rule": rows[0]["rule"], "wall_s": stats([r["s"] for r in rows]),
+            "rule": recs[0]["rule"] if recs else rows[0]["rule"], "wall_s": stats([r["s"] for r in rows]),
             "cpu_s": stats([r["cpu_time"] for r in rows]),
             # from the import hook: the job's own interpreter, every import (module level or lazy)
             "process_cpu_s": stats([r["cpu_s"] for r in recs]),

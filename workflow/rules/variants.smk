@@ -23,6 +23,8 @@ rule variant_calibrate:
         "results/{vehicle}/variants/{variant}/aero.nc",
     log:
         "logs/{vehicle}/variants/{variant}/calibrate.log",
+    benchmark:
+        "benchmarks/out/{vehicle}_variant_{variant}_calibrate.tsv"
     wildcard_constraints:
         vehicle="vertigo",
     conda:
