@@ -31,7 +31,7 @@ def test_lqr_edit_changes_only_the_vertigo_q_weight(tmp_path):
 def test_every_scripted_rule_has_a_benchmark_file_pattern():
     rules = bench.rule_files(REPO)
     scripted = {r: e for r, e in rules.items() if e["script"]}
-    assert {"trim", "lqr", "modes", "report", "sim_pitch_pulse"} <= set(scripted)
+    assert {"trim", "lqr", "modes", "validate", "sim_pitch_pulse"} <= set(scripted)
     assert [r for r, e in scripted.items() if not e.get("benchmark")] == []
     for rule, e in scripted.items():
         assert (REPO / e["script"]).is_file(), rule
