@@ -13,7 +13,7 @@ def _commit_once():
 
     if os.environ.get("VTOLSTUDY_GIT_COMMIT"):
         return
-    sys.path.append(str(Path(workflow.basedir) / "workflow" / "scripts"))
+    sys.path.append(str(Path(workflow.current_basedir).parent / "scripts"))  # this file's folder, whatever includes it
     from _git import resolve_git_commit
 
     os.environ["VTOLSTUDY_GIT_COMMIT"] = resolve_git_commit()
