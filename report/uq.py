@@ -20,10 +20,9 @@ TRIM_PANELS = (("alpha", "alpha (deg)"), ("alpha_w", "alpha_w (deg)"), ("delta_m
                ("power", "power (W)"))
 TOP_FACTORS = 6
 #: published points drawn on the band panels: claim -> (panel, speed in m/s or the claim giving it)
-PUBLISHED_POINTS = {"V001-REG-ALPHA13": ("alpha", 13.0), "V001-REG-ALPHA9": ("alpha", 9.0),
-                    "V001-REG-ALPHA4": ("alpha", 4.0), "V001-P-MIN": ("power", "V001-P-MIN-V"),
-                    "V001-P-13": ("power", 13.0), "V001-P-HOVER": ("power", 0.1),
-                    "V001-VR-MIN-ALPHA": ("alpha", "V001-VR-MIN-V")}
+#: (only claims judged at the trimmed condition that the bands show; the section-3 tunnel claims are
+#: drawn on the tunnel figure, not on these trimmed bands)
+PUBLISHED_POINTS = {"V001-P-HOVER": ("power", 0.1), "V001-VR-MIN-ALPHA": ("alpha", "V001-VR-MIN-V")}
 
 
 def _png(fig) -> str:

@@ -63,7 +63,7 @@ def test_vectorised_claims_equal_extractors(prop):
             if cid == "cl_worst_real":
                 ref = float(np.nanmax(ds["cl_eig_real"].values[j]))
             else:
-                ref = EXTRACTORS[cid](arts)[0]
+                ref = {**EXTRACTORS, **uq_claims.TRIM_OUTPUTS}[cid](arts)[0]
             if ref is None:  # not reproducible on this grid (e.g. no point within 0.101 m/s of 4 m/s)
                 assert np.isnan(fast[j, k]), cid
                 continue
@@ -75,8 +75,21 @@ def test_unconverged_sample_goes_through_the_extractor(prop):
     ds = ds.copy(deep=True)
     ds["converged"].values[2, 4] = False  # one failed point: that sample uses the extractors
     out = uq_claims.sample_claims(ds, EXTRACTORS)
-    k = uq_claims.CLAIMS.index("V001-P-MIN")
-    assert out[2, k] == pytest.approx(EXTRACTORS["V001-P-MIN"](PR.pseudo_artifacts(ds, 2))[0])
+    k = uq_claims.CLAIMS.index("trim:power_min")
+    assert out[2, k] == pytest.approx(uq_claims.TRIM_OUTPUTS["trim:power_min"](PR.pseudo_artifacts(ds, 2))[0])
+    k = uq_claims.CLAIMS.index("V001-AW-MAX")
+    assert out[2, k] == pytest.approx(EXTRACTORS["V001-AW-MAX"](PR.pseudo_artifacts(ds, 2))[0])
+
+
+def test_no_band_for_a_claim_at_another_condition():
+    """The propagation solves the trimmed equilibrium: no claim judged at the wind-tunnel condition
+    (an extractor that reads vertigo/tunnel) is among the propagated claims."""
+    import inspect
+    for cid in uq_claims.CLAIMS:
+        if cid in EXTRACTORS:
+            src = inspect.getsource(EXTRACTORS[cid].__wrapped__ if hasattr(EXTRACTORS[cid], "__wrapped__")
+                                    else EXTRACTORS[cid])
+            assert "TUNNEL" not in src and "tunnel" not in getattr(EXTRACTORS[cid], "__name__", ""), cid
 
 
 def test_chunked_and_unchunked_propagations_are_identical(nominal):

@@ -6,14 +6,47 @@ definitions run on arrays (sample, V) of propagation.nc for the samples whose wh
 converged; any other sample goes through the extractor itself on its pseudo-artifacts
 (vtolstudy.vertigo.propagate.pseudo_artifacts), so every value is the extractor's
 (tested: tests/vertigo/test_uq_claims.py). Units are the claims' (degree, W, m s-1, rad s-1).
+
+The propagation solves the trimmed equilibrium (Fig. 19) only. The section-3 claims (alpha at 13, 9,
+4 m/s, the power curve) are judged at the wind-tunnel condition (tunnel.nc: flaps fixed at 0 deg,
+moment unbalanced), which the propagation does not cover: their trimmed-condition counterparts are
+propagated as model outputs named ``trim:...`` (never as those claims), so no band is attached to a
+claim at a condition other than its own.
 """
 from __future__ import annotations
 
 import numpy as np
 import xarray as xr
 
-from .extract.base import REAL_TOL, V_MATCH_TOL
+from vtolstudy.claims.extract import extractor
+
+from .extract.base import REAL_TOL, TRIM, V_MATCH_TOL
+from .extract.trim import _argext as _trim_argext
+from .extract.trim import _trim_at
 from .propagate import pseudo_artifacts
+
+
+def _trim_output_at(V_claim: float, var: str):
+    @extractor
+    def fn(artifacts):
+        return _trim_at(artifacts, V_claim, var, art=TRIM)[0], f"trimmed-condition {var} at {V_claim:g} m s-1"
+    return fn
+
+
+def _trim_output_min(k: int):
+    @extractor
+    def fn(artifacts):
+        return _trim_argext(artifacts, "power", "min", art=TRIM)[k], "trimmed-condition minimum of power"
+    return fn
+
+
+#: reference extractors (on trim.nc-like artifacts) of the trimmed-condition outputs ``trim:...``
+TRIM_OUTPUTS = {
+    "trim:alpha@13": _trim_output_at(13.0, "alpha"), "trim:alpha@9": _trim_output_at(9.0, "alpha"),
+    "trim:alpha@4": _trim_output_at(4.0, "alpha"), "trim:power@13": _trim_output_at(13.0, "power"),
+    "trim:power_min_V": _trim_output_min(0), "trim:power_min": _trim_output_min(1),
+    "trim:power_min_alpha": _trim_output_min(2),
+}
 
 
 def _at(V, y, Vc):
@@ -83,9 +116,9 @@ def _fast(ds: xr.Dataset) -> dict:
     DM = _argext(V, g("delta_m"), a, "max")
     VR = _argext(V, g("V_R"), a, "min")
     out = {
-        "V001-REG-ALPHA13": _at(V, a, 13.0), "V001-REG-ALPHA9": _at(V, a, 9.0), "V001-REG-ALPHA4": _at(V, a, 4.0),
-        "V001-P-MIN": P[1], "V001-P-MIN-V": P[0], "V001-P-MIN-ALPHA": P[2],
-        "V001-P-HOVER": _at(V, g("power"), 0.1), "V001-P-13": _at(V, g("power"), 13.0),
+        "trim:alpha@13": _at(V, a, 13.0), "trim:alpha@9": _at(V, a, 9.0), "trim:alpha@4": _at(V, a, 4.0),
+        "trim:power_min": P[1], "trim:power_min_V": P[0], "trim:power_min_alpha": P[2],
+        "V001-P-HOVER": _at(V, g("power"), 0.1), "trim:power@13": _at(V, g("power"), 13.0),
         "V001-AW-MAX": AW[1], "V001-AW-MAX-ALPHA": AW[2], "V001-DM-MAX": DM[1],
         "V001-VR-MIN-V": VR[0], "V001-VR-MIN-ALPHA": VR[2],
         "cl_worst_real": np.nanmax(g("cl_eig_real").reshape(a.shape[0], -1), axis=1),
@@ -102,12 +135,12 @@ def _fast(ds: xr.Dataset) -> dict:
 
 
 #: headline outputs of the sensitivity analysis (claim ids, and the worst closed-loop real part)
-HEADLINE = ("V001-REG-ALPHA13", "V001-AW-MAX", "V001-AW-MAX-ALPHA", "V001-DM-MAX", "V001-P-MIN", "V001-P-MIN-V",
+HEADLINE = ("trim:alpha@13", "V001-AW-MAX", "V001-AW-MAX-ALPHA", "V001-DM-MAX", "trim:power_min", "trim:power_min_V",
             "V001-EIG01-1", "V001-EIG01-2RE", "V001-EIG01-2IM", "V001-EIG01-3",
             "V001-EIG13-1", "V001-EIG13-2", "V001-EIG13-3RE", "V001-EIG13-3IM", "cl_worst_real")
 #: the claims (and derived outputs) evaluated per sample
-CLAIMS = ("V001-REG-ALPHA13", "V001-REG-ALPHA9", "V001-REG-ALPHA4", "V001-P-MIN", "V001-P-MIN-V", "V001-P-MIN-ALPHA",
-          "V001-P-HOVER", "V001-P-13", "V001-AW-MAX", "V001-AW-MAX-ALPHA", "V001-DM-MAX", "V001-VR-MIN-V",
+CLAIMS = ("trim:alpha@13", "trim:alpha@9", "trim:alpha@4", "trim:power_min", "trim:power_min_V", "trim:power_min_alpha",
+          "V001-P-HOVER", "trim:power@13", "V001-AW-MAX", "V001-AW-MAX-ALPHA", "V001-DM-MAX", "V001-VR-MIN-V",
           "V001-VR-MIN-ALPHA", "V001-EIG01-1", "V001-EIG01-2RE", "V001-EIG01-2IM", "V001-EIG01-3",
           "V001-EIG13-1", "V001-EIG13-2", "V001-EIG13-3RE", "V001-EIG13-3IM", "cl_worst_real")
 
@@ -132,6 +165,7 @@ def sample_claims(ds: xr.Dataset, extractors: dict, claim_ids=CLAIMS) -> np.ndar
                 out[j, k] = float(np.nanmax(arts["vertigo/lqr"]["cl_eig_real"].values)) \
                     if np.isfinite(arts["vertigo/lqr"]["cl_eig_real"].values).any() else np.nan
                 continue
-            v, _ = extractors[cid](arts)
+            fn = TRIM_OUTPUTS[cid] if cid in TRIM_OUTPUTS else extractors[cid]
+            v, _ = fn(arts)
             out[j, k] = np.nan if v is None else float(v)
     return out

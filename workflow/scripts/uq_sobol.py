@@ -12,8 +12,8 @@ import xarray as xr  # noqa: E402
 from vtolstudy.vertigo.sensitivity import indices, sobol_dataset  # noqa: E402
 from vtolstudy.vertigo.uq_claims import HEADLINE  # noqa: E402
 
-UNITS = {"V001-REG-ALPHA13": "degree", "V001-AW-MAX": "degree", "V001-AW-MAX-ALPHA": "degree",
-         "V001-DM-MAX": "degree", "V001-P-MIN": "W", "V001-P-MIN-V": "m s-1", "cl_worst_real": "rad s-1"}
+UNITS = {"trim:alpha@13": "degree", "V001-AW-MAX": "degree", "V001-AW-MAX-ALPHA": "degree",
+         "V001-DM-MAX": "degree", "trim:power_min": "W", "trim:power_min_V": "m s-1", "cl_worst_real": "rad s-1"}
 
 
 def main(snakemake):
