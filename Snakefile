@@ -19,6 +19,7 @@ include: "workflow/rules/modes.smk"
 include: "workflow/rules/uq.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/variants.smk"
+include: "workflow/rules/history.smk"
 
 
 check_variants()

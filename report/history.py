@@ -1,0 +1,184 @@
+"""Run history on disk and the report section "Since the previous run".
+
+Reads the snapshot folders that rule ``snapshot`` writes (``results/history/<id>/``, see
+:mod:`vtolstudy.claims.history`), builds a snapshot of the current ``results/`` for the
+compare command, and turns a :class:`~vtolstudy.claims.history.Comparison` into the context of
+``templates/_history.html.j2``.  The comparison itself is pure and lives in the library.
+
+Snapshot folder layout (all JSON with sorted keys, so two equal runs write equal files)::
+
+    meta.json        id, sequence, previous, commit, config_sha256, validation_sha256, rules_rerun
+    config.json      the resolved config the rules received
+    summary.json     {vehicle: verdict.summary(rows)} (the headline numbers)
+    artifacts.json   {path: {rule, sha256, config_sha256}}
+    validation.csv   a copy of results/validation.csv
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import re
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+
+import pandas as pd
+
+from vtolstudy.claims import history as H
+
+POINTER = "latest.json"
+#: rows of the "largest moves" table in the report (the CSV of the compare command has all)
+TOP_MOVES = 12
+#: rule that writes each non-netCDF artifact
+OTHER_RULES = {"validation.csv": "validate", "data_check.json": "check_data"}
+_RULE_RE = re.compile(r"rule '([^']+)'")
+
+
+# ----------------------------------------------------------------- reading
+def read_validation(path) -> pd.DataFrame:
+    """results/validation.csv as the report reads it (text columns never NaN)."""
+    df = pd.read_csv(path, dtype={"claim_id": str}, keep_default_na=False, na_values=[""])
+    for c in ("quantity", "condition", "unit", "note", "location", "paper", "stage", "vehicle", "variant"):
+        if c in df:
+            df[c] = df[c].fillna("")
+    return df
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def artifact_records(paths: Iterable[str | Path], root: str | Path = ".") -> dict:
+    """``{path relative to root: {rule, sha256, config_sha256}}`` of every existing file.
+
+    For netCDF files the rule comes from the ``source`` attribute (``vtolstudy rule 'trim'``) and
+    ``config_sha256`` is the attribute the rule wrote; other files: :data:`OTHER_RULES`.
+    """
+    import netCDF4
+
+    root = Path(root)
+    out = {}
+    for p in sorted(Path(x) for x in paths):
+        full = p if p.is_absolute() else root / p
+        if not full.is_file():
+            continue
+        rel = str(full.relative_to(root)) if full.is_relative_to(root) else str(p)
+        rec = {"rule": OTHER_RULES.get(full.name, full.stem), "sha256": _sha256(full), "config_sha256": ""}
+        if full.suffix == ".nc":
+            with netCDF4.Dataset(full) as nc:
+                attrs = {k: nc.getncattr(k) for k in nc.ncattrs()}
+            m = _RULE_RE.search(str(attrs.get("source", "")))
+            rec["rule"] = m.group(1) if m else full.stem
+            rec["config_sha256"] = str(attrs.get("config_sha256", ""))
+        out[rel] = rec
+    return out
+
+
+def history_ids(folder: str | Path) -> list[str]:
+    """Snapshot ids present in ``folder`` (oldest first); [] when the folder does not exist."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        return []
+    return H.sorted_ids(p.name for p in folder.iterdir() if p.is_dir() and (p / "meta.json").is_file())
+
+
+def read_meta(folder: str | Path) -> dict:
+    return json.loads((Path(folder) / "meta.json").read_text())
+
+
+def read_snapshot(folder: str | Path) -> H.Snapshot:
+    """One snapshot folder as a :class:`~vtolstudy.claims.history.Snapshot`."""
+    folder = Path(folder)
+    try:
+        meta = read_meta(folder)
+        return H.Snapshot(
+            id=meta["id"], config=json.loads((folder / "config.json").read_text()),
+            validation=read_validation(folder / "validation.csv"),
+            summary=json.loads((folder / "summary.json").read_text()),
+            artifacts=json.loads((folder / "artifacts.json").read_text()),
+            commit=meta.get("commit", "unknown"), config_sha256=meta["config_sha256"])
+    except (OSError, KeyError, json.JSONDecodeError) as e:
+        raise ValueError(f"snapshot {folder} is unreadable ({type(e).__name__}: {e}); "
+                         f"delete the folder or rerun to record a new one") from None
+
+
+def current_snapshot(results: str | Path, config: Mapping, commit: str = "unknown") -> H.Snapshot:
+    """A snapshot of ``results/`` as it is now (label ``current``) under ``config``."""
+    results = Path(results)
+    val = results / "validation.csv"
+    if not val.is_file():
+        raise ValueError(f"{val} does not exist: run the pipeline first")
+    validation = read_validation(val)
+    files = sorted([*results.glob("*/*.nc"), val, *results.glob("data_check.json")])
+    return H.Snapshot(id="current", config=dict(config), validation=validation,
+                      summary=H.summaries(validation),
+                      artifacts=artifact_records(files, root=results.parent), commit=commit)
+
+
+def load_pair(pointer: str | Path) -> tuple[H.Snapshot | None, H.Snapshot]:
+    """The snapshots named by ``results/history/latest.json``: (previous or None, latest)."""
+    pointer = Path(pointer)
+    ptr = json.loads(pointer.read_text())
+    new = read_snapshot(pointer.parent / ptr["latest"])
+    old = read_snapshot(pointer.parent / ptr["previous"]) if ptr.get("previous") else None
+    return old, new
+
+
+# ----------------------------------------------------------------- report section
+def _fmt(x, digits: int = 4) -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return ""
+    if isinstance(x, bool):
+        return str(x).lower()
+    if isinstance(x, (int, float)):
+        f = float(x)
+        if math.isinf(f):
+            return "∞" if f > 0 else "−∞"
+        if f != 0 and (abs(f) >= 1e6 or abs(f) < 1e-4):
+            return f"{f:.{digits - 1}e}"
+        return f"{f:.{digits}g}"
+    return str(x)
+
+
+def _pct(x) -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return ""
+    if math.isinf(x):
+        return "new non-zero"
+    return f"{100 * x:+.3g} %"
+
+
+def context(pair: tuple[H.Snapshot | None, H.Snapshot] | None, top: int = TOP_MOVES) -> dict:
+    """Context of ``_history.html.j2`` from ``(previous, latest)`` snapshots.
+
+    ``None`` (no history supplied, e.g. a report built outside the pipeline): ``recorded`` False.
+    """
+    if pair is None:
+        return {"recorded": False}
+    old, new = pair
+    c = H.compare(old, new)
+    out = {"recorded": True, "first_run": c.first_run, "new_id": c.new_id, "old_id": c.old_id,
+           "new_commit": c.new_commit, "old_commit": c.old_commit}
+    if c.first_run:
+        return out
+    out["config"] = [{"key": r.key, "old": _fmt(r.old, 6), "new": _fmt(r.new, 6), "unit": r.unit}
+                     for r in c.config.itertuples()]
+    out["rules"] = [{"rule": r.rule, "why": r.why, "outputs": r.outputs.split()} for r in c.rules.itertuples()]
+    out["flips"] = [{"claim_id": r.claim_id, "vehicle": r.vehicle, "role": r.role, "quantity": r.quantity,
+                     "condition": r.condition, "unit": r.unit, "published": _fmt(r.published),
+                     "tolerance": _fmt(r.tolerance), "old_status": r.old_status, "new_status": r.new_status,
+                     "old_value": _fmt(r.old_value), "new_value": _fmt(r.new_value)}
+                    for r in c.flips.itertuples()]
+    out["n_moves"] = int(len(c.moves))
+    out["moves"] = [{"claim_id": r.claim_id, "quantity": r.quantity, "condition": r.condition, "unit": r.unit,
+                     "published": _fmt(r.published), "old_value": _fmt(r.old_value),
+                     "new_value": _fmt(r.new_value), "change": _fmt(r.change), "rel_change": _pct(r.rel_change),
+                     "status": r.new_status if r.old_status == r.new_status else f"{r.old_status} → {r.new_status}"}
+                    for r in c.moves.head(top).itertuples()]
+    out["headline"] = [{"vehicle": r.vehicle, "role": r.role, "count": r.count, "old": _fmt(r.old),
+                        "new": _fmt(r.new)} for r in c.headline.itertuples()]
+    return out

@@ -1,0 +1,101 @@
+"""Compare two recorded runs, or a recorded run with the current results.
+
+    python tools/compare_runs.py [A] [B] [--out DIR] [--top N] [--history DIR] [--results DIR]
+                                 [--config FILE]
+
+A and B are snapshot ids of results/history/: a folder name (``0003_ab12cd34ef56``), its
+sequence number (``3``), ``latest``, ``previous``, or ``current`` (results/ as it is now, with
+the config file as it is now, resolved against the schema).  Defaults: ``previous latest``.
+Prints the tables of the report section "Since the previous run" (config keys changed, rules
+rerun, headline counts, claims whose status changed, value changes, largest relative change
+first) and, with ``--out DIR``, writes each as DIR/<table>.csv (config, rules, headline, flips,
+moves: every moved value).  The comparison is vtolstudy.claims.history.compare (pure); this
+file only reads folders and prints.  Exit status 0; 2 on a bad id or an unreadable snapshot.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+import pandas as pd  # noqa: E402
+
+from report import history as RH  # noqa: E402
+from vtolstudy.claims import history as H  # noqa: E402
+
+TITLES = {"config": "Config keys changed", "rules": "Rules rerun", "headline": "Headline counts changed",
+          "flips": "Claims whose status changed", "moves": "Value changes (largest relative change first)"}
+SHOWN = {"config": ["key", "old", "new", "unit"], "rules": ["rule", "why", "outputs"],
+         "headline": ["vehicle", "role", "count", "old", "new"],
+         "flips": ["claim_id", "role", "quantity", "unit", "published", "tolerance", "old_value", "new_value",
+                   "old_status", "new_status"],
+         "moves": ["claim_id", "quantity", "unit", "old_value", "new_value", "change", "rel_change", "new_status"]}
+
+
+def resolved_config(path: Path, schema: Path) -> dict:
+    """The config file as the workflow resolves it (schema validation with defaults)."""
+    import yaml
+    from snakemake.utils import validate
+
+    cfg = yaml.safe_load(path.read_text())
+    validate(cfg, str(schema))
+    return json.loads(json.dumps(cfg, default=str))
+
+
+def load(token: str, history: Path, results: Path, config: Path) -> H.Snapshot:
+    if token == "current":
+        return RH.current_snapshot(results, resolved_config(config, ROOT / "workflow/schemas/config.schema.yaml"))
+    return RH.read_snapshot(history / H.resolve_id(RH.history_ids(history), token))
+
+
+def render(c: H.Comparison, top: int) -> str:
+    lines = [f"{c.old_id} (commit {c.old_commit}) -> {c.new_id} (commit {c.new_commit})"]
+    if c.unchanged:
+        lines.append("no difference: same config, same outputs, same verdicts")
+    for name, table in c.tables().items():
+        lines.append("")
+        lines.append(f"{TITLES[name]}: {len(table)}")
+        if table.empty:
+            continue
+        shown = table[[k for k in SHOWN[name] if k in table.columns]]
+        if name == "moves" and len(shown) > top:
+            shown = shown.head(top)
+            lines.append(f"(the {top} largest; --out writes all {len(table)})")
+        with pd.option_context("display.width", 200, "display.max_colwidth", 60, "display.max_columns", 20):
+            lines.append(shown.to_string(index=False))
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("a", nargs="?", default="previous", help="older run (default: previous)")
+    ap.add_argument("b", nargs="?", default="latest", help="newer run (default: latest)")
+    ap.add_argument("--out", type=Path, help="write config.csv, rules.csv, headline.csv, flips.csv, moves.csv here")
+    ap.add_argument("--top", type=int, default=15, help="value changes printed (default 15)")
+    ap.add_argument("--history", type=Path, default=Path("results/history"))
+    ap.add_argument("--results", type=Path, default=Path("results"))
+    ap.add_argument("--config", type=Path, default=Path("config/config.yaml"), help="config of 'current'")
+    args = ap.parse_args(argv)
+    try:
+        old = load(args.a, args.history, args.results, args.config)
+        new = load(args.b, args.history, args.results, args.config)
+    except ValueError as e:
+        print(f"compare_runs: {e}", file=sys.stderr)
+        return 2
+    c = H.compare(old, new)
+    print(render(c, args.top))
+    if args.out is not None:
+        args.out.mkdir(parents=True, exist_ok=True)
+        for name, table in c.tables().items():
+            table.to_csv(args.out / f"{name}.csv", index=False, float_format="%.10g")
+        print(f"\nwrote {', '.join(f'{n}.csv' for n in c.tables())} to {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

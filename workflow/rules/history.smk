@@ -1,0 +1,40 @@
+# snapshot: record the completed run under results/history/<sequence>_<config sha12>/ (a new
+# folder only when the config or the results changed) and point results/history/latest.json at
+# the newest two snapshots, which the report compares ("Since the previous run").
+import subprocess as _subprocess
+
+
+def _commit_at_parse_time():
+    """git HEAD (+dirty) of the working directory, resolved once when the workflow is parsed;
+    "unknown" outside a git checkout or without git (jobs never call git for it)."""
+    try:
+        head = _subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True,
+                               timeout=10).stdout.strip()
+        dirty = _subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True,
+                                text=True, timeout=10).stdout.strip()
+        return head + ("+dirty" if dirty else "") if head else "unknown"
+    except Exception:
+        return "unknown"
+
+
+HISTORY_DIR = "results/history"
+HISTORY_POINTER = f"{HISTORY_DIR}/latest.json"
+RUN_COMMIT = _commit_at_parse_time()
+
+
+rule snapshot:
+    input:
+        validation="results/validation.csv",
+        data_check="results/data_check.json",
+        artifacts=report_artifacts(),
+        code="report/history.py",
+    output:
+        HISTORY_POINTER,
+    params:
+        config=lambda w: config,
+        commit=RUN_COMMIT,
+        history=HISTORY_DIR,
+    log:
+        "logs/snapshot.log",
+    script:
+        "../scripts/snapshot.py"
