@@ -148,7 +148,7 @@ def _pct(x) -> str:
     if x is None or (isinstance(x, float) and math.isnan(x)):
         return ""
     if math.isinf(x):
-        return "new non-zero"
+        return "from 0"
     return f"{100 * x:+.3g} %"
 
 

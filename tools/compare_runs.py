@@ -41,8 +41,11 @@ def resolved_config(path: Path, schema: Path) -> dict:
     import yaml
     from snakemake.utils import validate
 
-    cfg = yaml.safe_load(path.read_text())
-    validate(cfg, str(schema))
+    try:
+        cfg = yaml.safe_load(path.read_text())
+        validate(cfg, str(schema))
+    except Exception as e:  # unreadable or invalid: one line naming the file
+        raise ValueError(f"{path}: cannot resolve the config of 'current': {str(e).splitlines()[0]}") from None
     return json.loads(json.dumps(cfg, default=str))
 
 
@@ -50,6 +53,11 @@ def load(token: str, history: Path, results: Path, config: Path) -> H.Snapshot:
     if token == "current":
         return RH.current_snapshot(results, resolved_config(config, ROOT / "workflow/schemas/config.schema.yaml"))
     return RH.read_snapshot(history / H.resolve_id(RH.history_ids(history), token))
+
+
+def _short(x, n: int = 48):
+    s = str(x)
+    return s if len(s) <= n else s[:n - 1] + "…"
 
 
 def render(c: H.Comparison, top: int) -> str:
@@ -65,7 +73,8 @@ def render(c: H.Comparison, top: int) -> str:
         if name == "moves" and len(shown) > top:
             shown = shown.head(top)
             lines.append(f"(the {top} largest; --out writes all {len(table)})")
-        with pd.option_context("display.width", 200, "display.max_colwidth", 60, "display.max_columns", 20):
+        shown = shown.apply(lambda col: col.map(_short) if col.dtype == object else col)
+        with pd.option_context("display.width", 200, "display.max_columns", 20):
             lines.append(shown.to_string(index=False))
     return "\n".join(lines)
 

@@ -357,8 +357,8 @@ class Comparison:
 
     def tables(self) -> dict[str, pd.DataFrame]:
         """``{name: table}`` in display order (the CSV file stems of the compare command)."""
-        return {"config": self.config, "rules": self.rules, "flips": self.flips, "moves": self.moves,
-                "headline": self.headline}
+        return {"config": self.config, "rules": self.rules, "headline": self.headline, "flips": self.flips,
+                "moves": self.moves}
 
 
 def compare(old: Snapshot | None, new: Snapshot) -> Comparison:
