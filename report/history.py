@@ -18,6 +18,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
 import re
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -40,7 +41,7 @@ def read_validation(path) -> pd.DataFrame:
     df = pd.read_csv(path, dtype={"claim_id": str}, keep_default_na=False, na_values=[""])
     for c in ("quantity", "condition", "unit", "note", "location", "paper", "stage", "vehicle", "variant"):
         if c in df:
-            df[c] = df[c].fillna("")
+            df[c] = df[c].astype(object).where(df[c].notna(), "")
     return df
 
 
@@ -60,13 +61,13 @@ def artifact_records(paths: Iterable[str | Path], root: str | Path = ".") -> dic
     """
     import netCDF4
 
-    root = Path(root)
+    root = Path(os.path.abspath(root))
     out = {}
     for p in sorted(Path(x) for x in paths):
-        full = p if p.is_absolute() else root / p
+        full = Path(os.path.abspath(p if p.is_absolute() else root / p))
         if not full.is_file():
             continue
-        rel = str(full.relative_to(root)) if full.is_relative_to(root) else str(p)
+        rel = full.relative_to(root).as_posix() if full.is_relative_to(root) else full.as_posix()
         rec = {"rule": OTHER_RULES.get(full.name, full.stem), "sha256": _sha256(full), "config_sha256": ""}
         if full.suffix == ".nc":
             with netCDF4.Dataset(full) as nc:
