@@ -116,9 +116,9 @@ def test_report_section_names_the_edit_the_rules_the_flips_and_the_moves(runs):
     assert set(re.findall(r"<code>(\w+)</code>", rules)) == EDIT_RULES
     flips = _direct_flips(first["validation"], second["validation"])
     assert flips, "the edit was chosen to flip at least one claim; it no longer does"
-    assert set(_table_ids(sec, "history-flips-table", "data-claim-id")) == flips
+    assert set(_table_ids(sec, "history-flips-table", "data-history-claim")) == flips
     moves = _direct_moves(first["validation"], second["validation"])
-    shown = _table_ids(sec, "history-moves-table", "data-claim-id")
+    shown = _table_ids(sec, "history-moves-table", "data-history-claim")
     assert len(moves) > 0 and shown == moves[:len(shown)] and len(shown) == min(12, len(moves))
     assert f"{len(moves)} reproduced value(s) moved" in sec
 

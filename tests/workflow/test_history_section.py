@@ -75,6 +75,7 @@ def _snapshot(folder: Path, config, commit="abc"):
 def _render(ctx) -> str:
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(build.TEMPLATES)), autoescape=True,
                              undefined=jinja2.StrictUndefined)
+    env.filters["slug"] = build.slug
     return env.get_template("_history.html.j2").render(history=ctx)
 
 
@@ -109,7 +110,7 @@ def test_snapshot_only_when_config_or_results_change(study):
     assert [m["claim_id"] for m in ctx["moves"]] == ["V-B", "V-A"]        # +25 % before -15.8 %
     assert ctx["moves"][0]["rel_change"] == "+25 %"
     html = _render(ctx)
-    assert 'data-key="vertigo.lqr.Q_diag.u"' in html and 'data-claim-id="V-A"' in html
+    assert 'data-key="vertigo.lqr.Q_diag.u"' in html and 'data-history-claim="V-A"' in html
     assert "2 reproduced value(s) moved" in html and "First run" not in html
 
 

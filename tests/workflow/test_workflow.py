@@ -173,8 +173,8 @@ def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
         _edit(built, lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("theta", 100.0))
     # every variant that does not override the weights inherits them: its lqr and what follows rerun too;
     # the uncertainty stage designs the same LQR for every sample, so it reruns too
-    assert jobs == {"lqr", "schedule_check", "simulate", "validate", "report_figures", "report_html", "report_pdf",
-                    "variant_lqr", "variant_simulate", "variant_validate", "variants_ablation",
+    assert jobs == {"lqr", "schedule_check", "simulate", "validate", "snapshot", "report_figures", "report_html",
+                    "report_pdf", "variant_lqr", "variant_simulate", "variant_validate", "variants_ablation",
                     "uq_chunk", "uq_gather", "uq_sobol_chunk", "uq_sobol"}
     assert planned_jobs(built) == set()
 
