@@ -10,7 +10,7 @@ Snapshot folder layout (all JSON with sorted keys, so two equal runs write equal
     meta.json        id, sequence, previous, commit, config_sha256, validation_sha256, rules_rerun
     config.json      the resolved config the rules received
     summary.json     {vehicle: verdict.summary(rows)} (the headline numbers)
-    artifacts.json   {path: {rule, sha256, config_sha256}}
+    artifacts.json   {path: {rule, sha256, config_sha256, values_sha256}}
     validation.csv   a copy of results/validation.csv
 """
 from __future__ import annotations
@@ -30,6 +30,8 @@ from vtolstudy.claims import history as H
 POINTER = "latest.json"
 #: rows of the "largest moves" table in the report (the CSV of the compare command has all)
 TOP_MOVES = 12
+#: global attributes that say how and when a file was written, not what it holds
+PROVENANCE_ONLY = ("git_commit", "package_versions", "history")
 #: rule that writes each non-netCDF artifact
 OTHER_RULES = {"validation.csv": "validate", "data_check.json": "check_data"}
 _RULE_RE = re.compile(r"rule '([^']+)'")
@@ -53,11 +55,32 @@ def _sha256(path: Path) -> str:
     return h.hexdigest()
 
 
-def artifact_records(paths: Iterable[str | Path], root: str | Path = ".") -> dict:
-    """``{path relative to root: {rule, sha256, config_sha256}}`` of every existing file.
+def values_sha256(path: str | Path) -> str:
+    """sha256 of a netCDF file's content without :data:`PROVENANCE_ONLY` attributes: every
+    variable (name, dtype, shape, values, attributes) and the other global attributes, sorted."""
+    import numpy as np
+    import xarray as xr
 
-    For netCDF files the rule comes from the ``source`` attribute (``vtolstudy rule 'trim'``) and
-    ``config_sha256`` is the attribute the rule wrote; other files: :data:`OTHER_RULES`.
+    h = hashlib.sha256()
+    with xr.open_dataset(path, engine="netcdf4", decode_cf=False) as ds:
+        attrs = {k: v for k, v in ds.attrs.items() if k not in PROVENANCE_ONLY}
+        h.update(json.dumps(attrs, sort_keys=True, default=str).encode())
+        for name in sorted(map(str, ds.variables)):
+            var = ds[name]
+            arr = np.asarray(var.values)
+            head = [name, str(arr.dtype), list(arr.shape), list(var.dims), dict(sorted(var.attrs.items()))]
+            h.update(json.dumps(head, sort_keys=True, default=str).encode())
+            h.update("\x1f".join(map(str, arr.ravel())).encode() if arr.dtype.kind in "OSU"
+                     else np.ascontiguousarray(arr).tobytes())
+    return h.hexdigest()
+
+
+def artifact_records(paths: Iterable[str | Path], root: str | Path = ".") -> dict:
+    """``{path relative to root: {rule, sha256, config_sha256[, values_sha256]}}`` of every existing file.
+
+    For netCDF files the rule comes from the ``source`` attribute (``vtolstudy rule 'trim'``),
+    ``config_sha256`` is the attribute the rule wrote and ``values_sha256`` is
+    :func:`values_sha256`; other files: rule from :data:`OTHER_RULES`, no config slice.
     """
     import netCDF4
 
@@ -75,6 +98,7 @@ def artifact_records(paths: Iterable[str | Path], root: str | Path = ".") -> dic
             m = _RULE_RE.search(str(attrs.get("source", "")))
             rec["rule"] = m.group(1) if m else full.stem
             rec["config_sha256"] = str(attrs.get("config_sha256", ""))
+            rec["values_sha256"] = values_sha256(full)
         out[rel] = rec
     return out
 

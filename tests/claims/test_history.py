@@ -91,6 +91,10 @@ def test_rules_rerun_from_hashes_and_config_slices():
     assert why == {"lqr": "config slice changed", "modes": "output changed", "simulate": "new output"}
     assert r.set_index("rule").loc["modes", "outputs"] == "results/v/modes.nc"
     assert H.rules_rerun(old, old).empty
+    with_values = {p: {**r, "values_sha256": "v" + r["sha256"]} for p, r in old.items()}
+    recommit = {**with_values, "results/v/trim.nc": {**with_values["results/v/trim.nc"], "sha256": "t9"}}
+    assert H.rules_rerun(with_values, recommit).values.tolist() == [
+        ["trim", "results/v/trim.nc", "reran, same values (commit or package versions differ)"]]
     assert H.rules_rerun(None, old)["rule"].tolist() == ["lqr", "modes", "trim"]
 
 

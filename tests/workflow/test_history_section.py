@@ -151,3 +151,17 @@ def test_unreadable_snapshot_is_named(study):
     (study / "results/history" / p["latest"] / "config.json").unlink()
     with pytest.raises(ValueError, match=f"snapshot .*{p['latest']} is unreadable"):
         RH.load_pair(study / "results/history/latest.json")
+
+
+def test_values_hash_ignores_the_commit_not_the_values(tmp_path):
+    def write(name, commit, k):
+        ds = xr.Dataset({"K": ("V", np.array([k, 2.0]), {"units": "1", "long_name": "gain"}),
+                         "label": ("V", np.array(["a", "b"]))})
+        ds.attrs.update(cf_attrs("lqr", "vtolstudy rule 'lqr'", "", "", commit, {"u": 1.0}, {}, {}))
+        ds.to_netcdf(tmp_path / name, engine="netcdf4")
+        return tmp_path / name
+    a, b, c = write("a.nc", "c1", 1.0), write("b.nc", "c2", 1.0), write("c.nc", "c1", 1.5)
+    assert RH._sha256(a) != RH._sha256(b)
+    assert RH.values_sha256(a) == RH.values_sha256(b) != RH.values_sha256(c)
+    rec = RH.artifact_records([a, b], root=tmp_path)
+    assert set(rec) == {"a.nc", "b.nc"} and rec["a.nc"]["rule"] == "lqr"

@@ -3,8 +3,9 @@
 A *snapshot* records what one completed run saw and produced: the resolved config (the exact
 values the rules received), its sha256, the git commit, the validation table, the headline
 numbers (:func:`vtolstudy.claims.verdict.summary` per vehicle) and one record per artifact
-(``{path: {"rule", "sha256", "config_sha256"}}``, the sha256 of the file and the
-``config_sha256`` attribute the rule wrote into it).  The workflow (rule ``snapshot``) stores
+(``{path: {"rule", "sha256", "config_sha256", "values_sha256"}}``, the sha256 of the file, the
+``config_sha256`` attribute the rule wrote into it and, optionally, a sha256 of the content
+without the provenance attributes (commit, package versions)).  The workflow (rule ``snapshot``) stores
 snapshots as folders ``results/history/<sequence>_<config sha256[:12]>/``; this module only
 builds and compares their contents:
 
@@ -140,8 +141,10 @@ def needs_snapshot(previous: Mapping | None, config_sha256: str, validation_sha2
 def rules_rerun(old: Mapping[str, Mapping] | None, new: Mapping[str, Mapping]) -> pd.DataFrame:
     """Rules that ran again between two artifact records, with the outputs that tell and why.
 
-    A rule reran when one of its outputs is new, its sha256 changed ("output changed") or the
-    ``config_sha256`` it recorded changed ("config slice changed").  ``old`` None (first run):
+    A rule reran when one of its outputs is new, its sha256 changed ("output changed"; when the
+    records hold a ``values_sha256`` of the content without provenance attributes and it is
+    unchanged: "reran, same values ...") or the ``config_sha256`` it recorded changed ("config
+    slice changed").  ``old`` None (first run):
     every rule.  A rule that ran again and wrote byte-identical outputs under the same config
     slice leaves no trace in the records and is not listed.  Columns ``RULE_COLUMNS``; rows in
     rule order.
@@ -157,7 +160,8 @@ def rules_rerun(old: Mapping[str, Mapping] | None, new: Mapping[str, Mapping]) -
         elif prev.get("config_sha256") != rec.get("config_sha256") and rec.get("config_sha256"):
             why = "config slice changed"
         elif prev.get("sha256") != rec.get("sha256"):
-            why = "output changed"
+            same = prev.get("values_sha256") and prev.get("values_sha256") == rec.get("values_sha256")
+            why = "reran, same values (commit or package versions differ)" if same else "output changed"
         else:
             continue
         d = reasons.setdefault(rule, {"outputs": set(), "why": set()})
