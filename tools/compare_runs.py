@@ -51,7 +51,8 @@ def resolved_config(path: Path, schema: Path) -> dict:
 
 def load(token: str, history: Path, results: Path, config: Path) -> H.Snapshot:
     if token == "current":
-        return RH.current_snapshot(results, resolved_config(config, ROOT / "workflow/schemas/config.schema.yaml"))
+        return RH.current_snapshot(results, resolved_config(config, ROOT / "workflow/schemas/config.schema.yaml"),
+                                   commit="working tree")
     return RH.read_snapshot(history / H.resolve_id(RH.history_ids(history), token))
 
 
@@ -62,6 +63,9 @@ def _short(x, n: int = 48):
 
 def render(c: H.Comparison, top: int) -> str:
     lines = [f"{c.old_id} (commit {c.old_commit}) -> {c.new_id} (commit {c.new_commit})"]
+    if "current" in (c.old_id, c.new_id):
+        lines.append("current = results/ as it is now, with the config file as it is now (an edit not yet run "
+                     "shows as a config change)")
     if c.unchanged:
         lines.append("no difference: same config, same outputs, same verdicts")
     for name, table in c.tables().items():
