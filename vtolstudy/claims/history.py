@@ -106,7 +106,7 @@ class Snapshot:
     id : folder name (``"0003_ab12cd34ef56"``) or a label such as ``"current"``.
     config : the resolved config (JSON-like).  validation : results/validation.csv.
     summary : ``{vehicle: verdict.summary(rows of that vehicle)}``.
-    artifacts : ``{path: {"rule": str, "sha256": str, "config_sha256": str}}``.
+    artifacts : ``{path: {"rule": str, "sha256": str, "config_sha256": str[, "values_sha256": str]}}``.
     """
     id: str
     config: Mapping
@@ -122,7 +122,7 @@ class Snapshot:
 
 
 def validation_digest(validation: pd.DataFrame) -> str:
-    """sha256 of the validation table's content (rows in claim order, 10 significant digits)."""
+    """sha256 of the validation table's content (rows in table order, numbers to 10 significant digits)."""
     return config_hash(json.loads(validation.to_json(orient="split", double_precision=10, index=False)))
 
 
@@ -144,10 +144,9 @@ def rules_rerun(old: Mapping[str, Mapping] | None, new: Mapping[str, Mapping]) -
     A rule reran when one of its outputs is new, its sha256 changed ("output changed"; when the
     records hold a ``values_sha256`` of the content without provenance attributes and it is
     unchanged: "reran, same values ...") or the ``config_sha256`` it recorded changed ("config
-    slice changed").  ``old`` None (first run):
-    every rule.  A rule that ran again and wrote byte-identical outputs under the same config
-    slice leaves no trace in the records and is not listed.  Columns ``RULE_COLUMNS``; rows in
-    rule order.
+    slice changed").  ``old`` None (first run): every rule.  A rule that ran again and wrote
+    byte-identical outputs under the same config slice leaves no trace in the records and is not
+    listed.  Columns ``RULE_COLUMNS``; rows in rule order.
     """
     reasons: dict[str, dict[str, set]] = {}
     old = old or {}
