@@ -36,5 +36,7 @@ rule snapshot:
         history=HISTORY_DIR,
     log:
         "logs/snapshot.log",
+    benchmark:
+        "benchmarks/out/snapshot.tsv"
     script:
         "../scripts/snapshot.py"
