@@ -91,7 +91,9 @@ def artifact_records(paths: Iterable[str | Path], root: str | Path = ".") -> dic
         if not full.is_file():
             continue
         rel = full.relative_to(root).as_posix() if full.is_relative_to(root) else full.as_posix()
-        rec = {"rule": OTHER_RULES.get(full.name, full.stem), "sha256": _sha256(full), "config_sha256": ""}
+        rule = OTHER_RULES.get(full.name, full.stem)
+        rec = {"rule": f"variant_{rule}" if "variants" in Path(rel).parts[:-1] else rule, "sha256": _sha256(full),
+               "config_sha256": ""}
         if full.suffix == ".nc":
             with netCDF4.Dataset(full) as nc:
                 attrs = {k: nc.getncattr(k) for k in nc.ncattrs()}
@@ -131,14 +133,25 @@ def read_snapshot(folder: str | Path) -> H.Snapshot:
                          f"delete the folder or rerun to record a new one") from None
 
 
-def current_snapshot(results: str | Path, config: Mapping, commit: str = "unknown") -> H.Snapshot:
-    """A snapshot of ``results/`` as it is now (label ``current``) under ``config``."""
+def current_snapshot(results: str | Path, config: Mapping, commit: str = "unknown",
+                     paths: Iterable[str] | None = None) -> H.Snapshot:
+    """A snapshot of ``results/`` as it is now (label ``current``) under ``config``.
+
+    paths : the artifact paths to record (relative to the folder holding ``results``; usually
+        those of the snapshot it is compared with); default every netCDF file and validation
+        table under ``results`` except ``history/``.
+    """
     results = Path(results)
     val = results / "validation.csv"
     if not val.is_file():
         raise ValueError(f"{val} does not exist: run the pipeline first")
     validation = read_validation(val)
-    files = sorted([*results.glob("*/*.nc"), val, *results.glob("data_check.json")])
+    if paths is not None:
+        files = sorted({results.parent / p for p in paths} | {val})
+    else:
+        files = sorted(p for p in [*results.rglob("*.nc"), *results.rglob("validation.csv"),
+                                   *results.glob("data_check.json")]
+                       if "history" not in p.relative_to(results).parts)
     return H.Snapshot(id="current", config=dict(config), validation=validation,
                       summary=H.summaries(validation),
                       artifacts=artifact_records(files, root=results.parent), commit=commit)

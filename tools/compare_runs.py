@@ -5,7 +5,8 @@
 
 A and B are snapshot ids of results/history/: a folder name (``0003_ab12cd34ef56``), its
 sequence number (``3``), ``latest``, ``previous``, or ``current`` (results/ as it is now, with
-the config file as it is now, resolved against the schema).  Defaults: ``previous latest``.
+the config file as it is now, resolved against the schema, and the artifact files the other
+side recorded).  Defaults: ``previous latest``.
 Prints the tables of the report section "Since the previous run" (config keys changed, rules
 rerun, headline counts, claims whose status changed, value changes, largest relative change
 first) and, with ``--out DIR``, writes each as DIR/<table>.csv (config, rules, headline, flips,
@@ -49,10 +50,11 @@ def resolved_config(path: Path, schema: Path) -> dict:
     return json.loads(json.dumps(cfg, default=str))
 
 
-def load(token: str, history: Path, results: Path, config: Path) -> H.Snapshot:
+def load(token: str, history: Path, results: Path, config: Path, like: H.Snapshot | None = None) -> H.Snapshot:
+    """Snapshot ``token``; ``current`` records the artifact files of ``like`` (the other side)."""
     if token == "current":
         return RH.current_snapshot(results, resolved_config(config, ROOT / "workflow/schemas/config.schema.yaml"),
-                                   commit="working tree")
+                                   commit="working tree", paths=sorted(like.artifacts) if like else None)
     return RH.read_snapshot(history / H.resolve_id(RH.history_ids(history), token))
 
 
@@ -95,8 +97,12 @@ def main(argv=None) -> int:
     ap.add_argument("--config", type=Path, default=Path("config/config.yaml"), help="config of 'current'")
     args = ap.parse_args(argv)
     try:
-        old = load(args.a, args.history, args.results, args.config)
-        new = load(args.b, args.history, args.results, args.config)
+        if args.a == "current" and args.b != "current":
+            new = load(args.b, args.history, args.results, args.config)
+            old = load(args.a, args.history, args.results, args.config, like=new)
+        else:
+            old = load(args.a, args.history, args.results, args.config)
+            new = load(args.b, args.history, args.results, args.config, like=old)
     except ValueError as e:
         print(f"compare_runs: {e}", file=sys.stderr)
         return 2

@@ -17,6 +17,22 @@ def _commit_at_parse_time():
         return "unknown"
 
 
+#: every artifact of a variant's chain (rules variant_calibrate ... variant_simulate)
+HISTORY_VARIANT_STAGES = ("aero", "propulsion", "trim", "identified", "linear", "modes", "lqr", "sim_transition")
+
+
+def history_variant_inputs():
+    """Artifacts of the model variants (issue 10) the snapshot records: every variant's chain and
+    validation table, and the ablation table; [] when no variant is declared."""
+    if "vertigo" not in config["vehicles"] or len(variant_names()) < 2:
+        return []
+    out = {"results/vertigo/variants/ablation.nc"}
+    for v in variant_names()[1:]:
+        out.update(variant_artifact(v, s) for s in HISTORY_VARIANT_STAGES)
+        out.add(f"results/vertigo/variants/{v}/validation.csv")
+    return sorted(out - set(report_artifacts()))
+
+
 HISTORY_DIR = "results/history"
 HISTORY_POINTER = f"{HISTORY_DIR}/latest.json"
 RUN_COMMIT = _commit_at_parse_time()
@@ -27,6 +43,7 @@ rule snapshot:
         validation="results/validation.csv",
         data_check="results/data_check.json",
         artifacts=report_artifacts(),
+        variants=lambda w: history_variant_inputs(),
         code="report/history.py",
     output:
         HISTORY_POINTER,

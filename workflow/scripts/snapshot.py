@@ -1,6 +1,7 @@
 """snapshot: record this run in results/history/ (vtolstudy.claims.history; files via report.history).
 
-Inputs (named): validation, data_check, artifacts (netCDF), code.  Params: config (the resolved
+Inputs (named): validation, data_check, artifacts (netCDF), variants (the model variants' artifacts
+and validation tables, issue 10), code.  Params: config (the resolved
 config, exactly as the rules saw it), commit (resolved when the workflow was parsed), history
 (the folder).  Output: results/history/latest.json = {"latest": id, "previous": id | null,
 "ids": [...]}.  A new snapshot folder <sequence>_<config sha12> is written only when the config
@@ -31,7 +32,8 @@ def main(snakemake):
     config = json.loads(json.dumps(dict(p.config), default=str))   # plain JSON values, as hashed
     folder = Path(p.history)
     validation = RH.read_validation(snakemake.input.validation)
-    files = [snakemake.input.validation, snakemake.input.data_check, *snakemake.input.artifacts]
+    files = [snakemake.input.validation, snakemake.input.data_check, *snakemake.input.artifacts,
+             *getattr(snakemake.input, "variants", [])]
     artifacts = RH.artifact_records(files)
     cfg_sha = config_hash(config)
     val_sha = H.validation_digest(validation)
