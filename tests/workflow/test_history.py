@@ -1,9 +1,14 @@
-"""Run history on the small config: snapshot, edit one LQR weight, rerun, read what changed.
+"""Run history on the small config: snapshot, edit one setting, rerun, read what changed.
 
-The edit (vertigo.lqr.Q_diag.u 1.0 -> 0.1, a weaker speed weight) was chosen by trying on the
-small config: it moves the closed-loop values and flips at least one claim's status.  What the
-report section and the compare command list is checked against the two validation tables
-compared directly here (plain pandas), not against numbers written into the test.
+The edit (vertigo.simulate.duration 16 -> 22 s, the small config's shortened transition run back
+towards the full one) was chosen by trying on the small config: it moves the values read at the
+end of the simulation and flips claims' status (e.g. the final alpha_w comes within its tolerance
+and the hover time gets a value).  An LQR weight (Q_diag.u x0.1 or x10) flips nothing on the
+small config since the default thrust command became the power command, so it is not the test
+edit.  What the report section and the compare command list is checked against the two
+validation tables compared directly here (plain pandas) and against Snakemake's own plan, not
+against numbers written into the test.  Only the variant lift_polhamus is kept (the report's
+lift-law figure needs it) to keep the run short.
 """
 import json
 import re
@@ -19,12 +24,17 @@ from test_workflow import ROOT, _copy_project, _edit, _small_config, planned_job
 
 pytestmark = pytest.mark.workflow
 
-KEY = "vertigo.lqr.Q_diag.u"
-EDIT_RULES = {"lqr", "schedule_check", "simulate", "validate"}
+KEY = "vertigo.simulate.duration"
+OLD, NEW = 16.0, 22.0
 
 
-def _set_u(value):
-    return lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("u", value)
+def _set(value):
+    return lambda c: c["vertigo"]["simulate"].__setitem__("duration", value)
+
+
+def _one_variant(cfg):
+    cfg["vertigo"]["variants"] = {k: v for k, v in cfg["vertigo"]["variants"].items()
+                                  if k in ("default", "lift_polhamus")}
 
 
 def _snapshots(folder):
@@ -58,13 +68,15 @@ def runs(tmp_path_factory):
     (folder / "tools").mkdir()
     (folder / "tools/compare_runs.py").write_text((ROOT / "tools/compare_runs.py").read_text())
     _edit(folder, _small_config)
-    _edit(folder, _set_u(1.0))
+    _edit(folder, _one_variant)
+    _edit(folder, _set(OLD))
     snakemake(folder)
     first = {"snapshots": _snapshots(folder), "section": _section(folder),
              "validation": pd.read_csv(folder / "results/validation.csv", dtype={"claim_id": str})}
-    _edit(folder, _set_u(0.1))
+    _edit(folder, _set(NEW))
+    planned = planned_jobs(folder) - {"snapshot", "report", "all"}
     snakemake(folder)
-    second = {"snapshots": _snapshots(folder), "section": _section(folder),
+    second = {"snapshots": _snapshots(folder), "section": _section(folder), "planned": planned,
               "validation": pd.read_csv(folder / "results/validation.csv", dtype={"claim_id": str})}
     return folder, first, second
 
@@ -76,7 +88,7 @@ def test_first_run_records_one_snapshot_and_says_first_run(runs):
     snap = folder / "results/history" / first["snapshots"][0]
     meta = json.loads((snap / "meta.json").read_text())
     assert meta["commit"] == "unknown"          # the temporary folder is no git checkout
-    assert json.loads((snap / "config.json").read_text())["vertigo"]["lqr"]["Q_diag"]["u"] == 1.0
+    assert json.loads((snap / "config.json").read_text())["vertigo"]["simulate"]["duration"] == OLD
     assert {"calibrate", "trim", "lqr", "simulate", "validate", "check_data"} <= set(meta["rules_rerun"])
 
 
@@ -87,7 +99,8 @@ def test_edit_makes_a_second_snapshot_with_the_new_value(runs):
     snap = folder / "results/history" / second["snapshots"][1]
     meta = json.loads((snap / "meta.json").read_text())
     assert meta["previous"] == first["snapshots"][0]
-    assert set(meta["rules_rerun"]) == EDIT_RULES
+    assert {"simulate", "validate"} <= set(meta["rules_rerun"]) <= second["planned"]
+    assert not set(meta["rules_rerun"]) & {"calibrate", "trim", "lqr", "bemt"}
     pointer = json.loads((folder / "results/history/latest.json").read_text())
     assert (pointer["previous"], pointer["latest"]) == tuple(second["snapshots"])
 
@@ -111,9 +124,10 @@ def test_report_section_names_the_edit_the_rules_the_flips_and_the_moves(runs):
     sec = second["section"]
     assert _table_ids(sec, "history-config-table", "data-key") == [KEY]
     row = re.search(rf'data-key="{re.escape(KEY)}">(.*?)</tr>', sec, re.S).group(1)
-    assert re.findall(r'<td class="num">([^<]*)</td>', row) == ["1", "0.1"]
+    assert re.findall(r'<td class="num">([^<]*)</td>', row) == ["16", "22"]
     rules = re.search(r'id="history-rules">.*?<p>(.*?)</p>', sec, re.S).group(1)
-    assert set(re.findall(r"<code>(\w+)</code>", rules)) == EDIT_RULES
+    meta = json.loads((runs[0] / "results/history" / second["snapshots"][1] / "meta.json").read_text())
+    assert set(re.findall(r"<code>(\w+)</code>", rules)) == set(meta["rules_rerun"])
     flips = _direct_flips(first["validation"], second["validation"])
     assert flips, "the edit was chosen to flip at least one claim; it no longer does"
     assert set(_table_ids(sec, "history-flips-table", "data-history-claim")) == flips
@@ -128,14 +142,15 @@ def test_compare_command_prints_and_writes_the_same_tables(runs, tmp_path):
     out = _compare(folder, "1", "2", "--out", str(tmp_path))
     assert KEY in out and "Claims whose status changed" in out
     config = pd.read_csv(tmp_path / "config.csv")
-    assert config[["key", "old", "new"]].values.tolist() == [[KEY, 1.0, 0.1]]
+    assert config[["key", "old", "new"]].values.tolist() == [[KEY, OLD, NEW]]
     flips = pd.read_csv(tmp_path / "flips.csv", dtype={"claim_id": str})
     assert set(flips["claim_id"]) == _direct_flips(first["validation"], second["validation"])
     for r in flips.itertuples():
         assert r.new_status in out and r.claim_id in out
     moves = pd.read_csv(tmp_path / "moves.csv", dtype={"claim_id": str})
     assert moves["claim_id"].tolist() == _direct_moves(first["validation"], second["validation"])
-    assert set(pd.read_csv(tmp_path / "rules.csv")["rule"]) == EDIT_RULES
+    meta = json.loads((folder / "results/history" / second["snapshots"][1] / "meta.json").read_text())
+    assert set(pd.read_csv(tmp_path / "rules.csv")["rule"]) == set(meta["rules_rerun"])
     # the current results are the latest snapshot
     same = _compare(folder, "latest", "current")
     assert "no difference" in same
