@@ -79,7 +79,8 @@ def render(c: H.Comparison, top: int) -> str:
         if name == "moves" and len(shown) > top:
             shown = shown.head(top)
             lines.append(f"(the {top} largest; --out writes all {len(table)})")
-        shown = shown.apply(lambda col: col.map(_short) if col.dtype == object else col)
+        shown = shown.apply(lambda col: col.map(_short) if pd.api.types.is_object_dtype(col)
+                            or pd.api.types.is_string_dtype(col) else col)
         with pd.option_context("display.width", 200, "display.max_columns", 20):
             lines.append(shown.to_string(index=False))
     return "\n".join(lines)
