@@ -202,7 +202,7 @@ def test_variant_override_reruns_that_variant_only(built):
         _edit(built, lambda c: c["vertigo"]["variants"]["np_cg"].pop("simulate"))
     # the figures do not depend on the variants: only the HTML (the variants section) and the PDF rerun
     assert jobs == {("variant_simulate", "np_cg"), ("variant_validate", "np_cg"), ("variants_ablation", ""),
-                    ("report_html", ""), ("report_pdf", "")}
+                    ("snapshot", ""), ("report_html", ""), ("report_pdf", "")}
     assert planned_jobs(built) == set()
 
 
