@@ -190,16 +190,27 @@ def _pct(x) -> str:
     return f"{100 * x:+.3g} %"
 
 
-def context(pair: tuple[H.Snapshot | None, H.Snapshot] | None, top: int = TOP_MOVES) -> dict:
+TITLE = "Since the previous run"
+
+
+def context(inputs: Mapping, validation=None, config=None) -> dict:
+    """The report section (report/build.py SECTIONS): ``inputs`` = ``{"pointer":
+    "results/history/latest.json", ...}`` from rule snapshot; no pointer: ``recorded`` False.
+    Raises ValueError naming an unreadable snapshot."""
+    pointer = (inputs or {}).get("pointer")
+    return section_context(load_pair(pointer) if pointer else None)
+
+
+def section_context(pair: tuple[H.Snapshot | None, H.Snapshot] | None, top: int = TOP_MOVES) -> dict:
     """Context of ``_history.html.j2`` from ``(previous, latest)`` snapshots.
 
     ``None`` (no history supplied, e.g. a report built outside the pipeline): ``recorded`` False.
     """
     if pair is None:
-        return {"recorded": False}
+        return {"title": TITLE, "recorded": False}
     old, new = pair
     c = H.compare(old, new)
-    out = {"recorded": True, "first_run": c.first_run, "new_id": c.new_id, "old_id": c.old_id,
+    out = {"title": TITLE, "recorded": True, "first_run": c.first_run, "new_id": c.new_id, "old_id": c.old_id,
            "new_commit": c.new_commit, "old_commit": c.old_commit}
     if c.first_run:
         return out
@@ -217,6 +228,7 @@ def context(pair: tuple[H.Snapshot | None, H.Snapshot] | None, top: int = TOP_MO
                      "new_value": _fmt(r.new_value), "change": _fmt(r.change), "rel_change": _pct(r.rel_change),
                      "status": r.new_status if r.old_status == r.new_status else f"{r.old_status} → {r.new_status}"}
                     for r in c.moves.head(top).itertuples()]
+    head = c.headline[c.headline["role"] == "headline"] if (c.headline["role"] == "headline").any() else c.headline
     out["headline"] = [{"vehicle": r.vehicle, "role": r.role, "count": r.count, "old": _fmt(r.old),
-                        "new": _fmt(r.new)} for r in c.headline.itertuples()]
+                        "new": _fmt(r.new)} for r in head.itertuples()]
     return out

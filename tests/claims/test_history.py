@@ -18,7 +18,8 @@ def table(rows):
         role = r[3] if len(r) > 3 else "validation"
         out.append({c: "" for c in VALIDATION_COLUMNS} | {
             "claim_id": cid, "reproduced": value, "status": status, "role": role, "vehicle": "vertigo",
-            "published": 10.0, "tolerance": 1.0, "unit": "m s-1", "quantity": f"q {cid}"})
+            "published": 10.0, "tolerance": 1.0, "unit": "m s-1", "quantity": f"q {cid}", "kind": "quantitative",
+            "variant": "default"})
     return pd.DataFrame(out, columns=list(VALIDATION_COLUMNS))
 
 
@@ -184,7 +185,11 @@ def test_headline_changes_from_summaries():
     old = H.summaries(table([("A", 9.5, "pass"), ("B", 12.0, "fail")]))
     new = H.summaries(table([("A", 9.5, "pass"), ("B", 10.0, "pass")]))
     h = H.headline_changes(old, new)
-    assert h.values.tolist() == [["vertigo", "validation", "fail", 1, 0], ["vertigo", "validation", "pass", 1, 2]]
+    assert len(h) > 0 and set(h["vehicle"]) == {"vertigo"}
+    by = {(r.role, r.count): (r.old, r.new) for r in h.itertuples()}
+    assert by[("headline", "pass")] == (1, 2) and by[("headline", "fail")] == (1, 0)
+    assert H.headline_changes({"v": {"a": {"pass": 1}, "text": "x"}}, {"v": {"a": {"pass": 2}, "text": "y"}}
+                              ).values.tolist() == [["v", "a", "pass", 1, 2]]
 
 
 def test_compare_first_run_and_identical_runs():

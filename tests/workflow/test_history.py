@@ -43,7 +43,7 @@ def _snapshots(folder):
 
 def _section(folder) -> str:
     html = (folder / "report/report.html").read_text()
-    m = re.search(r'<section id="history">(.*?)</section>', html, re.S)
+    m = re.search(r'<section id="section-history"[^>]*>(.*?)</section>', html, re.S)
     assert m, "the report has no 'Since the previous run' section"
     return m.group(1)
 

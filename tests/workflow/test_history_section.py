@@ -76,7 +76,7 @@ def _render(ctx) -> str:
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(build.TEMPLATES)), autoescape=True,
                              undefined=jinja2.StrictUndefined)
     env.filters["slug"] = build.slug
-    return env.get_template("_history.html.j2").render(history=ctx)
+    return env.get_template("_history.html.j2").render(section={"name": "history", "ctx": ctx}, number=3)
 
 
 @pytest.fixture
@@ -101,7 +101,7 @@ def test_snapshot_only_when_config_or_results_change(study):
     assert meta["rules_rerun"] == ["lqr", "validate"] and meta["commit"] == "def"
     assert sorted(p.name for p in (study / "results/history").iterdir()) == sorted(p2["ids"] + ["latest.json"])
 
-    ctx = RH.context(RH.load_pair(study / "results/history/latest.json"))
+    ctx = RH.section_context(RH.load_pair(study / "results/history/latest.json"))
     assert not ctx["first_run"] and (ctx["old_id"], ctx["new_id"]) == (p1["latest"], p2["latest"])
     assert ctx["config"] == [{"key": "vertigo.lqr.Q_diag.u", "old": "1", "new": "0.1", "unit": ""}]
     assert [r["rule"] for r in ctx["rules"]] == ["lqr", "validate"]
@@ -117,9 +117,12 @@ def test_snapshot_only_when_config_or_results_change(study):
 def test_section_says_first_run_and_not_recorded(study):
     _write_results(study, CONFIG, _validation(9.5, "pass"))
     _snapshot(study, CONFIG)
-    html = _render(RH.context(RH.load_pair(study / "results/history/latest.json")))
+    html = _render(RH.section_context(RH.load_pair(study / "results/history/latest.json")))
     assert 'id="history-first-run"' in html and "0001_" in html
-    assert "No run history" in _render(RH.context(None))
+    assert "No run history" in _render(RH.section_context(None))
+    assert RH.context({}) == RH.section_context(None)
+    assert RH.context({"pointer": str(study / "results/history/latest.json")})["first_run"]
+    assert "3. Since the previous run" in html
 
 
 def test_unit_of_a_tagged_parameter_is_shown(study):
@@ -129,7 +132,7 @@ def test_unit_of_a_tagged_parameter_is_shown(study):
     cfg2 = copy.deepcopy(CONFIG)
     cfg2["vertigo"]["params"]["mass"]["value"] = 1.7
     _snapshot(study, cfg2)
-    ctx = RH.context(RH.load_pair(study / "results/history/latest.json"))
+    ctx = RH.section_context(RH.load_pair(study / "results/history/latest.json"))
     assert ctx["config"] == [{"key": "vertigo.params.mass", "old": "1.6", "new": "1.7", "unit": "kg"}]
     assert ctx["rules"] == [] and ctx["flips"] == [] and ctx["moves"] == []
 

@@ -316,7 +316,9 @@ def _flat_counts(summary: Mapping, prefix: tuple = ()) -> dict[tuple, float]:
 
 def headline_changes(old: Mapping | None, new: Mapping) -> pd.DataFrame:
     """Headline counts (``{vehicle: summary}``) that differ, columns ``HEADLINE_COLUMNS``:
-    vehicle, role, count (a status or ``n``; deeper levels joined by '/'), old, new."""
+    vehicle, role (the path of mappings between vehicle and count, joined by '/', e.g.
+    ``headline`` or ``roles/validation``), count (a status or ``n``), old, new.  Only numbers
+    are compared (texts and lists of the summary are not counts)."""
     a = _flat_counts(old or {})
     b = _flat_counts(new)
     rows = []
@@ -324,9 +326,7 @@ def headline_changes(old: Mapping | None, new: Mapping) -> pd.DataFrame:
         va, vb = a.get(key), b.get(key)
         if va == vb:
             continue
-        deep = len(key) > 2
-        rows.append({"vehicle": key[0], "role": key[1] if deep else "",
-                     "count": "/".join(key[2:]) if deep else "/".join(key[1:]),
+        rows.append({"vehicle": key[0], "role": "/".join(key[1:-1]), "count": key[-1],
                      "old": ABSENT if va is None else va, "new": ABSENT if vb is None else vb})
     return pd.DataFrame(rows, columns=list(HEADLINE_COLUMNS))
 

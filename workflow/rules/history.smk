@@ -36,6 +36,9 @@ def history_variant_inputs():
 HISTORY_DIR = "results/history"
 HISTORY_POINTER = f"{HISTORY_DIR}/latest.json"
 RUN_COMMIT = _commit_at_parse_time()
+# the report section "Since the previous run" (report/build.py SECTIONS, report/history.py) reads the pointer
+globals().setdefault("REPORT_SECTION_INPUTS", {})["history"] = {
+    "pointer": HISTORY_POINTER, "code": "report/history.py", "template": "report/templates/_history.html.j2"}
 
 
 rule snapshot:
