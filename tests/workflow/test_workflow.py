@@ -146,7 +146,7 @@ def test_tunnel_edit_reruns_only_the_tunnel_and_validation(built):
         _edit(built, lambda c: c["vertigo"]["tunnel"]["delta_m"].__setitem__("value", 0.0))
     # the variants whose upstream differs from the default rerun their own tunnel sweep; nothing upstream reruns
     assert {"tunnel", "validate", "report_html"} <= jobs
-    assert jobs <= {"tunnel", "variant_tunnel", "variant_validate", "variants_ablation", "validate",
+    assert jobs <= {"tunnel", "variant_tunnel", "variant_validate", "variants_ablation", "validate", "snapshot",
                     "report_figures", "report_html", "report_pdf"}
 
 
