@@ -146,7 +146,7 @@ def test_tunnel_edit_reruns_only_the_tunnel_and_validation(built):
         _edit(built, lambda c: c["vertigo"]["tunnel"]["delta_m"].__setitem__("value", 0.0))
     # the variants whose upstream differs from the default rerun their own tunnel sweep; nothing upstream reruns
     assert {"tunnel", "validate", "report_html"} <= jobs
-    assert jobs <= {"tunnel", "variant_tunnel", "variant_validate", "variants_ablation", "validate",
+    assert jobs <= {"tunnel", "variant_tunnel", "variant_validate", "variants_ablation", "validate", "snapshot",
                     "report_figures", "report_html", "report_pdf"}
 
 
@@ -173,8 +173,8 @@ def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
         _edit(built, lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("theta", 100.0))
     # every variant that does not override the weights inherits them: its lqr and what follows rerun too;
     # the uncertainty stage designs the same LQR for every sample, so it reruns too
-    assert jobs == {"lqr", "schedule_check", "simulate", "validate", "report_figures", "report_html", "report_pdf",
-                    "variant_lqr", "variant_simulate", "variant_validate", "variants_ablation",
+    assert jobs == {"lqr", "schedule_check", "simulate", "validate", "snapshot", "report_figures", "report_html",
+                    "report_pdf", "variant_lqr", "variant_simulate", "variant_validate", "variants_ablation",
                     "uq_chunk", "uq_gather", "uq_sobol_chunk", "uq_sobol"}
     assert planned_jobs(built) == set()
 
@@ -202,7 +202,7 @@ def test_variant_override_reruns_that_variant_only(built):
         _edit(built, lambda c: c["vertigo"]["variants"]["np_cg"].pop("simulate"))
     # the figures do not depend on the variants: only the HTML (the variants section) and the PDF rerun
     assert jobs == {("variant_simulate", "np_cg"), ("variant_validate", "np_cg"), ("variants_ablation", ""),
-                    ("report_html", ""), ("report_pdf", "")}
+                    ("snapshot", ""), ("report_html", ""), ("report_pdf", "")}
     assert planned_jobs(built) == set()
 
 
