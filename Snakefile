@@ -1,13 +1,25 @@
 # vtolstudy: reproduction of two VTOL flight-dynamics studies.
-# Entry point: config, validation, includes, rule all.  See docs/architecture.md.
+# Entry point: config and data checks, includes, rule all.  See docs/architecture.md.
+import os
+
 from snakemake.utils import validate, min_version
 
 min_version("9.0")
 
+
+include: "workflow/rules/integrity.smk"
+
+
+# the strict config layer (vtolstudy.configcheck) and the data package, before any job
+check_config_text("config/config.yaml")
+
+
 configfile: "config/config.yaml"
 
 
-validate(config, "workflow/schemas/config.schema.yaml")
+DATA_RESOURCES = check_datapackage()
+check_config_in_place(DATA_RESOURCES)
+validate(config, CONFIG_SCHEMA)  # fills the schema's defaults (the check above already passed)
 
 
 include: "workflow/rules/common.smk"
@@ -26,3 +38,17 @@ rule all:
     input:
         all_targets(),
     default_target: True
+
+
+
+def _say_where_the_report_is():
+    done = [f for f in ("report/report.html", "report/report.pdf") if os.path.isfile(f)]
+    if done:
+        print("Report: " + " and ".join(os.path.abspath(f) for f in done), flush=True)
+
+
+onsuccess:
+    # the run's last line says where the report is: printed at exit, after Snakemake's own summary
+    import atexit
+
+    atexit.register(_say_where_the_report_is)

@@ -44,26 +44,25 @@ def enabled(vehicle):
 
 
 def all_targets():
-    """Everything `snakemake --cores 2` builds: the report and the artifacts it reads."""
-    targets = ["results/validation.csv", "report/report.html", "report/report.pdf"]
-    return targets
+    """Everything `snakemake --cores 2` builds: the report and every artifact (each one a target,
+    so a deleted intermediate is rebuilt even when the report is newer)."""
+    targets = ["results/data_check.json", *report_artifacts(), *generic_artifacts(),
+               "results/validation.csv", "report/report.html", "report/report.pdf"]
+    return list(dict.fromkeys(targets))
 
 
 def datapackage_files():
-    """Paths of every resource listed in data/datapackage.json (sorted)."""
-    with open("data/datapackage.json") as f:
-        pkg = _json.load(f)
-    return sorted("data/" + r["path"] for r in pkg["resources"])
+    """Paths of every resource listed in data/datapackage.json (sorted; checked at parse time by
+    integrity.smk: hashed, present, inside data/)."""
+    return sorted(r["path"] for r in DATA_RESOURCES)
 
 
 def datapackage_path(name):
     """Path of the data-package resource called ``name`` (fails naming it if absent)."""
-    with open("data/datapackage.json") as f:
-        pkg = _json.load(f)
-    for r in pkg["resources"]:
+    for r in DATA_RESOURCES:
         if r["name"] == name:
-            return "data/" + r["path"]
-    raise ValueError(f"data/datapackage.json has no resource named '{name}'")
+            return r["path"]
+    stop(f"data/datapackage.json has no resource named '{name}'")
 
 
 # ---- model variants (issue 10; rules in variants.smk) ----
@@ -113,11 +112,12 @@ def variant_config(name):
         if name != "default" and name not in (config["vertigo"].get("variants") or {}):
             raise ValueError(f"vertigo.variants has no variant '{name}'; declared: {', '.join(variant_names())}")
         merged = merge_overrides(base, variant_overrides(name))
-        try:
-            validate({**{k: v for k, v in config.items() if k != "vertigo"}, "vertigo": merged},
-                     str(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"))
-        except Exception as e:
-            raise ValueError(f"vertigo.variants.{name}: the merged config is invalid: {e}") from None
+        from vtolstudy.configcheck import ConfigError, check_config
+        try:   # the strict config layer (schema, units, cross-field rules), as for the default
+            merged = check_config({**{k: v for k, v in config.items() if k != "vertigo"}, "vertigo": merged},
+                                  config_schema())[0]["vertigo"]
+        except ConfigError as e:
+            stop(f"vertigo.variants.{name}: the merged config is invalid: {e}")
         _VARIANT_CACHE[name] = merged
     return _VARIANT_CACHE[name]
 
@@ -158,3 +158,20 @@ def check_variants():
         raise ValueError("vertigo.variants.default must be empty: the default variant is the config itself")
     for v in variant_names():
         variant_config(v)
+
+
+
+def generic_enabled():
+    """Generic vehicles listed in `vehicles` (config generic_vehicles), in config order."""
+    generic = config.get("generic_vehicles") or {}
+    return [v for v in config.get("vehicles", []) if v in generic]
+
+
+def generic_artifacts():
+    """results/<name>/{linear,modes}.nc of every enabled generic vehicle, and lqr.nc when it has an lqr block."""
+    out = []
+    for v in generic_enabled():
+        out += [f"results/{v}/linear.nc", f"results/{v}/modes.nc"]
+        if "lqr" in config["generic_vehicles"][v]:
+            out.append(f"results/{v}/lqr.nc")
+    return out

@@ -13,3 +13,15 @@ rule check_data:
         "benchmarks/out/check_data.tsv"
     script:
         "../scripts/check_data.py"
+
+
+# verify: re-hash every artifact of `rule all` against the sha256 its producer recorded
+# (<artifact>.sha256); names each missing, unrecorded or changed file and the rule to rerun.
+# Run it on demand: `snakemake --cores 1 verify` (it has no output, so it always runs).
+rule verify:
+    params:
+        files=lambda w: [f for f in all_targets()],
+    log:
+        "logs/verify.log",
+    script:
+        "../scripts/verify.py"

@@ -12,6 +12,7 @@ def _ducted_file(key):
 
 rule trim_hover:
     input:
+        check="results/data_check.json",
         claims=DUCTED_CLAIMS,
     output:
         "results/ducted/trim_hover.nc",
@@ -127,6 +128,7 @@ _GENERIC = _generic_names()
 
 rule linear_generic:
     input:
+        check="results/data_check.json",
         table=_generic_file,
     output:
         "results/{gvehicle}/linear.nc",

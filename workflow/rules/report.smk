@@ -48,11 +48,8 @@ def vehicle_artifacts(v):
 
 
 def report_vehicles():
-    """Enabled vehicles, in config order (each must be a kind the report knows)."""
-    unknown = [v for v in config["vehicles"] if v not in REPORT_ARTIFACTS]
-    if unknown:
-        raise ValueError(f"vehicles {unknown} have no report artifacts; allowed: {sorted(REPORT_ARTIFACTS)}")
-    return list(config["vehicles"])
+    """Enabled paper vehicles, in config order (generic vehicles: generic_enabled(), common.smk)."""
+    return [v for v in config["vehicles"] if v in REPORT_ARTIFACTS]
 
 
 def report_artifacts():
@@ -78,6 +75,7 @@ def report_optional():
 
 rule validate:
     input:
+        check="results/data_check.json",
         claims=claims_files(),
         errata=errata_files(),
         artifacts=report_artifacts(),

@@ -27,6 +27,7 @@ rule calibrate:
 
 rule identify_propulsion:
     input:
+        check="results/data_check.json",
         aero="results/vertigo/aero.nc",
         claims=VERTIGO_CLAIMS,
     output:
@@ -89,6 +90,7 @@ rule tunnel:
 
 rule identify:
     input:
+        check="results/data_check.json",
         trim="results/vertigo/trim.nc",
         aero="results/vertigo/aero.nc",
         propulsion="results/vertigo/propulsion.nc",

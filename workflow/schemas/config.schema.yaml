@@ -18,24 +18,64 @@ definitions:
         items: {type: number}
         minItems: 2
         maxItems: 2
+      converted_from: {type: string, description: "written by the config layer (vtolstudy.configcheck) when it converts a compatible unit to the key's own"}
     additionalProperties: false
   positive_param:
     allOf:
       - $ref: "#/definitions/param"
       - properties:
           value: {type: number, exclusiveMinimum: 0}
+  lqr_block:
+    type: object
+    description: "LQR weights, checked in full (symmetry, definiteness, names) by vtolstudy.linear.lqr.weights_from_spec"
+    properties:
+      Q_diag:
+        type: [object, array]
+        items: {type: number, minimum: 0}
+        additionalProperties: {type: number, minimum: 0}
+      R_diag:
+        type: [object, array]
+        items: {type: number, exclusiveMinimum: 0}
+        additionalProperties: {type: number, exclusiveMinimum: 0}
+      Q: {$ref: "#/definitions/weight_matrix"}
+      R: {$ref: "#/definitions/weight_matrix"}
+      design_points: {type: array, items: {type: number}}
+      source: {type: string, enum: [paper, assumed, identified, external]}
+      ref: {type: string}
+      note: {type: string}
+    additionalProperties: false
+  weight_matrix:
+    type: object
+    required: [order, matrix]
+    properties:
+      order: {type: array, items: {type: string}}
+      matrix: {type: array, items: {type: array, items: {type: number}}}
+    additionalProperties: false
+  modes_block:
+    type: object
+    description: "settings of the generic modes rule (workflow/scripts/modes.py)"
+    properties:
+      state_scale:
+        type: [object, array]
+        items: {type: number, exclusiveMinimum: 0}
+        additionalProperties: {type: number, exclusiveMinimum: 0}
+      source: {type: string, enum: [paper, assumed, identified, external]}
+      ref: {type: string}
+      note: {type: string}
+    additionalProperties: false
 
 properties:
   vehicles:
     type: array
-    items: {type: string, enum: [vertigo, ducted]}
+    description: "vertigo, ducted, or names of generic_vehicles (checked by vtolstudy.configcheck)"
+    items: {type: string, pattern: "^[A-Za-z0-9_]+$"}
     uniqueItems: true
     minItems: 1
 
   # ---- vertigo (owner: lead) ----
   vertigo:
     type: object
-    required: [params, aero, propulsion, trim, tunnel]
+    required: [params, aero, propulsion, trim, tunnel, dynamics, lqr, simulate]
     properties:
       params:
         type: object
@@ -62,7 +102,16 @@ properties:
           paper:
             type: object
             required: [Kp, Kv, CD0, Ki, xp, xe, CL_dm, Cm_dm]
-            additionalProperties: {$ref: "#/definitions/param"}
+            properties:
+              Kp: {$ref: "#/definitions/param"}
+              Kv: {$ref: "#/definitions/param"}
+              CD0: {$ref: "#/definitions/param"}
+              Ki: {$ref: "#/definitions/param"}
+              xp: {$ref: "#/definitions/param"}
+              xe: {$ref: "#/definitions/param"}
+              CL_dm: {$ref: "#/definitions/param"}
+              Cm_dm: {$ref: "#/definitions/param"}
+            additionalProperties: false
           chord: {$ref: "#/definitions/positive_param"}
           external:
             type: object
@@ -111,19 +160,8 @@ properties:
             minItems: 1
             items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
         additionalProperties: false
-      lqr:
-        type: object
-        description: "LQR weights, checked in full (symmetry, definiteness, names) by vtolstudy.linear.lqr.weights_from_spec"
-        properties:
-          Q_diag: {type: [object, array]}
-          R_diag: {type: [object, array]}
-          Q: {type: object}
-          R: {type: object}
-          design_points: {type: array, items: {type: number}}
-          source: {type: string, enum: [paper, assumed, identified, external]}
-          ref: {type: string}
-          note: {type: string}
-        additionalProperties: false
+      lqr: {$ref: "#/definitions/lqr_block"}
+      modes: {$ref: "#/definitions/modes_block"}
       simulate:
         type: object
         required: [V_start, V_switch, ramp_duration, duration, shape, max_power, thrust_min, actuator_tau,
@@ -272,19 +310,8 @@ properties:
             uniqueItems: true
             minItems: 1
         additionalProperties: false
-      lqr:
-        type: object
-        description: "LQR weights, checked in full by vtolstudy.linear.lqr.weights_from_spec"
-        properties:
-          Q_diag: {type: [object, array]}
-          R_diag: {type: [object, array]}
-          Q: {type: object}
-          R: {type: object}
-          design_points: {type: array, items: {type: number}}
-          source: {type: string, enum: [paper, assumed, identified, external]}
-          ref: {type: string}
-          note: {type: string}
-        additionalProperties: false
+      lqr: {$ref: "#/definitions/lqr_block"}
+      modes: {$ref: "#/definitions/modes_block"}
       audit:
         type: object
         required: [theta_transition, wing_area_min, wing_area_max, CL_max, CD_max, LD_min, u_star, w_star, theta_star]
@@ -352,6 +379,8 @@ properties:
         w_trim: {$ref: "#/definitions/param"}
         theta_trim: {$ref: "#/definitions/param"}
         g: {$ref: "#/definitions/positive_param"}
+        modes: {$ref: "#/definitions/modes_block"}
+        lqr: {$ref: "#/definitions/lqr_block"}
       if: {properties: {kind: {const: derivatives}}}
       then: {required: [mass, Iy, u_trim, w_trim, g]}
       additionalProperties: false
@@ -373,4 +402,5 @@ properties:
         default: []
     additionalProperties: false
 
-required: [vehicles, vertigo]
+required: [vehicles]
+additionalProperties: false

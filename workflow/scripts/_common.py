@@ -1,11 +1,16 @@
 """I/O helpers shared by the workflow scripts (files, hashes, git; no physics)."""
 from __future__ import annotations
 
+import contextlib
+import errno
 import hashlib
 import importlib.metadata
+import json
 import logging
+import os
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import xarray as xr
@@ -18,12 +23,163 @@ PAPERS = {
 }
 
 
+_HASHES: dict = {}   # (path, size, mtime_ns) -> sha256, so a job hashes each input once
+
+
 def sha256_file(path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
+    st = os.stat(path)
+    key = (str(path), st.st_size, st.st_mtime_ns)
+    if key not in _HASHES:
+        h = hashlib.sha256()
+        with open(path, "rb") as f:
+            for chunk in iter(lambda: f.read(1 << 20), b""):
+                h.update(chunk)
+        _HASHES[key] = h.hexdigest()
+    return _HASHES[key]
+
+
+# ---------------------------------------------------------------- atomic writes, disk faults
+_DISK = {errno.ENOSPC: "the disk is full", errno.EDQUOT: "the disk quota is exceeded",
+         errno.EROFS: "the file system is read-only", errno.EACCES: "permission denied",
+         errno.EPERM: "permission denied"}
+
+
+def disk_fault(path, exc: OSError):
+    """Stop the job naming the file and the disk fault (full, read-only, no permission)."""
+    what = _DISK.get(exc.errno, exc.strerror or str(exc))
+    fail(f"cannot write {path}: {what} ({errno.errorcode.get(exc.errno, exc.errno)}); free space or fix "
+         f"the permissions, then rerun (snakemake --cores 2 --rerun-incomplete)")
+
+
+@contextlib.contextmanager
+def atomic_path(path):
+    """Yield a temporary path next to ``path``; on success it replaces ``path`` atomically and the
+    producer's hash is recorded (:func:`record_hash`); on any failure the temp file is removed.
+    A full, read-only or forbidden disk stops the job with a message saying so."""
+    path = Path(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        os.close(fd)
+    except OSError as e:
+        disk_fault(path, e)
+    tmp = Path(tmp)
+    try:
+        yield tmp
+        with open(tmp, "rb") as f:
+            os.fsync(f.fileno())
+        digest = sha256_file(tmp)
+        os.replace(tmp, path)
+        record_hash(path, digest)
+    except OSError as e:
+        tmp.unlink(missing_ok=True)
+        disk_fault(path, e)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        state = _disk_state(path.parent)   # a writer library may hide ENOSPC (e.g. "NetCDF: HDF error")
+        if state is not None:
+            disk_fault(path, state)
+        raise
+
+
+def _disk_state(folder) -> OSError | None:
+    """An OSError describing a full or read-only disk at ``folder``, else None."""
+    try:
+        st = os.statvfs(folder)
+    except OSError as e:
+        return e
+    if st.f_flag & os.ST_RDONLY:
+        return OSError(errno.EROFS, os.strerror(errno.EROFS))
+    if st.f_bavail == 0:
+        return OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+    if not os.access(folder, os.W_OK):
+        return OSError(errno.EACCES, os.strerror(errno.EACCES))
+    return None
+
+
+def write_text(path, text: str) -> None:
+    """Write a text file atomically (see :func:`atomic_path`)."""
+    with atomic_path(path) as tmp:
+        tmp.write_text(text)
+
+
+# ---------------------------------------------------------------- producer hashes, input guard
+RULE = {"name": "?"}   # the running rule (set by setup_log)
+
+
+def hash_record_path(path) -> Path:
+    path = Path(path)
+    return path.with_name(path.name + ".sha256")
+
+
+def record_hash(path, digest: str | None = None) -> None:
+    """Write <artifact>.sha256: the hash the producing rule saw (re-checked by consumers and `verify`)."""
+    rec = {"file": str(path), "sha256": digest or sha256_file(path), "bytes": Path(path).stat().st_size,
+           "rule": RULE["name"]}
+    side = hash_record_path(path)
+    tmp = side.with_name(f".{side.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(json.dumps(rec, sort_keys=True) + "\n")
+        os.replace(tmp, side)
+    except OSError as e:
+        tmp.unlink(missing_ok=True)
+        disk_fault(side, e)
+
+
+def artifact_fault(path) -> str | None:
+    """None if the artifact matches its producer's recorded hash (or, without a record, opens);
+    else a one-line message naming the file, the rule that makes it and the command to rebuild it."""
+    path = Path(path)
+    side = hash_record_path(path)
+    rule = None
+    if side.is_file():
+        try:
+            rec = json.loads(side.read_text())
+            rule = rec.get("rule")
+        except (OSError, ValueError):
+            rec = None
+        if rec and sha256_file(path) == rec.get("sha256"):
+            return None
+        why = "does not match the sha256 its producer recorded (truncated, corrupt or edited)"
+    else:
+        why = None
+        if path.suffix == ".nc":
+            try:
+                import netCDF4
+                netCDF4.Dataset(path).close()
+            except Exception as e:  # noqa: BLE001 - any unreadable file
+                why = f"cannot be read ({' '.join(str(e).split())})"
+        if why is None:
+            return None
+    made = f"rule {rule}" if rule and rule != "?" else "the rule that makes it"
+    again = f"-R {rule}" if rule and rule != "?" else f"-R {path}"
+    return f"input {path} {why}; it is made by {made}: rebuild it with `snakemake --cores 2 {again}`"
+
+
+def _data_hashes(check_path) -> dict:
+    try:
+        rep = json.loads(Path(check_path).read_text())
+        return {r["path"]: r["actual_sha256"] for r in rep["resources"]}
+    except (OSError, ValueError, KeyError, TypeError):
+        fail(f"{check_path} cannot be read; rebuild it with `snakemake --cores 2 -R check_data`")
+
+
+def guard_inputs(snakemake) -> None:
+    """Before a rule computes: every artifact input matches the hash its producer recorded, and
+    every data input matches the hash check_data verified (results/data_check.json)."""
+    files = [str(p) for p in snakemake.input]
+    checks = [p for p in files if p.endswith("data_check.json")]
+    known = _data_hashes(checks[0]) if checks else {}
+    for p in files:
+        if p.startswith("data/"):
+            if checks and (p not in known or sha256_file(p) != known[p]):
+                fail(f"data file {p} changed after check_data verified it (or is not in data/datapackage.json); "
+                     f"rerun `snakemake --cores 2 -R check_data` (a deliberate change needs "
+                     f"python tools/build_datapackage.py)")
+        elif Path(p).is_file():
+            msg = artifact_fault(p)
+            if msg:
+                fail(msg)
 
 
 def git_commit() -> str:
@@ -48,13 +204,19 @@ def versions() -> dict:
 
 
 def setup_log(snakemake):
-    """Route logging to the rule's log file (if any) and stderr."""
+    """Route logging to the rule's log file (if any) and stderr, then guard the inputs
+    (:func:`guard_inputs`: a corrupt artifact or a changed data file stops the job, named)."""
+    RULE["name"] = snakemake.rule
     handlers = [logging.StreamHandler(sys.stderr)]
     if len(snakemake.log):
-        Path(snakemake.log[0]).parent.mkdir(parents=True, exist_ok=True)
-        handlers.append(logging.FileHandler(snakemake.log[0], mode="w"))
+        try:
+            Path(snakemake.log[0]).parent.mkdir(parents=True, exist_ok=True)
+            handlers.append(logging.FileHandler(snakemake.log[0], mode="w"))
+        except OSError as e:
+            disk_fault(snakemake.log[0], e)
     logging.basicConfig(level=logging.INFO, handlers=handlers, force=True,
                         format="%(levelname)s %(name)s: %(message)s")
+    guard_inputs(snakemake)
     return logging.getLogger(snakemake.rule)
 
 
@@ -82,11 +244,8 @@ def write_nc(ds: xr.Dataset, path, attrs: dict) -> None:
         if var.dtype.kind in "OSU":  # text labels (state names, cases): dimensionless by nature
             var.attrs.setdefault("units", "1")
             var.attrs.setdefault("long_name", f"{name} label")
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp.nc")
-    ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4")
-    tmp.replace(path)
+    with atomic_path(path) as tmp:
+        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4")
 
 
 def fail(message: str):

@@ -38,8 +38,7 @@ def main(snakemake):
         for e in errors:
             log.error(e)
         _common.fail("; ".join(errors))
-    Path(snakemake.output[0]).parent.mkdir(parents=True, exist_ok=True)
-    Path(snakemake.output[0]).write_text(json.dumps({"package": str(pkg_path), "resources": report}, indent=2) + "\n")
+    _common.write_text(snakemake.output[0], json.dumps({"package": str(pkg_path), "resources": report}, indent=2) + "\n")
 
 
 main(snakemake)  # noqa: F821

@@ -78,6 +78,8 @@ def main(snakemake):
                            sections={k: dict(v) for k, v in dict(p.sections).items()})
     except build.ReportError as e:
         _common.fail(str(e))
+    for f in (snakemake.output.html, snakemake.output.print_html):
+        _common.record_hash(f)      # re-checked by `snakemake verify`
     log.info("wrote %s and %s", snakemake.output.html, snakemake.output.print_html)
 
 

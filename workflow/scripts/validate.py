@@ -84,10 +84,8 @@ def main(snakemake):
     if dup:
         _common.fail(f"claim id(s) {sorted(set(dup))} appear in more than one claims file; ids must be unique")
     path = Path(snakemake.output[0])
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    out.to_csv(tmp, index=False, float_format="%.10g")
-    tmp.replace(path)
+    with _common.atomic_path(path) as tmp:
+        out.to_csv(tmp, index=False, float_format="%.10g")
     log.info("wrote %s (%d claims)", path, len(out))
 
 

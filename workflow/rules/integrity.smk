@@ -1,0 +1,137 @@
+# The strict layer run while the Snakefile is parsed, before any job: the config file (YAML
+# syntax and duplicate keys with line and column, the closed schema, units, cross-field rules:
+# vtolstudy.configcheck) and the data package (readable, every resource hashed, present, inside
+# data/, no extra or unlisted data file).  Each fault stops Snakemake with one line naming the
+# key or file and what is allowed (no traceback).  No physics here.
+import json as _ijson
+import os as _ios
+import sys as _isys
+
+DATA_DIR = "data"
+DATAPACKAGE = "data/datapackage.json"
+CONFIG_SCHEMA = "workflow/schemas/config.schema.yaml"
+#: files under data/ that are not data resources (documentation, the package itself, helpers)
+NOT_RESOURCES = ("datapackage.json", "sources.yaml")
+RESOURCE_SUFFIXES = (".csv", ".json", ".yaml", ".yml", ".txt", ".tsv")
+
+
+def stop(message):
+    """End the Snakemake run with a one-line message (no traceback), before any job."""
+    _isys.stderr.write(f"ERROR: {message}\n")
+    _isys.exit(1)
+
+
+def _inside(path, root):
+    real, base = _ios.path.realpath(path), _ios.path.realpath(root)
+    return real == base or real.startswith(base + _ios.sep)
+
+
+def read_datapackage(path=DATAPACKAGE):
+    """The data package's resources [{name, path ('data/...'), sha256}], every fault named."""
+    try:
+        text = open(path, encoding="utf-8").read()
+    except FileNotFoundError:
+        stop(f"{path} is missing (restore it with git, or regenerate it: python tools/build_datapackage.py)")
+    except (OSError, UnicodeDecodeError) as e:
+        stop(f"{path} cannot be read ({e.__class__.__name__}: {e})")
+    try:
+        pkg = _ijson.loads(text)
+    except _ijson.JSONDecodeError as e:
+        stop(f"{path} line {e.lineno} column {e.colno}: not valid JSON ({e.msg}); restore it with git or "
+             f"regenerate it: python tools/build_datapackage.py")
+    if not isinstance(pkg, dict) or not isinstance(pkg.get("resources"), list):
+        stop(f"{path}: no 'resources' list; regenerate it: python tools/build_datapackage.py")
+    out, seen = [], set()
+    for i, r in enumerate(pkg["resources"]):
+        name = r.get("name", f"#{i}") if isinstance(r, dict) else f"#{i}"
+        if not isinstance(r, dict) or not isinstance(r.get("path"), str):
+            stop(f"{path}: resource {name} has no 'path'; regenerate it: python tools/build_datapackage.py")
+        rel = r["path"]
+        full = f"{DATA_DIR}/{rel}"
+        h = r.get("hash")
+        if not (isinstance(h, str) and h.startswith("sha256:") and len(h) == 71):
+            stop(f"{path}: resource '{name}' ({full}) has no sha256 hash (expected 'hash: sha256:<64 hex>'); "
+                 f"regenerate the package: python tools/build_datapackage.py")
+        if rel.startswith("/") or ".." in rel.replace("\\", "/").split("/"):
+            stop(f"{path}: resource '{name}' path '{rel}' leaves data/ (no '..', no absolute path)")
+        if full in seen:
+            stop(f"{path}: resource path {full} is listed twice")
+        seen.add(full)
+        if _ios.path.lexists(full) and not _inside(full, DATA_DIR):
+            stop(f"{full} (resource '{name}') is a symlink leading out of data/ to "
+                 f"{_ios.path.realpath(full)}; data files must live inside data/")
+        if not _ios.path.isfile(full):
+            stop(f"data file {full} listed in {path} is missing (restore it with git; if it was removed on "
+                 f"purpose, drop it from data/sources.yaml and run python tools/build_datapackage.py)")
+        out.append({"name": name, "path": full, "sha256": h.split(":", 1)[1]})
+    return out
+
+
+def _unlisted_data_files(listed):
+    """Data files under data/ that the package does not list, and symlinks leaving data/."""
+    extra = []
+    for root, dirs, files in _ios.walk(DATA_DIR):
+        dirs.sort()
+        for d in list(dirs):
+            p = _ios.path.join(root, d)
+            if _ios.path.islink(p) and not _inside(p, DATA_DIR):
+                stop(f"{p} is a symlink leading out of data/ to {_ios.path.realpath(p)}; data must live inside data/")
+        for f in sorted(files):
+            p = _ios.path.join(root, f).replace(_ios.sep, "/")
+            if _ios.path.islink(p) and not _inside(p, DATA_DIR):
+                stop(f"{p} is a symlink leading out of data/ to {_ios.path.realpath(p)}; data must live inside data/")
+            if root == DATA_DIR and f in NOT_RESOURCES:
+                continue
+            if f.endswith(RESOURCE_SUFFIXES) and p not in listed:
+                extra.append(p)
+    return extra
+
+
+def check_datapackage():
+    resources = read_datapackage()
+    listed = {r["path"] for r in resources}
+    extra = _unlisted_data_files(listed)
+    if extra:
+        stop(f"{extra[0]} is not a resource of {DATAPACKAGE} (so check_data cannot hash it); add it to "
+             f"data/sources.yaml and run python tools/build_datapackage.py"
+             + (f" ({len(extra) - 1} more unlisted: {', '.join(extra[1:4])})" if len(extra) > 1 else ""))
+    return resources
+
+
+def check_config_text(path="config/config.yaml"):
+    """YAML syntax and duplicate keys of the config file, with line and column."""
+    from vtolstudy.configcheck import ConfigError, load_yaml
+    try:
+        text = open(path, encoding="utf-8").read()
+    except OSError as e:
+        stop(f"{path} cannot be read ({e.__class__.__name__}: {e})")
+    try:
+        load_yaml(text, path)
+    except ConfigError as e:
+        stop(str(e))
+
+
+_SCHEMA = {}
+
+
+def config_schema():
+    """The config JSON schema (parsed once per Snakemake run)."""
+    if "schema" not in _SCHEMA:
+        import yaml
+        with open(CONFIG_SCHEMA) as f:
+            _SCHEMA["schema"] = yaml.load(f, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+    return _SCHEMA["schema"]
+
+
+def check_config_in_place(resources):
+    """The full config check (vtolstudy.configcheck.check_config); config is replaced by the
+    checked config (units converted to each key's unit, the conversion recorded)."""
+    from vtolstudy.configcheck import ConfigError, check_config
+    try:
+        checked, notes = check_config(config, config_schema(), resources=[r["path"] for r in resources])
+    except ConfigError as e:
+        stop(str(e))
+    for n in notes:
+        _isys.stderr.write(f"NOTE: {n}\n")
+    config.clear()
+    config.update(checked)

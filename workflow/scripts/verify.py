@@ -1,0 +1,35 @@
+"""verify: re-hash every artifact against the sha256 its producing rule recorded (<artifact>.sha256)."""
+import json
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+import _common  # noqa: E402
+
+
+def main(snakemake):
+    log = _common.setup_log(snakemake)
+    problems, ok = [], 0
+    for f in snakemake.params.files:
+        path, side = Path(f), _common.hash_record_path(f)
+        if not path.is_file():
+            problems.append(f"{f} is missing (rebuild: snakemake --cores 2)")
+            continue
+        if not side.is_file():
+            problems.append(f"{f} has no recorded hash {side.name} (rebuild: snakemake --cores 2 -R {f})")
+            continue
+        rec = json.loads(side.read_text())
+        actual = _common.sha256_file(path)
+        if actual != rec.get("sha256"):
+            problems.append(f"{f} changed since rule {rec.get('rule')} wrote it (sha256 {actual[:12]}... != "
+                            f"recorded {str(rec.get('sha256'))[:12]}...; rebuild: snakemake --cores 2 -R {rec.get('rule')})")
+            continue
+        ok += 1
+    for p in problems:
+        log.error(p)
+    log.info("verify: %d of %d artifacts match the hash their producer recorded", ok, len(snakemake.params.files))
+    if problems:
+        _common.fail(f"verify: {len(problems)} artifact(s) fail: " + "; ".join(problems))
+
+
+main(snakemake)  # noqa: F821
