@@ -1,4 +1,5 @@
 """Workflow tests: Snakemake on a small config in a temporary folder."""
+import os
 import re
 import shutil
 import subprocess
@@ -282,6 +283,50 @@ def test_two_fresh_runs_give_identical_artifacts(built):
             assert a.attrs == b.attrs
         compared += 1
     assert compared >= 8
+
+
+def test_run_ends_naming_the_report_files(built):
+    log = sorted((built / ".snakemake/log").glob("*.snakemake.log"))
+    assert log
+    proc = snakemake(built, "-R", "validate", "results/validation.csv")
+    last = (proc.stdout + proc.stderr).strip().splitlines()[-1]
+    assert last.startswith("Report: ") and "report/report.html" in last and "report/report.pdf" in last
+
+
+def test_verify_rehashes_every_artifact_and_names_a_changed_one(built):
+    proc = snakemake(built, "verify")
+    assert "match the hash their producer recorded" in proc.stdout + proc.stderr
+    f = built / "results/ducted/trim_hover.nc"
+    data, st = f.read_bytes(), f.stat()
+    try:
+        f.write_bytes(data[: len(data) // 2])                      # truncated, mtime restored
+        os.utime(f, ns=(st.st_atime_ns, st.st_mtime_ns))
+        proc = snakemake(built, "verify", check=False)
+        text = proc.stdout + proc.stderr
+        assert proc.returncode != 0 and "Traceback" not in text
+        assert "results/ducted/trim_hover.nc changed since rule trim_hover wrote it" in text
+        assert planned_jobs(built) == set()                        # Snakemake itself does not see it ...
+        proc = snakemake(built, "-R", "ducted_audit", "results/ducted/audit.nc", check=False)
+        text = proc.stdout + proc.stderr
+        assert proc.returncode != 0 and "Traceback" not in text     # ... but the consumer refuses it:
+        assert ("input results/ducted/trim_hover.nc does not match the sha256 its producer recorded" in text
+                and "made by rule trim_hover" in text
+                and "snakemake --cores 2 -R trim_hover" in text), text[-2000:]
+        assert "HDF error" not in text
+    finally:
+        f.write_bytes(data)
+        os.utime(f, ns=(st.st_atime_ns, st.st_mtime_ns))
+    assert not (built / "results/ducted/audit.nc").exists()      # the failed job wrote nothing
+    assert planned_jobs(built) == {"ducted_audit", "validate", "report"}
+
+
+def test_deleted_intermediate_is_rebuilt(built):
+    target = built / "results/ducted/audit.nc"
+    target.unlink(missing_ok=True)
+    assert "ducted_audit" in planned_jobs(built)
+    snakemake(built)
+    assert target.is_file()
+    assert planned_jobs(built) == set()
 
 
 @pytest.mark.browser
