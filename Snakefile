@@ -12,6 +12,8 @@ include: "workflow/rules/integrity.smk"
 
 # the strict config layer (vtolstudy.configcheck) and the data package, before any job
 check_config_text("config/config.yaml")
+for _f in getattr(workflow, "overwrite_configfiles", None) or []:  # --configfile FILE
+    check_config_text(str(_f))
 
 
 configfile: "config/config.yaml"

@@ -74,3 +74,21 @@ resources:
     sources:
       - title: "derived from seed file 000_27c1057f1b7fbc65.txt (dimensions, signs, arithmetic with the paper's own numbers); evidence computed in results/ducted/audit.nc"
     description: "Columns erratum_id, paper, location, printed, corrected, evidence. Format in data/published/README.md."
+  - path: generic/demo_derivatives.csv
+    title: Example generic vehicle (derivatives form, SI) of docs/generic_vehicles.md
+    tabular: true
+    sources:
+      - title: "illustrative numbers written for the documentation (not from a paper); config/generic_example.yaml"
+    description: "Columns force (Fx|Fz|My), variable (u|w|q or a control input), value, unit. Dimensional stability and control derivatives of a small VTOL-like vehicle in SI units."
+  - path: generic/demo_imperial.csv
+    title: The same example vehicle in US customary units (lbf, ft, slug)
+    tabular: true
+    sources:
+      - title: "derived from generic/demo_derivatives.csv by exact unit conversion (1 lbf = 4.4482216152605 N, 1 ft = 0.3048 m); the thrust input dT in lbf"
+    description: "Columns force, variable, value, unit. Same open-loop eigenvalues as the SI table (tested)."
+  - path: generic/toy_ab.csv
+    title: Example generic vehicle (matrices form) of docs/generic_vehicles.md
+    tabular: true
+    sources:
+      - title: "illustrative 2-state system written for the documentation (eigenvalues -0.75 +- 1.98j)"
+    description: "Columns matrix (A|B), row, col, value; time in s."

@@ -64,6 +64,9 @@ UNITS = {
     "generic_vehicles.*.w_trim": "m s-1", "generic_vehicles.*.theta_trim": "degree", "generic_vehicles.*.g": "m s-2",
 }
 
+#: keys of a generic vehicle given in the vehicle's own unit system (vtolstudy.linear.vehicle.unit_system)
+SYSTEM_KEYS = ("mass", "Iy", "u_trim", "w_trim", "g")
+
 #: largest grid a setting may ask for (points), with the default's size for scale
 MAX_POINTS = {"vertigo.trim": 5000, "ducted.hover": 2000, "ducted.bemt.rpm_fan": 20000,
               "ducted.bemt.rpm_duct": 20000, "vertigo.simulate": 200000, "ducted.sim": 200000}
@@ -304,7 +307,7 @@ def check_units(config: dict, notes: list[str]) -> None:
         key = _key(path)
         generic = path[0] == "generic_vehicles"
         new = convert_unit(node["value"], str(node["unit"]), target, key)   # refuses a wrong dimension
-        if generic:
+        if generic and path[-1] in SYSTEM_KEYS:
             continue            # a generic vehicle keeps its own unit system (the table's)
         note = f"{node['value']!r} {node['unit']}"
         if "bounds" in node:

@@ -3,6 +3,7 @@ import io
 import math
 import subprocess
 import sys
+import shutil
 import textwrap
 from pathlib import Path
 
@@ -173,40 +174,65 @@ def test_generic_entry_errors():
         lv.generic_linear("demo", {**cfg["demo"], "mass": {"value": -1.0}}, table())
 
 
+def test_example_files_are_the_documented_tables():
+    """docs/generic_vehicles.md's examples exist under data/generic/ and are these tables."""
+    assert (REPO / "data/generic/demo_derivatives.csv").read_text() == DERIV_CSV
+    assert (REPO / "data/generic/toy_ab.csv").read_text() == MATRIX_CSV
+    doc = (REPO / "docs/generic_vehicles.md").read_text()
+    for f in ("data/generic/demo_derivatives.csv", "data/generic/toy_ab.csv", "config/generic_example.yaml"):
+        assert f in doc and (REPO / f).is_file()
+
+
+def _example_entries():
+    return yaml.safe_load((REPO / "config/generic_example.yaml").read_text())["generic_vehicles"]
+
+
+def test_us_customary_vehicle_keeps_ft_s_and_has_the_same_roots():
+    """The same vehicle in lbf/ft/slug: eigenvalues are unit-free, the states stay in ft s-1."""
+    e = _example_entries()
+    si = lv.generic_linear("demo", e["demo"], pd.read_csv(REPO / e["demo"]["file"]))
+    us = lv.generic_linear("demo_imperial", e["demo_imperial"], pd.read_csv(REPO / e["demo_imperial"]["file"]))
+    ev = lambda ds: np.sort_complex(np.linalg.eigvals(ds["A"].isel(theta=0).values))
+    np.testing.assert_allclose(ev(us), ev(si), rtol=1e-8, atol=1e-10)
+    assert list(us["state_unit"].values) == ["ft s-1", "ft s-1", "rad s-1", "rad"]
+    assert list(si["state_unit"].values) == ["m s-1", "m s-1", "rad s-1", "rad"]
+    assert "lbf" in us["B_paper"].attrs["units"] and "slug" in us["M_paper"].attrs["units"]
+    assert "dFx/du: lbf s ft-1" in us.attrs["table_units"]
+
+
+def test_mixed_unit_systems_are_refused():
+    e = _example_entries()["demo_imperial"]
+    bad = {**e, "g": {"value": 9.81, "unit": "m s-2", "source": "assumed"}}
+    with pytest.raises(ValueError, match=r"generic_vehicles.x.g.unit is 'm s-2' but u_trim is in ft s-1"):
+        lv.generic_linear("x", bad, pd.read_csv(REPO / e["file"]))
+
+
 @pytest.mark.workflow
-def test_linear_generic_rule_then_modes_rule(tmp_path):
-    """A generic vehicle defined only in a test config flows through linear_generic and modes."""
-    snakemake = [sys.executable, "-m", "snakemake"]   # the interpreter running the tests, PATH or not
-    (tmp_path / "data").mkdir()
-    (tmp_path / "data" / "demo.csv").write_text(DERIV_CSV)
-    (tmp_path / "data" / "mat.csv").write_text(MATRIX_CSV)
-    # vehicle-level settings of the generic modes/lqr rules live in a top-level block named
-    # after the vehicle, as for the paper vehicles (docs/generic_vehicles.md)
-    (tmp_path / "config.yaml").write_text(TEST_CONFIG + textwrap.dedent("""\
-        demo: {}
-        mat:
-          lqr: {Q_diag: [1.0, 1.0], R_diag: [1.0], source: assumed}
-        """))
-    (tmp_path / "Snakefile").write_text(textwrap.dedent(f"""\
-        configfile: "config.yaml"
-        include: "{REPO}/workflow/rules/common.smk"
-        include: "{REPO}/workflow/rules/ducted.smk"
-        include: "{REPO}/workflow/rules/modes.smk"
-        rule all:
-            input: "results/demo/modes.nc", "results/mat/modes.nc", "results/mat/lqr.nc"
-        """))
-    run = subprocess.run([*snakemake, "--cores", "1", "-q"], cwd=tmp_path, capture_output=True, text=True)
-    assert run.returncode == 0, run.stderr[-3000:]
-    with xr.open_dataset(tmp_path / "results" / "demo" / "linear.nc") as lin, \
-            xr.open_dataset(tmp_path / "results" / "demo" / "modes.nc") as m:
+def test_generic_example_through_the_pipeline_and_the_report(tmp_path):
+    """config/generic_example.yaml through the real Snakefile: linear_generic, modes, lqr, and the
+    generic section of the report (modes named by their physics, units, closed-loop class)."""
+    sys.path.insert(0, str(REPO / "tests" / "workflow"))
+    from test_workflow import _copy_project, _small_config, snakemake
+    _copy_project(tmp_path)
+    shutil.copytree(REPO / "data", tmp_path / "data", dirs_exist_ok=True)
+    cfg = yaml.safe_load((tmp_path / "config/config.yaml").read_text())
+    (tmp_path / "config/config.yaml").write_text(yaml.safe_dump(_small_config(cfg), sort_keys=False))
+    targets = [f"results/{v}/{n}.nc" for v in ("demo", "demo_imperial", "toy_ab") for n in ("linear", "modes")]
+    snakemake(tmp_path, *targets, "results/toy_ab/lqr.nc", "results/demo/lqr.nc",
+              "--configfile", "config/generic_example.yaml")
+    with xr.open_dataset(tmp_path / "results/demo_imperial/linear.nc") as lin, \
+            xr.open_dataset(tmp_path / "results/demo_imperial/modes.nc") as m:
+        assert list(lin["state_unit"].values) == ["ft s-1", "ft s-1", "rad s-1", "rad"]
         e = np.sort_complex(np.linalg.eigvals(lin["A"].isel(theta=0).values))
-        np.testing.assert_allclose(np.sort_complex((m["eig_real"] + 1j * m["eig_imag"]).isel(theta=0).values), e, atol=1e-12)
-        assert "config_sha256" in lin.attrs
-    assert (tmp_path / "logs" / "demo" / "linear_generic.log").exists()
-    assert (tmp_path / "benchmarks" / "out" / "demo_linear_generic.tsv").exists()
-    # a bad table fails with a one-line message naming the derivative
-    (tmp_path / "data" / "demo.csv").write_text(DERIV_CSV.replace("Fz,w,-6.0,N s m-1\n", ""))
-    run = subprocess.run([*snakemake, "--cores", "1", "-q", "-R", "linear_generic", "--", "results/demo/linear.nc"],
-                         cwd=tmp_path, capture_output=True, text=True)
-    assert run.returncode != 0
-    assert "missing derivative(s) dFz/dw" in run.stderr + run.stdout
+        np.testing.assert_allclose(np.sort_complex((m["eig_real"] + 1j * m["eig_imag"]).isel(theta=0).values), e,
+                                   atol=1e-12)
+        assert "mode_name" in m and "config_sha256" in lin.attrs
+    with xr.open_dataset(tmp_path / "results/toy_ab/lqr.nc") as q:
+        assert str(q["cl_stability"].values[0]) == "stable"
+    assert (tmp_path / "logs/demo/linear_generic.log").exists()
+    # a bad table fails with a one-line message naming the derivative (after check_data re-hashes it)
+    f = tmp_path / "data/generic/demo_derivatives.csv"
+    f.write_text(DERIV_CSV.replace("Fz,w,-6.0,N s m-1\n", ""))
+    run = snakemake(tmp_path, "results/demo/linear.nc", "--configfile", "config/generic_example.yaml",
+                    check=False)
+    assert run.returncode != 0 and "demo_derivatives.csv changed: expected sha256" in run.stderr + run.stdout

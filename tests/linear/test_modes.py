@@ -10,6 +10,7 @@ from hypothesis import given, settings, strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.optimize import linear_sum_assignment
 
+from vtolstudy.linear import mode_names as modes_names
 from vtolstudy.linear import modes, tracking
 
 SETTINGS = settings(max_examples=40, deadline=None, derandomize=True)
@@ -97,7 +98,7 @@ def test_damp_table_equals_control_damp(A):
     ok = wn_c > 1e-6 * max(1.0, wn_c.max())          # zeta is ill-conditioned at |lambda| ~ 0
     np.testing.assert_allclose(df["damping"].to_numpy()[c][ok], zeta_c[ok], rtol=1e-6, atol=1e-6)
     assert list(df.columns) == ["eigenvalue", "damping", "frequency", "period", "t_double_half",
-                                "label", "dominant_state"]
+                                "label", "dominant_state", "mode_name"]
 
 
 def test_damp_table_dominant_state_and_names():
@@ -284,3 +285,66 @@ def test_malformed_A():
     bad = xr.DataArray(np.zeros((2, 2, 3)), dims=("V", "state", "state_in"))
     with pytest.raises(ValueError, match="square"):
         modes.modal_analysis(bad)
+
+
+# ---------------------------------------------------------------- physical mode names, neutral loops
+def _named(A, states):
+    A = np.asarray(A, dtype=float)
+    da = xr.DataArray(A, dims=("state", "state_in"), coords={"state": states, "state_in": states})
+    m = modes.modal_analysis(da)
+    return {str(n): float(w) for n, w in zip(m["mode_name"].values, m["wn"].values)}, m
+
+
+AIRPLANE = [[-0.02, 0.05, 0.0, -9.8], [-0.1, -2.0, 50.0, 0.0], [0.0, -0.1, -3.0, 0.0], [0.0, 0.0, 1.0, 0.0]]
+
+
+def test_separated_pairs_are_short_period_and_phugoid():
+    names, m = _named(AIRPLANE, ["u", "w", "q", "theta"])
+    assert set(names) == {"short period", "phugoid"}
+    assert names["short period"] / names["phugoid"] >= modes_names.SEPARATION
+    assert list(modes.damp_table(np.asarray(AIRPLANE), ["u", "w", "q", "theta"])["mode_name"]).count("phugoid") == 2
+
+
+def test_pairs_not_separated_are_named_by_dominant_state():
+    # two decoupled oscillators, u-theta at 1 rad/s and w-q at 1.5 rad/s (ratio < 3)
+    A = [[-0.1, 0, 0, -1.0], [0, -0.2, 1.5, 0], [0, -1.5, -0.2, 0], [1.0, 0, 0, -0.1]]
+    names, m = _named(A, ["u", "w", "q", "theta"])
+    assert "short period" not in names and "phugoid" not in names
+    assert set(names) <= {"surge oscillation", "heave oscillation", "pitch oscillation"}
+
+
+def test_lone_pair_and_real_roots_by_state():
+    # hover-like: an unstable pitch-surge pair on (u, theta) and real heave / pitch-rate roots
+    A = np.diag([0.0, -0.8, -3.0, 0.0])
+    A[0, 3], A[3, 0], A[0, 0], A[3, 3] = -9.81, 0.05, 0.1, 0.1
+    names, m = _named(A, ["u", "w", "q", "theta"])
+    assert "heave subsidence" in names and "pitch rate subsidence" in names
+    assert ("phugoid" in names) or ("pitch oscillation" in names)
+    names, _ = _named(np.diag([-1.0, 2.0, 0.0]), ["u", "w", "z"])
+    assert set(names) == {"surge subsidence", "heave divergence", "altitude neutral"}
+
+
+def test_matrices_vehicle_with_own_state_names():
+    names, _ = _named([[-1.0, 2.0], [-2.0, -0.5]], ["x1", "x2"])
+    assert len(names) == 1 and next(iter(names)).endswith("oscillation")
+
+
+def test_stability_class_neutral_is_not_unstable():
+    assert modes.stability_class([-1.0, 5e-15]) == "neutral"
+    assert modes.stability_class([-1.0 + 2j, -1.0 - 2j, -1e-12 + 1j, -1e-12 - 1j]) == "neutral"
+    assert modes.stability_class([-1.0, 1e-3]) == "unstable"
+    assert modes.stability_class([-1.0, -2.0]) == "stable"
+    assert modes.stability_class([np.nan, -1.0]) == "undefined"
+    assert not modes.is_stable([-1.0, 5e-15])
+
+
+def test_unweighted_integrator_closed_loop_is_neutral():
+    """x2 integrates x1 and has no weight: LQR leaves its root at 0 (+-1e-17): neutral, not unstable."""
+    from vtolstudy.linear.lqr import lqr_sweep
+    from vtolstudy.linear.vehicle import linear_dataset
+    ds = linear_dataset(np.array([[[-1.0, 0.0], [1.0, 0.0]]]), np.array([[[1.0], [0.0]]]), ["w", "z"], ["c"], [0.0])
+    out = lqr_sweep(ds, np.diag([1.0, 0.0]), np.eye(1))
+    assert str(out["cl_stability"].values[0]) == "neutral"
+    assert abs(float(out["cl_max_real"].values[0])) < 1e-9
+    out = lqr_sweep(ds, np.diag([1.0, 1.0]), np.eye(1))
+    assert str(out["cl_stability"].values[0]) == "stable"

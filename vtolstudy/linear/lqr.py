@@ -31,7 +31,7 @@ import numpy as np
 import xarray as xr
 
 from vtolstudy.linear import modes as _modes
-from vtolstudy.linear.modes import STAB_RTOL, _stab_lim, is_stable
+from vtolstudy.linear.modes import STAB_RTOL, _stab_lim, is_stable, stability_class
 
 
 SOURCES = ("paper", "assumed", "identified", "external")
@@ -322,6 +322,7 @@ def lqr_sweep(linear: xr.Dataset, Q, R, points: Sequence[float] | None = None) -
         max_real = np.where(dok, np.max(eigs.real, axis=1), np.nan)
         min_zeta = np.where(dok, np.nanmin(np.where(np.isnan(d["zeta"]), np.inf, d["zeta"]), axis=1), np.nan)
     stable = np.array([bool(dok[a]) and is_stable(eigs[a]) for a in range(N)], dtype=bool)
+    klass = np.array([stability_class(eigs[a]) if dok[a] else "skipped" for a in range(N)], dtype=str)
 
     sd = (sweep,) if sweep else ("_point",)
     v = _modes._var
@@ -334,6 +335,8 @@ def lqr_sweep(linear: xr.Dataset, Q, R, points: Sequence[float] | None = None) -
         "cl_max_real": v(max_real, sd, "rad s-1", "largest closed-loop eigenvalue real part"),
         "cl_min_zeta": v(min_zeta, sd, "1", "smallest closed-loop damping ratio (zero eigenvalues excluded)"),
         "cl_stable": v(stable, sd, "1", "closed loop A - B K is asymptotically stable (all Re < 0)"),
+        "cl_stability": v(klass, sd, "1", "closed loop stable | neutral (a root on the imaginary axis within "
+                          "the tolerance, none right of it, e.g. an unweighted integrator) | unstable"),
         "valid": v(dok, sd, "1", "point was designed (False: not linearised, carried as NaN)"),
     }
     data.update(_modes.mode_variables(eigs, sd, prefix="cl_", what="closed-loop "))

@@ -50,6 +50,8 @@ import pandas as pd
 import scipy.linalg
 import xarray as xr
 
+from vtolstudy.linear.mode_names import physical_names
+from vtolstudy.linear.sweepcheck import _check_square, _check_valid
 from vtolstudy.linear.tracking import _canonical_order, conjugate_partners, track_branches
 
 
@@ -60,14 +62,10 @@ LABELS = ("divergence", "subsidence", "oscillatory unstable", "oscillatory stabl
           "neutral", "oscillatory neutral")
 SKIPPED = "skipped"
 
-#: relative tolerance (of the largest |lambda| at the point, at least 1 rad s-1)
-#: under which a real part counts as zero ("neutral") and an imaginary part as zero
-NEUTRAL_RTOL = 1e-9
-
-
-#: relative tolerance (of the largest |lambda|, at least 1 rad s-1) inside which a real part
-#: counts as on the imaginary axis for the stability verdict of a loop
-STAB_RTOL = 1e-9
+#: relative tolerances (of the largest |lambda| at the point, at least 1 rad s-1) under which a
+#: real or imaginary part counts as zero ("neutral"), and a real part as on the imaginary axis
+#: for the stability verdict of a loop (stability_class)
+NEUTRAL_RTOL = STAB_RTOL = 1e-9
 
 
 def _stab_lim(eigs) -> float:
@@ -79,8 +77,17 @@ def _stab_lim(eigs) -> float:
 
 def is_stable(eigs) -> bool:
     """All eigenvalues strictly in the left half-plane (beyond the neutral tolerance)."""
+    return stability_class(eigs) == "stable"
+
+
+def stability_class(eigs) -> str:
+    """'stable' (every Re < -tol), 'neutral' (none > tol, some within the tolerance of the axis,
+    e.g. an unweighted integrator at +5e-15), 'unstable' (some Re > tol) or 'undefined' (NaN)."""
     e = np.asarray(eigs)
-    return bool(e.size and np.all(np.isfinite(e)) and np.max(e.real) < -_stab_lim(e))
+    if not (e.size and np.all(np.isfinite(e))):
+        return "undefined"
+    lim, top = _stab_lim(e), float(np.max(e.real))
+    return "stable" if top < -lim else ("neutral" if top <= lim else "unstable")
 
 
 def sweep_dim(A: xr.DataArray) -> str | None:
@@ -232,6 +239,7 @@ def damp_table(A, state_names: Sequence[str] | None = None,
     dom = np.argmax(np.abs(_normalised_vectors(vecs, scale)), axis=0)
     d = damping(eigs)
     order = _canonical_order(eigs)
+    names = physical_names(eigs, [state_names[j] for j in dom], conjugate_partners(eigs), _neutral_tol(eigs))
     df = pd.DataFrame({
         "eigenvalue": eigs[order],
         "damping": d["zeta"][order],
@@ -240,6 +248,7 @@ def damp_table(A, state_names: Sequence[str] | None = None,
         "t_double_half": d["t_double_half"][order],
         "label": classify(eigs)[order],
         "dominant_state": [state_names[j] for j in dom[order]],
+        "mode_name": names[order],
     })
     df.attrs["units"] = {"eigenvalue": "rad s-1", "damping": "1", "frequency": "rad s-1",
                          "period": "s", "t_double_half": "s"}
@@ -253,36 +262,6 @@ def _balance_scale(A: np.ndarray) -> np.ndarray:
     return np.asarray(scale, dtype=float)
 
 
-def _check_valid(valid, A: xr.DataArray, sweep: str | None) -> np.ndarray:
-    if sweep is None:
-        if valid is None:
-            return np.array([True])
-        v = np.asarray(valid.values if isinstance(valid, xr.DataArray) else valid, dtype=bool)
-        if v.size != 1:
-            raise ValueError("valid must be a single flag for a single matrix")
-        return v.reshape(1)
-    N = A.sizes[sweep]
-    if valid is None:
-        return np.ones(N, dtype=bool)
-    if isinstance(valid, xr.DataArray):
-        if valid.dims != (sweep,):
-            raise ValueError(f"valid must have the single dim '{sweep}' of A; it has {valid.dims}")
-        if sweep in valid.coords and sweep in A.coords and not np.array_equal(
-                np.asarray(valid[sweep].values), np.asarray(A[sweep].values)):
-            raise ValueError(f"valid and A have different '{sweep}' coordinates")
-        v = valid.values
-    else:
-        v = np.asarray(valid)
-    if v.shape != (N,):
-        raise ValueError(f"valid must have {N} entries (one per '{sweep}' point); it has shape {v.shape}")
-    if v.dtype != bool:
-        v_num = np.asarray(v, dtype=float)
-        if not np.all(np.isin(v_num, (0.0, 1.0))):
-            raise ValueError("valid must be boolean (or 0/1)")
-        v = v_num.astype(bool)
-    return v.astype(bool)
-
-
 def _sweep_values(A: xr.DataArray, sweep: str | None) -> tuple[np.ndarray, str]:
     if sweep is None:
         return np.array([0.0]), ""
@@ -293,17 +272,6 @@ def _sweep_values(A: xr.DataArray, sweep: str | None) -> tuple[np.ndarray, str]:
         vals = np.arange(A.sizes[sweep])
         units = ""
     return vals, units
-
-
-def _check_square(A: xr.DataArray):
-    if A.sizes["state"] != A.sizes["state_in"]:
-        raise ValueError(f"A must be square in (state, state_in); sizes are "
-                         f"{A.sizes['state']} x {A.sizes['state_in']}")
-    if "state" in A.coords and "state_in" in A.coords:
-        a = [str(x) for x in A["state"].values]
-        b = [str(x) for x in A["state_in"].values]
-        if a != b:
-            raise ValueError(f"A's state and state_in coordinates differ: {a} vs {b}")
 
 
 def _positions(vals: np.ndarray) -> np.ndarray | None:
@@ -419,6 +387,7 @@ def modal_analysis(A: xr.DataArray, valid: xr.DataArray | None = None,
     z = np.full((N, n, n), np.nan + 0j)
     dominant = np.full((N, n), SKIPPED, dtype=object)
     labels = np.full((N, n), SKIPPED, dtype=object)
+    names = np.full((N, n), SKIPPED, dtype=object)
     partner = np.full((N, n), -1, dtype=int)
     singular = np.zeros(N, dtype=bool)
     rank = np.full(N, -1, dtype=int)
@@ -429,6 +398,7 @@ def modal_analysis(A: xr.DataArray, valid: xr.DataArray | None = None,
         dominant[k] = [states[j] for j in np.argmax(np.abs(z[k]), axis=0)]
         labels[k] = classify(eigs[k])
         partner[k] = conjugate_partners(eigs[k])
+        names[k] = physical_names(eigs[k], dominant[k], partner[k], _neutral_tol(eigs[k]))
         rank[k] = int(np.linalg.matrix_rank(mats[k]))
         singular[k] = rank[k] < n
 
@@ -443,6 +413,8 @@ def modal_analysis(A: xr.DataArray, valid: xr.DataArray | None = None,
         "label": _var(labels.astype(str), dims, "1", "mode type (" + ", ".join(LABELS) + "; skipped)"),
         "dominant_state": _var(dominant.astype(str), dims, "1",
                                "state with the largest scaled eigenvector component |v_j|/state_scale_j"),
+        "mode_name": _var(names.astype(str), dims, "1", "physical mode name (vtolstudy.linear.mode_names: "
+                          "short period, phugoid, heave, pitch, ... from frequency separation and dominant state)"),
         "conjugate_of": _var(partner, dims, "1", "mode index of the complex-conjugate partner (-1 if real)"),
         "eigvec_real": _var(z.real, (*sd, "state", "mode"), "1",
                             "real part of the scaled eigenvector v_j/state_scale_j (dominant component 1)"),

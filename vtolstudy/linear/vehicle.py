@@ -139,7 +139,7 @@ def _as_sweep(x, n: int, name: str) -> np.ndarray:
 def linear_from_derivatives(table: pd.DataFrame, mass: float, Iy: float, u_trim, w_trim, theta_trim_deg,
                             g: float, control: Mapping[str, Mapping[str, Sequence[float]]] | None = None,
                             input_units: Mapping[str, str] | None = None, sweep: str = "theta",
-                            what: str = "derivative table") -> xr.Dataset:
+                            what: str = "derivative table", system: Mapping[str, str] | None = None) -> xr.Dataset:
     """Linear model over a pitch sweep from a derivative table.
 
     Parameters
@@ -152,6 +152,8 @@ def linear_from_derivatives(table: pd.DataFrame, mass: float, Iy: float, u_trim,
         {input: {"Fx": (N,), "Fz": (N,), "My": (N,)}} (N or N m per input unit),
         appended after the table's own inputs.
     input_units : optional {input: unit} for the ``input_unit`` coordinate.
+    system : the coherent unit system of every number (:func:`unit_system`; default SI:
+        {"length": "m", "mass": "kg", "force": "N"}); the states u, w are in length s-1.
 
     Returns
     -------
@@ -187,12 +189,21 @@ def linear_from_derivatives(table: pd.DataFrame, mass: float, Iy: float, u_trim,
         B[k] = Minv @ G
         Bp_all[k] = Bp
     units = dict(input_units or {})
-    return linear_dataset(A, B if all_inputs else None, STATES, all_inputs, th, sweep,
-                          state_units=STATE_UNITS, input_units=[units.get(c, "") for c in all_inputs],
-                          extra={"M_paper": (("state", "state_in"), M, "SI (kg, kg m2, 1)",
-                                             "mass matrix of the paper's form M dX/dt = B_paper X"),
-                                 "B_paper": ((sweep, "state", "state_in"), Bp_all, "SI (N, N m per state unit)",
-                                             "the paper's B (standard small-disturbance form, errata corrected)")})
+    sysu = {**SI, **(system or {})}
+    L, m_, F = sysu["length"], sysu["mass"], sysu["force"]
+    ds = linear_dataset(A, B if all_inputs else None, STATES, all_inputs, th, sweep,
+                        state_units=(f"{L} s-1", f"{L} s-1", "rad s-1", "rad"),
+                        input_units=[units.get(c, "") for c in all_inputs],
+                        extra={"M_paper": (("state", "state_in"), M, f"{m_}, {m_} {L}2, 1 (diagonal)",
+                                           "mass matrix of the paper's form M dX/dt = B_paper X"),
+                               "B_paper": ((sweep, "state", "state_in"), Bp_all,
+                                           f"{F} (rows u, w), {F} {L} (row q) per unit of the column state",
+                                           "the paper's B (standard small-disturbance form, errata corrected)")})
+    ds.attrs["unit_system"] = f"length {L}, mass {m_}, force {F}, time s, angle rad"
+    if "unit" in table.columns:
+        ds.attrs["table_units"] = "; ".join(f"d{f}/d{v}: {u}" for f, v, u in zip(
+            table["force"].astype(str), table["variable"].astype(str), table["unit"].fillna("").astype(str)))
+    return ds
 
 
 def linear_dataset(A: np.ndarray, B: np.ndarray | None, states: Sequence[str], inputs: Sequence[str],
@@ -268,6 +279,33 @@ def linear_from_matrices(table: pd.DataFrame, theta_trim_deg: float = 0.0,
     return linear_dataset(A, B, states, inputs, [float(theta_trim_deg)])
 
 
+SI = {"length": "m", "mass": "kg", "force": "N"}
+#: coherent unit systems a generic vehicle may use, by the length unit of its u_trim
+SYSTEMS = {"m": SI, "ft": {"length": "ft", "mass": "slug", "force": "lbf"}}
+
+
+def unit_system(entry: Mapping, what: str = "vehicle") -> dict:
+    """The coherent unit system of a derivatives-form entry, read from the units of its tagged
+    parameters (SI when none is given): u_trim, w_trim in L s-1, g in L s-2, mass in M, Iy in
+    M L2, with (L, M) = (m, kg) or (ft, slug).  Raises ValueError naming a key that breaks it."""
+    def unit(key):
+        v = entry.get(key)
+        return " ".join(str(v.get("unit", "")).split()) if isinstance(v, Mapping) else ""
+    u = unit("u_trim") or "m s-1"
+    L = u[:-4] if u.endswith(" s-1") else None
+    if L not in SYSTEMS:
+        raise ValueError(f"{what}.u_trim.unit is '{u}'; a generic vehicle is in m s-1 (SI) or ft s-1 "
+                         f"(US customary: slug, ft, lbf)")
+    sysu = SYSTEMS[L]
+    want = {"w_trim": f"{L} s-1", "g": f"{L} s-2", "mass": sysu["mass"], "Iy": f"{sysu['mass']} {L}2"}
+    for key, expect in want.items():
+        got = unit(key)
+        if got and got != expect:
+            raise ValueError(f"{what}.{key}.unit is '{got}' but u_trim is in {u}: give every number in one unit "
+                             f"system ({key} in {expect})")
+    return dict(sysu)
+
+
 GENERIC_KEYS = {"derivatives": ("mass", "Iy", "u_trim", "w_trim", "theta_trim", "g"),
                 "matrices": ("theta_trim",)}
 RESERVED_NAMES = ("vertigo", "ducted")
@@ -277,7 +315,8 @@ def generic_linear(name: str, entry: Mapping, table: pd.DataFrame) -> xr.Dataset
     """Linear model of a generic vehicle from its config entry and its table.
 
     entry : {"kind": "derivatives" | "matrices", plus for derivatives: mass (kg),
-    Iy (kg m2), u_trim, w_trim (m s-1), theta_trim (degree), g (m s-2); for
+    Iy (kg m2), u_trim, w_trim (m s-1), theta_trim (degree), g (m s-2) -- or all in
+    US customary units (slug, slug ft2, ft s-1, ft s-2; see unit_system); for
     matrices: theta_trim (degree, labels the single sweep point)} -- plain
     numbers or tagged {value: ...} mappings.  Raises ValueError naming the
     vehicle and the key."""
@@ -301,5 +340,6 @@ def generic_linear(name: str, entry: Mapping, table: pd.DataFrame) -> xr.Dataset
             raise ValueError(f"{what}.{key} must be finite, got {vals[key]}")
     if kind == "derivatives":
         return linear_from_derivatives(table, vals["mass"], vals["Iy"], vals["u_trim"], vals["w_trim"],
-                                       vals["theta_trim"], vals["g"], what=f"{what} ({entry.get('file', 'table')})")
+                                       vals["theta_trim"], vals["g"], what=f"{what} ({entry.get('file', 'table')})",
+                                       system=unit_system(entry, what))
     return linear_from_matrices(table, vals["theta_trim"], what=f"{what} ({entry.get('file', 'table')})")

@@ -7,7 +7,7 @@ def _vehicle_block(vehicle, key, required=True):
     """config[vehicle][key] (paper vehicles) or config.generic_vehicles[vehicle][key];
     a clear message when the vehicle or the block is missing."""
     generic = config.get("generic_vehicles", None) or {}
-    if vehicle in config and isinstance(config[vehicle], dict):
+    if vehicle in ("vertigo", "ducted") and isinstance(config.get(vehicle), dict):
         block, where = config[vehicle], vehicle
     elif vehicle in generic:
         block, where = generic[vehicle], f"generic_vehicles.{vehicle}"
