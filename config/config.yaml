@@ -151,15 +151,14 @@ vertigo:
       note: "the hover controller takes over in one step at the switch (gain and reference): the behaviour before issue 10"
       simulate: {handover: {mode: abrupt}}
 
-# ---- report (owner: report helper) ----
-
+# ---- report ----
 report:
   title: "vtolstudy: reproduction of two VTOL flight-dynamics studies"
   # artifacts ("vehicle/name") the report may do without: if one is absent the report
   # says it is missing instead of failing (all others are required)
   optional_artifacts: [vertigo/sim_transition, ducted/audit, ducted/sim_pitch_pulse]
 
-# ---- ducted (owner: ducted-fan helper) ----
+# ---- ducted-fan VTOL (paper 000) ----
 ducted:
   # the paper's tables as data (data/ducted/, provenance in data/sources.yaml)
   data:

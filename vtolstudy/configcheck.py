@@ -381,7 +381,7 @@ def check_cross_fields(config: Mapping) -> None:
     vt, dc = config.get("vertigo"), config.get("ducted")
     if isinstance(vt, Mapping):
         _ordered(config, ("vertigo", "aero", "external"), "alpha_min_deg", "alpha_max_deg")
-        _ordered(config, ("vertigo", "trim"), "V_start", "V_stop")
+        _ordered(config, ("vertigo", "trim"), "V_start", "V_stop", strict=False)   # equal: one point
         _grid(config, ("vertigo", "trim"), "V_start", "V_stop", "V_step", "vertigo.trim")
         _tol(config, ("vertigo", "trim", "tol"), "residual tolerance")
         _within(config, ("vertigo", "dynamics", "fit_speed"), ("vertigo", "trim"), "V_start", "V_stop")

@@ -6,6 +6,7 @@ and data-claim-rows on <body>; read back through --dump-dom.  Skipped only when
 Chromium is absent.
 """
 import html as htmllib
+import os
 import re
 import shutil
 import subprocess
@@ -21,7 +22,25 @@ from test_report import make, synthetic_validation  # noqa: E402
 pytestmark = pytest.mark.browser
 
 CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
-needs_chromium = pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed (CI installs it: apt-get install chromium)")
+#: in CI (CI=true) a missing browser is a failure, never a silent skip
+IN_CI = os.environ.get("CI", "").strip().lower() in ("1", "true", "yes")
+
+
+def require_chromium():
+    """Skip without chromium on a developer machine; fail in CI."""
+    if CHROMIUM is None:
+        msg = "chromium is not installed (apt-get install chromium; .ci/run installs it)"
+        if IN_CI:
+            pytest.fail(f"CI=true but {msg}: the browser tests must run in CI")
+        pytest.skip(msg)
+
+
+@pytest.fixture
+def chromium_required():
+    require_chromium()
+
+
+needs_chromium = pytest.mark.usefixtures("chromium_required")
 ROOT = Path(__file__).resolve().parents[2]
 
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -116,3 +135,15 @@ def test_claims_table_filters_in_browser(tmp_path, query, expect):
     assert sorted(visible_rows(res.stdout)) == want
     assert int(body_attrs(res.stdout)["data-visible-rows"]) == len(want)
     assert f"{len(want)} of {len(val)} claims" in res.stdout
+
+
+def test_missing_chromium_fails_in_ci(monkeypatch):
+    """The CI rule itself: without chromium, CI=true fails the browser tests instead of skipping."""
+    import test_browser as tb
+    monkeypatch.setattr(tb, "CHROMIUM", None)
+    monkeypatch.setattr(tb, "IN_CI", True)
+    with pytest.raises(pytest.fail.Exception, match="CI=true"):
+        tb.require_chromium()
+    monkeypatch.setattr(tb, "IN_CI", False)
+    with pytest.raises(pytest.skip.Exception):
+        tb.require_chromium()

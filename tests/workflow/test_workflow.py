@@ -334,9 +334,8 @@ def test_pipeline_report_in_browser(built, tmp_path):
     """The report the pipeline built, opened in headless Chromium: every image loads, a row per claim."""
     import pandas as pd
     sys.path.insert(0, str(Path(__file__).parent))
-    from test_browser import CHROMIUM, check_in_browser
-    if CHROMIUM is None:
-        pytest.skip("chromium is not installed (CI installs it: apt-get install chromium)")
+    from test_browser import check_in_browser, require_chromium
+    require_chromium()                      # skips without chromium, fails in CI (CI=true)
     n_claims = sum(len(pd.read_csv(f)) for f in sorted((built / "data/published").glob("claims_*.csv")))
     assert n_claims == len(pd.read_csv(built / "results/validation.csv"))
     shot = built / "report" / "screenshot.png"

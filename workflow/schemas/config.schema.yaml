@@ -72,7 +72,7 @@ properties:
     uniqueItems: true
     minItems: 1
 
-  # ---- vertigo (owner: lead) ----
+  # ---- vertigo (paper 001) ----
   vertigo:
     type: object
     required: [params, aero, propulsion, trim, tunnel, dynamics, lqr, simulate]
@@ -236,7 +236,7 @@ properties:
           additionalProperties: false
     additionalProperties: false
 
-  # ---- ducted (owner: ducted-fan helper) ----
+  # ---- ducted (paper 000) ----
   ducted:
     type: object
     required: [data, params, bemt, hover, linear, lqr, audit, sim]
@@ -385,7 +385,7 @@ properties:
       then: {required: [mass, Iy, u_trim, w_trim, g]}
       additionalProperties: false
 
-  # ---- report (owner: report helper) ----
+  # ---- report ----
   report:
     type: object
     properties:
