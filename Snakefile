@@ -2,7 +2,7 @@
 # Entry point: config and data checks, includes, rule all.  See docs/architecture.md.
 import os
 
-from snakemake.utils import validate, min_version
+from snakemake.utils import min_version
 
 min_version("9.0")
 
@@ -20,8 +20,7 @@ configfile: "config/config.yaml"
 
 
 DATA_RESOURCES = check_datapackage()
-check_config_in_place(DATA_RESOURCES)
-validate(config, CONFIG_SCHEMA)  # fills the schema's defaults (the check above already passed)
+check_config_in_place(DATA_RESOURCES)  # also fills the schema's defaults (snakemake.utils.validate costs 0.7 s)
 
 
 include: "workflow/rules/common.smk"

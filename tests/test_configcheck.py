@@ -118,7 +118,7 @@ def test_at_least_40_mutations():
 
 def test_default_config_passes_unchanged(cfg):
     checked, notes = cc.check_config(cfg, SCHEMA, RESOURCES)
-    assert notes == [] and checked == cfg
+    assert notes == [] and checked == {**cfg, "report": {**cfg["report"]}}
 
 
 @pytest.mark.parametrize("name, mutate, expected", MUTATIONS, ids=[m[0] for m in MUTATIONS])
@@ -219,3 +219,9 @@ def test_generic_vehicle_keeps_its_own_unit_system(cfg):
     cfg["generic_vehicles"]["jet"]["u_trim"]["unit"] = "ft"
     with pytest.raises(cc.ConfigError, match="generic_vehicles.jet.u_trim.unit"):
         cc.check_config(cfg, SCHEMA, RESOURCES)
+
+
+def test_schema_defaults_are_filled(cfg):
+    del cfg["report"]["optional_artifacts"]
+    checked, _ = cc.check_config(cfg, SCHEMA, RESOURCES)
+    assert checked["report"]["optional_artifacts"] == []

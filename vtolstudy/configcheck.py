@@ -453,6 +453,18 @@ def check_data_path(key: str, path: str, resources: Iterable[str]) -> None:
                           f"data/sources.yaml and run tools/build_datapackage.py, so check_data hashes it)")
 
 
+def fill_defaults(config: dict, schema: Mapping) -> None:
+    """Set the schema's ``default`` of every absent property of every present object (in place)."""
+    props = schema.get("properties", {}) if isinstance(schema, Mapping) else {}
+    for key, sub in props.items():
+        if not isinstance(sub, Mapping):
+            continue
+        if key not in config and "default" in sub:
+            config[key] = copy.deepcopy(sub["default"])
+        if isinstance(config.get(key), dict):
+            fill_defaults(config[key], sub)
+
+
 # ---------------------------------------------------------------- entry point
 def check_config(config: Mapping, schema: Mapping, resources: Iterable[str] | None = None) -> tuple[dict, list[str]]:
     """Run every check (module docstring) on a parsed config.
@@ -465,7 +477,8 @@ def check_config(config: Mapping, schema: Mapping, resources: Iterable[str] | No
 
     Returns
     -------
-    (checked config with units converted to each key's unit, notes: one line per conversion).
+    (checked config with units converted to each key's unit and the schema's defaults filled in,
+    notes: one line per conversion).
 
     Raises
     ------
@@ -475,6 +488,7 @@ def check_config(config: Mapping, schema: Mapping, resources: Iterable[str] | No
     notes: list[str] = []
     check_finite(cfg)
     check_schema(cfg, schema)
+    fill_defaults(cfg, schema)
     check_vehicles(cfg)
     check_units(cfg, notes)
     check_cross_fields(cfg)
