@@ -74,7 +74,9 @@ def context(artifacts: Mapping[str, xr.Dataset | None], config: Mapping) -> list
         lin, modes, lqr = (artifacts.get(f"{v}/{n}") for n in ("linear", "modes", "lqr"))
         entry = generic[v]
         sec = {"vehicle": v, "kind": entry.get("kind", ""), "file": entry.get("file", ""),
-               "missing": [f"results/{v}/{n}.nc" for n, d in (("linear", lin), ("modes", modes)) if d is None]}
+               "missing": [f"results/{v}/{n}.nc" for n, d in (("linear", lin), ("modes", modes)) if d is None],
+               "states": [], "inputs": [], "unit_system": "", "modes": None, "figure": None, "lqr": None,
+               "lqr_note": ""}   # every key set: the report renders with StrictUndefined
         if lin is not None:
             units = [str(u) for u in lin["state_unit"].values] if "state_unit" in lin.coords else []
             sec["states"] = [{"name": str(s), "unit": units[i] if i < len(units) and units[i] else "as given"}

@@ -348,3 +348,18 @@ def test_unweighted_integrator_closed_loop_is_neutral():
     assert abs(float(out["cl_max_real"].values[0])) < 1e-9
     out = lqr_sweep(ds, np.diag([1.0, 1.0]), np.eye(1))
     assert str(out["cl_stability"].values[0]) == "stable"
+
+
+def test_hover_pair_is_a_pitch_oscillation_not_a_phugoid():
+    A = np.diag([0.0, -0.8, -3.0, 0.0])
+    A[0, 3], A[3, 0], A[0, 0], A[3, 3] = -9.81, 0.05, 0.1, 0.1
+    da = xr.DataArray(A, dims=("state", "state_in"), coords={"state": list("uwq") + ["theta"],
+                                                             "state_in": list("uwq") + ["theta"]})
+    sc = {"u": 1.0, "w": 1.0, "q": 1.0, "theta": 100.0}     # u dominates the pair
+    fwd = set(modes.modal_analysis(da, state_scale=sc)["mode_name"].values)
+    hov = set(modes.modal_analysis(da, state_scale=sc, hover=[True])["mode_name"].values)
+    assert "phugoid" in fwd and "phugoid" not in hov and "pitch oscillation" in hov
+    x = np.array([[0.3, 0.1, 0.0, 0.0], [12.0, 1.0, 0.0, 0.1], [2.0, 0.0, 0.0, 0.0]])
+    assert list(modes_names.hover_points(x, ["u", "w", "q", "theta"])) == [True, False, False]
+    assert list(modes_names.hover_points(x, ["u", "w", "q", "theta"], ["ft s-1"] * 2 + ["rad s-1", "rad"])) \
+        == [True, False, True]

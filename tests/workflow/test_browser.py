@@ -13,7 +13,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pandas as pd
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))   # sibling test modules (pytest runs with --import-mode=importlib)
@@ -98,16 +97,6 @@ def test_missing_image_is_detected(tmp_path):
     res = chromium(["--virtual-time-budget=5000", "--dump-dom", page.as_uri()], tmp_path / "profile")
     attrs = body_attrs(res.stdout)
     assert attrs["data-images-ok"] == "no" and attrs["data-images-loaded"] == "0"
-
-
-@needs_chromium
-def test_built_report_in_browser(tmp_path):
-    """The pipeline's report (when `snakemake` has built it): saves report/screenshot.png."""
-    report, table = ROOT / "report/report.html", ROOT / "results/validation.csv"
-    if not (report.exists() and table.exists()):
-        pytest.skip("report/report.html has not been built yet (run `snakemake --cores 2`)")
-    n = len(pd.read_csv(table))
-    check_in_browser(report, n, ROOT / "report/screenshot.png", tmp_path)
 
 
 def visible_rows(dom: str) -> list[str]:

@@ -70,6 +70,7 @@ def test_every_data_reading_rule_depends_on_check_data(project):
 
 
 def test_deleted_data_file_is_named_even_with_results_present(project):
+    snakemake(project, "results/data_check.json")
     (project / "data/ducted/table3_transition_trim.csv").unlink()
     text = _fails(project, "-n", expect="data file data/ducted/table3_transition_trim.csv listed in "
                                         "data/datapackage.json is missing")

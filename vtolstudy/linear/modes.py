@@ -348,7 +348,7 @@ def mode_variables(eigs: np.ndarray, sweep_dims: tuple, prefix: str = "", what: 
 
 
 def modal_analysis(A: xr.DataArray, valid: xr.DataArray | None = None,
-                   state_scale: Mapping[str, float] | Sequence[float] | None = None) -> xr.Dataset:
+                   state_scale: Mapping[str, float] | Sequence[float] | None = None, hover=None) -> xr.Dataset:
     """Eigenvalues, eigenvectors and tracked modes of a swept state matrix.
 
     Parameters
@@ -361,6 +361,8 @@ def modal_analysis(A: xr.DataArray, valid: xr.DataArray | None = None,
     state_scale : optional characteristic magnitude of each state (mapping
         state -> value or a sequence in state order, in each state's unit) to
         normalise eigenvector components; default: balancing scale (module doc).
+    hover : optional (N,) bool, the points that are hovers (mode names: no phugoid there;
+        ``mode_names.hover_points`` derives it from a trim state).
 
     Returns
     -------
@@ -398,7 +400,8 @@ def modal_analysis(A: xr.DataArray, valid: xr.DataArray | None = None,
         dominant[k] = [states[j] for j in np.argmax(np.abs(z[k]), axis=0)]
         labels[k] = classify(eigs[k])
         partner[k] = conjugate_partners(eigs[k])
-        names[k] = physical_names(eigs[k], dominant[k], partner[k], _neutral_tol(eigs[k]))
+        names[k] = physical_names(eigs[k], dominant[k], partner[k], _neutral_tol(eigs[k]),
+                                  hover=bool(np.atleast_1d(hover)[k]) if hover is not None else False)
         rank[k] = int(np.linalg.matrix_rank(mats[k]))
         singular[k] = rank[k] < n
 

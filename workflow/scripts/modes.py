@@ -6,6 +6,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 import xarray as xr  # noqa: E402
 
+from vtolstudy.linear.mode_names import hover_points  # noqa: E402
 from vtolstudy.linear.modes import modal_analysis  # noqa: E402
 
 MODES_KEYS = ("state_scale", "source", "ref", "note")
@@ -25,7 +26,12 @@ def main(snakemake):
     if "A" not in linear:
         _common.fail(f"{path} has no variable 'A' (expected A over (sweep, state, state_in))")
     try:
-        out = modal_analysis(linear["A"], linear.get("valid"), state_scale=spec.get("state_scale"))
+        hover = None
+        if "x_trim" in linear:       # hover points (trim airspeed < 1 m/s) get no phugoid name
+            x = linear["x_trim"].transpose(..., "state")
+            hover = hover_points(x.values.reshape(-1, x.sizes["state"]), x["state"].values,
+                                 linear["state_unit"].values if "state_unit" in linear.coords else None)
+        out = modal_analysis(linear["A"], linear.get("valid"), state_scale=spec.get("state_scale"), hover=hover)
     except ValueError as e:
         _common.fail(f"{path}: {e}")
     sweep = out.attrs["sweep_dim"]
