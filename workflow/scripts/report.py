@@ -30,7 +30,8 @@ def main(snakemake):
     vehicles = list(p.vehicles)
     optional = set(p.optional)
     aliases = dict(getattr(p, "aliases", None) or {})  # {path: name} (e.g. trim_alt = a variant's trim)
-    paths = {aliases.get(f, build.artifact_name(f)): f for f in [*snakemake.input.artifacts, *snakemake.input.generic]}
+    generic = list(getattr(snakemake.input, "generic", None) or [])   # the generic vehicles (integrity)
+    paths = {aliases.get(f, build.artifact_name(f)): f for f in [*snakemake.input.artifacts, *generic]}
     variant_paths = dict(getattr(p, "variant_artifacts", None) or {})  # {name: path}, the variants section
     unknown = sorted(optional - set(paths))
     if unknown:
