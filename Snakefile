@@ -1,6 +1,7 @@
 # vtolstudy: reproduction of two VTOL flight-dynamics studies.
 # Entry point: config and data checks, includes, rule all.  See docs/architecture.md.
 import os
+import sys
 
 from snakemake.utils import min_version
 
@@ -45,7 +46,7 @@ rule all:
 def _say_where_the_report_is():
     done = [f for f in ("report/report.html", "report/report.pdf") if os.path.isfile(f)]
     if done:
-        print("Report: " + " and ".join(os.path.abspath(f) for f in done), flush=True)
+        print("Report: " + " and ".join(os.path.abspath(f) for f in done), file=sys.stderr, flush=True)
 
 
 onsuccess:

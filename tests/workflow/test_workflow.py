@@ -288,8 +288,10 @@ def test_two_fresh_runs_give_identical_artifacts(built):
 def test_run_ends_naming_the_report_files(built):
     log = sorted((built / ".snakemake/log").glob("*.snakemake.log"))
     assert log
-    proc = snakemake(built, "-R", "validate", "results/validation.csv")
-    last = (proc.stdout + proc.stderr).strip().splitlines()[-1]
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", "verify"], cwd=built,
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)   # a run that changes nothing
+    assert proc.returncode == 0, proc.stdout[-2000:]
+    last = proc.stdout.strip().splitlines()[-1]                 # one stream, in the order printed
     assert last.startswith("Report: ") and "report/report.html" in last and "report/report.pdf" in last
 
 
