@@ -33,39 +33,10 @@ import math
 import re
 from typing import Any, Iterable, Mapping
 
+from vtolstudy.configcheck.units import (  # noqa: F401 (UNITS, unit_of_key: part of this module's API)
+    SYSTEM_KEYS, UNITS, ConfigError, _norm, convert_unit, unit_of_key)
+
 PAPER_VEHICLES = ("vertigo", "ducted")
-
-#: unit of every tagged parameter, by dotted key ('*' matches one key or list index)
-UNITS = {
-    "vertigo.params.mass": "kg", "vertigo.params.g": "m s-2", "vertigo.params.rho": "kg m-3",
-    "vertigo.params.prop_diameter": "m", "vertigo.params.ref_length": "m", "vertigo.params.wing_area": "m2",
-    "vertigo.params.wingspan": "m", "vertigo.params.x_cg": "m", "vertigo.params.x_prop": "m",
-    "vertigo.params.elevon_limit": "degree",
-    "vertigo.aero.paper.Kp": "rad-1", "vertigo.aero.paper.Kv": "rad-1", "vertigo.aero.paper.CD0": "1",
-    "vertigo.aero.paper.Ki": "1", "vertigo.aero.paper.xp": "1", "vertigo.aero.paper.xe": "1",
-    "vertigo.aero.paper.CL_dm": "rad-1", "vertigo.aero.paper.Cm_dm": "rad-1",
-    "vertigo.aero.chord": "m",
-    "vertigo.propulsion.k_N": "1", "vertigo.propulsion.eta": "1",
-    "vertigo.dynamics.Iy": "kg m2", "vertigo.dynamics.Cm_q": "rad-1",
-    "vertigo.simulate.max_power": "W", "vertigo.simulate.thrust_min": "N", "vertigo.simulate.actuator_tau": "s",
-    "ducted.params.rho": "kg m-3", "ducted.params.g": "m s-2", "ducted.params.Iy": "kg m2",
-    "ducted.params.l_duct": "m",
-    "ducted.bemt.r_c": "1", "ducted.bemt.a": "1", "ducted.bemt.eta_fan.*": "1", "ducted.bemt.eta_duct.*": "1",
-    "ducted.hover.theta_duct_min": "degree", "ducted.hover.theta_duct_max": "degree",
-    "ducted.hover.mass": "kg", "ducted.hover.arm_ratio": "1",
-    "ducted.audit.theta_transition": "degree", "ducted.audit.wing_area_min": "m2",
-    "ducted.audit.wing_area_max": "m2", "ducted.audit.CL_max": "1", "ducted.audit.CD_max": "1",
-    "ducted.audit.LD_min": "1", "ducted.audit.u_star": "m s-1", "ducted.audit.w_star": "m s-1",
-    "ducted.audit.theta_star": "degree",
-    "ducted.sim.pulse_deg": "degree",
-    # generic vehicles: the unit *system* is the vehicle's own (docs/generic_vehicles.md): each
-    # key must have the right dimension, and is converted only when `units: SI` is asked for
-    "generic_vehicles.*.mass": "kg", "generic_vehicles.*.Iy": "kg m2", "generic_vehicles.*.u_trim": "m s-1",
-    "generic_vehicles.*.w_trim": "m s-1", "generic_vehicles.*.theta_trim": "degree", "generic_vehicles.*.g": "m s-2",
-}
-
-#: keys of a generic vehicle given in the vehicle's own unit system (vtolstudy.linear.vehicle.unit_system)
-SYSTEM_KEYS = ("mass", "Iy", "u_trim", "w_trim", "g")
 
 #: largest grid a setting may ask for (points), with the default's size for scale
 MAX_POINTS = {"vertigo.trim": 5000, "ducted.hover": 2000, "ducted.bemt.rpm_fan": 20000,
@@ -74,10 +45,6 @@ MAX_POINTS = {"vertigo.trim": 5000, "ducted.hover": 2000, "ducted.bemt.rpm_fan":
 #: smallest tolerance accepted: 100 x the double-precision epsilon (2.2e-14), the floor below
 #: which scipy's solvers refuse a relative tolerance and a residual norm cannot be resolved
 TOL_FLOOR = 100 * 2.220446049250313e-16
-
-
-class ConfigError(ValueError):
-    """A config fault, with a one-line message naming the key and what is allowed."""
 
 
 # ---------------------------------------------------------------- YAML with line and column
@@ -136,22 +103,6 @@ def _walk(node, path=()):
 
 def _is_tagged(node) -> bool:
     return isinstance(node, Mapping) and "value" in node and "source" in node
-
-
-def _match(pattern: str, path: tuple) -> bool:
-    parts = pattern.split(".")
-    return len(parts) == len(path) and all(p == "*" or p == str(k) for p, k in zip(parts, path))
-
-
-def unit_of_key(path: tuple) -> str | None:
-    """The unit a tagged parameter at ``path`` must carry (None when the key has none declared)."""
-    key = _key(path)
-    if key in UNITS:
-        return UNITS[key]
-    for pattern, unit in UNITS.items():
-        if "*" in pattern and _match(pattern, path):
-            return unit
-    return None
 
 
 def _value(node):
@@ -247,55 +198,7 @@ def check_vehicles(config: Mapping) -> None:
             raise ConfigError(f"config {v} is missing: vehicles lists '{v}', so its block `{v}:` is required")
 
 
-# ---------------------------------------------------------------- 5. units
-_TOKEN = re.compile(r"^([A-Za-z_]+)(?:\^|\*\*)?(-?\d+)?$")
-
-
-def _pint_expr(unit: str) -> str:
-    """UDUNITS-style 'kg m-3' / 'm s-1' / 'm2' -> a pint expression ('kg * m**-3')."""
-    text = unit.strip()
-    if text in ("1", ""):
-        return "dimensionless"
-    tokens = text.replace(".", " ").split()
-    out = []
-    for t in tokens:
-        m = _TOKEN.match(t)
-        if not m:
-            return text            # let pint read it as written (e.g. 'm/s')
-        out.append(m.group(1) + (f"**{m.group(2)}" if m.group(2) else ""))
-    return " * ".join(out)
-
-
-def _norm(unit: str) -> str:
-    return " ".join(str(unit).split())
-
-
-_UREG = None
-
-
-def _ureg():
-    global _UREG
-    if _UREG is None:
-        import pint
-        _UREG = pint.UnitRegistry()
-    return _UREG
-
-
-def convert_unit(value: float, unit: str, target: str, key: str) -> float:
-    """``value`` in ``unit`` expressed in ``target`` (ConfigError when unparsable or incompatible)."""
-    ureg = _ureg()
-    try:
-        q = ureg.Quantity(float(value), _pint_expr(unit))
-    except Exception:
-        raise ConfigError(f"config {key}.unit: '{unit}' is not a unit pint can read "
-                          f"(this key is in {target})") from None
-    try:
-        return float(q.to(_pint_expr(target)).magnitude)
-    except Exception:
-        raise ConfigError(f"config {key}.unit: '{unit}' has the wrong dimension (this key is in {target}; "
-                          f"give {target} or a compatible unit)") from None
-
-
+# ---------------------------------------------------------------- 5. units (vtolstudy.configcheck.units)
 def check_units(config: dict, notes: list[str]) -> None:
     """Check (and convert in place) the unit of every tagged parameter with a declared unit."""
     for path, node in list(_walk(config)):
