@@ -87,3 +87,13 @@ def test_write_text_is_atomic(tmp_path):
     out = tmp_path / "c.json"
     _common.write_text(out, "{}\n")
     assert out.read_text() == "{}\n" and (tmp_path / "c.json.sha256").is_file()
+
+
+@pytest.mark.skipif(not Path("/sys").is_dir(), reason="needs Linux /sys")
+def test_a_real_unwritable_place_is_reported_without_traceback(capsys):
+    """No injection: /sys refuses new files even to root (EACCES/EPERM/EROFS)."""
+    with pytest.raises(SystemExit):
+        _common.write_nc(_ds(), "/sys/vtolstudy-integrity-test.nc", {})
+    err = capsys.readouterr().err
+    assert err.startswith("ERROR: cannot write /sys/vtolstudy-integrity-test.nc: ") and err.count("\n") == 1
+    assert any(w in err for w in ("permission denied", "read-only", "operation not permitted"))
