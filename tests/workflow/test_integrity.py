@@ -90,6 +90,15 @@ def test_unreadable_datapackage_is_named(project, fault, expect):
     assert "common.smk" not in text and "JSONDecodeError" not in text and "KeyError" not in text
 
 
+def test_package_and_sources_listing_different_files_is_named(project):
+    src = project / "data/sources.yaml"
+    text = src.read_text()
+    src.write_text(text.replace("  - path: generic/toy_ab.csv", "  - path: generic/toy_abc.csv"))
+    _fails(project, "-n", expect="resource data/generic/toy_abc.csv is not in data/datapackage.json")
+    src.write_text(text.split("  - path: generic/toy_ab.csv")[0])
+    _fails(project, "-n", expect="resource data/generic/toy_ab.csv is not in data/sources.yaml")
+
+
 def test_extra_data_file_not_in_the_package_is_named(project):
     (project / "data/ducted/extra.csv").write_text("a,b\n1,2\n")
     _fails(project, "-n", expect="data/ducted/extra.csv is not a resource of data/datapackage.json")

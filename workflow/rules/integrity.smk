@@ -87,9 +87,29 @@ def _unlisted_data_files(listed):
     return extra
 
 
+def _check_sources(listed, path="data/sources.yaml"):
+    """data/sources.yaml (the provenance) and the package list the same files."""
+    import yaml
+    try:
+        with open(path, encoding="utf-8") as f:
+            spec = yaml.load(f, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+        sources = {f"{DATA_DIR}/{e['path']}" for e in spec["resources"]}
+    except FileNotFoundError:
+        stop(f"{path} is missing (the provenance of every data file; restore it with git)")
+    except (OSError, yaml.YAMLError, KeyError, TypeError) as e:
+        stop(f"{path} cannot be read as the list of data resources ({e.__class__.__name__}: "
+             f"{' '.join(str(e).split())})")
+    for a, b, what in ((sources, listed, "not in data/datapackage.json"), (listed, sources, "not in data/sources.yaml")):
+        extra = sorted(a - b)
+        if extra:
+            stop(f"resource {extra[0]} is {what} (the two must list the same files): run "
+                 f"python tools/build_datapackage.py after editing data/sources.yaml")
+
+
 def check_datapackage():
     resources = read_datapackage()
     listed = {r["path"] for r in resources}
+    _check_sources(listed)
     extra = _unlisted_data_files(listed)
     if extra:
         stop(f"{extra[0]} is not a resource of {DATAPACKAGE} (so check_data cannot hash it); add it to "
