@@ -158,13 +158,17 @@ def _schema_message(err) -> str:
     return f"config {key}: {' '.join(err.message.split())}"
 
 
+_VALIDATOR: dict = {}
+
+
 def check_schema(config: Mapping, schema: Mapping) -> None:
     """Validate against the JSON schema; the most relevant error as one line."""
     import jsonschema
     from jsonschema.exceptions import best_match
 
-    cls = jsonschema.validators.validator_for(schema)
-    err = best_match(cls(schema).iter_errors(config))
+    if _VALIDATOR.get("schema") is not schema:        # one validator per schema object (a process)
+        _VALIDATOR.update(schema=schema, validator=jsonschema.validators.validator_for(schema)(schema))
+    err = best_match(_VALIDATOR["validator"].iter_errors(config))
     if err is not None:
         raise ConfigError(_schema_message(err))
 

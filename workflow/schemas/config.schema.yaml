@@ -206,33 +206,45 @@ properties:
             params:
               type: object
               propertyNames: {enum: [mass, g, rho, prop_diameter, ref_length, wing_area, wingspan, x_cg, x_prop, elevon_limit]}
+              additionalProperties: {$ref: "#/definitions/param"}
             aero:
               type: object
               properties:
                 coefficient_set: {}
                 lift_law: {}
                 elevon_lift: {}
-                paper: {type: object}
-                chord: {type: object}
-                external: {type: object}
+                paper:
+                  type: object
+                  propertyNames: {enum: [Kp, Kv, CD0, Ki, xp, xe, CL_dm, Cm_dm]}
+                  additionalProperties: {$ref: "#/definitions/param"}
+                chord: {$ref: "#/definitions/param"}
+                external:
+                  type: object
+                  propertyNames: {enum: [aspect_ratio, alpha_max_deg, alpha_min_deg]}
+                  additionalProperties: {type: number}
               additionalProperties: false
             propulsion:
               type: object
-              properties: {k_N: {type: object}, eta: {type: object}, normal_force_law: {}, hub_pitch_rate: {}}
+              properties: {k_N: {$ref: "#/definitions/param"}, eta: {$ref: "#/definitions/param"}, normal_force_law: {},
+                           hub_pitch_rate: {}}
               additionalProperties: false
             trim:
               type: object
               propertyNames: {enum: [V_start, V_stop, V_step, tol, max_iter]}
+              additionalProperties: {type: number}
             dynamics:
               type: object
               propertyNames: {enum: [Iy, Cm_q, fit_speed, starts, thrust_input]}
+              additionalProperties: true    # keys closed above; values checked on the merged config
             lqr:
               type: object
               propertyNames: {enum: [Q_diag, R_diag, Q, R, design_points, source, ref, note]}
+              additionalProperties: true    # keys closed above; values checked on the merged config
             simulate:
               type: object
               propertyNames: {enum: [V_start, V_switch, ramp_duration, duration, shape, max_power, thrust_min, actuator_tau,
                                      noise_std, noise_seed, sample_time, method, rtol, atol, max_step, handover]}
+              additionalProperties: true    # keys closed above; values checked on the merged config
           additionalProperties: false
     additionalProperties: false
 
