@@ -46,9 +46,22 @@ def enabled(vehicle):
 def all_targets():
     """Everything `snakemake --cores 2` builds: the report and every artifact (each one a target,
     so a deleted intermediate is rebuilt even when the report is newer)."""
-    targets = ["results/data_check.json", *report_artifacts(), *generic_artifacts(),
+    targets = ["results/data_check.json", *report_artifacts(), *generic_artifacts(), *variant_targets(),
                "results/validation.csv", "report/report.html", "report/report.pdf"]
     return list(dict.fromkeys(targets))
+
+
+#: every artifact of a variant's chain (variant_artifact() maps an untouched stage to the default's)
+VARIANT_STAGES = ("aero", "propulsion", "trim", "identified", "linear", "modes", "lqr", "sim_transition")
+
+
+def variant_targets():
+    """Every artifact of every declared variant, its validation table and the ablation table."""
+    if "vertigo" not in config.get("vehicles", []) or len(variant_names()) < 2:
+        return []
+    out = [variant_artifact(v, s) for v in variant_names()[1:] for s in VARIANT_STAGES]
+    out += [f"results/vertigo/variants/{v}/validation.csv" for v in variant_names()[1:]]
+    return out + ["results/vertigo/variants/ablation.nc"]
 
 
 def datapackage_files():

@@ -49,6 +49,7 @@ rule variant_calibrate:
 
 rule variant_identify_propulsion:
     input:
+        check="results/data_check.json",
         aero=variant_aero,
         claims=VERTIGO_CLAIMS,
     output:
@@ -117,6 +118,7 @@ rule variant_tunnel:
 
 rule variant_identify:
     input:
+        check="results/data_check.json",
         trim=lambda w: variant_artifact(w.variant, "trim"),
         aero=variant_aero,
         propulsion=lambda w: variant_artifact(w.variant, "propulsion"),
@@ -227,6 +229,7 @@ def _variant_validation_artifacts(w):
 
 rule variant_validate:
     input:
+        check="results/data_check.json",
         claims=[VERTIGO_CLAIMS],
         errata=["data/published/errata_vertigo.csv"],
         artifacts=_variant_validation_artifacts,
