@@ -1,16 +1,19 @@
 """workflow/scripts/_common.py I/O: atomic writes, temp files removed on failure, disk faults
 named, producer hashes recorded and checked."""
 import errno
+import importlib.util
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "workflow" / "scripts"))
-import _common  # noqa: E402
+# loaded from its file: putting workflow/scripts on sys.path would shadow the report package
+_spec = importlib.util.spec_from_file_location(
+    "_common", Path(__file__).resolve().parents[2] / "workflow" / "scripts" / "_common.py")
+_common = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_common)
 
 
 def _ds():
