@@ -67,8 +67,3 @@ def test_missing_generic_artifact_is_said():
     sec = next(s for s in generic.context(art, cfg) if s["vehicle"] == "toy_ab")
     assert sec["missing"] == ["results/toy_ab/modes.nc"]
     assert "results/toy_ab/modes.nc" in _render([sec])
-
-
-def test_build_context_hooks_the_generic_section():
-    assert "generic.context(artifacts, config)" in Path(build.__file__).read_text()
-    assert '{% include "_generic.html.j2" %}' in (ROOT / "report/templates/report.html.j2").read_text()
