@@ -25,7 +25,7 @@ UNITS = {
     "vertigo.propulsion.k_N": "1", "vertigo.propulsion.eta": "1",
     "vertigo.dynamics.Iy": "kg m2", "vertigo.dynamics.Cm_q": "rad-1",
     "vertigo.simulate.max_power": "W", "vertigo.simulate.thrust_min": "N", "vertigo.simulate.actuator_tau": "s",
-    "vertigo.simulate.handover.window": "s",
+    "vertigo.simulate.handover.window": "s", "vertigo.tunnel.delta_m": "degree",
     "ducted.params.rho": "kg m-3", "ducted.params.g": "m s-2", "ducted.params.Iy": "kg m2",
     "ducted.params.l_duct": "m",
     "ducted.bemt.r_c": "1", "ducted.bemt.a": "1", "ducted.bemt.eta_fan.*": "1", "ducted.bemt.eta_duct.*": "1",
