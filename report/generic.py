@@ -94,5 +94,7 @@ def context(artifacts: Mapping[str, xr.Dataset | None], config: Mapping) -> list
 
 
 def _png(fig) -> str:
-    from report.build import png_data_uri   # build imports this module: import at call time
-    return png_data_uri(fig)
+    import base64
+
+    from report import style
+    return "data:image/png;base64," + base64.b64encode(style.png_bytes(fig)).decode("ascii")
