@@ -320,7 +320,8 @@ def test_verify_rehashes_every_artifact_and_names_a_changed_one(built):
         os.utime(f, ns=(st.st_atime_ns, st.st_mtime_ns))
     assert not (built / "results/ducted/audit.nc").exists()      # the failed job wrote nothing
     jobs = planned_jobs(built)
-    assert {"ducted_audit", "validate", "report"} <= jobs <= {"ducted_audit", "validate", "report", "variants_ablation"}
+    assert {"ducted_audit", "validate"} <= jobs <= {"ducted_audit", "validate", "variants_ablation", "report_figures",
+                                                 "report_html", "report_pdf"}
 
 
 def test_deleted_intermediate_is_rebuilt(built):
