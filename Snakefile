@@ -1,14 +1,27 @@
 # vtolstudy: reproduction of two VTOL flight-dynamics studies.
-# Entry point: config, validation, includes, rule all.  See docs/architecture.md.
-from snakemake.utils import validate, min_version
+# Entry point: config and data checks, includes, rule all.  See docs/architecture.md.
+import os
+import sys
+
+from snakemake.utils import min_version
 
 min_version("9.0")
+
+
+include: "workflow/rules/integrity.smk"
+
+
+# the strict config layer (vtolstudy.configcheck) and the data package, before any job
+check_config_text("config/config.yaml")
+for _f in getattr(workflow, "overwrite_configfiles", None) or []:  # --configfile FILE
+    check_config_text(str(_f))
 
 
 configfile: "config/config.yaml"
 
 
-validate(config, "workflow/schemas/config.schema.yaml")
+DATA_RESOURCES = check_datapackage()
+check_config_in_place(DATA_RESOURCES)  # also fills the schema's defaults (snakemake.utils.validate costs 0.7 s)
 
 
 include: "workflow/rules/common.smk"
@@ -29,3 +42,10 @@ rule all:
     default_target: True
     input:
         all_targets(),
+
+
+onsuccess:
+    # the run's last line says where the report is: printed at exit, after Snakemake's own summary
+    import atexit
+
+    atexit.register(_say_where_the_report_is)

@@ -69,9 +69,18 @@ def enabled(vehicle):
 
 
 def all_targets():
-    """Everything `snakemake --cores 2` builds: the report and the artifacts it reads."""
-    targets = ["results/validation.csv", "report/report.html", "report/report.pdf"]
-    return [*targets, *uq_targets()]
+    """Everything `snakemake --cores 2` builds: the report and every artifact (each one a target,
+    so a deleted intermediate is rebuilt even when the report is newer)."""
+    targets = [
+        "results/data_check.json",
+        *report_artifacts(),
+        *generic_artifacts(),
+        *variant_targets(),
+        "results/validation.csv",
+        "report/report.html",
+        "report/report.pdf",
+    ]
+    return list(dict.fromkeys([*targets, *uq_targets()]))
 
 
 def uq_enabled():
@@ -103,21 +112,31 @@ def uq_targets():
     return ["results/vertigo/uq/propagation.nc", "results/vertigo/uq/sobol.nc"]
 
 
+#: every artifact of a variant's chain (variant_artifact() maps an untouched stage to the default's)
+VARIANT_STAGES = ("aero", "propulsion", "trim", "identified", "linear", "modes", "lqr", "sim_transition")
+
+
+def variant_targets():
+    """Every artifact of every declared variant, its validation table and the ablation table."""
+    if "vertigo" not in config.get("vehicles", []) or len(variant_names()) < 2:
+        return []
+    out = [variant_artifact(v, s) for v in variant_names()[1:] for s in VARIANT_STAGES]
+    out += [f"results/vertigo/variants/{v}/validation.csv" for v in variant_names()[1:]]
+    return out + ["results/vertigo/variants/ablation.nc"]
+
+
 def datapackage_files():
-    """Paths of every resource listed in data/datapackage.json (sorted)."""
-    with open("data/datapackage.json") as f:
-        pkg = _json.load(f)
-    return sorted(f"data/{r['path']}" for r in pkg["resources"])
+    """Paths of every resource listed in data/datapackage.json (sorted; checked at parse time by
+    integrity.smk: hashed, present, inside data/)."""
+    return sorted(r["path"] for r in DATA_RESOURCES)
 
 
 def datapackage_path(name):
     """Path of the data-package resource called ``name`` (fails naming it if absent)."""
-    with open("data/datapackage.json") as f:
-        pkg = _json.load(f)
-    for r in pkg["resources"]:
+    for r in DATA_RESOURCES:
         if r["name"] == name:
-            return f"data/{r['path']}"
-    raise ValueError(f"data/datapackage.json has no resource named '{name}'")
+            return r["path"]
+    stop(f"data/datapackage.json has no resource named '{name}'")
 
 
 # ---- model variants (issue 10; rules in variants.smk) ----
@@ -167,16 +186,14 @@ def variant_config(name):
         if name != "default" and name not in (config["vertigo"].get("variants") or {}):
             raise ValueError(f"vertigo.variants has no variant '{name}'; declared: {', '.join(variant_names())}")
         merged = merge_overrides(base, variant_overrides(name))
-        try:
-            validate(
-                {
-                    **{k: v for k, v in config.items() if k != "vertigo"},
-                    "vertigo": merged,
-                },
-                str(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"),
-            )
-        except Exception as e:
-            raise ValueError(f"vertigo.variants.{name}: the merged config is invalid: {e}") from None
+        from vtolstudy.configcheck import ConfigError, check_config
+
+        try:  # the strict config layer (schema, units, cross-field rules), as for the default
+            merged = check_config(
+                {**{k: v for k, v in config.items() if k != "vertigo"}, "vertigo": merged}, config_schema()
+            )[0]["vertigo"]
+        except ConfigError as e:
+            stop(f"vertigo.variants.{name}: the merged config is invalid: {e}")
         _VARIANT_CACHE[name] = merged
     return _VARIANT_CACHE[name]
 
@@ -267,7 +284,7 @@ def _vehicle_block(vehicle, key, required=True):
     """config[vehicle][key] (paper vehicles) or config.generic_vehicles[vehicle][key];
     a clear message when the vehicle or the block is missing."""
     generic = config.get("generic_vehicles", None) or {}
-    if vehicle in config and isinstance(config[vehicle], dict):
+    if vehicle in ("vertigo", "ducted") and isinstance(config.get(vehicle), dict):
         block, where = config[vehicle], vehicle
     elif vehicle in generic:
         block, where = generic[vehicle], f"generic_vehicles.{vehicle}"
@@ -280,7 +297,6 @@ def _vehicle_block(vehicle, key, required=True):
     return block[key]
 
 
-# ---- moved from report.smk (helpers of its rules)
 def _vcfg(w):
     return variant_config(w.variant)
 
@@ -358,11 +374,8 @@ def vehicle_artifacts(v):
 
 
 def report_vehicles():
-    """Enabled vehicles, in config order (each must be a kind the report knows)."""
-    unknown = [v for v in config["vehicles"] if v not in REPORT_ARTIFACTS]
-    if unknown:
-        raise ValueError(f"vehicles {unknown} have no report artifacts; allowed: {sorted(REPORT_ARTIFACTS)}")
-    return list(config["vehicles"])
+    """Enabled paper vehicles, in config order (generic vehicles: generic_enabled())."""
+    return [v for v in config["vehicles"] if v in REPORT_ARTIFACTS]
 
 
 def report_artifacts():
@@ -402,3 +415,43 @@ REPORT_CODE = [
     "report/text.py",
 ]
 FIGURE_CODE = REPORT_CODE + ["report/figspecs.py", "report/figures.py", "report/overlay.py", "report/style.py"]
+
+
+def generic_enabled():
+    """Generic vehicles listed in `vehicles` (config generic_vehicles), in config order."""
+    generic = config.get("generic_vehicles") or {}
+    return [v for v in config.get("vehicles", []) if v in generic]
+
+
+def generic_artifacts():
+    """results/<name>/{linear,modes}.nc of every enabled generic vehicle, and lqr.nc when it has an lqr block."""
+    out = []
+    for v in generic_enabled():
+        out += [f"results/{v}/linear.nc", f"results/{v}/modes.nc"]
+        if "lqr" in config["generic_vehicles"][v]:
+            out.append(f"results/{v}/lqr.nc")
+    return out
+
+
+# ---- helpers of history.smk
+#: every artifact of a variant's chain (rules variant_calibrate ... variant_simulate)
+HISTORY_VARIANT_STAGES = ("aero", "propulsion", "trim", "identified", "linear", "modes", "lqr", "sim_transition")
+
+
+def history_variant_inputs():
+    """Artifacts of the model variants (issue 10) the snapshot records: every variant's chain and
+    validation table, and the ablation table; [] when no variant is declared."""
+    if "vertigo" not in config["vehicles"] or len(variant_names()) < 2:
+        return []
+    out = {"results/vertigo/variants/ablation.nc"}
+    for v in variant_names()[1:]:
+        out.update(variant_artifact(v, s) for s in HISTORY_VARIANT_STAGES)
+        out.add(f"results/vertigo/variants/{v}/validation.csv")
+    return sorted(out - set(report_artifacts()))
+
+
+# ---- the run's last line (Snakefile onsuccess)
+def _say_where_the_report_is():
+    done = [f for f in ("report/report.html", "report/report.pdf") if os.path.isfile(f)]
+    if done:
+        print("Report: " + " and ".join(os.path.abspath(f) for f in done), file=sys.stderr, flush=True)

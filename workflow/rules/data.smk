@@ -19,3 +19,21 @@ rule check_data:
         runtime=10,
     script:
         "../scripts/check_data.py"
+
+
+# verify: re-hash every artifact of `rule all` against the sha256 its producer recorded
+# (<artifact>.sha256); names each missing, unrecorded or changed file and the rule to rerun.
+# Run it on demand: `snakemake --cores 1 verify` (it has no output, so it always runs).
+rule verify:
+    log:
+        "logs/verify.log",
+    conda:
+        "../envs/vtolstudy.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        files=lambda w: [f for f in all_targets()],
+    script:
+        "../scripts/verify.py"

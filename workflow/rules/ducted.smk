@@ -8,6 +8,7 @@ DUCTED_CLAIMS = "data/published/claims_ducted.csv"
 
 rule trim_hover:
     input:
+        check="results/data_check.json",
         claims=DUCTED_CLAIMS,
     output:
         "results/ducted/trim_hover.nc",
@@ -133,6 +134,7 @@ _GENERIC = _generic_names()
 
 rule linear_generic:
     input:
+        check="results/data_check.json",
         table=_generic_file,
     output:
         "results/{gvehicle}/linear.nc",

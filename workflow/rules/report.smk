@@ -8,6 +8,7 @@
 # (the helpers of these rules are in common.smk)
 rule validate:
     input:
+        check="results/data_check.json",
         claims=claims_files(),
         errata=errata_files(),
         artifacts=report_artifacts(),

@@ -45,6 +45,7 @@ rule variant_calibrate:
 
 rule variant_identify_propulsion:
     input:
+        check="results/data_check.json",
         aero=variant_aero,
         claims=VERTIGO_CLAIMS,
     output:
@@ -131,6 +132,7 @@ rule variant_tunnel:
 
 rule variant_identify:
     input:
+        check="results/data_check.json",
         trim=lambda w: variant_artifact(w.variant, "trim"),
         aero=variant_aero,
         propulsion=lambda w: variant_artifact(w.variant, "propulsion"),
@@ -267,6 +269,7 @@ rule variant_simulate:
 
 rule variant_validate:
     input:
+        check="results/data_check.json",
         claims=[VERTIGO_CLAIMS],
         errata=["data/published/errata_vertigo.csv"],
         artifacts=_variant_validation_artifacts,

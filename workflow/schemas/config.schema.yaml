@@ -18,24 +18,64 @@ definitions:
         items: {type: number}
         minItems: 2
         maxItems: 2
+      converted_from: {type: string, description: "written by the config layer (vtolstudy.configcheck) when it converts a compatible unit to the key's own"}
     additionalProperties: false
   positive_param:
     allOf:
       - $ref: "#/definitions/param"
       - properties:
           value: {type: number, exclusiveMinimum: 0}
+  lqr_block:
+    type: object
+    description: "LQR weights, checked in full (symmetry, definiteness, names) by vtolstudy.linear.lqr.weights_from_spec"
+    properties:
+      Q_diag:
+        type: [object, array]
+        items: {type: number, minimum: 0}
+        additionalProperties: {type: number, minimum: 0}
+      R_diag:
+        type: [object, array]
+        items: {type: number, exclusiveMinimum: 0}
+        additionalProperties: {type: number, exclusiveMinimum: 0}
+      Q: {$ref: "#/definitions/weight_matrix"}
+      R: {$ref: "#/definitions/weight_matrix"}
+      design_points: {type: array, items: {type: number}}
+      source: {type: string, enum: [paper, assumed, identified, external]}
+      ref: {type: string}
+      note: {type: string}
+    additionalProperties: false
+  weight_matrix:
+    type: object
+    required: [order, matrix]
+    properties:
+      order: {type: array, items: {type: string}}
+      matrix: {type: array, items: {type: array, items: {type: number}}}
+    additionalProperties: false
+  modes_block:
+    type: object
+    description: "settings of the generic modes rule (workflow/scripts/modes.py)"
+    properties:
+      state_scale:
+        type: [object, array]
+        items: {type: number, exclusiveMinimum: 0}
+        additionalProperties: {type: number, exclusiveMinimum: 0}
+      source: {type: string, enum: [paper, assumed, identified, external]}
+      ref: {type: string}
+      note: {type: string}
+    additionalProperties: false
 
 properties:
   vehicles:
     type: array
-    items: {type: string, enum: [vertigo, ducted]}
+    description: "vertigo, ducted, or names of generic_vehicles (checked by vtolstudy.configcheck)"
+    items: {type: string, pattern: "^[A-Za-z0-9_]+$"}
     uniqueItems: true
     minItems: 1
 
-  # ---- vertigo (owner: lead) ----
+  # ---- vertigo (paper 001) ----
   vertigo:
     type: object
-    required: [params, aero, propulsion, trim, tunnel]
+    required: [params, aero, propulsion, trim, tunnel, dynamics, lqr, simulate]
     properties:
       params:
         type: object
@@ -62,7 +102,16 @@ properties:
           paper:
             type: object
             required: [Kp, Kv, CD0, Ki, xp, xe, CL_dm, Cm_dm]
-            additionalProperties: {$ref: "#/definitions/param"}
+            properties:
+              Kp: {$ref: "#/definitions/param"}
+              Kv: {$ref: "#/definitions/param"}
+              CD0: {$ref: "#/definitions/param"}
+              Ki: {$ref: "#/definitions/param"}
+              xp: {$ref: "#/definitions/param"}
+              xe: {$ref: "#/definitions/param"}
+              CL_dm: {$ref: "#/definitions/param"}
+              Cm_dm: {$ref: "#/definitions/param"}
+            additionalProperties: false
           chord: {$ref: "#/definitions/positive_param"}
           external:
             type: object
@@ -111,19 +160,8 @@ properties:
             minItems: 1
             items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
         additionalProperties: false
-      lqr:
-        type: object
-        description: "LQR weights, checked in full (symmetry, definiteness, names) by vtolstudy.linear.lqr.weights_from_spec"
-        properties:
-          Q_diag: {type: [object, array]}
-          R_diag: {type: [object, array]}
-          Q: {type: object}
-          R: {type: object}
-          design_points: {type: array, items: {type: number}}
-          source: {type: string, enum: [paper, assumed, identified, external]}
-          ref: {type: string}
-          note: {type: string}
-        additionalProperties: false
+      lqr: {$ref: "#/definitions/lqr_block"}
+      modes: {$ref: "#/definitions/modes_block"}
       simulate:
         type: object
         required: [V_start, V_switch, ramp_duration, duration, shape, max_power, thrust_min, actuator_tau,
@@ -168,33 +206,45 @@ properties:
             params:
               type: object
               propertyNames: {enum: [mass, g, rho, prop_diameter, ref_length, wing_area, wingspan, x_cg, x_prop, elevon_limit]}
+              additionalProperties: {$ref: "#/definitions/param"}
             aero:
               type: object
               properties:
                 coefficient_set: {}
                 lift_law: {}
                 elevon_lift: {}
-                paper: {type: object}
-                chord: {type: object}
-                external: {type: object}
+                paper:
+                  type: object
+                  propertyNames: {enum: [Kp, Kv, CD0, Ki, xp, xe, CL_dm, Cm_dm]}
+                  additionalProperties: {$ref: "#/definitions/param"}
+                chord: {$ref: "#/definitions/param"}
+                external:
+                  type: object
+                  propertyNames: {enum: [aspect_ratio, alpha_max_deg, alpha_min_deg]}
+                  additionalProperties: {type: number}
               additionalProperties: false
             propulsion:
               type: object
-              properties: {k_N: {type: object}, eta: {type: object}, normal_force_law: {}, hub_pitch_rate: {}}
+              properties: {k_N: {$ref: "#/definitions/param"}, eta: {$ref: "#/definitions/param"}, normal_force_law: {},
+                           hub_pitch_rate: {}}
               additionalProperties: false
             trim:
               type: object
               propertyNames: {enum: [V_start, V_stop, V_step, tol, max_iter]}
+              additionalProperties: {type: number}
             dynamics:
               type: object
               propertyNames: {enum: [Iy, Cm_q, fit_speed, starts, thrust_input]}
+              additionalProperties: true    # keys closed above; values checked on the merged config
             lqr:
               type: object
               propertyNames: {enum: [Q_diag, R_diag, Q, R, design_points, source, ref, note]}
+              additionalProperties: true    # keys closed above; values checked on the merged config
             simulate:
               type: object
               propertyNames: {enum: [V_start, V_switch, ramp_duration, duration, shape, max_power, thrust_min, actuator_tau,
                                      noise_std, noise_seed, sample_time, method, rtol, atol, max_step, handover]}
+              additionalProperties: true    # keys closed above; values checked on the merged config
           additionalProperties: false
       uncertainty:
         type: object
@@ -233,7 +283,7 @@ properties:
         additionalProperties: false
     additionalProperties: false
 
-  # ---- ducted (owner: ducted-fan helper) ----
+  # ---- ducted (paper 000) ----
   ducted:
     type: object
     required: [data, params, bemt, hover, linear, lqr, audit, sim]
@@ -307,19 +357,8 @@ properties:
             uniqueItems: true
             minItems: 1
         additionalProperties: false
-      lqr:
-        type: object
-        description: "LQR weights, checked in full by vtolstudy.linear.lqr.weights_from_spec"
-        properties:
-          Q_diag: {type: [object, array]}
-          R_diag: {type: [object, array]}
-          Q: {type: object}
-          R: {type: object}
-          design_points: {type: array, items: {type: number}}
-          source: {type: string, enum: [paper, assumed, identified, external]}
-          ref: {type: string}
-          note: {type: string}
-        additionalProperties: false
+      lqr: {$ref: "#/definitions/lqr_block"}
+      modes: {$ref: "#/definitions/modes_block"}
       audit:
         type: object
         required: [theta_transition, wing_area_min, wing_area_max, CL_max, CD_max, LD_min, u_star, w_star, theta_star]
@@ -387,11 +426,13 @@ properties:
         w_trim: {$ref: "#/definitions/param"}
         theta_trim: {$ref: "#/definitions/param"}
         g: {$ref: "#/definitions/positive_param"}
+        modes: {$ref: "#/definitions/modes_block"}
+        lqr: {$ref: "#/definitions/lqr_block"}
       if: {properties: {kind: {const: derivatives}}}
       then: {required: [mass, Iy, u_trim, w_trim, g]}
       additionalProperties: false
 
-  # ---- report (owner: report helper) ----
+  # ---- report ----
   report:
     type: object
     properties:
@@ -408,4 +449,5 @@ properties:
         default: []
     additionalProperties: false
 
-required: [vehicles, vertigo]
+required: [vehicles]
+additionalProperties: false

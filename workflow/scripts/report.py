@@ -30,7 +30,8 @@ def main(snakemake):
     vehicles = list(p.vehicles)
     optional = set(p.optional)
     aliases = dict(getattr(p, "aliases", None) or {})  # {path: name} (e.g. trim_alt = a variant's trim)
-    paths = {aliases.get(f, build.artifact_name(f)): f for f in snakemake.input.artifacts}
+    generic = list(getattr(snakemake.input, "generic", None) or [])   # the generic vehicles (integrity)
+    paths = {aliases.get(f, build.artifact_name(f)): f for f in [*snakemake.input.artifacts, *generic]}
     variant_paths = dict(getattr(p, "variant_artifacts", None) or {})  # {name: path}, the variants section
     unknown = sorted(optional - set(paths))
     if unknown:
@@ -82,6 +83,8 @@ def main(snakemake):
                            sections={k: dict(v) for k, v in dict(p.sections).items()})
     except build.ReportError as e:
         _common.fail(str(e))
+    for f in (snakemake.output.html, snakemake.output.print_html):
+        _common.record_hash(f)      # re-checked by `snakemake verify`
     log.info("wrote %s and %s", snakemake.output.html, snakemake.output.print_html)
 
 
