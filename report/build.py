@@ -269,6 +269,7 @@ def _vehicle_figures(vehicle, a, validation, manifests):
 SECTIONS: list[tuple[str, str]] = [
     # ("uq", "_uq.html.j2"), ("history", "_history.html.j2"), ...: one line per part of the study
     ("history", "_history.html.j2"),   # issue 15: "Since the previous run" (report/history.py)
+    ("generic_section", "_generic.html.j2"),   # issue 13: generic linear vehicles (report/generic.py)
     # (the model variants, issue 10, have their own include: context()["variants"])
 ]
 

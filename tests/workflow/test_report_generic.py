@@ -67,3 +67,26 @@ def test_missing_generic_artifact_is_said():
     sec = next(s for s in generic.context(art, cfg) if s["vehicle"] == "toy_ab")
     assert sec["missing"] == ["results/toy_ab/modes.nc"]
     assert "results/toy_ab/modes.nc" in _render([sec])
+
+
+def test_generic_section_is_an_optional_section_of_the_report(tmp_path):
+    """report/build.py SECTIONS: the section reads the artifact files registered by ducted.smk and
+    renders through the same template; no generic vehicle listed -> no section."""
+    from report import generic_section
+    cfg, art = _artifacts()
+    inputs = {"code": "report/generic.py"}
+    for name, ds in art.items():
+        p = tmp_path / f"{name.replace('/', '_')}.nc"
+        ds.to_netcdf(p, engine="netcdf4")
+        inputs[name] = str(p)
+    ctx = generic_section.context(inputs, None, cfg)
+    assert [s["vehicle"] for s in ctx["generic"]] == ["demo", "demo_imperial", "toy_ab"]
+    assert ("generic_section", "_generic.html.j2") in build.SECTIONS
+    got = build.optional_sections({"generic_section": inputs}, None, cfg)
+    assert "generic_section" in [s["name"] for s in got]
+    got = [s for s in got if s["name"] == "generic_section"]
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(ROOT / "report/templates")), autoescape=True,
+                             undefined=jinja2.StrictUndefined)
+    html = env.get_template("_generic.html.j2").render(section=got[0])
+    assert 'id="generic-demo_imperial"' in html and "ft s-1" in html
+    assert generic_section.context({"code": "report/generic.py"}, None, {**cfg, "vehicles": ["vertigo"]}) is None

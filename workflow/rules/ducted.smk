@@ -154,3 +154,11 @@ rule linear_generic:
         entry=lambda w: _generic_entry(w.gvehicle),
     script:
         "../scripts/ducted_linear_generic.py"
+
+
+# the generic vehicles' report section (report/generic_section.py, report/build.py SECTIONS)
+globals().setdefault("REPORT_SECTION_INPUTS", {})["generic_section"] = {
+    **{f"{Path(f).parent.name}/{Path(f).stem}": f for f in generic_artifacts()},
+    "code": "report/generic.py",
+    "template": "report/templates/_generic.html.j2",
+}
