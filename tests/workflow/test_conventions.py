@@ -24,9 +24,12 @@ def test_every_rule_declares_environment_threads_and_resources():
 
 
 def test_rule_files_hold_no_functions():
+    """A file with rules holds no function (snakemake --lint: "Mixed rules and functions"); helper
+    files without rules (common.smk, integrity.smk: the parse-time checks) hold the functions."""
     for f in sorted((ROOT / "workflow" / "rules").glob("*.smk")):
-        if f.name != "common.smk":
-            assert not re.search(r"(?m)^def ", f.read_text()), f"{f.name} defines a function (belongs in common.smk)"
+        text = f.read_text()
+        if re.search(r"(?m)^rule ", text):
+            assert not re.search(r"(?m)^def ", text), f"{f.name} defines a function (belongs in common.smk)"
 
 
 def test_snakemake_lint_is_clean():

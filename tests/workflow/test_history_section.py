@@ -56,7 +56,7 @@ def _write_results(folder: Path, config, validation, k_gain=1.0):
     ds.attrs.update(cf_attrs("lqr", "vtolstudy rule 'lqr'", "", "", "c0", config["vertigo"]["lqr"], {}, {}))
     ds.to_netcdf(res / "vertigo/lqr.nc", engine="netcdf4")
     validation.to_csv(res / "validation.csv", index=False)
-    (res / "data_check.json").write_text("{}")
+    (res / "data_check.json").write_text('{"package": "data/datapackage.json", "resources": []}')
     return res
 
 

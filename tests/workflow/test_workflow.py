@@ -324,7 +324,7 @@ def test_verify_rehashes_every_artifact_and_names_a_changed_one(built):
     assert not (built / "results/ducted/audit.nc").exists()      # the failed job wrote nothing
     jobs = planned_jobs(built)
     assert {"ducted_audit", "validate"} <= jobs <= {"ducted_audit", "validate", "variants_ablation", "report_figures",
-                                                 "report_html", "report_pdf"}
+                                                 "report_html", "report_pdf", "snapshot"}
 
 
 def test_deleted_intermediate_is_rebuilt(built):

@@ -284,7 +284,9 @@ def _vehicle_block(vehicle, key, required=True):
     """config[vehicle][key] (paper vehicles) or config.generic_vehicles[vehicle][key];
     a clear message when the vehicle or the block is missing."""
     generic = config.get("generic_vehicles", None) or {}
-    if isinstance(config.get(vehicle), dict):   # a paper vehicle (the strict config layer refuses other top-level blocks)
+    if isinstance(
+        config.get(vehicle), dict
+    ):  # a paper vehicle (the strict config layer refuses other top-level blocks)
         block, where = config[vehicle], vehicle
     elif vehicle in generic:
         block, where = generic[vehicle], f"generic_vehicles.{vehicle}"

@@ -27,6 +27,8 @@ rule check_data:
 rule verify:
     log:
         "logs/verify.log",
+    benchmark:
+        "benchmarks/out/verify.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
