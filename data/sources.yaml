@@ -7,13 +7,13 @@ resources:
     tabular: false
     sources:
       - title: "GuidodiPasquo/AeroVECTOR, '2 - Tests/Wind Tunnel Data/' (digitized); planforms of Torres & Mueller, AIAA J. 42(5), 2004"
-    description: Copied verbatim from shared/external/low_ar_wings. Coefficients on wing planform area. Digitizing error about +-0.3 deg, +-0.01.
+    description: Copied verbatim from the low-aspect-ratio wing data set described in data/external/low_ar_wings/README.md. Coefficients on wing planform area. Digitizing error about +-0.3 deg, +-0.01.
   - path: external/low_ar_wings/inverse_zimmerman_CD.csv
     title: Inverse-Zimmerman flat-plate wings, drag coefficient vs angle of attack (raw digitized, wide)
     tabular: false
     sources:
       - title: "GuidodiPasquo/AeroVECTOR, '2 - Tests/Wind Tunnel Data/' (digitized); planforms of Torres & Mueller, AIAA J. 42(5), 2004"
-    description: Copied verbatim from shared/external/low_ar_wings. Coefficients on wing planform area.
+    description: Copied verbatim from the low-aspect-ratio wing data set described in data/external/low_ar_wings/README.md. Coefficients on wing planform area.
   - path: external/low_ar_wings/inverse_zimmerman_tidy.csv
     title: Inverse-Zimmerman wings, CL and CD vs alpha, tidy (one point a row)
     tabular: true
