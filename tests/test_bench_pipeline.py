@@ -32,7 +32,9 @@ def test_every_scripted_rule_has_a_benchmark_file_pattern():
     rules = bench.rule_files(REPO)
     scripted = {r: e for r, e in rules.items() if e["script"]}
     assert {"trim", "lqr", "modes", "validate", "sim_pitch_pulse"} <= set(scripted)
-    assert [r for r, e in scripted.items() if not e.get("benchmark")] == []
+    # verify has no output on purpose (it runs every time it is asked for); a benchmark file would
+    # become its output and stop it from running again
+    assert [r for r, e in scripted.items() if not e.get("benchmark") and r != "verify"] == []
     for rule, e in scripted.items():
         assert (REPO / e["script"]).is_file(), rule
     import re

@@ -27,8 +27,6 @@ rule check_data:
 rule verify:
     log:
         "logs/verify.log",
-    benchmark:
-        "benchmarks/out/verify.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
