@@ -141,7 +141,11 @@ def rule_files(copy: Path) -> dict[str, dict]:
             script = re.search(r"^\s+script:\s*\n\s+\"([^\"]+)\"", body, re.M)
             entry = {"script": str((smk.parent / script.group(1)).resolve().relative_to(copy)) if script else None}
             if bench:
-                pattern = re.sub(r"\\\{\w+\\\}", "([A-Za-z0-9_]+)", re.escape(bench.group(1)))
+                pattern = re.escape(bench.group(1))
+                # the chain's variant directories ('' for the default): vertigo.smk {vdir}, validate {valdir}
+                pattern = pattern.replace(r"\{vdir\}", "((?:variants/[a-z0-9_]+/)?)")
+                pattern = pattern.replace(r"\{valdir\}", "((?:vertigo/variants/[a-z0-9_]+/)?)")
+                pattern = re.sub(r"\\\{\w+\\\}", "([A-Za-z0-9_]+)", pattern)
                 entry["benchmark"] = pattern
                 entry["benchmark_path"] = bench.group(1)
             rules[name] = entry

@@ -38,8 +38,11 @@ def test_every_scripted_rule_has_a_benchmark_file_pattern():
     for rule, e in scripted.items():
         assert (REPO / e["script"]).is_file(), rule
     import re
-    assert re.fullmatch(rules["lqr"]["benchmark"], "benchmarks/out/ducted_lqr.tsv")
-    assert not re.fullmatch(rules["lqr"]["benchmark"], "benchmarks/out/ducted_modes.tsv")
+    assert re.fullmatch(rules["lqr"]["benchmark"], "benchmarks/out/ducted/lqr.tsv")
+    assert re.fullmatch(rules["lqr"]["benchmark"], "benchmarks/out/vertigo/variants/np_cg/lqr.tsv")
+    assert not re.fullmatch(rules["lqr"]["benchmark"], "benchmarks/out/ducted/modes.tsv")
+    assert re.fullmatch(rules["validate"]["benchmark"], "benchmarks/out/validate.tsv")
+    assert re.fullmatch(rules["validate"]["benchmark"], "benchmarks/out/vertigo/variants/np_cg/validate.tsv")
 
 
 def test_import_probe_imports_what_the_script_imports(tmp_path):

@@ -66,7 +66,7 @@ def test_every_data_reading_rule_depends_on_check_data(project):
         if " data/" in inputs and name != "check_data":
             seen.add(name)
             assert "results/data_check.json" in inputs, name
-    assert {"trim_hover", "calibrate", "bemt", "validate", "identify", "variant_validate"} <= seen
+    assert {"trim_hover", "calibrate", "bemt", "validate", "identify"} <= seen
 
 
 def test_deleted_data_file_is_named_even_with_results_present(project):

@@ -147,8 +147,8 @@ def test_tunnel_edit_reruns_only_the_tunnel_and_validation(built):
         _edit(built, lambda c: c["vertigo"]["tunnel"]["delta_m"].__setitem__("value", 0.0))
     # the variants whose upstream differs from the default rerun their own tunnel sweep; nothing upstream reruns
     assert {"tunnel", "validate", "report_html"} <= jobs
-    assert jobs <= {"tunnel", "variant_tunnel", "variant_validate", "variants_ablation", "validate", "snapshot",
-                    "report_figures", "report_html", "report_pdf"}
+    assert jobs <= {"tunnel", "variants_ablation", "validate", "snapshot", "report_figures", "report_html",
+                    "report_pdf"}
 
 
 def test_rerun_without_edit_does_nothing(built):
@@ -161,7 +161,7 @@ def test_trim_edit_reruns_trim_and_dependants_not_calibration(built):
         jobs = planned_jobs(built)
     finally:
         _edit(built, lambda c: c["vertigo"]["trim"].__setitem__("V_step", 0.5))
-    assert {"trim", "variant_trim", "tunnel", "identify", "linearize", "modes", "lqr", "schedule_check", "simulate",
+    assert {"trim", "tunnel", "identify", "linearize", "modes", "lqr", "schedule_check", "simulate",
             "validate", "report_figures", "report_html", "report_pdf"} <= jobs
     assert not jobs & {"check_data", "calibrate", "bemt", "trim_hover", "hover_linear", "ducted_audit"}
 
@@ -170,13 +170,15 @@ def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
     _edit(built, lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("theta", 50.0))
     try:
         jobs = planned_jobs(built)
+        variant_jobs = planned_variant_jobs(built)
     finally:
         _edit(built, lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("theta", 100.0))
     # every variant that does not override the weights inherits them: its lqr and what follows rerun too;
     # the uncertainty stage designs the same LQR for every sample, so it reruns too
     assert jobs == {"lqr", "schedule_check", "simulate", "validate", "snapshot", "report_figures", "report_html",
-                    "report_pdf", "variant_lqr", "variant_simulate", "variant_validate", "variants_ablation",
-                    "uq_chunk", "uq_gather", "uq_sobol_chunk", "uq_sobol"}
+                    "report_pdf", "variants_ablation", "uq_chunk", "uq_gather", "uq_sobol_chunk", "uq_sobol"}
+    # ... and the variants' own lqr and simulate jobs (one rule per stage, the variant a wildcard)
+    assert {("lqr", "np_cg"), ("simulate", "np_cg"), ("validate", "np_cg")} <= variant_jobs
     assert planned_jobs(built) == set()
 
 
@@ -188,7 +190,7 @@ def planned_variant_jobs(folder: Path) -> set:
         m = re.match(r"(?:local)?rule (\w+):", block.strip())
         if not m or m.group(1) == "all":
             continue
-        w = re.search(r"wildcards:.*?variant=(\w+)", block)
+        w = re.search(r"wildcards:.*?(?:vdir|valdir)=(?:vertigo/)?variants/(\w+)/", block)
         jobs.add((m.group(1), w.group(1) if w else ""))
     return jobs
 
@@ -202,7 +204,7 @@ def test_variant_override_reruns_that_variant_only(built):
     finally:
         _edit(built, lambda c: c["vertigo"]["variants"]["np_cg"].pop("simulate"))
     # the figures do not depend on the variants: only the HTML (the variants section) and the PDF rerun
-    assert jobs == {("variant_simulate", "np_cg"), ("variant_validate", "np_cg"), ("variants_ablation", ""),
+    assert jobs == {("simulate", "np_cg"), ("validate", "np_cg"), ("variants_ablation", ""),
                     ("snapshot", ""), ("report_html", ""), ("report_pdf", "")}
     assert planned_jobs(built) == set()
 

@@ -44,26 +44,6 @@ def values_of(tagged):
     return {k: (v["value"] if isinstance(v, dict) and "value" in v else v) for k, v in tagged.items()}
 
 
-def vertigo_model(vcfg, dynamic=True):
-    """The Vertigo model options of a vertigo config block (see vtolstudy.vertigo.params.MODEL_OPTIONS):
-    normal_force_law and elevon_lift (every stage), hub_pitch_rate (the dynamic stages only: it
-    changes no equilibrium, so trim and identify_propulsion do not rerun when it changes).
-    """
-    out = {
-        "normal_force_law": vcfg["propulsion"].get("normal_force_law", "kN_momentum"),
-        "elevon_lift": vcfg["aero"].get("elevon_lift", True),
-    }
-    if dynamic:
-        out["hub_pitch_rate"] = vcfg["propulsion"].get("hub_pitch_rate", False)
-    return out
-
-
-def propulsion_static(vcfg):
-    """vertigo.propulsion without hub_pitch_rate (the equilibrium stages' slice: the hub term changes
-    no equilibrium, so identify_propulsion and trim do not depend on it)."""
-    return {k: v for k, v in vcfg["propulsion"].items() if k != "hub_pitch_rate"}
-
-
 def enabled(vehicle):
     return vehicle in config.get("vehicles", [])
 
@@ -139,56 +119,42 @@ def datapackage_path(name):
     stop(f"data/datapackage.json has no resource named '{name}'")
 
 
-# ---- model variants (issue 10; rules in variants.smk) ----
-import copy as _copy
+# ---- the Vertigo chain and its model variants (rules: vertigo.smk, modes.smk, report.smk validate,
+# variants.smk; the logic is vtolstudy.configcheck.chain, pure and unit-tested)
+from vtolstudy.configcheck import chain as _chain
 
+#: the {vdir} wildcard of the chain's rules: '' (default) or 'variants/<name>/'
+VDIR_PATTERN = _chain.VDIR_PATTERN
+#: the {valdir} wildcard of the validate rule ('' for results/validation.csv, or 'vertigo/variants/<name>/')
+VALDIR_PATTERN = r"(vertigo/variants/(?!default/)[a-z][a-z0-9_]*/)?"
 #: artifacts a variant's validation table reads (the Vertigo extractors' inputs)
 VARIANT_VALIDATION_STAGES = ("aero", "trim", "tunnel", "modes", "lqr", "sim_transition")
-#: the vertigo blocks a variant may override
-VARIANT_BLOCKS = ("params", "aero", "propulsion", "trim", "dynamics", "lqr", "simulate")
+vertigo_model = _chain.vertigo_model
+propulsion_static = _chain.propulsion_static
+merge_overrides = _chain.merge_overrides
 
 
 def variant_names():
     """'default' first, then the declared variants in config order."""
-    declared = list((config.get("vertigo", {}).get("variants") or {}))
-    return ["default"] + [v for v in declared if v != "default"]
+    return _chain.variant_names(config.get("vertigo", {}))
 
 
 def variant_overrides(name):
     """The override mapping of variant ``name`` (without its note); {} for the default."""
-    over = dict((config["vertigo"].get("variants") or {}).get(name) or {})
-    over.pop("note", None)
-    return over
-
-
-def merge_overrides(base, over):
-    """``base`` with ``over`` merged key by key. A tagged parameter (a mapping with 'value') or any
-    non-mapping replaces the base entry whole (a partial tag would keep a stale source); other
-    mappings merge recursively. Returns a new structure."""
-    out = _copy.deepcopy(base)
-    for k, v in over.items():
-        if isinstance(v, dict) and "value" not in v and isinstance(out.get(k), dict):
-            out[k] = merge_overrides(out[k], v)
-        else:
-            out[k] = _copy.deepcopy(v)
-    return out
+    return _chain.variant_overrides(config["vertigo"], name)
 
 
 _VARIANT_CACHE = {}
 
 
 def variant_config(name):
-    """The vertigo config block of variant ``name``: the default block (without `variants`) with the
-    variant's overrides merged; validated against the schema like the default, the message naming
-    the variant."""
+    """The vertigo config block of variant ``name`` (chain.variant_config), validated against the schema
+    like the default (the strict config layer), the message naming the variant. Cached per run."""
     if name not in _VARIANT_CACHE:
-        base = {k: v for k, v in config["vertigo"].items() if k != "variants"}
-        if name != "default" and name not in (config["vertigo"].get("variants") or {}):
-            raise ValueError(f"vertigo.variants has no variant '{name}'; declared: {', '.join(variant_names())}")
-        merged = merge_overrides(base, variant_overrides(name))
+        merged = _chain.variant_config(config["vertigo"], name)
         from vtolstudy.configcheck import ConfigError, check_config
 
-        try:  # the strict config layer (schema, units, cross-field rules), as for the default
+        try:
             merged = check_config(
                 {**{k: v for k, v in config.items() if k != "vertigo"}, "vertigo": merged}, config_schema()
             )[0]["vertigo"]
@@ -198,55 +164,95 @@ def variant_config(name):
     return _VARIANT_CACHE[name]
 
 
-#: config keys each artifact of the Vertigo chain depends on (its own rule's slice and every upstream one)
-def _stage_slices(vcfg, stage):
-    a = vcfg["aero"]
-    calib = (
-        vcfg["params"],
-        a["paper"],
-        a["chord"],
-        a["external"],
-        a["coefficient_set"],
-    )
-    if stage == "aero":
-        return calib
-    static = calib + (
-        propulsion_static(vcfg),
-        a["lift_law"],
-        vertigo_model(vcfg, dynamic=False),
-        vcfg["trim"],
-    )
-    if stage in ("propulsion", "trim"):
-        return static
-    if stage == "tunnel":
-        return static + (vcfg["tunnel"],)
-    dyn = static + (vcfg.get("dynamics"), vertigo_model(vcfg))
-    if stage in ("identified", "linear", "modes"):
-        return dyn
-    if stage == "lqr":
-        return dyn + (vcfg.get("lqr"),)
-    if stage == "sim_transition":
-        return dyn + (vcfg.get("lqr"), vcfg.get("simulate"))
-    raise ValueError(f"unknown Vertigo stage '{stage}'")
+_ARTIFACT_CACHE = {}
 
 
 def variant_artifact(name, stage):
-    """Path of artifact ``stage`` of variant ``name``: the main chain's (results/vertigo/<stage>.nc) for
-    the default and whenever the variant's config slices of that stage and every upstream stage equal
-    the default's; else results/vertigo/variants/<name>/<stage>.nc."""
-    if name == "default" or _stage_slices(variant_config(name), stage) == _stage_slices(
-        variant_config("default"), stage
-    ):
-        return f"results/vertigo/{stage}.nc"
-    return f"results/vertigo/variants/{name}/{stage}.nc"
+    """Path of artifact ``stage`` of variant ``name`` (chain.artifact: the default's when the variant
+    leaves the stage and everything upstream untouched)."""
+    key = (name, stage)
+    if key not in _ARTIFACT_CACHE:
+        _ARTIFACT_CACHE[key] = _chain.artifact(variant_config("default"), variant_config(name), name, stage)
+    return _ARTIFACT_CACHE[key]
 
 
 def check_variants():
     """Refuse a non-empty 'default' override and validate every variant before any job runs."""
-    if variant_overrides("default"):
-        raise ValueError("vertigo.variants.default must be empty: the default variant is the config itself")
+    if "vertigo" not in config:
+        return
+    try:
+        _chain.check_default_empty(config["vertigo"])
+    except ValueError as e:
+        stop(str(e))
     for v in variant_names():
         variant_config(v)
+
+
+def _variant(w):
+    return _chain.variant_of(w.vdir)
+
+
+def chain_param(stage, key):
+    """params: entry ``key`` of the chain's ``stage`` for the job's variant (chain.stage_params)."""
+    return lambda w: _chain.stage_params(variant_config(_variant(w)), stage)[key]
+
+
+def chain_input(stage):
+    """input: the artifact of ``stage`` the job's variant reads (its own, or the default's)."""
+    return lambda w: variant_artifact(_variant(w), stage)
+
+
+def vehicle_linear(w):
+    """input of modes and lqr: results/<vehicle>/linear.nc, or a Vertigo variant's linear model."""
+    if w.vehicle == "vertigo":
+        return variant_artifact(_variant(w), "linear")
+    if w.vdir:
+        raise ValueError(f"results/{w.vehicle}/{w.vdir}: only the Vertigo study has model variants")
+    return f"results/{w.vehicle}/linear.nc"
+
+
+def vehicle_spec(w, key):
+    """params.spec of modes and lqr: the vehicle's block ``key`` (a Vertigo variant's merged one)."""
+    if w.vehicle == "vertigo" and "vertigo" in config:
+        return _chain.stage_params(variant_config(_variant(w)), key)["spec"]
+    if w.vdir:
+        raise ValueError(f"results/{w.vehicle}/{w.vdir}: only the Vertigo study has model variants")
+    return _vehicle_block(w.vehicle, key, required=(key == "lqr"))
+
+
+def _val_variant(w):
+    return _chain.variant_of(w.valdir[len("vertigo/") :]) if w.valdir else "default"
+
+
+def validate_vehicles(w):
+    """Vehicles of a validation table: every enabled one (results/validation.csv), Vertigo for a variant's."""
+    return report_vehicles() if not w.valdir else ["vertigo"]
+
+
+def validate_claims(w):
+    return [f"data/published/claims_{v}.csv" for v in validate_vehicles(w)]
+
+
+def validate_errata(w):
+    return [f"data/published/errata_{v}.csv" for v in validate_vehicles(w)]
+
+
+def validate_artifacts(w):
+    """The artifacts the extractors read: every report artifact, or a variant's chain."""
+    if not w.valdir:
+        return report_artifacts()
+    return [variant_artifact(_val_variant(w), s) for s in VARIANT_VALIDATION_STAGES]
+
+
+def validate_uq(w):
+    return uq_targets() if not w.valdir else []
+
+
+def validate_aliases(w):
+    """{path: artifact name} of the artifacts that are not results/<vehicle>/<name>.nc."""
+    if not w.valdir:
+        return artifact_aliases()
+    return {variant_artifact(_val_variant(w), s): f"vertigo/{s}" for s in VARIANT_VALIDATION_STAGES}
 
 
 # ---- moved from ducted.smk (helpers of its rules)
@@ -297,25 +303,6 @@ def _vehicle_block(vehicle, key, required=True):
             raise ValueError(f"config {where}.{key} is missing (needed by rule {key} for results/{vehicle}/)")
         return {}
     return block[key]
-
-
-def _vcfg(w):
-    return variant_config(w.variant)
-
-
-# ---- moved from variants.smk (helpers of its rules)
-def _vpar(w):
-    return values_of(variant_config(w.variant)["params"])
-
-
-# ---- moved from variants.smk (helpers of its rules)
-def variant_aero(w):
-    return variant_artifact(w.variant, "aero")
-
-
-# ---- moved from variants.smk (helpers of its rules)
-def _variant_validation_artifacts(w):
-    return [variant_artifact(w.variant, s) for s in VARIANT_VALIDATION_STAGES]
 
 
 # ---- helpers of the report rules (report.smk)

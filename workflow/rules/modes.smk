@@ -1,19 +1,22 @@
 # Generic modal analysis and LQR design for every vehicle that has a linear model
-# results/{vehicle}/linear.nc (A (sweep, state, state_in), B (sweep, state, input)).
-# Config slices: config[vehicle]["modes"] (optional) and config[vehicle]["lqr"].
+# results/{vehicle}/linear.nc (A (sweep, state, state_in), B (sweep, state, input)), and for every
+# Vertigo model variant (results/vertigo/variants/<name>/linear.nc: {vdir} as in vertigo.smk).
+# Config slices: config[vehicle]["modes"] (optional) and config[vehicle]["lqr"]; a Vertigo variant's
+# merged config (vtolstudy.configcheck.chain.stage_params).
 
 
 rule modes:
     input:
-        "results/{vehicle}/linear.nc",
+        vehicle_linear,
     output:
-        "results/{vehicle}/modes.nc",
+        "results/{vehicle}/{vdir}modes.nc",
     log:
-        "logs/{vehicle}/modes.log",
+        "logs/{vehicle}/{vdir}modes.log",
     benchmark:
-        "benchmarks/out/{vehicle}_modes.tsv"
+        "benchmarks/out/{vehicle}/{vdir}modes.tsv"
     wildcard_constraints:
         vehicle="[A-Za-z0-9_]+",
+        vdir=VDIR_PATTERN,
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -21,22 +24,23 @@ rule modes:
         mem_mb=1000,
         runtime=10,
     params:
-        spec=lambda w: _vehicle_block(w.vehicle, "modes", required=False),
+        spec=lambda w: vehicle_spec(w, "modes"),
     script:
         "../scripts/modes.py"
 
 
 rule lqr:
     input:
-        "results/{vehicle}/linear.nc",
+        vehicle_linear,
     output:
-        "results/{vehicle}/lqr.nc",
+        "results/{vehicle}/{vdir}lqr.nc",
     log:
-        "logs/{vehicle}/lqr.log",
+        "logs/{vehicle}/{vdir}lqr.log",
     benchmark:
-        "benchmarks/out/{vehicle}_lqr.tsv"
+        "benchmarks/out/{vehicle}/{vdir}lqr.tsv"
     wildcard_constraints:
         vehicle="[A-Za-z0-9_]+",
+        vdir=VDIR_PATTERN,
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -44,6 +48,6 @@ rule lqr:
         mem_mb=1000,
         runtime=10,
     params:
-        spec=lambda w: _vehicle_block(w.vehicle, "lqr"),
+        spec=lambda w: vehicle_spec(w, "lqr"),
     script:
         "../scripts/lqr.py"

@@ -1,4 +1,4 @@
-# validate (results/validation.csv) and the report, in three steps so that the HTML is ready first:
+# validate (results/validation.csv, and a Vertigo variant's results/vertigo/variants/<name>/validation.csv) and the report, in three steps so that the HTML is ready first:
 #   report_figures (one job per vehicle, in parallel): results/report/figures_<vehicle>.json
 #       (figures drawn once, with the paper's values; the only step that imports matplotlib);
 #   report_html: report/report.html and its print version results/report/print.html;
@@ -9,16 +9,18 @@
 rule validate:
     input:
         check="results/data_check.json",
-        claims=claims_files(),
-        errata=errata_files(),
-        artifacts=report_artifacts(),
-        uq=uq_targets(),
+        claims=validate_claims,
+        errata=validate_errata,
+        artifacts=validate_artifacts,
+        uq=validate_uq,
     output:
-        "results/validation.csv",
+        "results/{valdir}validation.csv",
     log:
-        "logs/validate.log",
+        "logs/{valdir}validate.log",
     benchmark:
-        "benchmarks/out/validate.tsv"
+        "benchmarks/out/{valdir}validate.tsv"
+    wildcard_constraints:
+        valdir=VALDIR_PATTERN,
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -26,8 +28,9 @@ rule validate:
         mem_mb=1000,
         runtime=10,
     params:
-        vehicles=lambda w: report_vehicles(),
-        aliases=lambda w: artifact_aliases(),
+        vehicles=validate_vehicles,
+        variant=_val_variant,
+        aliases=validate_aliases,
     script:
         "../scripts/validate.py"
 

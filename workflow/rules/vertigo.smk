@@ -1,7 +1,17 @@
-# Vertigo tail-sitter (paper 001): calibrate -> identify_propulsion -> trim -> identify -> linearize
-# (modes and lqr are the generic rules of modes.smk), simulate.
+# The Vertigo tail-sitter chain (paper 001), written once for the default and every model variant:
+#   calibrate -> identify_propulsion -> trim, tunnel -> identify -> linearize -> (modes, lqr: modes.smk)
+#   -> simulate, schedule_check.
+# The wildcard {vdir} is '' for the default (results/vertigo/<stage>.nc) and 'variants/<name>/' for a
+# variant of vertigo.variants (results/vertigo/variants/<name>/<stage>.nc). Each rule's params are its
+# stage's slice of the variant's merged config (vtolstudy.configcheck.chain.stage_params), and its
+# inputs are the upstream artifacts of that variant: the default's wherever the variant's overrides
+# leave a stage and everything upstream of it untouched (chain.artifact), so nothing is computed twice.
 
 VERTIGO_CLAIMS = "data/published/claims_vertigo.csv"
+
+
+wildcard_constraints:
+    vdir=VDIR_PATTERN,
 
 
 rule calibrate:
@@ -10,11 +20,11 @@ rule calibrate:
         wings="data/external/low_ar_wings/inverse_zimmerman_tidy.csv",
         claims=VERTIGO_CLAIMS,
     output:
-        "results/vertigo/aero.nc",
+        "results/vertigo/{vdir}aero.nc",
     log:
-        "logs/vertigo/calibrate.log",
+        "logs/vertigo/{vdir}calibrate.log",
     benchmark:
-        "benchmarks/out/vertigo_calibrate.tsv"
+        "benchmarks/out/vertigo/{vdir}calibrate.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -22,11 +32,11 @@ rule calibrate:
         mem_mb=1000,
         runtime=10,
     params:
-        params=lambda w: values_of(slice_of("vertigo", "params")),
-        paper=lambda w: values_of(slice_of("vertigo", "aero", "paper")),
-        chord=lambda w: slice_of("vertigo", "aero", "chord"),
-        external=lambda w: slice_of("vertigo", "aero", "external"),
-        selected=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        params=chain_param("aero", "params"),
+        paper=chain_param("aero", "paper"),
+        chord=chain_param("aero", "chord"),
+        external=chain_param("aero", "external"),
+        selected=chain_param("aero", "selected"),
     script:
         "../scripts/calibrate.py"
 
@@ -34,14 +44,14 @@ rule calibrate:
 rule identify_propulsion:
     input:
         check="results/data_check.json",
-        aero="results/vertigo/aero.nc",
+        aero=chain_input("aero"),
         claims=VERTIGO_CLAIMS,
     output:
-        "results/vertigo/propulsion.nc",
+        "results/vertigo/{vdir}propulsion.nc",
     log:
-        "logs/vertigo/identify_propulsion.log",
+        "logs/vertigo/{vdir}identify_propulsion.log",
     benchmark:
-        "benchmarks/out/vertigo_identify_propulsion.tsv"
+        "benchmarks/out/vertigo/{vdir}identify_propulsion.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -49,26 +59,26 @@ rule identify_propulsion:
         mem_mb=1000,
         runtime=15,
     params:
-        params=lambda w: values_of(slice_of("vertigo", "params")),
-        propulsion=lambda w: propulsion_static(config["vertigo"]),
-        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
-        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
-        model=lambda w: vertigo_model(config["vertigo"], dynamic=False),
-        trim=lambda w: slice_of("vertigo", "trim"),
+        params=chain_param("propulsion", "params"),
+        propulsion=chain_param("propulsion", "propulsion"),
+        lift_law=chain_param("propulsion", "lift_law"),
+        coefficient_set=chain_param("propulsion", "coefficient_set"),
+        model=chain_param("propulsion", "model"),
+        trim=chain_param("propulsion", "trim"),
     script:
         "../scripts/identify_propulsion.py"
 
 
 rule trim:
     input:
-        aero="results/vertigo/aero.nc",
-        propulsion="results/vertigo/propulsion.nc",
+        aero=chain_input("aero"),
+        propulsion=chain_input("propulsion"),
     output:
-        "results/vertigo/trim.nc",
+        "results/vertigo/{vdir}trim.nc",
     log:
-        "logs/vertigo/trim.log",
+        "logs/vertigo/{vdir}trim.log",
     benchmark:
-        "benchmarks/out/vertigo_trim.tsv"
+        "benchmarks/out/vertigo/{vdir}trim.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -76,25 +86,25 @@ rule trim:
         mem_mb=1000,
         runtime=10,
     params:
-        params=lambda w: values_of(slice_of("vertigo", "params")),
-        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
-        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
-        model=lambda w: vertigo_model(config["vertigo"], dynamic=False),
-        trim=lambda w: slice_of("vertigo", "trim"),
+        params=chain_param("trim", "params"),
+        lift_law=chain_param("trim", "lift_law"),
+        coefficient_set=chain_param("trim", "coefficient_set"),
+        model=chain_param("trim", "model"),
+        trim=chain_param("trim", "trim"),
     script:
         "../scripts/trim.py"
 
 
 rule tunnel:
     input:
-        aero="results/vertigo/aero.nc",
-        propulsion="results/vertigo/propulsion.nc",
+        aero=chain_input("aero"),
+        propulsion=chain_input("propulsion"),
     output:
-        "results/vertigo/tunnel.nc",
+        "results/vertigo/{vdir}tunnel.nc",
     log:
-        "logs/vertigo/tunnel.log",
+        "logs/vertigo/{vdir}tunnel.log",
     benchmark:
-        "benchmarks/out/vertigo_tunnel.tsv"
+        "benchmarks/out/vertigo/{vdir}tunnel.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -102,12 +112,12 @@ rule tunnel:
         mem_mb=1000,
         runtime=10,
     params:
-        params=lambda w: values_of(slice_of("vertigo", "params")),
-        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
-        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
-        model=lambda w: vertigo_model(config["vertigo"], dynamic=False),
-        trim=lambda w: slice_of("vertigo", "trim"),
-        tunnel=lambda w: slice_of("vertigo", "tunnel"),
+        params=chain_param("tunnel", "params"),
+        lift_law=chain_param("tunnel", "lift_law"),
+        coefficient_set=chain_param("tunnel", "coefficient_set"),
+        model=chain_param("tunnel", "model"),
+        trim=chain_param("tunnel", "trim"),
+        tunnel=chain_param("tunnel", "tunnel"),
     script:
         "../scripts/tunnel.py"
 
@@ -115,16 +125,16 @@ rule tunnel:
 rule identify:
     input:
         check="results/data_check.json",
-        trim="results/vertigo/trim.nc",
-        aero="results/vertigo/aero.nc",
-        propulsion="results/vertigo/propulsion.nc",
+        trim=chain_input("trim"),
+        aero=chain_input("aero"),
+        propulsion=chain_input("propulsion"),
         claims=VERTIGO_CLAIMS,
     output:
-        "results/vertigo/identified.nc",
+        "results/vertigo/{vdir}identified.nc",
     log:
-        "logs/vertigo/identify.log",
+        "logs/vertigo/{vdir}identify.log",
     benchmark:
-        "benchmarks/out/vertigo_identify.tsv"
+        "benchmarks/out/vertigo/{vdir}identify.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -132,27 +142,27 @@ rule identify:
         mem_mb=1000,
         runtime=10,
     params:
-        params=lambda w: values_of(slice_of("vertigo", "params")),
-        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
-        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
-        model=lambda w: vertigo_model(config["vertigo"]),
-        dynamics=lambda w: slice_of("vertigo", "dynamics"),
+        params=chain_param("identified", "params"),
+        lift_law=chain_param("identified", "lift_law"),
+        coefficient_set=chain_param("identified", "coefficient_set"),
+        model=chain_param("identified", "model"),
+        dynamics=chain_param("identified", "dynamics"),
     script:
         "../scripts/identify.py"
 
 
 rule linearize:
     input:
-        trim="results/vertigo/trim.nc",
-        aero="results/vertigo/aero.nc",
-        propulsion="results/vertigo/propulsion.nc",
-        identified="results/vertigo/identified.nc",
+        trim=chain_input("trim"),
+        aero=chain_input("aero"),
+        propulsion=chain_input("propulsion"),
+        identified=chain_input("identified"),
     output:
-        "results/vertigo/linear.nc",
+        "results/vertigo/{vdir}linear.nc",
     log:
-        "logs/vertigo/linearize.log",
+        "logs/vertigo/{vdir}linearize.log",
     benchmark:
-        "benchmarks/out/vertigo_linearize.tsv"
+        "benchmarks/out/vertigo/{vdir}linearize.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -160,27 +170,27 @@ rule linearize:
         mem_mb=1000,
         runtime=10,
     params:
-        params=lambda w: values_of(slice_of("vertigo", "params")),
-        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
-        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
-        model=lambda w: vertigo_model(config["vertigo"]),
+        params=chain_param("linear", "params"),
+        lift_law=chain_param("linear", "lift_law"),
+        coefficient_set=chain_param("linear", "coefficient_set"),
+        model=chain_param("linear", "model"),
     script:
         "../scripts/linearize.py"
 
 
 rule simulate:
     input:
-        aero="results/vertigo/aero.nc",
-        propulsion="results/vertigo/propulsion.nc",
-        identified="results/vertigo/identified.nc",
-        linear="results/vertigo/linear.nc",
-        lqr="results/vertigo/lqr.nc",
+        aero=chain_input("aero"),
+        propulsion=chain_input("propulsion"),
+        identified=chain_input("identified"),
+        linear=chain_input("linear"),
+        lqr=chain_input("lqr"),
     output:
-        "results/vertigo/sim_transition.nc",
+        "results/vertigo/{vdir}sim_transition.nc",
     log:
-        "logs/vertigo/simulate.log",
+        "logs/vertigo/{vdir}simulate.log",
     benchmark:
-        "benchmarks/out/vertigo_simulate.tsv"
+        "benchmarks/out/vertigo/{vdir}simulate.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -188,28 +198,28 @@ rule simulate:
         mem_mb=1000,
         runtime=20,
     params:
-        params=lambda w: values_of(slice_of("vertigo", "params")),
-        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
-        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
-        model=lambda w: vertigo_model(config["vertigo"]),
-        simulate=lambda w: slice_of("vertigo", "simulate"),
+        params=chain_param("sim_transition", "params"),
+        lift_law=chain_param("sim_transition", "lift_law"),
+        coefficient_set=chain_param("sim_transition", "coefficient_set"),
+        model=chain_param("sim_transition", "model"),
+        simulate=chain_param("sim_transition", "simulate"),
     script:
         "../scripts/simulate.py"
 
 
 rule schedule_check:
     input:
-        aero="results/vertigo/aero.nc",
-        propulsion="results/vertigo/propulsion.nc",
-        identified="results/vertigo/identified.nc",
-        linear="results/vertigo/linear.nc",
-        lqr="results/vertigo/lqr.nc",
+        aero=chain_input("aero"),
+        propulsion=chain_input("propulsion"),
+        identified=chain_input("identified"),
+        linear=chain_input("linear"),
+        lqr=chain_input("lqr"),
     output:
-        "results/vertigo/schedule_check.nc",
+        "results/vertigo/{vdir}schedule_check.nc",
     log:
-        "logs/vertigo/schedule_check.log",
+        "logs/vertigo/{vdir}schedule_check.log",
     benchmark:
-        "benchmarks/out/vertigo_schedule_check.tsv"
+        "benchmarks/out/vertigo/{vdir}schedule_check.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -217,11 +227,11 @@ rule schedule_check:
         mem_mb=1000,
         runtime=15,
     params:
-        params=lambda w: values_of(slice_of("vertigo", "params")),
-        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
-        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
-        model=lambda w: vertigo_model(config["vertigo"]),
-        refine=10,
-        tol=lambda w: slice_of("vertigo", "trim", "tol"),
+        params=chain_param("schedule_check", "params"),
+        lift_law=chain_param("schedule_check", "lift_law"),
+        coefficient_set=chain_param("schedule_check", "coefficient_set"),
+        model=chain_param("schedule_check", "model"),
+        refine=chain_param("schedule_check", "refine"),
+        tol=chain_param("schedule_check", "tol"),
     script:
         "../scripts/schedule_check.py"
