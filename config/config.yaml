@@ -60,6 +60,25 @@ vertigo:
     k_N:  {value: 0.5, unit: "1", source: identified, bounds: [0.0, 3.0], note: "initial guess; fitted to the maximum elevon deflection (claim V001-DM-MAX)"}
     # electrical power P = T (V cos(alpha) + w) / eta
     eta:  {value: 0.5, unit: "1", source: identified, bounds: [0.05, 1.0], note: "initial guess; fitted to the hover input power (claim V001-P-HOVER)"}
+    # power model (issue 19): actuator_disk (P = T (V cos a + w) / eta, eta fitted) | blade_element (the
+    # fixed-pitch propeller below at the trim's thrust and inflow, the DC motor at 11.1 V: rpm, torque,
+    # throttle, the physical power limit). Default and argument: config/README.md ("The propeller model")
+    propeller_model: actuator_disk
+    propeller:
+      n_blades:    {value: 4,    unit: "1",   source: paper,    ref: "001 sec. 1.0: two-bladed contra-rotating propellers (2 x 2 blades on one 500 mm disk)"}
+      chord_ratio: {value: 0.08, unit: "1",   source: external, note: "constant chord c/R; the mean c/R of small fixed-pitch propellers is 0.07-0.10 (UIUC propeller data, Brandt & Selig 2011, AIAA 2011-1255): solidity 4 x 0.08 / pi = 0.10"}
+      pitch_ratio: {value: 0.5,  unit: "1",   source: external, note: "helical geometric pitch P/D; 'the propeller small fixed pitch that was set to improve hover flight performance' (001 sec. 3.1): the low end of the P/D 0.4-0.8 of the small propellers of Brandt & Selig 2011 (a 20x10 in), theta_75 = 12.0 deg"}
+      root_cutout: {value: 0.15, unit: "1",   source: assumed,  note: "hub radius over tip radius"}
+      cl0:         {value: 0.3,  unit: "1",   source: external, note: "section lift at zero angle of a cambered thin low-Reynolds propeller section (zero-lift angle about -3 deg; Brandt & Selig 2011)"}
+      cl_alpha:    {value: 5.5,  unit: rad-1, source: external, note: "section lift slope at Re 5e4-1e5: about 0.88 of the thin-airfoil 2 pi"}
+      cd0:         {value: 0.02, unit: "1",   source: external, note: "minimum section drag at low Reynolds number (0.015-0.03)"}
+      cd2:         {value: 0.02, unit: "1",   source: assumed,  note: "drag rise c_d = cd0 + cd2 c_l^2"}
+    motor:
+      voltage:         {value: 11.1, unit: V,   source: paper,    ref: "001 sec. 3.2: Voltage was held constant at 11.1 V for both motors"}
+      n_motors:        {value: 2,    unit: "1", source: paper,    ref: "001 sec. 1.0: each propeller is powered by its own electric motor; the same throttle to both"}
+      kv:              {value: 40.0, unit: rad s-1 V-1, source: identified, bounds: [10.0, 200.0], note: "speed constant (40 rad s-1 V-1 = 382 rpm V-1), initial guess; fitted to the hover input power (claim V001-P-HOVER)"}
+      resistance:      {value: 0.12, unit: ohm, source: external, note: "winding plus ESC resistance of a 150-300 W outrunner (manufacturers' data sheets: 0.05-0.2 ohm)"}
+      no_load_current: {value: 0.6,  unit: A,   source: external, note: "no-load current of such a motor at 10 V (data sheets: 0.4-1.2 A)"}
 
   trim:
     V_start: 0.1     # m s-1
@@ -179,6 +198,19 @@ vertigo:
     external_coefficients:
       note: "the coefficient set fitted to the external inverse-Zimmerman wind-tunnel data"
       aero: {coefficient_set: external}
+    fixed_pitch:
+      note: "the propeller the paper flew (issue 19): fixed-pitch blade elements and DC motors at 11.1 V; power, rpm, throttle and the power limit from the model, kv fitted to V001-P-HOVER"
+      propulsion: {propeller_model: blade_element}
+      # delta_x is the throttle of both motors at 11.1 V (saturated at 1 in the simulation: the power
+      # limit); Bryson: dT = 5 N at hover is a throttle step of 0.11 (0.67 -> 0.78), R = 1/0.11^2 = 80
+      dynamics: {thrust_input: throttle}
+      lqr: {R_diag: {delta_x: 80.0}}
+    np_blade_element:
+      note: "N_p = k_N H, H the in-plane force of the fixed-pitch blade elements (with the fixed_pitch power model); k_N fitted to V001-DM-MAX like the other laws"
+      propulsion:
+        propeller_model: blade_element
+        normal_force_law: blade_element
+        k_N: {value: 10.0, unit: "1", source: identified, bounds: [0.0, 60.0], note: "initial guess; the scale of the blade-element H-force fitted to the maximum elevon deflection (claim V001-DM-MAX)"}
     abrupt_handover:
       note: "the hover controller takes over in one step at the switch (gain and reference): the behaviour before issue 10"
       simulate: {handover: {mode: abrupt}}

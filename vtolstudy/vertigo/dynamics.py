@@ -39,6 +39,11 @@ STATE_UNITS = {"u": "m s-1", "w": "m s-1", "q": "rad s-1", "theta": "rad", "z": 
 INPUT_UNITS = {"delta_x": "N", "delta_m": "rad"}
 
 
+#: forms of the command delta_x: the thrust (N), the electrical power (W, actuator disk), the
+#: throttle (1, blade-element propeller and DC motor at constant voltage, issue 19)
+THRUST_INPUTS = ("thrust", "power", "throttle")
+
+
 @dataclass(frozen=True)
 class DynamicParams:
     """Parameters the equilibrium does not need. Iy: pitch inertia (kg m2, > 0); Cm_q: pitch damping
@@ -49,8 +54,9 @@ class DynamicParams:
     thrust_input: str = "thrust"
 
     def __post_init__(self):
-        if self.thrust_input not in ("thrust", "power"):
-            raise ValueError(f"vertigo.dynamics.thrust_input '{self.thrust_input}' is not known; allowed: thrust, power")
+        if self.thrust_input not in THRUST_INPUTS:
+            raise ValueError(f"vertigo.dynamics.thrust_input '{self.thrust_input}' is not known; allowed: "
+                             f"{', '.join(THRUST_INPUTS)}")
         if not (np.isfinite(self.Iy) and self.Iy > 0):
             raise ValueError(f"pitch inertia Iy must be > 0 kg m2, got {self.Iy}")
         if not (np.isfinite(self.Cm_q) and self.Cm_q <= 0):
@@ -91,6 +97,8 @@ def thrust_of(x, c_in, p: VertigoParams, dyn: DynamicParams | None = None):
     """
     if dyn is None or dyn.thrust_input == "thrust":
         return c_in[0]
+    if dyn.thrust_input == "throttle":
+        return _thrust_of_throttle(x, c_in, p)
     u, w = x[0], x[1]
     V = np.sqrt(u**2 + w**2)
     alpha = _atan2_cs(w, u) if np.iscomplexobj(V) else np.arctan2(w, u)
@@ -121,12 +129,34 @@ def thrust_of(x, c_in, p: VertigoParams, dyn: DynamicParams | None = None):
     return T - _power_residual(T, u, V, alpha, P, p) / df
 
 
+def _thrust_of_throttle(x, c_in, p: VertigoParams):
+    """Thrust (N) of the blade-element propeller and DC motors at the throttle c_in[0] (complex-safe)."""
+    from .bladeelement import thrust_of_throttle
+
+    if p.propeller is None or p.motor is None:
+        raise ValueError("thrust_input throttle needs vertigo.propulsion.propeller_model: blade_element")
+    u, w = x[0], x[1]
+    V = np.sqrt(u**2 + w**2)
+    alpha = _atan2_cs(w, u) if np.iscomplexobj(V) else np.arctan2(w, u)
+
+    def induced(T):
+        w0 = np.sqrt(T / (2 * p.rho * p.disk_area))
+        return w0 * _induced_ratio_cs(V / w0, alpha)
+
+    return thrust_of_throttle(p.propeller, p.motor, c_in[0], u, w, p.rho, induced)[0]
+
+
 def input_of_trim(V, alpha, T, delta_m, p: VertigoParams, dyn: DynamicParams | None = None):
     """Input vector [delta_x, delta_m] of a trim point in the model's input form."""
     if dyn is None or dyn.thrust_input == "thrust":
         return np.array([T, delta_m])
     from .propeller import induced_velocity
     w = float(induced_velocity(T, V, alpha, p.rho, p.disk_area))
+    if dyn.thrust_input == "throttle":
+        from .bladeelement import electrical_power_be
+
+        return np.array([float(np.real(electrical_power_be(p.propeller, p.motor, T, V, alpha, w, p.rho)["throttle"])),
+                         delta_m])
     return np.array([T * (V * np.cos(alpha) + w) / p.eta, delta_m])
 
 
@@ -265,7 +295,7 @@ def linear_dataset(trim: xr.Dataset, p, coef, dyn) -> xr.Dataset:
         },
     )
     ds.attrs["state_units"] = str(STATE_UNITS)
-    ds.attrs["input_units"] = str({**INPUT_UNITS, "delta_x": "W" if dyn.thrust_input == "power" else "N"})
+    ds.attrs["input_units"] = str({**INPUT_UNITS, "delta_x": {"power": "W", "throttle": "1"}.get(dyn.thrust_input, "N")})
     ds.attrs["thrust_input"] = dyn.thrust_input
     ds.attrs["method"] = "complex-step differentiation, h = 1e-30"
     ds.attrs["skipped_points"] = ",".join(f"{v:g}" for v, ok in zip(V, valid) if not ok)

@@ -161,3 +161,48 @@ def fit_dynamics(system_of, targets, starts, bounds):
         "n_params": 2, "n_residuals": int(res.size), "matched": matched, "eigenvalues": eigs,
         "success": bool(best.success), "at_bound": bool(np.any(np.isclose(best.x, lb) | np.isclose(best.x, ub))),
     }
+
+
+def fit_motor_kv(target_W, sigma_W, hover_point_z, V, p: VertigoParams, bounds):
+    """Motor speed constant kv (rad s-1 V-1) such that the electrical power of the blade-element
+    propeller and DC motor of ``p`` at the hover trim point equals target_W (issue 19).
+
+    P_el(kv) = n U_m I with I = Q_m kv + I_0, U_m = Omega / kv + I R falls then rises with kv (the
+    back-EMF term Omega I_0 / kv against the copper loss); the root is taken on the rising branch
+    (above the minimum in ``bounds``), the branch whose hover throttle is below 1. stderr =
+    sigma / |dP/dkv| (the target's tolerance as its standard deviation; the assumed R, I_0 and
+    propeller polar are held). Returns a dict (value, stderr, residual, cost, sensitivity,
+    throttle, rpm, shaft_power, motor_efficiency)."""
+    from scipy.optimize import minimize_scalar
+
+    from .bladeelement import RPM, electrical_power_be
+
+    T, a, w = hover_point_z[0], hover_point_z[1], hover_point_z[4]
+    lo, hi = (float(b) for b in bounds)
+    if not 0 < lo < hi:
+        raise ValueError(f"vertigo.propulsion.motor.kv.bounds must satisfy 0 < lo < hi, got {bounds}")
+
+    def state(kv):
+        return electrical_power_be(p.propeller, replace(p.motor, kv=float(kv)), T, V, a, w, p.rho)
+
+    f = lambda kv: float(np.real(state(kv)["P_el"])) - target_W
+    m = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-8})
+    kmin = float(m.x)
+    if not (f(kmin) < 0 < f(hi)):
+        raise ValueError(
+            f"vertigo.propulsion.motor.kv.bounds {bounds} rad s-1 V-1: the hover power runs from "
+            f"{f(kmin) + target_W:.1f} to {f(hi) + target_W:.1f} W on the rising branch, which does not "
+            f"bracket the target {target_W} W")
+    k = brentq(f, kmin, hi, xtol=1e-12)
+    h = 1e-5 * k
+    slope = (f(k + h) - f(k - h)) / (2 * h)
+    st = state(k)
+    thr = float(np.real(st["throttle"]))
+    if not thr <= 1.0:
+        raise ValueError(f"the hover power {target_W} W implies kv = {k:.2f} rad s-1 V-1 and a hover throttle "
+                         f"{thr:.3f} > 1 (no powered hover)")
+    P = float(np.real(st["P_el"]))
+    return {"value": float(k), "stderr": float(sigma_W / abs(slope)), "residual": float(f(k)),
+            "cost": 0.5 * float(f(k) / sigma_W) ** 2, "sensitivity": float(slope), "throttle": thr,
+            "rpm": float(np.real(st["omega"])) / RPM, "shaft_power": float(np.real(st["P_shaft"])),
+            "motor_efficiency": float(np.real(st["P_shaft"])) / P}

@@ -111,7 +111,15 @@ def max_thrust(eta, max_power, rho, disk_area):
 
 def command_bounds(p, dyn: DynamicParams, thrust_min: float, max_power: float) -> tuple[float, float]:
     """Bounds of delta_x: [thrust_min, static thrust at max_power] (N) for the thrust input,
-    [static power at thrust_min, max_power] (W) for the power input."""
+    [static power at thrust_min, max_power] (W) for the power input; for the throttle input (issue 19)
+    [static throttle of thrust_min, 1]: the motors' voltage limit is the upper bound (max_power unused)."""
+    if dyn.thrust_input == "throttle":
+        from .bladeelement import electrical_power_be
+        from .propeller import induced_velocity
+
+        w = float(induced_velocity(thrust_min, 0.0, np.pi / 2, p.rho, p.disk_area))
+        lo = float(np.real(electrical_power_be(p.propeller, p.motor, thrust_min, 0.0, np.pi / 2, w, p.rho)["throttle"]))
+        return lo, 1.0
     if dyn.thrust_input == "power":
         return float(thrust_min**1.5 / np.sqrt(2 * p.rho * p.disk_area) / p.eta), float(max_power)
     return float(thrust_min), max_thrust(p.eta, max_power, p.rho, p.disk_area)
@@ -223,7 +231,7 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
             "delta_m": var(np.degrees(U[:, 1]), "degree", "elevon deflection applied"),
             "delta_m_demand": var(np.degrees(D[:, 1]), "degree", "elevon deflection the controller demands (before the limit)"),
             "thrust": var([f["T"] for f in flow], "N", "thrust applied"),
-            "delta_x": var(U[:, 0], "W" if dyn.thrust_input == "power" else "N",
+            "delta_x": var(U[:, 0], {"power": "W", "throttle": "1"}.get(dyn.thrust_input, "N"),
                            f"command delta_x applied ({dyn.thrust_input})"),
             "controller_mode": ("time", mode.astype(np.int32), {"units": "1", "long_name": "controller in force: 0 gain-scheduled LQR, 1 hover LQR",
                                                              "flag_values": "0 1", "flag_meanings": "gain_scheduled_lqr hover_lqr"}),

@@ -39,6 +39,10 @@ class VertigoParams:
     np_law: str = "kN_momentum"
     np_hub: bool = False
     elevon_lift: bool = True
+    #: power model: actuator_disk (P = T (V cos a + w) / eta) | blade_element (propeller + motor, issue 19)
+    power_model: str = "actuator_disk"
+    propeller: object = None   # vtolstudy.vertigo.bladeelement.BladeElementPropeller
+    motor: object = None       # vtolstudy.vertigo.bladeelement.DCMotor
 
     def __post_init__(self):
         for name in ("mass", "g", "rho", "prop_diameter", "ref_length"):
@@ -52,6 +56,13 @@ class VertigoParams:
             raise ValueError(f"vertigo.aero.lift_law '{self.lift_law}' is not known; allowed: linear, polhamus")
         if self.np_law not in NP_LAWS:
             raise ValueError(f"vertigo.propulsion.normal_force_law '{self.np_law}' is not known; allowed: {', '.join(NP_LAWS)}")
+        if self.power_model not in ("actuator_disk", "blade_element"):
+            raise ValueError(f"vertigo.propulsion.propeller_model '{self.power_model}' is not known; "
+                             "allowed: actuator_disk, blade_element")
+        if (self.power_model == "blade_element" or self.np_law == "blade_element") and self.propeller is None:
+            raise ValueError("the blade-element propeller model needs vertigo.propulsion.propeller")
+        if self.power_model == "blade_element" and self.motor is None:
+            raise ValueError("the blade-element propeller model needs vertigo.propulsion.motor")
 
     @property
     def disk_area(self) -> float:
@@ -73,7 +84,7 @@ def normal_force(T, w, V, alpha, k_N):
 
 
 #: normal-force laws of :func:`propeller_normal_force`
-NP_LAWS = ("kN_momentum", "glauert")
+NP_LAWS = ("kN_momentum", "glauert", "blade_element")
 
 
 def glauert_bracket(v):
@@ -86,7 +97,7 @@ def glauert_bracket(v):
     return 1.0 - v / (2.0 * np.sqrt(v**2 + 4.0))
 
 
-def propeller_normal_force(T, w, V, alpha, k, law="kN_momentum", rho=1.225, A=1.0, v_plane=None):
+def propeller_normal_force(T, w, V, alpha, k, law="kN_momentum", rho=1.225, A=1.0, v_plane=None, prop=None):
     """Propeller normal ('side') force N_p (N), positive along the lift direction (complex-safe).
 
     T thrust (N), w induced velocity at the disk (m s-1), V airspeed (m s-1), alpha (rad) between
@@ -102,6 +113,9 @@ def propeller_normal_force(T, w, V, alpha, k, law="kN_momentum", rho=1.225, A=1.
     one free coefficient, w0 = sqrt(T / 2 rho A), B = :func:`glauert_bracket`. The printed form
     holds for small alpha ("only valid for small angles-of-attack"); alpha v is continued by
     v sin alpha, the in-plane component the force opposes ("opposed to the tangential speed").
+    ``blade_element``: N_p = k H, H the in-plane force of the fixed-pitch blade elements at the
+    thrust T and inflow w (``prop``: :class:`vtolstudy.vertigo.bladeelement.BladeElementPropeller`;
+    :func:`vtolstudy.vertigo.bladeelement.h_force`); k = 1 is the elements' own force.
     """
     if v_plane is None:
         v_plane = V * np.sin(alpha)
@@ -110,12 +124,16 @@ def propeller_normal_force(T, w, V, alpha, k, law="kN_momentum", rho=1.225, A=1.
     if law == "glauert":
         w0 = np.sqrt(T / (2.0 * rho * A))
         return k * T * (v_plane / w0) * ((V * np.cos(alpha) + w) / w0) * glauert_bracket(V / w0)
+    if law == "blade_element":
+        from .bladeelement import h_force
+
+        return k * h_force(prop, T, V * np.cos(alpha), v_plane, w, rho)
     raise ValueError(f"vertigo.propulsion.normal_force_law '{law}' is not known; allowed: {', '.join(NP_LAWS)}")
 
 
 def normal_force_of(T, w, V, alpha, p: "VertigoParams", v_plane=None):
     """N_p (N) with the law and coefficient of ``p`` (see :func:`propeller_normal_force`)."""
-    return propeller_normal_force(T, w, V, alpha, p.k_N, p.np_law, p.rho, p.disk_area, v_plane)
+    return propeller_normal_force(T, w, V, alpha, p.k_N, p.np_law, p.rho, p.disk_area, v_plane, p.propeller)
 
 
 def elevon_lift_input(delta_m, p: "VertigoParams"):
@@ -275,7 +293,9 @@ def sweep_dataset(points, p: VertigoParams, c: WingCoefficients) -> xr.Dataset:
     Z = np.array([pt.z for pt in points])
     T, a, CD, CL, w, a_s, w0, VR, dm, aw = Z.T
     Np = normal_force_of(T, w, V, a, p)
-    P = electrical_power(T, w, V, a, p.eta)
+    from .bladeelement import power_outputs
+
+    P, extra = power_outputs(T, w, V, a, p)
     deg = np.degrees
 
     def var(x, units, long):
@@ -301,10 +321,13 @@ def sweep_dataset(points, p: VertigoParams, c: WingCoefficients) -> xr.Dataset:
         },
         coords={"V": ("V", V, {"units": "m s-1", "long_name": "airspeed"})},
     )
+    for name, (values, units, long) in extra.items():
+        ds[name] = var(values, units, long) if values.dtype != bool else ("V", values, {"units": "1", "long_name": long})
     ds.attrs.update({
         "rho": p.rho, "mass": p.mass, "g": p.g, "disk_area": p.disk_area, "reference_area": p.disk_area,
         "reference_length": p.ref_length, "x_cg": p.x_cg, "x_prop": p.x_prop, "k_N": p.k_N, "eta": p.eta,
         "lift_law": p.lift_law, "normal_force_law": p.np_law, "elevon_lift": int(p.elevon_lift),
+        "propeller_model": p.power_model,
         "unconverged_V": ",".join(f"{pt.V:g}" for pt in points if not pt.converged),
         "solver": "scipy.optimize.root(method='hybr') + Newton polish, continuation in V",
     })

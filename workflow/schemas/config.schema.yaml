@@ -128,8 +128,21 @@ properties:
         properties:
           k_N: {$ref: "#/definitions/param"}
           eta: {$ref: "#/definitions/param"}
-          normal_force_law: {type: string, enum: [kN_momentum, glauert]}
+          normal_force_law: {type: string, enum: [kN_momentum, glauert, blade_element]}
           hub_pitch_rate: {type: boolean}
+          propeller_model: {type: string, enum: [actuator_disk, blade_element]}
+          propeller:
+            type: object
+            description: "fixed-pitch blade-element propeller (vtolstudy.vertigo.bladeelement), issue 19"
+            required: [n_blades, chord_ratio, pitch_ratio, root_cutout, cl0, cl_alpha, cd0, cd2]
+            propertyNames: {enum: [n_blades, chord_ratio, pitch_ratio, root_cutout, cl0, cl_alpha, cd0, cd2]}
+            additionalProperties: {$ref: "#/definitions/param"}
+          motor:
+            type: object
+            description: "DC motor at constant voltage (vtolstudy.vertigo.bladeelement.DCMotor), issue 19"
+            required: [voltage, kv, resistance, no_load_current, n_motors]
+            propertyNames: {enum: [voltage, kv, resistance, no_load_current, n_motors]}
+            additionalProperties: {$ref: "#/definitions/param"}
         additionalProperties: false
       trim:
         type: object
@@ -154,7 +167,7 @@ properties:
           Iy: {$ref: "#/definitions/positive_param"}
           Cm_q: {$ref: "#/definitions/param"}
           fit_speed: {type: number, exclusiveMinimum: 0}
-          thrust_input: {type: string, enum: [thrust, power]}
+          thrust_input: {type: string, enum: [thrust, power, throttle]}
           starts:
             type: array
             minItems: 1
@@ -226,7 +239,7 @@ properties:
             propulsion:
               type: object
               properties: {k_N: {$ref: "#/definitions/param"}, eta: {$ref: "#/definitions/param"}, normal_force_law: {},
-                           hub_pitch_rate: {}}
+                           hub_pitch_rate: {}, propeller_model: {}, propeller: {type: object}, motor: {type: object}}
               additionalProperties: false
             trim:
               type: object

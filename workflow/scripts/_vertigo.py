@@ -2,7 +2,7 @@
 import xarray as xr
 
 from vtolstudy.vertigo.dynamics import DynamicParams
-from vtolstudy.vertigo.params import coefficients_from_aero, vertigo_params
+from vtolstudy.vertigo.params import coefficients_from_aero, vertigo_params_from_artifact
 
 
 def load_model(inp, P):
@@ -10,8 +10,7 @@ def load_model(inp, P):
     with xr.open_dataset(inp.aero, engine="netcdf4") as aero:
         coef = coefficients_from_aero(aero, P.coefficient_set)
     with xr.open_dataset(inp.propulsion, engine="netcdf4") as prop:
-        k_N, eta = float(prop["k_N"]), float(prop["eta"])
-    p = vertigo_params(P.params, P.lift_law, k_N, eta, getattr(P, "model", None))
+        p = vertigo_params_from_artifact(P.params, P.lift_law, prop, getattr(P, "model", None))
     dyn = None
     if "identified" in inp.keys():
         with xr.open_dataset(inp.identified, engine="netcdf4") as idf:

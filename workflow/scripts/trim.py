@@ -7,7 +7,7 @@ import _common  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from vtolstudy.vertigo.trim import speed_grid, sweep, sweep_dataset  # noqa: E402
-from vtolstudy.vertigo.params import coefficients_from_aero, vertigo_params  # noqa: E402
+from vtolstudy.vertigo.params import coefficients_from_aero, vertigo_params_from_artifact  # noqa: E402
 
 
 def main(snakemake):
@@ -19,8 +19,7 @@ def main(snakemake):
         with xr.open_dataset(snakemake.input.aero, engine="netcdf4") as aero:
             coef = coefficients_from_aero(aero, P.coefficient_set)
         with xr.open_dataset(snakemake.input.propulsion, engine="netcdf4") as prop:
-            k_N, eta = float(prop["k_N"]), float(prop["eta"])
-        p = vertigo_params(P.params, P.lift_law, k_N, eta, getattr(P, "model", None))
+            p = vertigo_params_from_artifact(P.params, P.lift_law, prop, getattr(P, "model", None))
     except ValueError as exc:
         _common.fail(str(exc))
 

@@ -7,9 +7,14 @@ import _common  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy.vertigo.params import coefficients_from_aero, vertigo_params  # noqa: E402
+from vtolstudy.vertigo.params import coefficients_from_aero, vertigo_params_from_artifact  # noqa: E402
 from vtolstudy.vertigo.trim import speed_grid  # noqa: E402
-from vtolstudy.vertigo.tunnel import tunnel_dataset, tunnel_sweep  # noqa: E402
+from vtolstudy.vertigo.tunnel import solve_tunnel_point, tunnel_dataset, tunnel_sweep  # noqa: E402
+from vtolstudy.vertigo.powerlimit import continue_to_limit, limit_variables  # noqa: E402
+
+
+#: highest airspeed (m s-1) the continuation towards the power limit tries (a search bound, not a result)
+V_MAX_SEARCH = 40.0
 
 
 def main(snakemake):
@@ -24,8 +29,7 @@ def main(snakemake):
         with xr.open_dataset(snakemake.input.aero, engine="netcdf4") as aero:
             coef = coefficients_from_aero(aero, P.coefficient_set)
         with xr.open_dataset(snakemake.input.propulsion, engine="netcdf4") as prop:
-            k_N, eta = float(prop["k_N"]), float(prop["eta"])
-        p = vertigo_params(P.params, P.lift_law, k_N, eta, getattr(P, "model", None))
+            p = vertigo_params_from_artifact(P.params, P.lift_law, prop, getattr(P, "model", None))
         if not np.isfinite(dm["value"]) or abs(dm["value"]) > P.params["elevon_limit"]:
             raise ValueError(f"vertigo.tunnel.delta_m = {dm['value']} deg must lie within the elevon limit "
                              f"+-{P.params['elevon_limit']} deg")
@@ -42,6 +46,20 @@ def main(snakemake):
     bad = [pt.V for pt in points if not pt.converged]
     if bad:
         log.warning("unconverged tunnel points (kept, flagged): %s", bad)
+    if p.power_model == "blade_element":   # issue 19: where the powered steady states end
+        ok = [pt for pt in points if pt.converged]
+        if not ok:
+            _common.fail("tunnel: no converged tunnel point to continue towards the power limit from")
+        dmr = np.radians(dm["value"])
+        res = continue_to_limit(lambda V, g: solve_tunnel_point(V, np.delete(g, 8), p, coef, dmr, trim["tol"], trim["max_iter"]),
+                                ok[-1].V, ok[-1].z, p, trim["V_step"], V_MAX_SEARCH)
+        log.info("power limit: %s", res["reason"])
+        ds = ds.assign_coords(V_continued=("V_continued", res["V"], {"units": "m s-1", "long_name": "airspeed of the continuation beyond the grid"}))
+        for name, (dims, values, attrs) in limit_variables(res, trim["V_step"]).items():
+            ds[name] = (dims, values, attrs)
+        n_lim = int(ds["power_limited"].sum())
+        if n_lim:
+            log.warning("tunnel points beyond the power limit (kept, flagged power_limited): %d", n_lim)
     ds.attrs["coefficient_set"] = P.coefficient_set
     ds.attrs["tolerance"] = trim["tol"]
     ds.attrs["delta_m_fixed_deg"] = float(dm["value"])

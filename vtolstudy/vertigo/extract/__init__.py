@@ -54,7 +54,7 @@ from vtolstudy.vertigo.extract.sim import (
 from vtolstudy.vertigo.extract.tunnel import (
     tunnel_alpha_at, tunnel_moment_positive, tunnel_power_13, tunnel_power_max_at_hover, tunnel_power_min,
     tunnel_power_min_V, tunnel_power_min_alpha, tunnel_prop_half_40, tunnel_prop_hover_gt_weight,
-    tunnel_regime_boundary
+    tunnel_regime_boundary, tunnel_vmax
 )
 from vtolstudy.vertigo.extract.trim import (
     aw_max, aw_max_alpha, aw_nostall, dm_max, dm_slope_inversion, dm_within_30, power_hover, propx_max_alpha,
@@ -97,6 +97,7 @@ EXTRACTORS: dict = {
     "V001-PROP-HALF40": tunnel_prop_half_40,
     "V001-PROP-HOVER-GT-W": tunnel_prop_hover_gt_weight,
     "V001-DM-POSITIVE": tunnel_moment_positive,
+    "V001-TUNNEL-VMAX": tunnel_vmax,
     # calibration of eta: fitted on the trimmed hover point (identify_propulsion), judged there
     "V001-P-HOVER": power_hover,
     # section 5: trimmed level flight (trim.nc)
@@ -143,7 +144,7 @@ EXTRACTORS: dict = {
     "V001-SIM-OSC-DAMPED": sim_osc_damped,
     "V001-SIM-ALT-VAR": sim_alt_var,
 }
-EXTRACTORS.update({cid: not_reproducible(reason) for cid, reason in NOT_REPRODUCIBLE.items()})
+EXTRACTORS.update({cid: not_reproducible(reason) for cid, reason in NOT_REPRODUCIBLE.items() if cid not in EXTRACTORS})
 EXTRACTORS = dict(sorted(EXTRACTORS.items()))
 
 

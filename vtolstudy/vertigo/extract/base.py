@@ -71,7 +71,6 @@ NOT_REPRODUCIBLE = {
     "V001-CLDM": "elevon lift effectiveness is a config input; " + _NR_TUNNEL,
     "V001-ELEVON-EFF-DROP": "the elevon effectiveness is a constant in the model; " + _NR_TUNNEL,
     "V001-MODEL-VALID": "range of agreement of the model with Vertigo data; " + _NR_TUNNEL,
-    "V001-TUNNEL-VMAX": "the model has no motor power limit; " + _NR_TUNNEL,
     "V001-FX-OSC": "balance measurement scatter; the tunnel sweep enforces zero horizontal force by construction",
 }
 

@@ -106,3 +106,23 @@ def tunnel_moment_positive(artifacts):
     n_bad = int(np.sum(M <= 0))
     return float(n_bad == 0), (f"{n_bad} of {M.size} tunnel points with alpha <= 50 deg have M_cg <= 0 "
                                f"(flaps 0; M_cg from {M.min():.3g} to {M.max():.3g} N m)")
+
+
+@extractor
+def tunnel_vmax(artifacts):
+    """V001-TUNNEL-VMAX: the highest whole airspeed with a powered steady state (sec. 3.0 tested on a
+    1 m/s interval: 13 reached, none at 14), floor of the speed where the throttle the tunnel state
+    needs reaches 1 (``V_max_powered``, ``V_power_limit`` of tunnel.nc; issue 19). Not reproducible
+    with the actuator disk, whose power is unbounded."""
+    from vtolstudy.claims.extract import need
+
+    ds = need(artifacts, TUNNEL)
+    if ds.attrs.get("propeller_model", "actuator_disk") != "blade_element" or "V_power_limit" not in ds:
+        raise Unavailable("the actuator-disk propeller has no motor power limit (its power is an unbounded output); "
+                          "the blade-element propeller with DC motors at 11.1 V (variant fixed_pitch) has one")
+    Vl = float(ds["V_power_limit"])
+    reason = ds["V_power_limit"].attrs.get("reason", "")
+    if not np.isfinite(Vl):
+        raise Unavailable(f"no power limit found: {reason}")
+    return float(ds["V_max_powered"]), (f"{reason}: the highest whole speed with throttle <= 1 is "
+                                        f"{float(ds['V_max_powered']):g} m s-1 (tunnel condition, flaps 0)")

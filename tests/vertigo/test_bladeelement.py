@@ -1,0 +1,197 @@
+"""The fixed-pitch blade-element propeller and the DC motor at constant voltage (issue 19)."""
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings, strategies as st
+
+from vtolstudy.vertigo.bladeelement import (
+    RPM, BladeElementPropeller, DCMotor, electrical_power_be, element_loads, figure_of_merit, loads_at_thrust,
+    motor_state, operating_point, power_outputs, throttle_operating_point, thrust_of_throttle,
+)
+from vtolstudy.vertigo.identify import fit_motor_kv
+from vtolstudy.vertigo.powerlimit import continue_to_limit, limit_variables
+from vtolstudy.vertigo.propeller import induced_velocity
+from vtolstudy.vertigo.trim import propeller_normal_force, speed_grid, sweep, sweep_dataset
+from vtolstudy.vertigo.tunnel import solve_tunnel_point, tunnel_dataset, tunnel_sweep
+
+RHO = 1.225
+
+
+def prop(**kw):
+    base = dict(diameter=0.5, n_blades=4, chord_ratio=0.08, pitch_ratio=0.5, cl0=0.3, cl_alpha=5.5, cd0=0.02,
+                cd2=0.02, root_cutout=0.15)
+    return BladeElementPropeller(**{**base, **kw})
+
+
+MOTOR = DCMotor(kv=45.0, resistance=0.12, no_load_current=0.6, voltage=11.1, n_motors=2)
+
+
+def be_params(params, **kw):
+    return replace(params, power_model="blade_element", propeller=prop(**kw), motor=MOTOR)
+
+
+def test_static_power_without_profile_drag_is_the_momentum_power():
+    """Uniform inflow, c_d = 0: at hover every element's torque power is its thrust times the inflow,
+    so P = T w exactly (figure of merit 1) and w is momentum theory's sqrt(T / 2 rho A)."""
+    pr = prop(cd0=0.0, cd2=0.0)
+    op = operating_point(pr, 300.0, 0.0, math.pi / 2, RHO)
+    assert op["T"] > 5
+    assert op["w"] == pytest.approx(math.sqrt(op["T"] / (2 * RHO * pr.disk_area)), rel=1e-12)
+    assert figure_of_merit(op["T"], op["P_shaft"], RHO, pr.disk_area) == pytest.approx(1.0, abs=1e-10)
+
+
+def test_static_profile_power_and_figure_of_merit():
+    """With a constant c_d0 the extra static power is the profile power sigma c_d0 / 8 rho A (Omega R)^3
+    (1 - x_0^4) of small inflow angles (x_0 the root cut-out): FM = T w / (T w + P0)."""
+    pr = prop(cd0=0.02, cd2=0.0, pitch_ratio=0.3, cl0=0.0)  # small inflow angles: U ~ Omega r
+    om = 600.0
+    op = operating_point(pr, om, 0.0, math.pi / 2, RHO)
+    P0 = pr.solidity * pr.cd0 / 8 * RHO * pr.disk_area * (om * pr.radius) ** 3 * (1 - pr.root_cutout**4)
+    P_ideal = op["T"] * op["w"]
+    assert op["P_shaft"] - P_ideal == pytest.approx(P0, rel=0.03)
+    fm = figure_of_merit(op["T"], op["P_shaft"], RHO, pr.disk_area)
+    assert fm == pytest.approx(P_ideal / (P_ideal + P0), rel=0.01) and 0.5 < fm < 1
+
+
+def test_zero_thrust_advance_ratio_of_a_flat_blade():
+    """A flat (c_l0 = 0), drag-free blade of helical pitch P meets the flow at zero angle everywhere
+    when V / Omega = P / 2 pi: no thrust at the advance ratio J = V / (n D) = P / D, thrust below it."""
+    pr = prop(cl0=0.0, cd0=0.0, cd2=0.0, pitch_ratio=0.6)
+    om = 400.0
+    n = om / (2 * math.pi)
+    J0 = pr.pitch_ratio
+    T0 = float(element_loads(pr, om, J0 * n * pr.diameter, 0.0, 0.0, RHO)[0])
+    assert abs(T0) < 1e-10
+    assert float(element_loads(pr, om, 0.9 * J0 * n * pr.diameter, 0.0, 0.0, RHO)[0]) > 0
+    assert float(element_loads(pr, om, 1.1 * J0 * n * pr.diameter, 0.0, 0.0, RHO)[0]) < 0
+    # beyond it the propeller windmills: no self-consistent positive thrust
+    assert math.isnan(operating_point(pr, om, 1.1 * J0 * n * pr.diameter, 0.0, RHO)["T"])
+
+
+def test_rotor_speed_inverts_the_element_thrust_and_h_force_sign():
+    pr = prop()
+    V, a, T = 10.0, math.radians(20), 5.0
+    w = float(induced_velocity(T, V, a, RHO, pr.disk_area))
+    ld = loads_at_thrust(pr, T, V * math.cos(a), V * math.sin(a), w, RHO)
+    assert float(element_loads(pr, ld["omega"], V * math.cos(a), V * math.sin(a), w, RHO)[0]) == pytest.approx(T, rel=1e-11)
+    assert float(ld["H"]) > 0                                     # a drag along the in-plane flow
+    assert float(loads_at_thrust(pr, T, V * math.cos(a), -V * math.sin(a), w, RHO)["H"]) == pytest.approx(-float(ld["H"]))
+    assert float(loads_at_thrust(pr, T, V, 0.0, w, RHO)["H"]) == pytest.approx(0.0, abs=1e-12)  # axial: none
+    # the blade-element N_p law with k = 1 is the elements' own H-force
+    assert float(propeller_normal_force(T, w, V, a, 1.0, "blade_element", RHO, pr.disk_area, prop=pr)) == pytest.approx(float(ld["H"]))
+
+
+def test_motor_closed_forms():
+    om, Q = 300.0, 0.5
+    ms = motor_state(MOTOR, om, Q)
+    I = Q / 2 * MOTOR.kv + MOTOR.no_load_current
+    U = om / MOTOR.kv + I * MOTOR.resistance
+    assert ms["I"] == pytest.approx(I) and ms["throttle"] == pytest.approx(U / 11.1)
+    assert ms["P_el"] == pytest.approx(2 * U * I)
+    assert ms["P_el"] - Q * om == pytest.approx(2 * (I**2 * MOTOR.resistance + om / MOTOR.kv * MOTOR.no_load_current))
+
+
+def test_throttle_operating_point_balances_motor_and_propeller():
+    pr = prop()
+    op = throttle_operating_point(pr, MOTOR, 0.7, 5.0, math.radians(30), RHO)
+    st_ = electrical_power_be(pr, MOTOR, op["T"], 5.0, math.radians(30), op["w"], RHO)
+    assert float(st_["throttle"]) == pytest.approx(0.7, rel=1e-8)
+    assert float(st_["P_el"]) == pytest.approx(op["P_el"], rel=1e-8)
+    # the complex-safe Newton of the dynamics gives the same point
+    V, a = 5.0, math.radians(30)
+    ind = lambda T: induced_velocity(T, V, a, RHO, pr.disk_area)
+    T, om = thrust_of_throttle(pr, MOTOR, 0.7, V * math.cos(a), V * math.sin(a), RHO, ind)
+    assert T == pytest.approx(op["T"], rel=1e-8) and om == pytest.approx(op["omega"], rel=1e-8)
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(pitch=st.floats(0.35, 0.8), cd0=st.floats(0.01, 0.04), throttle=st.floats(0.5, 0.95),
+       J1=st.floats(0.25, 0.6), dJ=st.floats(0.02, 0.2))
+def test_fixed_throttle_unloads_with_advance_ratio(pitch, cd0, throttle, J1, dJ):
+    """Property: at a fixed throttle on a constant-voltage motor the fixed-pitch propeller unloads as the
+    axial advance ratio grows (rpm up, thrust and electrical power down): the motor is not a power source.
+    Checked from J = J1 to J1 + dJ (J = V/(n D) with the static rotor speed n), J1 >= 0.25, while thrust stays
+    positive. (Near the static point, J < 0.2, a high-pitch propeller's torque first rises a little with J in
+    this model: hypothesis found pitch 0.75 at J 0.06-0.19, so the property starts beyond it.)"""
+    pr = prop(pitch_ratio=pitch, cd0=cd0)
+    op0 = throttle_operating_point(pr, MOTOR, throttle, 1e-3, 0.0, RHO)
+    n0 = op0["omega"] / (2 * math.pi)
+    V1, V2 = J1 * n0 * pr.diameter, (J1 + dJ) * n0 * pr.diameter
+    a, b = (throttle_operating_point(pr, MOTOR, throttle, V, 0.0, RHO) for V in (V1, V2))
+    if not (math.isfinite(a["T"]) and math.isfinite(b["T"])):
+        return
+    assert b["omega"] > a["omega"] and b["T"] < a["T"] and b["P_el"] < a["P_el"]
+
+
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(pitch=st.floats(0.35, 0.8), cd0=st.floats(0.01, 0.04), T=st.floats(2.0, 20.0), V1=st.floats(0.0, 15.0),
+       dV=st.floats(0.2, 5.0))
+def test_power_at_fixed_thrust_rises_with_axial_speed(pitch, cd0, T, V1, dV):
+    """Property: to hold a thrust in axial flight the fixed-pitch propeller needs more shaft power, and the
+    motor more electrical power, as the speed (advance ratio) rises: T (V + w) grows since dw/dV > -1 and the
+    elements turn faster."""
+    pr = prop(pitch_ratio=pitch, cd0=cd0)
+    out = []
+    for V in (V1, V1 + dV):
+        w = float(induced_velocity(T, V, 0.0, RHO, pr.disk_area))
+        out.append(electrical_power_be(pr, MOTOR, T, V, 0.0, w, RHO))
+    assert float(out[1]["P_shaft"]) > float(out[0]["P_shaft"])
+    assert float(out[1]["P_el"]) > float(out[0]["P_el"])
+    assert float(out[1]["omega"]) > float(out[0]["omega"])
+
+
+def test_kv_recovered_from_synthetic_hover_power(params):
+    """Synthetic data: the hover power of a known kv; the fit returns that kv, with the stderr sigma/|dP/dkv|."""
+    p = be_params(params)
+    T, a, V = 16.5, math.radians(88.0), 0.1
+    w = float(induced_velocity(T, V, a, p.rho, p.disk_area))
+    z = np.array([T, a, 0, 0, w, 0, 0, 0, 0, 0], dtype=float)
+    for kv_true in (38.0, 52.0):
+        P = float(electrical_power_be(p.propeller, replace(MOTOR, kv=kv_true), T, V, a, w, p.rho)["P_el"])
+        fit = fit_motor_kv(P, 0.5, z, V, p, (10.0, 200.0))
+        assert fit["value"] == pytest.approx(kv_true, rel=1e-8)
+        assert fit["stderr"] == pytest.approx(0.5 / abs(fit["sensitivity"]))
+        assert 0 < fit["throttle"] < 1
+    with pytest.raises(ValueError, match="does not bracket"):
+        fit_motor_kv(5000.0, 0.5, z, V, p, (10.0, 200.0))
+
+
+def test_blade_element_sweep_flags_the_power_limit(params, coef):
+    """The trim sweep with the blade-element power model: power, throttle and rpm per point; with a low
+    battery voltage (8 V) the fast points need a throttle above 1 and are flagged power_limited, not dropped."""
+    p = replace(be_params(params), motor=replace(MOTOR, voltage=8.0))
+    grid = speed_grid(0.1, 17.0, 0.4)
+    ds = sweep_dataset(sweep(grid, p, coef), p, coef)
+    assert ds.sizes["V"] == grid.size and bool(ds["converged"].all())
+    for v in ("throttle", "rpm", "torque", "shaft_power", "H_blade", "power_limited"):
+        assert v in ds and "units" in ds[v].attrs
+    thr = ds["throttle"].values
+    assert np.all(ds["power_limited"].values == (thr > 1))
+    assert ds["power_limited"].values.any() and not ds["power_limited"].values.all()
+    P, _ = power_outputs(ds["thrust"].values, ds["w_induced"].values, ds["V"].values, np.radians(ds["alpha"].values), p)
+    assert np.allclose(P, ds["power"].values)
+    assert np.all(ds["power"].values > ds["shaft_power"].values)    # the motor loses power
+
+
+def test_power_limit_continuation(params, coef):
+    """The tunnel continuation finds the speed where the throttle reaches 1; the state there needs exactly 1."""
+    p = be_params(params)
+    pts = tunnel_sweep(speed_grid(0.1, 13.0, 0.5), p, coef)
+    last = pts[-1]
+    solve = lambda V, g: solve_tunnel_point(V, np.delete(g, 8), p, coef, 0.0)
+    res = continue_to_limit(solve, last.V, last.z, p, 0.5, 40.0)
+    Vl = res["V_limit"]
+    assert 13.0 < Vl < 40.0
+    at = solve(Vl, res_guess := last.z)
+    assert at.converged
+    thr = float(electrical_power_be(p.propeller, p.motor, at.z[0], Vl, at.z[1], at.z[4], p.rho)["throttle"])
+    assert thr == pytest.approx(1.0, abs=1e-4)
+    var = limit_variables(res, 0.5)
+    assert var["V_max_powered"][1] == math.floor(Vl)
+    ds = tunnel_dataset(pts, p, coef)
+    assert ds.attrs["propeller_model"] == "blade_element" and not ds["power_limited"].values.any()
+    # the actuator disk has no limit
+    with pytest.raises(ValueError, match="blade_element"):
+        continue_to_limit(solve, last.V, last.z, params, 0.5, 40.0)
