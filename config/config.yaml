@@ -211,6 +211,8 @@ vertigo:
         propeller_model: blade_element
         normal_force_law: blade_element
         k_N: {value: 10.0, unit: "1", source: identified, bounds: [0.0, 60.0], note: "initial guess; the scale of the blade-element H-force fitted to the maximum elevon deflection (claim V001-DM-MAX)"}
+      dynamics: {thrust_input: throttle}
+      lqr: {R_diag: {delta_x: 80.0}}
     abrupt_handover:
       note: "the hover controller takes over in one step at the switch (gain and reference): the behaviour before issue 10"
       simulate: {handover: {mode: abrupt}}

@@ -40,6 +40,12 @@ DEFAULTS = [
     {"assumption": "coefficient set", "key": "vertigo.aero.coefficient_set", "default": "paper", "changed": False,
      "variant": "external_coefficients", "quote": "the printed coefficients of eqs. 1-3 and sec. 2.1.4",
      "where": "sec. 2.1"},
+    {"assumption": "propeller and power model", "key": "vertigo.propulsion.propeller_model", "default": "actuator_disk",
+     "changed": False, "variant": "fixed_pitch (argued as the paper's; kept a variant for scope, config/README.md)",
+     "quote": "“no steady state could be reached at 14 m s-1 and beyond, because of power limitation” (sec. 3.0); "
+              "“the propeller small fixed pitch that was set to improve hover flight performance” (sec. 3.1); "
+              "“Voltage was held constant at 11·1 V for both motors” (sec. 3.2)",
+     "where": "sec. 3.0, 3.1, 3.2"},
     {"assumption": "controller hand-over", "key": "vertigo.simulate.handover", "default": "blend",
      "changed": True, "variant": "abrupt_handover",
      "quote": "“At 3 m s-1 a commutation method is applied”; “after one short oscillation phase corresponding to "

@@ -95,6 +95,10 @@ def tunnel_ds():
     ds["M_cg"] = ("V", 0.01 * ds["delta_m"].values)
     ds["M_cg"][BAD] = -1.0
     ds["delta_m"] = ds["delta_m"] * 0.0
+    # the blade-element power model's limit (issue 19): the throttle reaches 1 at 13.6 m/s
+    ds.attrs["propeller_model"] = "blade_element"
+    ds["V_power_limit"] = ((), 13.6, {"reason": "the throttle reaches 1 at 13.600 m/s"})
+    ds["V_max_powered"] = ((), 13.0)
     return ds
 
 
@@ -499,3 +503,18 @@ def test_hover_root_audit_algebra_by_hand():
     assert d["M_w"] == pytest.approx(29.917642 / g) and not d["physical"]
     assert d["Zq_needed"] == pytest.approx(7.3511 / (29.917642 / g))
     assert run("V001-EIG01-SIGN", {})[0] == 0.0
+
+
+def test_tunnel_vmax_reads_the_power_limit():
+    """V001-TUNNEL-VMAX: the highest whole speed below the power limit of the blade-element model; not
+    reproducible with the actuator disk (no limit) or when the continuation found none."""
+    ds = tunnel_ds()
+    assert run("V001-TUNNEL-VMAX", {"vertigo/tunnel": ds})[0] == 13.0
+    ad = ds.copy()
+    ad.attrs["propeller_model"] = "actuator_disk"
+    value, note = run("V001-TUNNEL-VMAX", {"vertigo/tunnel": ad})
+    assert value is None and "no motor power limit" in note
+    none = ds.copy()
+    none["V_power_limit"] = ((), np.nan, {"reason": "the throttle stays below 1 up to 40 m/s"})
+    value, note = run("V001-TUNNEL-VMAX", {"vertigo/tunnel": none})
+    assert value is None and "stays below 1" in note

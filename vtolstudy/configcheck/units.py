@@ -27,6 +27,7 @@ UNITS = {
     "vertigo.propulsion.propeller.cl_alpha": "rad-1", "vertigo.propulsion.motor.voltage": "V",
     "vertigo.propulsion.motor.kv": "rad s-1 V-1", "vertigo.propulsion.motor.resistance": "ohm",
     "vertigo.propulsion.motor.no_load_current": "A", "vertigo.propulsion.motor.n_motors": "1",
+    "vertigo.variants.*.propulsion.k_N": "1",
     "vertigo.dynamics.Iy": "kg m2", "vertigo.dynamics.Cm_q": "rad-1",
     "vertigo.simulate.max_power": "W", "vertigo.simulate.thrust_min": "N", "vertigo.simulate.actuator_tau": "s",
     "vertigo.simulate.handover.window": "s", "vertigo.tunnel.delta_m": "degree",

@@ -239,7 +239,11 @@ properties:
             propulsion:
               type: object
               properties: {k_N: {$ref: "#/definitions/param"}, eta: {$ref: "#/definitions/param"}, normal_force_law: {},
-                           hub_pitch_rate: {}, propeller_model: {}, propeller: {type: object}, motor: {type: object}}
+                           hub_pitch_rate: {}, propeller_model: {},
+                           propeller: {type: object, propertyNames: {enum: [n_blades, chord_ratio, pitch_ratio, root_cutout, cl0, cl_alpha, cd0, cd2]},
+                                       additionalProperties: {$ref: "#/definitions/param"}},
+                           motor: {type: object, propertyNames: {enum: [voltage, kv, resistance, no_load_current, n_motors]},
+                                   additionalProperties: {$ref: "#/definitions/param"}}}
               additionalProperties: false
             trim:
               type: object

@@ -154,9 +154,12 @@ _LOW_ALPHA = ("the equilibrium pitch is lower than the paper's at every speed: t
               "alpha is needed; the N_p law is ours (the paper's empirical formula is not printed) and its "
               "coefficient k_N is fitted to the 14 deg elevon maximum (see the trim_alt comparison and "
               "vertigo.propulsion.k_N)")
-_POWER = ("one constant efficiency eta (fitted at hover) times the ideal actuator-disk power; the paper's "
-          "fixed small-pitch propeller loses efficiency at high advance ratio (sec. 3.1: 'power increases "
-          "sharply toward fast flight'), which the model does not have")
+_POWER = ("actuator disk (default): one constant efficiency eta (fitted at hover) times the ideal actuator-disk "
+          "power; the paper's fixed small-pitch propeller loses efficiency at high advance ratio (sec. 3.1: 'power "
+          "increases sharply toward fast flight'), which that model does not have. Blade-element propeller "
+          "(variant fixed_pitch, issue 19): the power rises faster toward 13 m/s but still less than measured; its "
+          "geometry and section polar are published small-propeller values, not Vertigo's (the paper gives only "
+          "500 mm and 'small fixed pitch'), and only kv is fitted (to the hover power)")
 _HOVER_EIG = ("erratum E001-EIG01-HOVER: the printed set -5.38, 1.2 +- 2.03i, -1.46, 0 is not the spectrum "
               "of any hover model with Z_w <= 0, M_q <= 0 and Z_q ~ u* ~ 0 (it implies Z_w M_q - Z_q M_w = -7.35, "
               "i.e. a positive damping derivative or Z_q >= 2.4 m/s, audit V001-EIG01-SIGN), so no physically "
