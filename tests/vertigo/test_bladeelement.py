@@ -195,3 +195,42 @@ def test_power_limit_continuation(params, coef):
     # the actuator disk has no limit
     with pytest.raises(ValueError, match="blade_element"):
         continue_to_limit(solve, last.V, last.z, params, 0.5, 40.0)
+
+
+def test_throttle_dynamics_linearization_and_the_command_bounds(params, coef):
+    """The throttle input (dynamics): at a trim point the model is in equilibrium, the complex-step A, B
+    (thrust derivatives with respect to airspeed and throttle through the rotor-speed solve) equal
+    central differences, and the simulation's command bounds end at the power limit, throttle 1."""
+    from vtolstudy.vertigo.dynamics import DynamicParams, linearize, linearize_fd, state_derivative, trim_state
+    from vtolstudy.vertigo.simulate import command_bounds
+
+    p = be_params(params)
+    pt = sweep(np.array([0.1, 3.0, 7.0]), p, coef)[-1]
+    dyn = DynamicParams(0.05, -1.0, "throttle")
+    x0, u0 = trim_state(pt.V, pt.z[1], pt.z[0], pt.z[8], p, dyn)
+    assert 0 < u0[0] < 1
+    assert np.max(np.abs(state_derivative(x0, u0, p, coef, dyn))) < 1e-9
+    A, B = linearize(x0, u0, p, coef, dyn)
+    Af, Bf = linearize_fd(x0, u0, p, coef, dyn)
+    assert np.allclose(A, Af, atol=1e-6) and np.allclose(B, Bf, atol=1e-5)
+    assert B[0, 0] > 0                                  # more throttle, more thrust along the body x axis
+    lo, hi = command_bounds(p, dyn, 0.5, 300.0)
+    assert hi == 1.0 and 0 < lo < u0[0]
+
+
+def test_propulsion_artifact_round_trip(params):
+    """What identify_propulsion stores is what the later stages rebuild."""
+    import xarray as xr
+
+    from vtolstudy.vertigo.params import MOTOR_KEYS, PROPELLER_KEYS, propulsion_fields_from_artifact
+
+    pr = prop()
+    ds = xr.Dataset({"k_N": ((), 0.4), "eta": ((), 0.6), "prop_diameter": ((), pr.diameter)})
+    for k in PROPELLER_KEYS:
+        ds[f"prop_{k}"] = ((), float(getattr(pr, k)))
+    for k in MOTOR_KEYS:
+        ds[f"motor_{k}"] = ((), float(getattr(MOTOR, k)))
+    ds.attrs["propeller_model"] = "blade_element"
+    f = propulsion_fields_from_artifact(ds)
+    assert f["power_model"] == "blade_element" and f["propeller"] == pr and f["motor"] == MOTOR
+    assert propulsion_fields_from_artifact(xr.Dataset({"k_N": ((), 0.4)}))["propeller"] is None
