@@ -164,16 +164,23 @@ def static_speed_guess(prop: BladeElementPropeller, T, rho):
 def rotor_speed(prop: BladeElementPropeller, T, u_axial, v_plane, w, rho, iters: int = 40):
     """Rotor speed Omega (rad s-1) at which the elements give thrust T (N) with the freestream
     components u_axial, v_plane and the inflow w (m s-1): the trim knows T and w, the propeller gives
-    the speed. Newton on Omega with a central-difference slope, started above the speed at which the
+    the speed. Newton on Omega (slope by one complex step for real inputs, by central differences for
+    complex ones), started above the speed at which the
     helical blade meets the axial flow at zero angle (thrust rises with Omega from there);
     complex-safe (complex inputs give the complex Omega of the same root)."""
     T, ua, vp, w = np.broadcast_arrays(*(np.asarray(t) for t in (T, u_axial, v_plane, w)))
     om = static_speed_guess(prop, T, rho) + np.maximum(np.real(ua + w), 0.0) * 2.0 * np.pi / (
         prop.pitch_ratio * prop.diameter) + 0.0 * T
+    real = not any(np.iscomplexobj(t) for t in (T, ua, vp, w))
     for _ in range(iters):
-        h = 1e-6 * np.real(om)
-        f = _thrust_residual(prop, om, T, ua, vp, w, rho)
-        df = (_thrust_residual(prop, om + h, T, ua, vp, w, rho) - _thrust_residual(prop, om - h, T, ua, vp, w, rho)) / (2 * h)
+        if real:   # one complex-step evaluation gives the residual and its exact slope
+            h = 1e-30 * om
+            fc = _thrust_residual(prop, om + 1j * h, T, ua, vp, w, rho)
+            f, df = fc.real, fc.imag / h
+        else:
+            h = 1e-6 * np.real(om)
+            f = _thrust_residual(prop, om, T, ua, vp, w, rho)
+            df = (_thrust_residual(prop, om + h, T, ua, vp, w, rho) - _thrust_residual(prop, om - h, T, ua, vp, w, rho)) / (2 * h)
         step = f / df
         big = np.abs(step) > 0.5 * np.abs(om)
         om = om - np.where(big, 0.5 * np.abs(om) * np.sign(np.real(step)), step)
