@@ -133,7 +133,8 @@ def propeller_normal_force(T, w, V, alpha, k, law="kN_momentum", rho=1.225, A=1.
 
 def normal_force_of(T, w, V, alpha, p: "VertigoParams", v_plane=None):
     """N_p (N) with the law and coefficient of ``p`` (see :func:`propeller_normal_force`)."""
-    return propeller_normal_force(T, w, V, alpha, p.k_N, p.np_law, p.rho, p.disk_area, v_plane, p.propeller)
+    return propeller_normal_force(T, w, V, alpha, p.k_N, p.np_law, p.rho, p.disk_area, v_plane,
+                                  getattr(p, "propeller", None))   # BatchParams (uncertainty stage) has none
 
 
 def elevon_lift_input(delta_m, p: "VertigoParams"):
