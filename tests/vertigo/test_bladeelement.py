@@ -102,8 +102,17 @@ def test_throttle_operating_point_balances_motor_and_propeller():
     # the complex-safe Newton of the dynamics gives the same point
     V, a = 5.0, math.radians(30)
     ind = lambda T: induced_velocity(T, V, a, RHO, pr.disk_area)
-    T, om = thrust_of_throttle(pr, MOTOR, 0.7, V * math.cos(a), V * math.sin(a), RHO, ind)
+    T, om = thrust_of_throttle(pr, MOTOR, 0.7, V * math.cos(a), V * math.sin(a), RHO, ind, induced_complex_safe=False)
     assert T == pytest.approx(op["T"], rel=1e-8) and om == pytest.approx(op["omega"], rel=1e-8)
+    # the complex-step Jacobian (the dynamics' complex-safe induced velocity) converges to the same point
+    from vtolstudy.vertigo.dynamics import _induced_ratio_cs
+
+    def ind_cs(T):
+        w0 = np.sqrt(T / (2 * RHO * pr.disk_area))
+        return w0 * _induced_ratio_cs(V / w0, a)
+
+    T2, om2 = thrust_of_throttle(pr, MOTOR, 0.7, V * math.cos(a), V * math.sin(a), RHO, ind_cs)
+    assert T2 == pytest.approx(op["T"], rel=1e-8) and om2 == pytest.approx(op["omega"], rel=1e-8)
 
 
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])

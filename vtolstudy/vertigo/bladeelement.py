@@ -329,7 +329,7 @@ def _throttle_residual(prop, motor, T, om, throttle, u_axial, v_plane, V, alpha,
 
 
 def thrust_of_throttle(prop: BladeElementPropeller, motor: DCMotor, throttle, u_axial, v_plane, rho, induced,
-                       start=None, iters: int = 40):
+                       start=None, iters: int = 40, induced_complex_safe: bool = True):
     """(T, Omega): thrust (N) and rotor speed (rad s-1) of the steady motor-propeller pair at a
     throttle (1) with the freestream components u_axial, v_plane (m s-1); ``induced(T)`` gives the
     induced velocity (m s-1) of thrust T (the dynamics pass McCormick's, complex-safe).
@@ -337,7 +337,9 @@ def thrust_of_throttle(prop: BladeElementPropeller, motor: DCMotor, throttle, u_
     Solves thrust = element thrust and motor torque = propeller torque by Newton's method on
     (T, Omega) in real arithmetic (finite-difference Jacobian), then one Newton step with the complex
     arguments, which carries complex-step derivatives exactly (implicit function theorem).
-    ``start``: optional (T, Omega) to begin from. Needs resistance > 0."""
+    ``start``: optional (T, Omega) to begin from. With ``induced_complex_safe`` (``induced`` accepts a
+    complex T) the real Jacobian columns come from one complex step each (exact), else from central
+    differences. Needs resistance > 0."""
     if not motor.resistance > 0:
         raise ValueError("the throttle input needs vertigo.propulsion.motor.resistance > 0")
     re = lambda t: float(np.real(t))
@@ -350,18 +352,27 @@ def thrust_of_throttle(prop: BladeElementPropeller, motor: DCMotor, throttle, u_
         T, om = (float(s) for s in start)
     F = lambda T, om: _throttle_residual(prop, motor, T, om, thr, ua, vp, None, None, rho, ind_r)
     x = np.array([T, om])
+    Fc = lambda T, om: _throttle_residual(prop, motor, T, om, thr, ua, vp, None, None, rho, induced)
+    complex_args = any(np.iscomplexobj(t) for t in (throttle, u_axial, v_plane)) or np.iscomplexobj(induced(x[0]))
+    use_cs = induced_complex_safe and not complex_args   # complex arguments: their own step comes last
     for _ in range(iters):
-        f = F(*x)
-        hT, hO = 1e-6 * max(x[0], 1e-3), 1e-6 * x[1]
-        J = np.column_stack([(F(x[0] + hT, x[1]) - F(x[0] - hT, x[1])) / (2 * hT),
-                             (F(x[0], x[1] + hO) - F(x[0], x[1] - hO)) / (2 * hO)])
+        if use_cs:
+            hT, hO = 1e-30 * max(x[0], 1e-3), 1e-30 * x[1]
+            c1, c2 = Fc(x[0] + 1j * hT, x[1]), Fc(x[0], x[1] + 1j * hO)
+            f = c1.real
+            J = np.column_stack([c1.imag / hT, c2.imag / hO])
+        else:
+            f = F(*x)
+            hT, hO = 1e-6 * max(x[0], 1e-3), 1e-6 * x[1]
+            J = np.column_stack([(F(x[0] + hT, x[1]) - F(x[0] - hT, x[1])) / (2 * hT),
+                                 (F(x[0], x[1] + hO) - F(x[0], x[1] - hO)) / (2 * hO)])
         dx = np.linalg.solve(J, -f)
         scale = min(1.0, 0.5 * x[0] / abs(dx[0]) if dx[0] < -0.5 * x[0] else 1.0,
                     0.3 * x[1] / abs(dx[1]) if abs(dx[1]) > 0.3 * x[1] else 1.0)
         x = x + scale * dx
         if abs(dx[0]) <= 1e-12 * abs(x[0]) and abs(dx[1]) <= 1e-12 * x[1]:
             break
-    if not any(np.iscomplexobj(t) for t in (throttle, u_axial, v_plane)) and not np.iscomplexobj(induced(x[0])):
+    if not complex_args:
         return x[0], x[1]
     f = _throttle_residual(prop, motor, x[0], x[1], throttle, u_axial, v_plane, None, None, rho, induced)
     dx = np.linalg.solve(J, -f)
