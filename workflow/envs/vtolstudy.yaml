@@ -19,6 +19,7 @@ dependencies:
   - pyyaml>=6
   - jsonschema>=4
   - salib>=1.4.8
+  - casadi>=3.6
   - pip
   - pip:
       - --editable ../..

@@ -1,0 +1,102 @@
+"""Trapezoidal collocation (vtolstudy.linear.collocation) against closed-form optimal control."""
+import numpy as np
+import pytest
+
+pytest.importorskip("casadi")
+import casadi as ca  # noqa: E402
+
+from vtolstudy.linear.collocation import Problem, complex_step_jacobian, mesh_error, solve  # noqa: E402
+
+
+def double_integrator(X, U):
+    """x1' = x2, x2' = u; no path output."""
+    return np.vstack([X[1], U[0]]), np.zeros((0, X.shape[1]))
+
+
+def _guess(tf=1.0):
+    t = np.linspace(0, tf, 5)
+    return {"t": t, "X": np.vstack([t / tf, np.zeros_like(t)]), "U": np.zeros((1, 5)), "tf": tf}
+
+
+def test_minimum_energy_double_integrator():
+    """(0, 0) -> (1, 0) in 1 s minimising the integral of u^2: u = 6 - 12 t, J = 12 (closed form)."""
+    def objective(tf, X, U, F, Y, h):
+        u2 = U[0, :] ** 2
+        return h / 2 * ca.sum2(u2[:-1] + u2[1:])
+
+    prob = Problem(model=double_integrator, n_x=2, n_u=1, n_y=0, objective=objective,
+                   x0=np.array([0.0, 0.0]), xf=np.array([1.0, 0.0]), tf=1.0)
+    s = solve(prob, 40, _guess())
+    assert s.success, s.status
+    assert s.constraint_violation < 1e-8
+    # interior nodes; the end-node controls of the trapezoid are only first-order accurate (Betts sec. 4.6)
+    np.testing.assert_allclose(s.U[0][1:-1], (6 - 12 * s.t)[1:-1], atol=2e-2)
+    assert abs(s.U[0][0] - 6) < 0.3 and abs(s.U[0][-1] + 6) < 0.3
+    # the cost converges to 12 at second order: the N = 40 error is a quarter of the N = 20 error
+    s20 = solve(Problem(model=double_integrator, n_x=2, n_u=1, n_y=0, objective=objective,
+                        x0=np.array([0.0, 0.0]), xf=np.array([1.0, 0.0]), tf=1.0), 20, _guess())
+    assert abs(s.objective - 12.0) < 5e-3 * 12
+    assert 3.0 < (s20.objective - 12.0) / (s.objective - 12.0) < 5.0
+    # the state of the closed form x = 3 t^2 - 2 t^3 at the nodes
+    np.testing.assert_allclose(s.X[0], 3 * s.t**2 - 2 * s.t**3, atol=1e-3)
+
+
+def test_minimum_time_double_integrator():
+    """(0, 0) -> (1, 0) with |u| <= 1 in minimum time: bang-bang, t_f = 2 s, switch at 1 s."""
+    prob = Problem(model=double_integrator, n_x=2, n_u=1, n_y=0, objective=lambda tf, X, U, F, Y, h: tf,
+                   x0=np.array([0.0, 0.0]), xf=np.array([1.0, 0.0]), u_lb=np.array([-1.0]), u_ub=np.array([1.0]),
+                   tf_bounds=(0.1, 10.0))
+    s = solve(prob, 40, _guess(3.0))
+    assert s.success, s.status
+    # the switch falls between nodes: t_f is exact only to a fraction of the interval h = t_f / N
+    assert abs(s.tf - 2.0) <= (2.0 / 40) / 4
+    early, late = s.t < 0.9, s.t > 1.1
+    np.testing.assert_allclose(s.U[0][early], 1.0, atol=1e-3)
+    np.testing.assert_allclose(s.U[0][late], -1.0, atol=1e-3)
+
+
+def test_mesh_error_falls_with_the_mesh():
+    """The per-interval error estimate falls about as h^3 (the trapezoid's local truncation order)."""
+    def objective(tf, X, U, F, Y, h):
+        u2 = U[0, :] ** 2
+        return h / 2 * ca.sum2(u2[:-1] + u2[1:])
+
+    errs = []
+    for N in (10, 20, 40):
+        prob = Problem(model=lambda X, U: (np.vstack([X[1], U[0] - np.sin(X[0])]), np.zeros((0, X.shape[1]))),
+                       n_x=2, n_u=1, n_y=0, objective=objective, x0=np.array([0.0, 0.0]), xf=np.array([1.0, 0.0]), tf=1.0)
+        errs.append(solve(prob, N, _guess()).max_mesh_error)
+    assert errs[0] > errs[1] > errs[2] > 0
+    assert 5 < errs[0] / errs[1] < 12 and 5 < errs[1] / errs[2] < 12
+
+
+def test_mesh_error_zero_for_exact_interpolant():
+    """A constant-velocity solution is exact for the trapezoid (linear state): zero estimate."""
+    t = np.linspace(0, 1, 6)
+    X = np.vstack([t, np.ones_like(t)])
+    U = np.zeros((1, 6))
+    F, _ = double_integrator(X, U)
+    assert np.max(mesh_error(double_integrator, t, X, U, F, 0)) == pytest.approx(0.0, abs=1e-15)
+
+
+def test_refinement_rounds_double_the_mesh():
+    prob = Problem(model=lambda X, U: (np.vstack([X[1], U[0] - np.sin(X[0])]), np.zeros((0, X.shape[1]))),
+                   n_x=2, n_u=1, n_y=0, objective=lambda tf, X, U, F, Y, h: h * ca.sumsqr(U),
+                   x0=np.array([0.0, 0.0]), xf=np.array([1.0, 0.0]), tf=1.0)
+    s = solve(prob, 4, _guess(), tol=1e-5, max_rounds=3)
+    assert [r[0] for r in s.rounds] == [4, 8, 16][:len(s.rounds)]
+    assert len(s.rounds) == 3 or s.max_mesh_error <= 1e-5
+
+
+def test_complex_step_jacobian_matches_hand_derivative():
+    X = np.array([[0.3, -1.0], [2.0, 0.5]])
+    U = np.array([[0.7, -0.2]])
+    J = complex_step_jacobian(lambda X, U: (np.vstack([X[1] * X[0], np.sin(U[0])]), (X[0] ** 2)[None]), X, U)
+    assert J.shape == (2, 3, 3)
+    np.testing.assert_allclose(J[0], [[2.0, 0.3, 0], [0, 0, np.cos(0.7)], [0.6, 0, 0]], atol=1e-14)
+
+
+def test_too_small_mesh_is_refused():
+    prob = Problem(model=double_integrator, n_x=2, n_u=1, n_y=0, objective=lambda *a: a[0], tf=1.0)
+    with pytest.raises(ValueError, match="at least 2 intervals"):
+        solve(prob, 1, _guess())
