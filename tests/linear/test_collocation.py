@@ -100,3 +100,32 @@ def test_too_small_mesh_is_refused():
     prob = Problem(model=double_integrator, n_x=2, n_u=1, n_y=0, objective=lambda *a: a[0], tf=1.0)
     with pytest.raises(ValueError, match="at least 2 intervals"):
         solve(prob, 1, _guess())
+
+
+def test_complex_step_hessian_matches_hand_derivative():
+    from vtolstudy.linear.collocation import complex_step_hessian
+    X = np.array([[0.3, -1.0], [2.0, 0.5]])
+    U = np.array([[0.7, -0.2]])
+    H = complex_step_hessian(lambda X, U: (np.vstack([X[1] * X[0], np.sin(U[0])]), (X[0] ** 2 * U[0])[None]), X, U)
+    assert H.shape == (2, 3, 3, 3)
+    np.testing.assert_allclose(H[0, 0], [[0, 1, 0], [1, 0, 0], [0, 0, 0]], atol=1e-7)
+    np.testing.assert_allclose(H[0, 1], [[0, 0, 0], [0, 0, 0], [0, 0, -np.sin(0.7)]], atol=1e-7)
+    np.testing.assert_allclose(H[1, 2], [[2 * -0.2, 0, 2 * -1.0], [0, 0, 0], [2 * -1.0, 0, 0]], atol=1e-7)
+
+
+def test_exact_hessian_converges_fast_on_a_nonlinear_problem():
+    """The pendulum-like problem converges in few IPOPT iterations with the supplied second
+    derivatives, to the same cost as with IPOPT's L-BFGS approximation."""
+    def objective(tf, X, U, F, Y, h):
+        u2 = U[0, :] ** 2 + Y[0, :] ** 2
+        return h / 2 * ca.sum2(u2[:-1] + u2[1:])
+
+    def prob():
+        return Problem(model=lambda X, U: (np.vstack([X[1], U[0] - np.sin(X[0])]), np.cos(X[0])[None] * U[0]),
+                       n_x=2, n_u=1, n_y=1, objective=objective, x0=np.array([0.0, 0.0]), xf=np.array([2.0, 0.0]),
+                       tf=2.0)
+    exact = solve(prob(), 20, _guess(2.0))
+    lbfgs = solve(prob(), 20, _guess(2.0), ipopt={"hessian_approximation": "limited-memory"})
+    assert exact.success and lbfgs.success
+    assert exact.objective == pytest.approx(lbfgs.objective, rel=1e-6)
+    assert exact.iterations < 30

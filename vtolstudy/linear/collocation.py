@@ -96,20 +96,20 @@ class Solution:
 
 
 def complex_step_jacobian(model, X, U, h=1e-30):
-    """Per-node Jacobian of [F; Y] with respect to [x; u]: (M, n_x + n_y, n_x + n_u), complex steps."""
+    """Per-node Jacobian of [F; Y] with respect to [x; u]: (M, n_x + n_y, n_x + n_u), complex steps.
+
+    The n_x + n_u perturbed copies of the nodes are stacked along the columns and evaluated in one
+    call of the (column-vectorised) model."""
     X = np.asarray(X, dtype=float)
     U = np.asarray(U, dtype=float)
-    nx, nu = X.shape[0], U.shape[0]
-    cols = []
-    for j in range(nx + nu):
-        Xc, Uc = X.astype(complex), U.astype(complex)
-        if j < nx:
-            Xc[j] += 1j * h
-        else:
-            Uc[j - nx] += 1j * h
-        F, Y = model(Xc, Uc)
-        cols.append(np.imag(np.vstack([np.atleast_2d(F), np.atleast_2d(Y).reshape(-1, X.shape[1])])) / h)
-    return np.stack(cols, axis=-1).transpose(1, 0, 2)  # (M, n_out, n_in)
+    nx, nu, M = X.shape[0], U.shape[0], X.shape[1]
+    ni = nx + nu
+    Z = np.tile(np.vstack([X, U]).astype(complex), (1, ni))  # column block j perturbs input j
+    for j in range(ni):
+        Z[j, j * M:(j + 1) * M] += 1j * h
+    F, Y = model(Z[:nx], Z[nx:])
+    out = np.imag(np.vstack([np.atleast_2d(F), np.atleast_2d(Y).reshape(-1, ni * M)])) / h  # (no, ni M)
+    return out.reshape(out.shape[0], ni, M).transpose(2, 0, 1)  # (M, no, ni)
 
 
 def _evaluate(model, X, U, n_y):
@@ -119,47 +119,51 @@ def _evaluate(model, X, U, n_y):
     return F, Y
 
 
-def _callback(model, nx, nu, ny, M):
+def complex_step_hessian(model, X, U, rel=1e-6):
+    """Per-node second derivatives H (M, n_out, n_in, n_in) of [F; Y]: central differences of the
+    complex-step Jacobian (all perturbed copies in one model call)."""
+    X = np.asarray(X, dtype=float)
+    U = np.asarray(U, dtype=float)
+    nx, M = X.shape[0], X.shape[1]
+    Z = np.vstack([X, U])
+    ni = Z.shape[0]
+    d = rel * (1.0 + np.abs(Z))  # (ni, M)
+    big = np.tile(Z, (1, 2 * ni))
+    for j in range(ni):
+        big[j, (2 * j) * M:(2 * j + 1) * M] += d[j]
+        big[j, (2 * j + 1) * M:(2 * j + 2) * M] -= d[j]
+    J = complex_step_jacobian(model, big[:nx], big[nx:])  # (2 ni M, no, ni)
+    J = J.reshape(ni, 2, M, J.shape[1], ni)
+    H = (J[:, 0] - J[:, 1]) / (2 * d[:, :, None, None])  # (j, M, no, i)
+    H = H.transpose(1, 2, 3, 0)
+    return 0.5 * (H + H.transpose(0, 1, 3, 2))  # symmetric in (i, j)
+
+
+def _callback(model, nx, nu, ny, M, keep: list):
     """A casadi Function z (node-major [x_0; u_0; x_1; ...]) -> [f_0; y_0; f_1; ...] with a
-    block-diagonal complex-step Jacobian."""
+    block-diagonal complex-step Jacobian and its own derivative (second derivatives by differences of
+    complex steps), so that IPOPT may use the exact Hessian. ``keep`` holds every callback object."""
     import casadi as ca
 
     ni, no = nx + nu, nx + ny
-    rows = (np.arange(M)[:, None, None] * no + np.arange(no)[None, :, None]) * np.ones((1, 1, ni), int)
-    cols = (np.arange(M)[:, None, None] * ni + np.arange(ni)[None, None, :]) * np.ones((1, no, 1), int)
-    sp = ca.Sparsity.triplet(no * M, ni * M, rows.ravel().tolist(), cols.ravel().tolist())
-    # CCS order of the block-diagonal pattern: column (node k, input i), rows of node k ascending
+    k, r, i = np.meshgrid(np.arange(M), np.arange(no), np.arange(ni), indexing="ij")
+    S1 = ca.Sparsity.triplet(no * M, ni * M, (k * no + r).ravel().tolist(), (k * ni + i).ravel().tolist())
+    # nonzeros of S1 in CCS order: (node k, input i, output r); row index of that nonzero in level 2
+    k2, i2, r2, j2 = np.meshgrid(np.arange(M), np.arange(ni), np.arange(no), np.arange(ni), indexing="ij")
+    S2 = ca.Sparsity.triplet(M * ni * no, ni * M, ((k2 * ni + i2) * no + r2).ravel().tolist(),
+                             (k2 * ni + j2).ravel().tolist())
+
     def split(z):
         Z = np.asarray(z, dtype=float).reshape(M, ni).T
         return Z[:nx], Z[nx:]
 
-    class Jac(ca.Callback):
-        def __init__(self):
+    class Values(ca.Callback):
+        """Level 0: the outputs; level 1: the nonzeros of their Jacobian; level 2: of its Jacobian."""
+
+        def __init__(self, level):
             ca.Callback.__init__(self)
-            self.construct("collocation_model_jac", {})
-
-        def get_n_in(self):
-            return 2
-
-        def get_n_out(self):
-            return 1
-
-        def get_sparsity_in(self, i):
-            return ca.Sparsity.dense(ni * M, 1) if i == 0 else ca.Sparsity.dense(no * M, 1)
-
-        def get_sparsity_out(self, i):
-            return sp
-
-        def eval(self, arg):
-            X, U = split(arg[0])
-            J = complex_step_jacobian(model, X, U)  # (M, no, ni)
-            return [ca.DM(sp, J.transpose(0, 2, 1).ravel())]
-
-    class Fun(ca.Callback):
-        def __init__(self):
-            ca.Callback.__init__(self)
-            self._jacs = []  # CasADi may ask more than once; every one it got must stay alive
-            self.construct("collocation_model", {})
+            self.level = level
+            self.construct(f"collocation_model_d{level}", {})
 
         def get_n_in(self):
             return 1
@@ -171,21 +175,32 @@ def _callback(model, nx, nu, ny, M):
             return ca.Sparsity.dense(ni * M, 1)
 
         def get_sparsity_out(self, i):
-            return ca.Sparsity.dense(no * M, 1)
+            return ca.Sparsity.dense((no * M, M * no * ni, M * no * ni * ni)[self.level], 1)
 
         def eval(self, arg):
             X, U = split(arg[0])
-            F, Y = _evaluate(model, X, U, ny)
-            return [ca.DM(np.vstack([F, Y]).T.ravel())]
+            if self.level == 0:
+                F, Y = _evaluate(model, X, U, ny)
+                return [ca.DM(np.vstack([F, Y]).T.ravel())]
+            if self.level == 1:
+                return [ca.DM(complex_step_jacobian(model, X, U).transpose(0, 2, 1).ravel())]
+            return [ca.DM(complex_step_hessian(model, X, U).transpose(0, 3, 2, 1).ravel())]  # CCS: (k, j, i, r)
 
         def has_jacobian(self):
-            return True
+            return self.level < 2
 
         def get_jacobian(self, name, inames, onames, opts):
-            self._jacs.append(Jac())
-            return self._jacs[-1]
+            nxt = Values(self.level + 1)
+            keep.append(nxt)
+            z = ca.MX.sym("z", ni * M)
+            o = ca.MX.sym("o", self.get_sparsity_out(0).size1())
+            jac = ca.Function(name, [z, o], [ca.MX(S1 if self.level == 0 else S2, nxt(z))], inames, onames, opts)
+            keep.append(jac)
+            return jac
 
-    return Fun()
+    f = Values(0)
+    keep.append(f)
+    return f
 
 
 def mesh_error(model, t, X, U, F, n_y):
@@ -216,7 +231,8 @@ def solve_once(prob: Problem, N: int, guess: dict, ipopt: dict | None = None) ->
     tf = opti.variable() if prob.tf is None else ca.DM(prob.tf)
     extra = {name: opti.variable() for name in prob.extra}
     prob.extra_vars = extra
-    fun = _callback(prob.model, nx, nu, ny, M)
+    keep: list = []  # the callbacks must outlive the solve
+    fun = _callback(prob.model, nx, nu, ny, M, keep)
     out = ca.reshape(fun(ca.reshape(ca.vertcat(X, U), (nx + nu) * M, 1)), nx + ny, M)
     F, Y = out[:nx, :], out[nx:, :]
     h = tf / N
@@ -250,8 +266,8 @@ def solve_once(prob: Problem, N: int, guess: dict, ipopt: dict | None = None) ->
         opti.set_initial(tf, tg)
     for name, v in extra.items():
         opti.set_initial(v, float(prob.extra_guess.get(name, 0.0)))
-    opts = {"hessian_approximation": "limited-memory", "print_level": 0, "sb": "yes", "max_iter": 500,
-            "tol": 1e-8, "acceptable_tol": 1e-6}
+    opts = {"hessian_approximation": "exact", "print_level": 0, "sb": "yes", "max_iter": 500,
+            "tol": 1e-8, "acceptable_tol": 1e-6, "acceptable_iter": 10, "acceptable_constr_viol_tol": 1e-6}
     opts.update(ipopt or {})
     opti.solver("ipopt", {"print_time": False}, opts)
     try:
