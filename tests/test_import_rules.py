@@ -9,7 +9,10 @@ arrow the layout forbids:
 - vtolstudy.claims imports nothing of vtolstudy outside itself;
 - nothing in vtolstudy imports workflow/ scripts or report/;
 - python-control is imported only by vtolstudy.linear.lqr (the speed issue: no job that
-  computes no LQR pays for importing it).
+  computes no LQR pays for importing it) and by vtolstudy.linear.robust (issue 24: the margins are
+  python-control's stability_margins / disk_margins, the field's implementations; robust imports it
+  inside its functions, so only the robustness job loads it; test_control_is_loaded_only_by_lqr
+  imports every module and checks that).
 """
 from __future__ import annotations
 
@@ -26,7 +29,7 @@ ALLOWED = {"vertigo": {"linear", "claims"}, "ducted": {"linear", "claims"}, "lin
 #: top-level names of the workflow's own modules (workflow/scripts and report/)
 WORKFLOW_MODULES = {"report", "workflow", "snakemake", "_common", "_vertigo"} | {
     p.stem for p in (PKG.parent / "workflow" / "scripts").glob("*.py")}
-CONTROL_ALLOWED = {"vtolstudy.linear.lqr"}
+CONTROL_ALLOWED = {"vtolstudy.linear.lqr", "vtolstudy.linear.robust"}
 
 
 def module_name(path: Path, root: Path = PKG) -> str:

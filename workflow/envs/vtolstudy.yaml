@@ -20,6 +20,7 @@ dependencies:
   - jsonschema>=4
   - salib>=1.4.8
   - casadi>=3.6
+  - slycot>=0.6
   - pip
   - pip:
       - --editable ../..
