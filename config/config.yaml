@@ -154,6 +154,39 @@ vertigo:
     atol: 1.0e-10
     max_step: 0.02         # s
 
+  # trajectory optimisation (issue 24; rule optimise_transition -> results/vertigo/optimal.nc, tracked by
+  # rule track_optimum -> results/vertigo/sim_optimal.nc): trapezoidal collocation (CasADi + IPOPT) from the
+  # vertigo.simulate.V_start trim to the hover trim; thrust_min and max_power are vertigo.simulate's
+  optimise:
+    mesh_intervals: 20         # uniform mesh intervals (coarse by default: the stage stays cheap)
+    mesh_tol: 1.0e-2           # relative mesh error wanted; above it a round doubles the mesh (max_rounds)
+    max_rounds: 1              # refinement rounds (1: no refinement; the error is reported)
+    max_iter: 200              # IPOPT iterations per solve
+    stall_angle:  {value: 23.0, unit: degree, source: paper, ref: "001 sec. 2.1.1 (sharp stall at 23 deg)"}
+    stall_margin: {value: 3.0, unit: degree, source: assumed, note: "alpha_w <= 20 deg: the closed-loop simulation's own bound in sec. 9 ('always inferior to 20 deg')"}
+    theta_min:    {value: -10.0, unit: degree, source: assumed, note: "no nose-down dive below level flight"}
+    theta_max:    {value: 100.0, unit: degree, source: assumed, note: "at most 10 deg past the vertical"}
+    q_max:        {value: 60.0, unit: degree s-1, source: assumed, note: "pitch-rate bound of a small airframe (the paper's Fig. 32 stays within tens of deg/s)"}
+    tf_min: 2.0                # s, bounds of the free final time
+    tf_max: 30.0
+    tf_guess: 13.0             # s, the warm start's ramp (the paper's 13 s ramp)
+    scales: {time: 10.0, altitude: 1.0, acceleration: 1.0}   # s, m, m s-2: objective normalisation
+    regularisation: {value: 1.0e-3, unit: "1", source: assumed, note: "weight of the integral of the squared control rate (scaled by 5 N and 0.5 rad): makes the weighted sums well posed"}
+    pareto_weights: [0.05, 0.3, 0.7, 0.95]   # weight w of time in w t_f/10 s + (1 - w) dh/1 m
+    acceleration_tf: {value: 15.0, unit: s, source: assumed, note: "fixed time of the minimum-acceleration solution, the paper's hover time (so its time to hover is not a finding)"}
+
+  # robustness of the gain schedule (issue 24; rule robustness -> results/vertigo/robustness.nc)
+  robustness:
+    every: 10                  # evaluate every 10th design point (and the last) and the midpoint after each
+    omega: {min: 1.0e-3, max: 1.0e+3, points: 300}   # rad s-1 grid of the disk margins
+    mu_points: 40              # points of the mu upper bound's grid over the same range (plus w = 0; AB13MD is costly)
+    max_samples: 200           # uncertainty samples (of results/vertigo/uq/propagation.nc) in the stability fraction
+    search_directions: 40      # random directions of the destabilising search (plus box vertices and axes)
+    seed: 2024                 # of those directions
+    sigma_multiple: {value: 2.0, unit: "1", source: assumed, note: "half-range of I_y, C_mq, k_N in the LFT: this many fit standard errors (identified.nc, propulsion.nc)"}
+    x_prop_range:   {value: 0.05, unit: m, source: assumed, note: "as vertigo.uncertainty.inputs.x_prop: +-5 cm"}
+    airspeed_range: {value: 1.0, unit: m s-1, source: assumed, note: "speed error of the schedule's input: half of a 2 m/s band"}
+
   # Model variants (issue 10): name -> overrides of the blocks above, merged key by key (a tagged
   # parameter is replaced whole). Each runs the chain under results/vertigo/variants/<name>/ and gets
   # its own validation table; only `default` (the config itself, no override) feeds the headline.

@@ -270,6 +270,7 @@ SECTIONS: list[tuple[str, str]] = [
     # ("uq", "_uq.html.j2"), ("history", "_history.html.j2"), ...: one line per part of the study
     ("history", "_history.html.j2"),   # issue 15: "Since the previous run" (report/history.py)
     ("generic_section", "_generic.html.j2"),   # issue 13: generic linear vehicles (report/generic.py)
+    ("beyond", "_beyond.html.j2"),   # issue 24: optimised transitions and robustness (report/beyond.py)
     # (the model variants, issue 10, have their own include: context()["variants"])
 ]
 

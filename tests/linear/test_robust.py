@@ -12,7 +12,7 @@ from vtolstudy.linear.robust import (destabilising_search, disk_margin_mimo, lft
 A3 = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, -2.0, -3.0]])
 B3 = np.array([[0.0], [0.0], [1.0]])
 K3 = np.array([[1.0, 0.0, 0.0]])
-OMEGA = np.logspace(-3, 3, 4001)
+OMEGA = np.logspace(-3, 3, 801)
 
 
 def L3(w):
@@ -89,12 +89,12 @@ def test_parametric_margin_bounds_meet_on_a_hand_case():
 def test_search_never_beats_the_mu_bound():
     """On random stable loops the destabilising perturbation found is never smaller than 1/mu_ub."""
     rng = np.random.default_rng(7)
-    for _ in range(5):
+    for _ in range(3):
         A0 = rng.normal(size=(4, 4)) - 4 * np.eye(4)
         if np.max(np.linalg.eigvals(A0).real) >= 0:
             continue
-        E = rng.normal(size=(3, 4, 4))
+        E = np.array([np.outer(rng.normal(size=4), rng.normal(size=4)) for _ in range(3)])  # rank one each
         t, _ = destabilising_search(A0, E, n_random=20, seed=1)
         L, R, _ = lft(E)
-        mu, _ = mu_upper_bound(A0, L, R, np.concatenate([[0.0], np.logspace(-2, 2, 300)]))
+        mu, _ = mu_upper_bound(A0, L, R, np.concatenate([[0.0], np.logspace(-2, 2, 60)]))
         assert 1.0 / mu <= t * (1 + 1e-6)

@@ -56,6 +56,7 @@ def all_targets():
         *report_artifacts(),
         *generic_artifacts(),
         *variant_targets(),
+        *beyond_targets(),
         "results/validation.csv",
         "report/report.html",
         "report/report.pdf",
@@ -444,3 +445,17 @@ def _say_where_the_report_is():
     done = [f for f in ("report/report.html", "report/report.pdf") if os.path.isfile(f)]
     if done:
         print("Report: " + " and ".join(os.path.abspath(f) for f in done), file=sys.stderr, flush=True)
+
+
+# ---- issue 24 (beyond): trajectory optimisation and robustness (workflow/rules/beyond.smk)
+def beyond_param(key):
+    """params: entry ``key`` of the default model's dynamic-stage slice (chain.stage_params of
+    sim_transition: params, lift_law, coefficient_set, model, simulate); the stage runs for the default."""
+    return lambda w: _chain.stage_params(variant_config("default"), "sim_transition")[key]
+
+
+def beyond_targets():
+    """The issue-24 artifacts when the Vertigo study runs (rule all)."""
+    if "vertigo" not in config.get("vehicles", []):
+        return []
+    return ["results/vertigo/optimal.nc", "results/vertigo/sim_optimal.nc", "results/vertigo/robustness.nc"]

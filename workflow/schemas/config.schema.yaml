@@ -194,6 +194,61 @@ properties:
           atol: {type: number, exclusiveMinimum: 0}
           max_step: {type: number, exclusiveMinimum: 0}
         additionalProperties: false
+      optimise:
+        type: object
+        description: "trajectory optimisation (issue 24, vtolstudy.vertigo.optimise)"
+        required: [mesh_intervals, mesh_tol, max_rounds, max_iter, stall_angle, stall_margin, theta_min, theta_max,
+                   q_max, tf_min, tf_max, tf_guess, scales, regularisation, pareto_weights, acceleration_tf]
+        properties:
+          mesh_intervals: {type: integer, minimum: 4}
+          mesh_tol: {type: number, exclusiveMinimum: 0}
+          max_rounds: {type: integer, minimum: 1}
+          max_iter: {type: integer, minimum: 1}
+          stall_angle: {$ref: "#/definitions/positive_param"}
+          stall_margin: {$ref: "#/definitions/param"}
+          theta_min: {$ref: "#/definitions/param"}
+          theta_max: {$ref: "#/definitions/param"}
+          q_max: {$ref: "#/definitions/positive_param"}
+          tf_min: {type: number, exclusiveMinimum: 0}
+          tf_max: {type: number, exclusiveMinimum: 0}
+          tf_guess: {type: number, exclusiveMinimum: 0}
+          scales:
+            type: object
+            required: [time, altitude, acceleration]
+            properties:
+              time: {type: number, exclusiveMinimum: 0}
+              altitude: {type: number, exclusiveMinimum: 0}
+              acceleration: {type: number, exclusiveMinimum: 0}
+            additionalProperties: false
+          regularisation: {$ref: "#/definitions/param"}
+          pareto_weights:
+            type: array
+            minItems: 1
+            items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          acceleration_tf: {$ref: "#/definitions/param"}
+        additionalProperties: false
+      robustness:
+        type: object
+        description: "robustness of the gain schedule (issue 24, vtolstudy.vertigo.robustness)"
+        required: [every, omega, mu_points, max_samples, search_directions, seed, sigma_multiple, x_prop_range, airspeed_range]
+        properties:
+          every: {type: integer, minimum: 1}
+          mu_points: {type: integer, minimum: 2}
+          omega:
+            type: object
+            required: [min, max, points]
+            properties:
+              min: {type: number, exclusiveMinimum: 0}
+              max: {type: number, exclusiveMinimum: 0}
+              points: {type: integer, minimum: 2}
+            additionalProperties: false
+          max_samples: {type: integer, minimum: 1}
+          search_directions: {type: integer, minimum: 0}
+          seed: {type: integer, minimum: 0}
+          sigma_multiple: {$ref: "#/definitions/positive_param"}
+          x_prop_range: {$ref: "#/definitions/positive_param"}
+          airspeed_range: {$ref: "#/definitions/positive_param"}
+        additionalProperties: false
       variants:
         type: object
         description: "model variants: name -> overrides of the default vertigo config, merged key by key

@@ -1,0 +1,57 @@
+"""robustness: margins of the Vertigo gain schedule, stability over the uncertainty samples and the
+parametric (real mu) margin -> results/vertigo/robustness.nc."""
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+import _common  # noqa: E402
+import _uq  # noqa: E402
+import _vertigo  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from vtolstudy.vertigo.robustness import evaluation_grid, robustness, sample_matrices  # noqa: E402
+
+
+def main(snakemake):
+    log = _common.setup_log(snakemake)
+    P = snakemake.params
+    r = P.robustness
+    try:
+        p, coef, dyn = _vertigo.load_model(snakemake.input, P)
+        schedule = _vertigo.load_schedule(snakemake.input)
+        _, nominal, _, _, _, opts = _uq.load(snakemake.input, P)
+    except ValueError as exc:
+        _common.fail(str(exc))
+    with xr.open_dataset(snakemake.input.identified, engine="netcdf4") as idf, \
+            xr.open_dataset(snakemake.input.propulsion, engine="netcdf4") as prop:
+        k = float(r["sigma_multiple"]["value"])
+        ranges = {"Iy": k * float(idf["Iy_stderr"]), "Cm_q": k * float(idf["Cm_q_stderr"]),
+                  "k_N": k * float(prop["k_N_stderr"]), "x_prop": float(r["x_prop_range"]["value"]),
+                  "airspeed": float(r["airspeed_range"]["value"])}
+    bad = [n for n, v in ranges.items() if not (np.isfinite(v) and v > 0)]
+    if bad:
+        _common.fail(f"vertigo.robustness: the ranges of {bad} are not finite and > 0 (stderr missing or zero in the artifacts?)")
+    log.info("parameter half-ranges (delta = 1): %s", ranges)
+    omega = np.logspace(np.log10(r["omega"]["min"]), np.log10(r["omega"]["max"]), int(r["omega"]["points"]))
+    with xr.open_dataset(snakemake.input.linear, engine="netcdf4") as lin, \
+            xr.open_dataset(snakemake.input.propagation, engine="netcdf4") as pg:
+        lin, pg = lin.load(), pg.load()
+    V_eval, design = evaluation_grid(schedule.grid, int(r["every"]))
+    try:
+        samples = sample_matrices(pg, nominal, P.lift_law, opts["model"], opts["thrust_input"], V_eval[design],
+                                  int(r["max_samples"]))
+    except ValueError as exc:
+        _common.fail(str(exc))
+    ds = robustness(p, coef, dyn, lin, schedule, ranges, omega, every=int(r["every"]), samples=samples,
+                    n_random=int(r["search_directions"]), seed=int(r["seed"]),
+                    omega_mu=np.logspace(np.log10(r["omega"]["min"]), np.log10(r["omega"]["max"]), int(r["mu_points"])))
+    i = int(np.nanargmin(ds["k_search"].values))
+    log.info("smallest destabilising perturbation found ||delta||_inf = %.3g at V = %.3g m/s (mu in [%.3g, %.3g])",
+             ds["k_search"].values[i], ds["V"].values[i], ds["mu_lower"].values[i], ds["mu_upper"].values[i])
+    cfgs = {"params": P.params, "lift_law": P.lift_law, "model": P.model, "coefficient_set": P.coefficient_set,
+            "robustness": r}
+    _common.write_nc(ds, snakemake.output[0], _common.provenance(snakemake, "Vertigo gain-schedule robustness", "vertigo", cfgs))
+
+
+main(snakemake)  # noqa: F821
