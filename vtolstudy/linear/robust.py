@@ -172,7 +172,6 @@ def mu_upper_bound(A0, L, R, omega) -> tuple[float, float]:
         return 0.0, float("nan")
     n = A0.shape[0]
     best, wbest = 0.0, float("nan")
-    x = None
     for w in np.asarray(omega, dtype=float):
         M = R @ np.linalg.solve(1j * w * np.eye(n) - A0, L)
         if r == 1:  # AB13MD returns 0 for a 1x1 real block; the real mu of a scalar z is |z| if z is real
@@ -181,11 +180,8 @@ def mu_upper_bound(A0, L, R, omega) -> tuple[float, float]:
             if mu > best:
                 best, wbest = float(mu), float(w)
             continue
-        args = (M.astype(complex), np.ones(r, dtype=np.int32), np.ones(r, dtype=np.int32))
-        try:
-            mu, _, _, x = ab13md(*args, x) if x is not None else ab13md(*args)
-        except Exception:  # a failed warm start: start cold
-            mu, _, _, x = ab13md(*args)
+        # always a cold start: AB13MD's warm start (argument x) was seen not to return
+        mu = ab13md(M.astype(complex), np.ones(r, dtype=np.int32), np.ones(r, dtype=np.int32))[0]
         if mu > best:
             best, wbest = float(mu), float(w)
     return best, wbest
