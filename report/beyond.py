@@ -64,6 +64,8 @@ def svg_chart(series, xlabel, ylabel, width=420, height=220, title=""):
                f'transform="rotate(-90 12 {(T + height - B) / 2})">{ylabel}</text>')
     for k, (label, x, y) in enumerate(series):
         c = COLOURS[k % len(COLOURS)]
+        step = max(1, int(np.size(x)) // 300)  # at most ~300 points a line: the report stays light
+        x, y = np.asarray(x, float)[::step], np.asarray(y, float)[::step]
         pts, segs = [], []
         for a, b in zip(np.asarray(x, float), np.asarray(y, float)):
             if math.isfinite(a) and math.isfinite(b):
