@@ -100,6 +100,7 @@ rule robustness:
         lift_law=beyond_param("lift_law"),
         coefficient_set=beyond_param("coefficient_set"),
         model=beyond_param("model"),
+        uq_params=lambda w: slice_of("vertigo", "params"),
         uncertainty=lambda w: slice_of("vertigo", "uncertainty"),
         trim=lambda w: slice_of("vertigo", "trim"),
         lqr=lambda w: slice_of("vertigo", "lqr"),

@@ -7,6 +7,8 @@ sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 import _uq  # noqa: E402
 import _vertigo  # noqa: E402
+from types import SimpleNamespace  # noqa: E402
+
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
@@ -20,7 +22,9 @@ def main(snakemake):
     try:
         p, coef, dyn = _vertigo.load_model(snakemake.input, P)
         schedule = _vertigo.load_schedule(snakemake.input)
-        _, nominal, _, _, _, opts = _uq.load(snakemake.input, P)
+        uq = SimpleNamespace(params=P.uq_params, uncertainty=P.uncertainty, trim=P.trim, lqr=P.lqr,
+                             coefficient_set=P.coefficient_set, model=P.model)  # the uq rules' slices
+        _, nominal, _, _, _, opts = _uq.load(snakemake.input, uq)
     except ValueError as exc:
         _common.fail(str(exc))
     with xr.open_dataset(snakemake.input.identified, engine="netcdf4") as idf, \
