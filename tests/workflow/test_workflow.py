@@ -175,8 +175,11 @@ def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
         _edit(built, lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("theta", 100.0))
     # every variant that does not override the weights inherits them: its lqr and what follows rerun too;
     # the uncertainty stage designs the same LQR for every sample, so it reruns too
+    # (issue 24: the tracking of the optimised transitions and the robustness of the schedule read lqr.nc;
+    # the optimisation itself does not)
     assert jobs == {"lqr", "schedule_check", "simulate", "validate", "snapshot", "report_figures", "report_html",
-                    "report_pdf", "variants_ablation", "uq_chunk", "uq_gather", "uq_sobol_chunk", "uq_sobol"}
+                    "report_pdf", "variants_ablation", "uq_chunk", "uq_gather", "uq_sobol_chunk", "uq_sobol",
+                    "track_optimum", "robustness"}
     # ... and the variants' own lqr and simulate jobs (one rule per stage, the variant a wildcard)
     assert {("lqr", "np_cg"), ("simulate", "np_cg"), ("validate", "np_cg")} <= variant_jobs
     assert planned_jobs(built) == set()

@@ -38,7 +38,7 @@ rule optimise_transition:
         lift_law=beyond_param("lift_law"),
         coefficient_set=beyond_param("coefficient_set"),
         model=beyond_param("model"),
-        simulate=beyond_param("simulate"),
+        simulate=lambda w: beyond_simulate_start(),
         optimise=lambda w: slice_of("vertigo", "optimise"),
     script:
         "../scripts/optimise_transition.py"

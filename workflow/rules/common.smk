@@ -454,6 +454,13 @@ def beyond_param(key):
     return lambda w: _chain.stage_params(variant_config("default"), "sim_transition")[key]
 
 
+def beyond_simulate_start():
+    """The part of vertigo.simulate the optimisation reads (start speed, thrust and power bounds), so that
+    an edit of the ramp simulation's other settings does not rerun it."""
+    s = slice_of("vertigo", "simulate")
+    return {k: s[k] for k in ("V_start", "thrust_min", "max_power")}
+
+
 def beyond_targets():
     """The issue-24 artifacts when the Vertigo study runs (rule all)."""
     if "vertigo" not in config.get("vehicles", []):
