@@ -19,6 +19,8 @@ dependencies:
   - pyyaml>=6
   - jsonschema>=4
   - salib>=1.4.8
+  - casadi>=3.6
+  - slycot>=0.6
   - pip
   - pip:
       - --editable ../..
