@@ -160,6 +160,16 @@ def destabilising_search(A0, E, n_random: int = 40, seed: int = 0, t_max: float 
     return float(best), best_d
 
 
+def crossing_frequency(A0, E, delta) -> float:
+    """|Im| (rad s-1) of the rightmost eigenvalue of A0 + sum delta_i E_i: the frequency at which a
+    destabilising perturbation found by :func:`destabilising_search` puts a pole on the imaginary axis.
+    Adding it to the frequency grid of :func:`mu_upper_bound` makes 1/mu_upper <= k_search hold (mu at
+    that frequency is at least 1/||delta||), which a coarse grid alone does not guarantee."""
+    lam = np.linalg.eigvals(np.asarray(A0, dtype=float) + np.tensordot(np.asarray(delta, dtype=float),
+                                                                       np.asarray(E, dtype=float), 1))
+    return float(abs(lam[np.argmax(lam.real)].imag))
+
+
 def mu_upper_bound(A0, L, R, omega) -> tuple[float, float]:
     """(max over the grid of the slycot.ab13md upper bound of the real mu of M(jw) = R (jwI - A0)^-1 L,
     the frequency of that maximum); every column of L a real scalar block. 1/value is a lower bound

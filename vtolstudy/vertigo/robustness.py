@@ -21,7 +21,8 @@ from dataclasses import replace
 import numpy as np
 import xarray as xr
 
-from vtolstudy.linear.robust import destabilising_search, lft, loop_margins, mu_upper_bound, stability_fraction
+from vtolstudy.linear.robust import (crossing_frequency, destabilising_search, lft, loop_margins, mu_upper_bound,
+                                     stability_fraction)
 
 from .dynamics import DynamicParams, linearize
 
@@ -110,7 +111,10 @@ def robustness(p, coef, dyn, linear: xr.Dataset, schedule, ranges: dict, omega, 
         if d is not None:
             delta[j] = d
         L, R, _ = lft(E)
-        mu, wmu = mu_upper_bound(A0, L, R, np.concatenate([[0.0], omega_mu]))
+        # the grid: w = 0, the crossing frequency of the destabilising perturbation found (so that the
+        # two bounds stay ordered however coarse the grid), and omega_mu
+        w_cross = [crossing_frequency(A0, E, d)] if d is not None else []
+        mu, wmu = mu_upper_bound(A0, L, R, np.concatenate([[0.0], w_cross, omega_mu]))
         scal["mu_upper"][j], scal["w_mu_upper"][j] = mu, wmu
         scal["k_lower"][j] = 1.0 / mu if mu > 0 else np.inf
         if samples is not None:
@@ -149,7 +153,7 @@ def robustness(p, coef, dyn, linear: xr.Dataset, schedule, ranges: dict, omega, 
     )
     ds.attrs.update({"lft": "affine (first-order) in the scaled parameters; E_i = range_i d(A - B K)/dp_i",
                      "mu_lower_method": f"search over box vertices, axes and {n_random} random directions (seed {seed})",
-                     "mu_upper_method": "slycot.ab13md (Fan, Tits & Doyle), each rank-one part its own real scalar; frequency grid",
+                     "mu_upper_method": "slycot.ab13md (Fan, Tits & Doyle), each rank-one part its own real scalar; on w = 0, the crossing frequency of the destabilising perturbation found and the frequency grid",
                      "omega_points": int(np.size(omega)), "omega_mu_points": int(np.size(omega_mu)) + 1})
     return ds
 
