@@ -8,8 +8,8 @@ from dataclasses import replace
 from vtolstudy.vertigo.params import coefficients_from_aero
 from vtolstudy.vertigo.trim import speed_grid, sweep
 from vtolstudy.vertigo.dynamics import DynamicParams, linearize, trim_state
-from vtolstudy.vertigo.identify import eigen_residuals
-from vtolstudy.claims.table import calibration_target
+from vtolstudy.vertigo.identify import EIG13_TARGETS, eigen_residuals
+from vtolstudy.claims.table import calibration_target, eigen_targets
 claims = pd.read_csv('data/published/claims_vertigo.csv')
 coef = coefficients_from_aero(xr.open_dataset('results/vertigo/aero.nc'), yaml.safe_load(open('config/config.yaml'))['vertigo']['aero']['coefficient_set'])
 prop = xr.open_dataset('results/vertigo/propulsion.nc'); idf = xr.open_dataset('results/vertigo/identified.nc')
@@ -21,13 +21,7 @@ _model = {"normal_force_law": _cfg["propulsion"].get("normal_force_law", "kN_mom
 p0 = vertigo_params({k: v["value"] for k, v in _cfg["params"].items()}, _cfg["aero"]["lift_law"], float(prop.k_N),
                     float(prop.eta), _model)
 dyn_mode = _cfg["dynamics"]["thrust_input"]
-TG = []
-for kind, re_id, im_id in [("real", "V001-EIG13-1", None), ("real", "V001-EIG13-2", None), ("complex", "V001-EIG13-3RE", "V001-EIG13-3IM"), ("real", "V001-EIG13-ZERO", None)]:
-    re, s = calibration_target(claims, re_id)
-    if im_id:
-        im, s2 = calibration_target(claims, im_id); TG.append({"kind": kind, "value": complex(re, abs(im)), "sigma": min(s, s2)})
-    else:
-        TG.append({"kind": kind, "value": complex(re, 0), "sigma": s})
+TG = eigen_targets(claims, EIG13_TARGETS)  # 4 informative residuals (issue 18: no structural zero)
 dm_t, dm_s = calibration_target(claims, "V001-DM-MAX")
 grid = speed_grid(_cfg['trim']['V_start'], _cfg['trim']['V_stop'], _cfg['trim']['V_step'])
 def resid(th):
@@ -58,9 +52,9 @@ def f(z):
     try:
         return resid([Iy, mC, xp, kN])
     except ValueError:
-        return np.full(9, 1e3)
+        return np.full(5, 1e3)
 z0 = np.array([np.log(th0[0]), np.log(0.2), 0.2, th0[3]])
 sol = least_squares(f, z0, bounds=([np.log(0.005), np.log(1e-4), 0.146, 0.0], [np.log(0.5), np.log(50), 0.6, 3.0]), diff_step=1e-4, max_nfev=60)
 r = sol.fun
-print("joint fit (Iy, Cm_q, x_prop, k_N):", np.exp(sol.x[0]), -np.exp(sol.x[1]), sol.x[2], sol.x[3], "cost", 0.5 * r @ r, "chi2_red", r @ r / (9 - 4 - 2), "residuals", np.round(r, 2))
+print("joint fit (Iy, Cm_q, x_prop, k_N):", np.exp(sol.x[0]), -np.exp(sol.x[1]), sol.x[2], sol.x[3], "cost", 0.5 * r @ r, "chi2_red", r @ r / (5 - 4), "residuals", np.round(r, 2))
 r0 = f(z0); print("start cost", 0.5 * r0 @ r0)

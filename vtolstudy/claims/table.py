@@ -24,3 +24,41 @@ def calibration_target(claims: pd.DataFrame, claim_id: str) -> tuple[float, floa
     if not tol > 0:
         raise ValueError(f"claim '{claim_id}' needs a tolerance > 0 to weight its fit, got {tol}")
     return float(row["value"]), tol
+
+
+def fit_target(claims: pd.DataFrame, claim_id: str) -> tuple[float, float]:
+    """(value, tolerance) of a calibration claim that carries information for a fit.
+
+    As :func:`calibration_target`, and refuses a claim of kind ``structural``: a value true by
+    construction (e.g. the zero eigenvalue of the altitude state, V001-EIG13-ZERO) is listed with
+    the calibration set but carries nothing on the fitted parameters, so fitting it would add a
+    residual that is zero by construction and a spurious degree of freedom (issue 18).
+    """
+    value, tol = calibration_target(claims, claim_id)
+    kind = claims.loc[claims["claim_id"] == claim_id, "kind"].iloc[0] if "kind" in claims else ""
+    if kind == "structural":
+        raise ValueError(f"claim '{claim_id}' is structural (true by construction): it is not a fit target")
+    return value, tol
+
+
+def eigen_targets(claims: pd.DataFrame, spec) -> list[dict]:
+    """Eigenvalue fit targets from the claims table.
+
+    spec: [(kind 'real'|'complex', real-part claim id, imaginary-part claim id or None)].
+    Returns [{kind, value (complex, Im >= 0), sigma (of the real part), sigma_im, claims}] as
+    vtolstudy.vertigo.identify.eigen_residuals takes them; every id must pass :func:`fit_target`.
+    """
+    out = []
+    for kind, re_id, im_id in spec:
+        re, s_re = fit_target(claims, re_id)
+        if kind == "complex":
+            if not im_id:
+                raise ValueError(f"complex eigenvalue target '{re_id}' needs the claim of its imaginary part")
+            im, s_im = fit_target(claims, im_id)
+            out.append({"kind": kind, "value": complex(re, abs(im)), "sigma": s_re, "sigma_im": s_im,
+                        "claims": f"{re_id},{im_id}"})
+        elif kind == "real":
+            out.append({"kind": kind, "value": complex(re, 0.0), "sigma": s_re, "claims": re_id})
+        else:
+            raise ValueError(f"eigenvalue target '{re_id}': kind '{kind}' is not known; allowed: real, complex")
+    return out

@@ -62,17 +62,28 @@ def fit_eta(target_W, sigma_W, hover_point_z, V):
 # Dynamic parameters from published eigenvalues
 # ---------------------------------------------------------------------------
 
+#: the published 13 m/s eigenvalues fitted by (Iy, Cm_q): (kind, real-part claim, imaginary-part claim).
+#: V001-EIG13-ZERO (the altitude state's structural zero) is listed with the calibration set in the
+#: claims table but carries no information on Iy, Cm_q: it is not a target (issue 18)
+EIG13_TARGETS = (("real", "V001-EIG13-1", None), ("real", "V001-EIG13-2", None),
+                 ("complex", "V001-EIG13-3RE", "V001-EIG13-3IM"))
+
 def eigen_residuals(eigs, targets):
-    """Residuals between model eigenvalues and published targets, by class.
+    """Residuals between model eigenvalues and published targets, by class, one per informative number.
 
     eigs : complex array of the model's eigenvalues.
-    targets : list of dicts {kind: 'real'|'complex', value: complex, sigma: float}
-    (sigma: absolute tolerance of the claim, rad s-1). A real target is
-    matched to the nearest real model eigenvalue (|Im| < 1e-8), a complex one
-    to the nearest model eigenvalue with Im > 0, giving a real and an
-    imaginary residual. Targets are matched in order without reuse. If the
-    class is empty, the nearest eigenvalue of any class is used (so the
-    residual stays finite and continuous). Returns (residuals, matched).
+    targets : list of dicts {kind: 'real'|'complex', value: complex, sigma: float[, sigma_im: float]}
+    (sigma: absolute tolerance of the claim, rad s-1; for a complex target sigma is that of the real
+    part and sigma_im, default sigma, that of the imaginary part). A real target is matched to the
+    nearest real model eigenvalue (|Im| < 1e-8), a complex one to the nearest model eigenvalue with
+    Im > 0. Targets are matched in order without reuse. If the class is empty, the nearest eigenvalue
+    of any class is used.
+
+    A real target gives ONE residual, sign(Re lam - t) |lam - t| / sigma: (Re lam - t) / sigma when
+    the matched eigenvalue is real, and still continuous when it is a fallback complex one (no padding
+    imaginary residual that is zero by construction). A complex target gives two, its real and its
+    imaginary part. So len(residuals) = #real + 2 #complex, the count of informative published
+    numbers. Returns (residuals, matched).
     """
     eigs = np.asarray(eigs, dtype=complex)
     used = np.zeros(eigs.size, dtype=bool)
@@ -90,15 +101,23 @@ def eigen_residuals(eigs, targets):
         lam = eigs[k]
         matched.append(lam)
         if t["kind"] == "real":
-            res.append((lam.real - t["value"].real) / t["sigma"])
-            if abs(lam.imag) > 1e-8:  # fell back to a complex eigenvalue
-                res.append(abs(lam.imag) / t["sigma"])
-            else:
-                res.append(0.0)
+            d = lam.real - t["value"].real
+            res.append(np.copysign(np.hypot(d, lam.imag), d) / t["sigma"])
         else:
             res.append((lam.real - t["value"].real) / t["sigma"])
-            res.append((abs(lam.imag) - t["value"].imag) / t["sigma"])
+            res.append((abs(lam.imag) - t["value"].imag) / t.get("sigma_im", t["sigma"]))
     return np.array(res), matched
+
+
+def degrees_of_freedom(targets, n_params: int) -> tuple[int, int]:
+    """(informative residuals, dof) of a fit to ``targets`` (see :func:`eigen_residuals`):
+    one per real target, two per complex one; dof = residuals - n_params (>= 0; 0 is an exactly
+    determined fit, whose reduced chi-square is undefined)."""
+    n_res = sum(1 if t["kind"] == "real" else 2 for t in targets)
+    dof = n_res - int(n_params)
+    if dof < 0:
+        raise ValueError(f"{n_res} informative residuals cannot determine {n_params} parameters")
+    return n_res, dof
 
 
 def fit_dynamics(system_of, targets, starts, bounds):
@@ -110,7 +129,8 @@ def fit_dynamics(system_of, targets, starts, bounds):
     bounds : ((Iy_lo, Iy_hi), (Cmq_lo, Cmq_hi)) with Iy_lo > 0, Cmq_hi <= 0.
     The fit runs in (log Iy, log(-Cm_q + 1e-6)) so both stay physical.
     Returns dict: Iy, Cm_q, stderr of each, their covariance (2x2, first order; covariance_log in the fit's
-    parameters log Iy, log(-Cm_q + log_offset)), cost, residuals, jacobian rank and
+    parameters log Iy, log(-Cm_q + log_offset)) from the tolerances alone (NOT scaled by chi2_red),
+    chi2, dof (informative residuals - 2), chi2_reduced = chi2 / dof, cost, residuals, jacobian rank and
     singular values, matched eigenvalues, all eigenvalues at the optimum.
     """
     from scipy.optimize import least_squares
@@ -142,11 +162,16 @@ def fit_dynamics(system_of, targets, starts, bounds):
     J = best.jac
     sv = np.linalg.svd(J, compute_uv=False)
     rank = int(np.sum(sv > sv[0] * 1e-8)) if sv.size and sv[0] > 0 else 0
-    # residuals are already divided by the claims' tolerances; the covariance is
-    # scaled by the reduced chi-square so that a misfit widens the errors
-    dof = max(J.shape[0] - J.shape[1], 1)
-    chi2_red = 2 * best.cost / dof
-    cov_log = np.linalg.pinv(J.T @ J) * max(chi2_red, 1.0)
+    # residuals are already divided by the claims' tolerances. chi2_red = chi2 / (informative
+    # residuals - parameters) measures the MISFIT, a model-form error when >> 1: it is reported, and
+    # NOT folded into the covariance (issue 18: scaling by it would turn the misfit into input
+    # uncertainty). The covariance is the tolerances' own, (J^T J)^-1.
+    n_res, dof = degrees_of_freedom(targets, 2)
+    if J.shape[0] != n_res:
+        raise ValueError(f"the residual vector has {J.shape[0]} entries, expected {n_res} informative ones")
+    chi2 = 2 * float(best.cost)
+    chi2_red = chi2 / dof if dof > 0 else float("nan")
+    cov_log = np.linalg.pinv(J.T @ J)
     se_log = np.sqrt(np.clip(np.diag(cov_log), 0, None))
     eigs = np.linalg.eigvals(system_of(Iy, Cmq))
     res, matched = eigen_residuals(eigs, targets)
@@ -158,6 +183,6 @@ def fit_dynamics(system_of, targets, starts, bounds):
         "Iy_stderr": Iy * se_log[0], "Cm_q_stderr": (-Cmq + eps) * se_log[1], "chi2_reduced": float(chi2_red),
         "covariance": cov, "covariance_log": cov_log, "log_offset": eps,
         "cost": float(best.cost), "residuals": res, "jac_rank": rank, "jac_singular_values": sv,
-        "n_params": 2, "n_residuals": int(res.size), "matched": matched, "eigenvalues": eigs,
+        "n_params": 2, "n_residuals": int(res.size), "dof": int(dof), "chi2": chi2, "matched": matched, "eigenvalues": eigs,
         "success": bool(best.success), "at_bound": bool(np.any(np.isclose(best.x, lb) | np.isclose(best.x, ub))),
     }

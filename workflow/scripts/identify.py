@@ -9,13 +9,10 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy.claims.table import calibration_target  # noqa: E402
+from vtolstudy.claims.table import eigen_targets  # noqa: E402
 from vtolstudy.vertigo.dynamics import DynamicParams, linearize, trim_state  # noqa: E402
-from vtolstudy.vertigo.identify import fit_dynamics  # noqa: E402
+from vtolstudy.vertigo.identify import EIG13_TARGETS, fit_dynamics  # noqa: E402
 
-# the published 13 m/s eigenvalues, declared calibration in the claims table
-TARGETS = [("real", "V001-EIG13-1", None), ("real", "V001-EIG13-2", None),
-           ("complex", "V001-EIG13-3RE", "V001-EIG13-3IM"), ("real", "V001-EIG13-ZERO", None)]
 
 
 def main(snakemake):
@@ -24,14 +21,7 @@ def main(snakemake):
     dcfg = P.dynamics
     try:
         claims = pd.read_csv(snakemake.input.claims)
-        targets = []
-        for kind, re_id, im_id in TARGETS:
-            re, s_re = calibration_target(claims, re_id)
-            if im_id:
-                im, s_im = calibration_target(claims, im_id)
-                targets.append({"kind": kind, "value": complex(re, abs(im)), "sigma": min(s_re, s_im), "claims": f"{re_id},{im_id}"})
-            else:
-                targets.append({"kind": kind, "value": complex(re, 0), "sigma": s_re, "claims": re_id})
+        targets = eigen_targets(claims, EIG13_TARGETS)
         p, coef, _ = _vertigo.load_model(snakemake.input, P)
         mode = dcfg["thrust_input"]
         DynamicParams(dcfg["Iy"]["value"], dcfg["Cm_q"]["value"], mode)  # validates the initial guess
@@ -50,9 +40,10 @@ def main(snakemake):
         fit = fit_dynamics(system_of, targets, [tuple(s) for s in dcfg["starts"]], bounds)
     except ValueError as exc:
         _common.fail(str(exc))
-    log.info("Iy = %.5f +- %.5f kg m2, Cm_q = %.4f +- %.4f, cost %.4g, jacobian rank %d/2, eigenvalues %s",
-             fit["Iy"], fit["Iy_stderr"], fit["Cm_q"], fit["Cm_q_stderr"], fit["cost"], fit["jac_rank"],
-             np.round(fit["eigenvalues"], 4))
+    log.info("Iy = %.5f +- %.5f kg m2, Cm_q = %.4f +- %.4f, cost %.4g, chi2 %.4g on %d informative residuals - 2 "
+             "parameters = %d dof, chi2_red %.4g (misfit, not folded into the errors), jacobian rank %d/2, eigenvalues %s",
+             fit["Iy"], fit["Iy_stderr"], fit["Cm_q"], fit["Cm_q_stderr"], fit["cost"], fit["chi2"], fit["n_residuals"],
+             fit["dof"], fit["chi2_reduced"], fit["jac_rank"], np.round(fit["eigenvalues"], 4))
     eig = np.sort_complex(fit["eigenvalues"])
     ds = xr.Dataset({
         "Iy": ((), fit["Iy"], {"units": "kg m2", "long_name": "pitch moment of inertia (identified)"}),
@@ -60,13 +51,18 @@ def main(snakemake):
         "Cm_q": ((), fit["Cm_q"], {"units": "rad-1", "long_name": "pitch-damping coefficient (identified)"}),
         "Cm_q_stderr": ((), fit["Cm_q_stderr"], {"units": "rad-1", "long_name": "standard error of Cm_q"}),
         "covariance": (("dyn_parameter", "dyn_parameter_in"), fit["covariance"], {
-            "units": "SI (kg m2, rad-1 products)", "long_name": "covariance of (Iy, Cm_q), first order from the log-space fit"}),
+            "units": "SI (kg m2, rad-1 products)", "long_name": "covariance of (Iy, Cm_q), first order from the log-space fit, "
+            "from the targets' tolerances only (not scaled by chi2_reduced)"}),
         "covariance_log": (("parameter", "parameter_in"), fit["covariance_log"], {
             "units": "1", "long_name": "covariance of the fit parameters (log Iy, log(-Cm_q + log_offset)); "
             "the law that keeps Iy > 0 and Cm_q < 0", "log_offset": fit["log_offset"]}),
         "cost": ((), fit["cost"], {"units": "1", "long_name": "0.5 * sum of squared tolerance-scaled residuals at the optimum"}),
-        "chi2_reduced": ((), fit["chi2_reduced"], {"units": "1", "long_name": "reduced chi-square (errors scaled by it when > 1)"}),
-        "residuals": ("residual", fit["residuals"], {"units": "1", "long_name": "tolerance-scaled residuals (real, imag per target)"}),
+        "chi2": ((), fit["chi2"], {"units": "1", "long_name": "sum of squared tolerance-scaled residuals at the optimum"}),
+        "dof": ((), fit["dof"], {"units": "1", "long_name": "degrees of freedom: informative residuals - fitted parameters"}),
+        "n_residuals": ((), fit["n_residuals"], {"units": "1", "long_name": "informative residuals (1 per real, 2 per complex target)"}),
+        "chi2_reduced": ((), fit["chi2_reduced"], {"units": "1", "long_name": "reduced chi-square chi2 / dof: the misfit "
+                                                   "(model-form error when >> 1); the errors are NOT scaled by it"}),
+        "residuals": ("residual", fit["residuals"], {"units": "1", "long_name": "tolerance-scaled residuals (1 per real target, real and imag per complex one)"}),
         "jacobian_rank": ((), fit["jac_rank"], {"units": "1", "long_name": "numerical rank of the residual Jacobian (2 = well posed)"}),
         "jacobian_singular_values": ("parameter", fit["jac_singular_values"], {"units": "1", "long_name": "singular values of the Jacobian (log-parameters)"}),
         "fit_eig_real": ("mode", eig.real, {"units": "rad s-1", "long_name": "eigenvalues at the fit point, real part"}),
