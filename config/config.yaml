@@ -108,11 +108,16 @@ vertigo:
       xe:     {law: printed, dist: uniform}
       CL_dm:  {law: printed, dist: uniform}
       Cm_dm:  {law: printed, dist: uniform}
-      chord:  {law: fit}
-      k_N:    {law: fit}
-      eta:    {law: fit}
-      Iy:     {law: fit}
-      Cm_q:   {law: fit}
+      # calibration targets (issue 18): each drawn uniformly within its own tolerance; the calibrated
+      # parameters (chord, k_N, eta, Iy, Cm_q) are then re-solved in every sample from the drawn targets
+      # and the other inputs (vtolstudy.vertigo.recalibrate), never drawn on their own
+      V001-CM-ZERO:   {law: target}
+      V001-DM-MAX:    {law: target}
+      V001-P-HOVER:   {law: target}
+      V001-EIG13-1:   {law: target, group: EIG13}
+      V001-EIG13-2:   {law: target, group: EIG13}
+      V001-EIG13-3RE: {law: target, group: EIG13}
+      V001-EIG13-3IM: {law: target, group: EIG13}
       mass:   {law: printed, dist: uniform}
       x_cg:   {law: printed, dist: uniform}
       x_prop: {law: range, low: 0.15, high: 0.25, source: assumed, note: "the arm of N_p is not printed (Fig. 2 is not in the text); +-5 cm around the assumed 0.20 m"}

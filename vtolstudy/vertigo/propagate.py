@@ -113,7 +113,7 @@ def _tile(obj, cls, names, nV):
 
 
 def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=1e-10, max_iter=50,
-              model: dict | None = None, thrust_input: str = "thrust") -> xr.Dataset:
+              model: dict | None = None, thrust_input: str = "thrust", sweep: dict | None = None) -> xr.Dataset:
     """Trim, linearization, modes and LQR closed loops of every sample.
 
     values: {input name: (n,)} drawn inputs; nominal: {parameter: float} for the rest.
@@ -122,11 +122,13 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
     Returns a Dataset over (sample, V[, mode]) with the inputs drawn (``input_<name>``), the
     trim variables (degrees, N, W, m s-1), residual, converged, open-loop and closed-loop
     eigenvalues, lqr_ok; a failed point is NaN and flagged, never dropped.
+    sweep: the batched trim sweep of exactly these parameters when it is already solved (the
+    calibration-consistent re-solve of vtolstudy.vertigo.recalibrate ends with it), else solved here.
     """
     V_grid = np.asarray(V_grid, dtype=float)
     n = int(np.size(next(iter(values.values())))) if values else 1
     p, c, dyn = models(values, nominal, n, lift_law, model, thrust_input)
-    sw = sweep_batch(V_grid, p, c, n, tol, max_iter)
+    sw = sweep if sweep is not None else sweep_batch(V_grid, p, c, n, tol, max_iter)
     nV = V_grid.size
     Z = sw["Z"]  # (nV, 10, n)
     T, a, CD, CL, w, a_s, w0, VR, dm, aw = (Z[:, k, :] for k in range(10))
@@ -187,7 +189,7 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
     )
     for k in PARAMETERS:
         if k in values:
-            ds[f"input_{k}"] = ("sample", np.asarray(values[k], dtype=float), {"units": "SI", "long_name": f"drawn value of {k}"})
+            ds[f"input_{k}"] = ("sample", np.asarray(values[k], dtype=float), {"units": "SI", "long_name": f"value of {k} in the sample (drawn, or re-solved: see solved)"})
     for name in ("mass", "g"):
         ds.attrs[name] = float(nominal[name])
     ds.attrs["lift_law"] = lift_law

@@ -9,7 +9,14 @@ An input is a named model parameter with a law:
 - ``printed``: a paper value known to its printed precision h (half a unit of the last
   printed digit): ``dist: uniform`` on [v - h, v + h], or ``dist: normal`` with the same
   variance (sigma = h / sqrt 3);
-- ``range``: an assumed parameter, uniform on [low, high].
+- ``range``: an assumed parameter, uniform on [low, high];
+- ``target``: a calibration claim (the input's name is its claim id), uniform on the claim's own
+  tolerance [value - tol, value + tol] (the tolerance is the precision the paper's statement
+  carries, data/published/README.md: every value in it is equally admissible); inputs with the same
+  ``group`` form one factor of the Sobol analysis. The calibrated parameters are then re-solved
+  per sample from the drawn targets (vtolstudy.vertigo.recalibrate), never drawn themselves;
+  declaring a calibrated parameter with law ``fit`` draws it independently instead, which undoes
+  its calibration (kept to show that the calibration check fails then).
 
 Samples are drawn in the unit hypercube (one dimension per scalar input) by Latin
 hypercube or a scrambled Sobol sequence (scipy.stats.qmc) and mapped by the inverse
@@ -23,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import norm, qmc
 
-LAWS = ("fit", "printed", "range")
+LAWS = ("fit", "printed", "range", "target")
 METHODS = ("lhs", "sobol")
 
 
@@ -49,18 +56,20 @@ class Group:
 
     @property
     def label(self) -> str:
-        return "+".join(self.names)
+        return self.note if self.law == "target" and self.note else "+".join(self.names)
 
 
-def build_groups(spec: dict, nominal: dict, printed: dict, fit_blocks: list) -> list[Group]:
+def build_groups(spec: dict, nominal: dict, printed: dict, fit_blocks: list, targets: dict | None = None) -> list[Group]:
     """Groups of the declared inputs, in the order of ``spec``.
 
     spec: {name: {law: fit|printed|range, dist: uniform|normal (printed), low, high (range)}}.
     nominal: {name: value} the model's nominal values; printed: {name: h} the half-widths of
     the printed precision; fit_blocks: list of (names tuple, mean (k,), cov (k, k)) from the
-    calibration artifacts (a name appears in at most one block).
+    calibration artifacts (a name appears in at most one block); targets: {claim id: (value,
+    tolerance)} of the calibration claims (law ``target``).
     Raises ValueError naming the input and what is allowed.
     """
+    targets = targets or {}
     where = "vertigo.uncertainty.inputs"
     block_of = {}
     for blk in fit_blocks:
@@ -75,6 +84,19 @@ def build_groups(spec: dict, nominal: dict, printed: dict, fit_blocks: list) -> 
         law = s.get("law")
         if law not in LAWS:
             raise ValueError(f"{where}.{name}.law '{law}' is not known; allowed: {', '.join(LAWS)}")
+        if law == "target":
+            members = [name] if "group" not in s else [m for m, t in spec.items()
+                                                      if t.get("law") == "target" and t.get("group") == s["group"]]
+            for m in members:
+                if m not in targets:
+                    raise ValueError(f"{where}.{m}: law 'target' needs a calibration claim id; allowed: "
+                                     f"{', '.join(sorted(targets)) or 'none'}")
+            v = np.array([targets[m][0] for m in members])
+            t = np.array([targets[m][1] for m in members])
+            groups.append(Group(tuple(members), "uniform", low=v - t, high=v + t, law="target",
+                                note=str(s.get("group", ""))))
+            done.update(members)
+            continue
         if name not in nominal:
             raise ValueError(f"{where}.{name}: no such model parameter; allowed: {', '.join(sorted(nominal))}")
         if law == "fit":

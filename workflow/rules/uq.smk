@@ -1,5 +1,8 @@
 # Uncertainty propagation (scatter-gather over chunks of samples) and Sobol indices (Vertigo).
 # Config: vertigo.uncertainty (config/README.md). Outputs under results/vertigo/uq/.
+# Calibration-consistent (issue 18): each sample draws the calibration targets (claims table) and
+# re-solves the calibrated parameters with the calibration rules' own bounds (aero.chord,
+# propulsion, dynamics).
 
 
 rule uq_chunk:
@@ -7,6 +10,7 @@ rule uq_chunk:
         aero="results/vertigo/aero.nc",
         propulsion="results/vertigo/propulsion.nc",
         identified="results/vertigo/identified.nc",
+        claims=VERTIGO_CLAIMS,
     output:
         "results/vertigo/uq/chunk_{i}.nc",
     log:
@@ -29,6 +33,9 @@ rule uq_chunk:
         model=lambda w: vertigo_model(config["vertigo"]),
         trim=lambda w: slice_of("vertigo", "trim"),
         lqr=lambda w: slice_of("vertigo", "lqr"),
+        chord=lambda w: slice_of("vertigo", "aero", "chord"),
+        propulsion=lambda w: slice_of("vertigo", "propulsion"),
+        dynamics=lambda w: slice_of("vertigo", "dynamics"),
     script:
         "../scripts/uq_chunk.py"
 
@@ -36,6 +43,8 @@ rule uq_chunk:
 rule uq_gather:
     input:
         chunks=uq_chunk_files(),
+        identified="results/vertigo/identified.nc",
+        claims=VERTIGO_CLAIMS,
     output:
         "results/vertigo/uq/propagation.nc",
     log:
@@ -57,6 +66,7 @@ rule uq_sobol_chunk:
         aero="results/vertigo/aero.nc",
         propulsion="results/vertigo/propulsion.nc",
         identified="results/vertigo/identified.nc",
+        claims=VERTIGO_CLAIMS,
     output:
         "results/vertigo/uq/sobol_runs_{i}.nc",
     log:
@@ -79,6 +89,9 @@ rule uq_sobol_chunk:
         model=lambda w: vertigo_model(config["vertigo"]),
         trim=lambda w: slice_of("vertigo", "trim"),
         lqr=lambda w: slice_of("vertigo", "lqr"),
+        chord=lambda w: slice_of("vertigo", "aero", "chord"),
+        propulsion=lambda w: slice_of("vertigo", "propulsion"),
+        dynamics=lambda w: slice_of("vertigo", "dynamics"),
     script:
         "../scripts/uq_sobol_chunk.py"
 
@@ -89,6 +102,7 @@ rule uq_sobol:
         aero="results/vertigo/aero.nc",
         propulsion="results/vertigo/propulsion.nc",
         identified="results/vertigo/identified.nc",
+        claims=VERTIGO_CLAIMS,
     output:
         "results/vertigo/uq/sobol.nc",
     log:

@@ -267,12 +267,15 @@ properties:
             type: object
             minProperties: 1
             propertyNames: {enum: [mass, g, rho, prop_diameter, ref_length, x_cg, x_prop, k_N, eta,
-                                   Kp, Kv, CD0, Ki, xp, xe, chord, CL_dm, Cm_dm, Iy, Cm_q]}
+                                   Kp, Kv, CD0, Ki, xp, xe, chord, CL_dm, Cm_dm, Iy, Cm_q,
+                                   V001-CM-ZERO, V001-DM-MAX, V001-P-HOVER, V001-EIG13-1, V001-EIG13-2,
+                                   V001-EIG13-3RE, V001-EIG13-3IM]}
             additionalProperties:
               type: object
               required: [law]
               properties:
-                law: {type: string, enum: [fit, printed, range]}
+                law: {type: string, enum: [fit, printed, range, target]}
+                group: {type: string}
                 dist: {type: string, enum: [uniform, normal]}
                 low: {type: number}
                 high: {type: number}

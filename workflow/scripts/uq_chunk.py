@@ -1,7 +1,9 @@
 """uq_chunk: propagate one chunk of the uncertainty samples -> results/vertigo/uq/chunk_{i}.nc.
 
 Every chunk draws the same n_samples from the seed and keeps its own contiguous slice, so the
-gathered result does not depend on the chunk count."""
+gathered result does not depend on the chunk count. Per sample: the drawn calibration targets and
+assumed/printed inputs, the calibrated parameters re-solved from them (vtolstudy.vertigo.recalibrate),
+then the propagation on the re-solve's own trim sweep."""
 import sys
 from pathlib import Path
 
@@ -14,6 +16,9 @@ from vtolstudy.vertigo.extract import EXTRACTORS  # noqa: E402
 from vtolstudy.vertigo.propagate import propagate  # noqa: E402
 from vtolstudy.vertigo.uncertainty import chunk_slices, draw  # noqa: E402
 from vtolstudy.vertigo.uq_claims import CLAIMS, sample_claims  # noqa: E402
+
+CALIBRATION = ("V001-CM-ZERO", "V001-DM-MAX", "V001-P-HOVER", "V001-EIG13-1", "V001-EIG13-2", "V001-EIG13-3RE",
+               "V001-EIG13-3IM")
 
 
 def main(snakemake):
@@ -29,12 +34,20 @@ def main(snakemake):
         values = {k: v[sl[i]] for k, v in draw(groups, U["n_samples"], U["seed"], U["method"]).items()}
     except ValueError as exc:
         _common.fail(str(exc))
-    ds = propagate(values, nominal, grid, Q, R, P.lift_law, P.trim["tol"], **opts)
+    try:
+        params, rec, sweep = _uq.recalibrated(snakemake.input, P, values, nominal, grid, opts)
+    except ValueError as exc:
+        _common.fail(str(exc))
+    ds = propagate(params, nominal, grid, Q, R, P.lift_law, P.trim["tol"], sweep=sweep, **opts)
     ds = ds.assign_coords(sample=("sample", np.arange(sl[i].start, sl[i].stop),
                                   {"units": "1", "long_name": "sample index (global)"}))
     ds["claim_value"] = (("sample", "claim"), sample_claims(ds, EXTRACTORS), {
         "units": "claim unit", "long_name": "reproduced value of the claim in the sample (claim's extractor)"})
     ds = ds.assign_coords(claim=("claim", list(CLAIMS)))
+    _uq.add_record(ds, rec, values, CALIBRATION, CLAIMS)
+    nconv = rec["converged"].all(axis=1)
+    log.info("chunk %d: re-solved %s; %d of %d samples re-fitted (all converged), dynamic fit on a bound in %d",
+             i, ", ".join(rec["solved"]) or "nothing", int(nconv.sum()), nconv.size, int(rec["at_bound"].sum()))
     conv = ds["converged"].values
     log.info("chunk %d: samples %d-%d, %d of %d trim points converged, LQR solved at %d", i, sl[i].start,
              sl[i].stop - 1, int(conv.sum()), conv.size, int(ds["lqr_ok"].values.sum()))

@@ -1,14 +1,21 @@
 """uq_gather: results/vertigo/uq/chunk_*.nc -> results/vertigo/uq/propagation.nc (dims sample, V).
 
 Concatenates the chunks in sample order and adds the 2.5 / 50 / 97.5 % quantiles of every
-claim over the samples that reproduce it (claim_q, with the count claim_n)."""
+claim over the samples that reproduce it (claim_q, with the count claim_n), and the calibration
+check (issue 18): the 95 % band of every calibration target must lie inside its tolerance; a target
+the nominal calibration does not meet (the 13 m/s eigenvalues: chi2_red >> 1) is a model-form
+misfit, reported and not checked. A failed check stops the rule with one line per target."""
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 import numpy as np  # noqa: E402
+import _uq  # noqa: E402
 import xarray as xr  # noqa: E402
+
+from vtolstudy.vertigo.identify import EIG13_TARGETS  # noqa: E402
+from vtolstudy.vertigo.recalibrate import calibration_check, check_failures  # noqa: E402
 
 QUANTILES = (0.025, 0.5, 0.975)
 
@@ -33,6 +40,30 @@ def main(snakemake):
     ds = ds.assign_coords(quantile=("quantile", list(QUANTILES), {"units": "1", "long_name": "probability"}))
     for k in ("chunk",):
         ds.attrs.pop(k, None)
+    # the calibration check: misfit = the nominal identification misses the target by more than its tolerance
+    targets = _uq.targets(snakemake.input)
+    with xr.open_dataset(snakemake.input.identified, engine="netcdf4") as idf:
+        r = idf["residuals"].values
+    eig_ids = [c for _, re_id, im_id in EIG13_TARGETS for c in (re_id, im_id) if c]
+    misfit = {c: bool(abs(x) > 1.0) for c, x in zip(eig_ids, r)}
+    cal = [str(t) for t in ds["target"].values]
+    rows = calibration_check(ds["calibration_value"].values, cal, targets, misfit)
+    ds["calibration_band"] = (("target", "bound"), np.array([[x["q_lo"], x["q_hi"]] for x in rows]), {
+        "units": "claim unit", "long_name": "2.5 and 97.5 % quantiles of the calibration claim over the samples"})
+    ds["calibration_tolerance"] = ("target", np.array([x["tolerance"] for x in rows]), {
+        "units": "claim unit", "long_name": "the calibration claim's tolerance (claims table)"})
+    ds["calibration_published"] = ("target", np.array([x["published"] for x in rows]), {
+        "units": "claim unit", "long_name": "the calibration claim's published value"})
+    ds["calibration_status"] = ("target", np.array([x["status"] for x in rows], dtype=object), {
+        "long_name": "inside: band within the tolerance; misfit: the nominal calibration misses the target "
+                     "(model-form error, not checked); OUTSIDE: the check fails"})
+    ds = ds.assign_coords(bound=("bound", ["q025", "q975"]))
+    for x in rows:
+        log.info("calibration target %s: 95 %% band %.6g..%.6g, tolerance %g +- %g: %s", x["claim_id"], x["q_lo"],
+                 x["q_hi"], x["published"], x["tolerance"], x["status"])
+    bad = check_failures(rows)
+    if bad:
+        _common.fail("uq_gather: the propagation undoes a calibration: " + "; ".join(bad))
     conv = ds["converged"].values
     log.info("gathered %d chunks: %d samples, %d of %d trim points converged", len(parts), n, int(conv.sum()), conv.size)
     _common.write_nc(ds, snakemake.output[0], _common.provenance(

@@ -34,12 +34,20 @@ def main(snakemake):
         _common.fail(str(exc))
     idx = np.arange(sl[i].start, sl[i].stop)
     Y = np.full((idx.size, len(HEADLINE)), np.nan)
+    refit_ok = np.zeros(idx.size, dtype="int8")
     for a in range(0, idx.size, BATCH):
         part = {k: v[idx[a:a + BATCH]] for k, v in values.items()}
-        ds = propagate(part, nominal, grid, Q, R, P.lift_law, P.trim["tol"], **opts)
+        try:  # the calibration-consistent design: the calibrated parameters re-solved per run
+            params, rec, sweep = _uq.recalibrated(snakemake.input, P, part, nominal, grid, opts)
+        except ValueError as exc:
+            _common.fail(str(exc))
+        ds = propagate(params, nominal, grid, Q, R, P.lift_law, P.trim["tol"], sweep=sweep, **opts)
         Y[a:a + BATCH] = sample_claims(ds, EXTRACTORS, HEADLINE)
-    log.info("Sobol chunk %d: runs %d-%d of %d, %d without a value", i, idx[0], idx[-1], runs, int((~np.isfinite(Y)).sum()))
-    out = xr.Dataset({"Y": (("run", "output"), Y, {"units": "output unit", "long_name": "headline output of each design run"})},
+        refit_ok[a:a + BATCH] = rec["converged"].all(axis=1)
+    log.info("Sobol chunk %d: runs %d-%d of %d, %d without a value, %d re-fits not converged", i, idx[0], idx[-1], runs,
+             int((~np.isfinite(Y)).sum()), int((refit_ok == 0).sum()))
+    out = xr.Dataset({"Y": (("run", "output"), Y, {"units": "output unit", "long_name": "headline output of each design run"}),
+                      "refit_converged": ("run", refit_ok, {"units": "1", "long_name": "every calibrated parameter re-solved (1)"})},
                      coords={"run": ("run", idx, {"units": "1", "long_name": "run index in the Saltelli design"}),
                              "output": ("output", list(HEADLINE))})
     out.attrs.update({"runs": runs, "chunk": i})
