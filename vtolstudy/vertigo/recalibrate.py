@@ -171,10 +171,10 @@ def eigen_residuals_batch(eigs, values, sigmas, kinds):
 
 
 def state_matrix(A0, A1, Iy, Cm_q):
-    """A (n, 5, 5) for (Iy, Cm_q) (n,) from A0 = A(1, 0), A1 = A(1, 1): the pitch row is
-    (A0 + Cm_q (A1 - A0))_q / Iy, every other row is A0's."""
+    """A (n, 5, 5) for (Iy, Cm_q) (n,) from A0 = A(1, 0), A1 = A(1, -1): the pitch row is
+    (A0 - Cm_q (A1 - A0))_q / Iy, every other row is A0's."""
     A = A0.copy()
-    A[:, Q_ROW, :] = (A0[:, Q_ROW, :] + Cm_q[:, None] * (A1[:, Q_ROW, :] - A0[:, Q_ROW, :])) / Iy[:, None]
+    A[:, Q_ROW, :] = (A0[:, Q_ROW, :] - Cm_q[:, None] * (A1[:, Q_ROW, :] - A0[:, Q_ROW, :])) / Iy[:, None]
     return A
 
 
@@ -350,7 +350,7 @@ def recalibrate(values: dict, nominal: dict, V_grid, targets: dict, s: FitSettin
         u0 = np.stack([T, dm])
         good = sw["converged"][i]
         A0 = linearize_batch(x0, u0, p, c, BatchDynamics(np.ones(n), np.zeros(n), thrust_input))[0]
-        A1 = linearize_batch(x0, u0, p, c, BatchDynamics(np.ones(n), np.ones(n), thrust_input))[0]
+        A1 = linearize_batch(x0, u0, p, c, BatchDynamics(np.ones(n), -np.ones(n), thrust_input))[0]
         good &= np.all(np.isfinite(A0), axis=(1, 2)) & np.all(np.isfinite(A1), axis=(1, 2))
         A0, A1 = np.where(good[:, None, None], A0, 0.0), np.where(good[:, None, None], A1, 0.0)
         vals, sig, kinds = eig_targets_arrays(values, targets, n)
