@@ -53,7 +53,8 @@ class FitSettings:
 
     chord_bounds (m), k_N_bounds (1), Iy_bounds (kg m2, 0 < lo), Cm_q_bounds (rad-1, hi <= 0),
     fit_speed (m s-1, a grid point), dm_tol (deg, |max dm - target| to call k_N converged),
-    window (m s-1 around the maximum elevon where the k_N iterations re-solve the trim).
+    window (grid points either side of each sample's maximum elevon where the k_N iterations
+    re-solve the trim).
     """
 
     chord_bounds: tuple
@@ -62,7 +63,7 @@ class FitSettings:
     Cm_q_bounds: tuple
     fit_speed: float = 13.0
     dm_tol: float = 1e-6
-    window: float = 2.0
+    window: int = 3
     max_secant: int = 12
     max_lm: int = 60
 
@@ -94,29 +95,33 @@ def solve_k_N(target_deg, V_grid, p: BatchParams, c: WingCoefficients, n, s: Fit
     k0 = np.broadcast_to(np.asarray(p.k_N, dtype=float), (n,)).copy()
     sw = sweep_batch(V_grid, p, c, n, tol, max_iter)
     f0 = _max_dm(sw["Z"], sw["converged"]) - target
-    # the speeds where the maximum can be: around each sample's argmax at k0 (the maximum is broad)
+    # the speeds where the maximum can be: each sample's own argmax at k0 and s.window grid points
+    # either side (the final full sweep checks that the maximum stayed there)
     dm0 = np.where(sw["converged"], sw["Z"][:, 8, :], -np.inf)
-    vmax = V_grid[np.argmax(dm0, axis=0)]
-    win = np.flatnonzero((V_grid >= vmax.min() - s.window) & (V_grid <= vmax.max() + s.window))
-    Zw = sw["Z"][win].copy()  # warm starts (n_w, 10, n)
+    imax = np.argmax(dm0, axis=0)
+    nV = V_grid.size
+    offsets = np.arange(-s.window, s.window + 1)
+    win = np.clip(imax[None, :] + offsets[:, None], 0, nV - 1)  # (n_off, n)
+    Zw = sw["Z"].copy()  # warm starts (nV, 10, n), updated in place
     k = k0.copy()
     f = f0.copy()
     k_prev, f_prev = k0.copy(), f0.copy()
-    k = np.clip(k0 * (1.0 - 0.1 * np.sign(f0)), lo, hi)  # first step: 10 % against the error
-    todo = np.flatnonzero(np.abs(f0) > s.dm_tol)
-    k[np.abs(f0) <= s.dm_tol] = k0[np.abs(f0) <= s.dm_tol]
+    met0 = np.abs(f0) <= s.dm_tol
+    k = np.where(met0, k0, np.clip(k0 * (1.0 - 0.1 * np.sign(f0)), lo, hi))  # first step: 10 % against the error
+    todo = np.flatnonzero(~met0)
     for _ in range(s.max_secant):
         if todo.size == 0:
             break
-        pt = replace(p.take(todo), k_N=k[todo])
-        ct = take_coefficients(c, todo)
-        dm = np.full((win.size, todo.size), -np.inf)
-        for a, i in enumerate(win):
-            y0 = Zw[a][[0, 1, 8]][:, todo]
-            z, _, ok, _ = solve_batch(V_grid[i], y0, pt, ct, tol, max_iter)
-            dm[a] = np.where(ok, np.degrees(z[8]), -np.inf)
-            Zw[a][:, todo] = np.where(ok, z, Zw[a][:, todo])
-        fk = dm.max(axis=0) - target[todo]
+        dm = np.full(todo.size, -np.inf)
+        wt = win[:, todo]
+        for i in np.unique(wt):
+            sel = np.flatnonzero((wt == i).any(axis=0))  # positions in todo whose window holds speed i
+            js = todo[sel]
+            pt = replace(p.take(js), k_N=k[js])
+            z, _, ok, _ = solve_batch(V_grid[i], Zw[i][[0, 1, 8]][:, js], pt, take_coefficients(c, js), tol, max_iter)
+            dm[sel] = np.maximum(dm[sel], np.where(ok, np.degrees(z[8]), -np.inf))
+            Zw[i][:, js] = np.where(ok, z, Zw[i][:, js])
+        fk = dm - target[todo]
         with np.errstate(all="ignore"):
             slope = (fk - f_prev[todo]) / (k[todo] - k_prev[todo])
             k_new = k[todo] - fk / slope
