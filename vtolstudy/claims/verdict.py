@@ -419,11 +419,42 @@ def summary(validation: pd.DataFrame, fits: Iterable[Mapping] | None = None) -> 
     fits = [dict(f) for f in (fits or [])]
     flags = [f"{f['name']}: {flag}" for f in fits for flag in f.get("flags", [])]
     n_struct = int((structural["role"] == COUNTED_ROLE).sum())
+    dec = decidable(validation)
     text = (f"{head['pass']} of {head['n']} held-out claims (quantitative and qualitative, role validation) "
             f"reproduce within tolerance ({head['fail']} fail, {head['not reproducible']} not reproducible); "
-            f"{n_struct} structural claim{'s' if n_struct != 1 else ''} (true by construction) set aside.")
-    return {"headline": head, "structural_set_aside": n_struct, "structural": int(len(structural)),
+            f"{n_struct} structural claim{'s' if n_struct != 1 else ''} (true by construction) set aside. "
+            f"Of the {dec['n']} decidable held-out claims (computed by the pipeline, the paper's value not "
+            f"proven wrong by an erratum), {dec['pass']} pass; set aside: {len(dec['no_data'])} without data, "
+            f"{len(dec['erratum'])} bound to an erratum.")
+    return {"headline": head, "decidable": dec, "structural_set_aside": n_struct, "structural": int(len(structural)),
             "roles": roles, "missed_calibrations": missed, "fits": fits, "flagged_fits": flags, "text": text}
+
+
+_ERRATUM_NOTE = re.compile(r"erratum (E\d{3}-[A-Z0-9-]+) \(")
+
+
+def decidable(validation: pd.DataFrame) -> dict:
+    """The decidable part of the headline (issue 18): of the :func:`counted` rows, those the pipeline
+    computes (status pass or fail, not ``not reproducible``) and whose published value no erratum proves
+    wrong (no "erratum E... bears on this claim" in the row's note, which :func:`join` writes for every
+    erratum that names the claim or that the claim names).
+
+    Returns {"n", "pass", "fail", "no_data": [claim ids not reproducible], "erratum": [(claim id,
+    erratum ids)]}; n + len(no_data) + len(erratum) = the counted rows.
+    """
+    cnt = counted(validation)
+    out = {"n": 0, "pass": 0, "fail": 0, "no_data": [], "erratum": []}
+    for _, r in cnt.sort_values("claim_id").iterrows():
+        cls = status_class(r["status"])
+        errs = sorted(set(_ERRATUM_NOTE.findall(_text(r.get("note", "")))))
+        if cls == "not reproducible":
+            out["no_data"].append(str(r["claim_id"]))
+        elif errs:
+            out["erratum"].append((str(r["claim_id"]), errs))
+        else:
+            out["n"] += 1
+            out[cls] += 1
+    return out
 
 
 #: columns the uncertainty stage adds to validation.csv (empty where the propagation has no band)
