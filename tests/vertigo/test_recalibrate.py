@@ -143,3 +143,20 @@ def test_target_law_is_uniform_on_the_tolerance_and_groups_a_factor():
     assert v["V001-DM-MAX"].min() >= 9.0 and v["V001-DM-MAX"].max() <= 13.0
     with pytest.raises(ValueError, match="law 'target' needs a calibration claim"):
         build_groups({"V001-NOPE": {"law": "target"}}, {}, {}, [], TARGETS)
+
+
+def test_erratum_cm_slope_half_the_maximum_is_at_half_the_zero_angle(coef):
+    """E001-CM-SLOPE-HALF: for any eq.-3 coefficients and chord, the C_m(CG) maximum is at half its zero."""
+    from vtolstudy.vertigo.aero import cm_cg
+
+    rng = np.random.default_rng(5)
+    a = np.radians(np.linspace(0.01, 60.0, 60001))
+    for _ in range(5):
+        c = replace(coef, Kp=rng.uniform(1.5, 4), Kv=rng.uniform(0.5, 3), xp=rng.uniform(0.1, 0.3),
+                    xe=rng.uniform(0.35, 0.6), chord=rng.uniform(0.4, 0.7))
+        x_cg = rng.uniform(0.1, 0.2)
+        a0 = cm_zero_alpha(c, x_cg, 0.5)
+        if not np.isfinite(a0):
+            continue
+        am = np.degrees(a[np.argmax(cm_cg(a, c, x_cg, 0.5))])
+        assert am == pytest.approx(a0 / 2, abs=2e-3)
