@@ -83,6 +83,9 @@ vertigo:
     # power (W: the thrust then falls with the axial inflow, as a fixed-throttle propeller's does).
     # Default power since issue 10: "Voltage was held constant at 11.1 V for both motors" (sec. 3.2),
     # "the same throttle to both motors" (sec. 1.0): delta_x is a throttle at constant voltage
+    # The stronger argument (issue 18): the printed hover set (sec. 7.0, lambda_0.1) has a single zero
+    # root; a thrust command adds a second near-zero root at hover (the speed mode is neutral when the
+    # thrust does not fall with the axial inflow), the power command does not
     thrust_input: power
     starts: [[0.01, -0.1], [0.03, -1.0], [0.1, -5.0], [0.3, -20.0]]   # (Iy, Cm_q) multi-start, deterministic
 
@@ -187,6 +190,15 @@ vertigo:
     abrupt_handover:
       note: "the hover controller takes over in one step at the switch (gain and reference): the behaviour before issue 10"
       simulate: {handover: {mode: abrupt}}
+    # issue 18: the hand-over window is assumed (4 s, the default); sec. 9.0 switches at 13 s and reaches
+    # hover "in second 15", which implies about 2 s, and calls a smooth commutation future work: the window
+    # is run at 1, 2 (and 4) s side by side; the hover time V001-SIM-T-HOVER follows the window
+    handover_1s:
+      note: "hand-over window 1 s (the default is 4 s, assumed)"
+      simulate: {handover: {window: {value: 1.0, unit: s, source: assumed, note: "variant of the assumed window"}}}
+    handover_2s:
+      note: "hand-over window 2 s: sec. 9.0's switch at 13 s and hover 'in second 15' imply about 2 s"
+      simulate: {handover: {window: {value: 2.0, unit: s, source: assumed, note: "sec. 9.0: switch at 13 s, hover in second 15"}}}
 
 # ---- report ----
 report:

@@ -32,7 +32,7 @@ def claims():
 
 ALPHA = np.arange(-10.0, 90.0 + 1e-9, 0.5)
 KP, CD0, KI = 2.6, 0.05, 0.3
-A0 = 15.0  # deg, zero of the synthetic Cm_cg
+A0 = 16.4  # deg, zero of the synthetic Cm_cg (not the published 15: a printed-number mutant fails)
 
 
 def aero_ds(selected="paper", ki_fitted=True):
@@ -63,8 +63,10 @@ BAD = 30  # an unconverged point carrying garbage that must be ignored
 def trim_ds():
     alpha = 90.0 - 6.5 * V                   # linear in V, so quadratics in alpha stay quadratics in V
     a = np.radians(alpha)
-    Fz = W * (0.5 + (alpha - 40.0) / 100.0)  # propeller vertical force: half the weight at 40 deg
-    Fx = 3.0 - ((alpha - 40.0) / 10.0) ** 2  # propeller horizontal force: maximum at 40 deg
+    # features off the published values (40 deg for both; issue 18: a mutant returning the printed
+    # number must fail): half the weight at 36 deg, the horizontal force's maximum at 43 deg
+    Fz = W * (0.5 + (alpha - 36.0) / 100.0)  # propeller vertical force: half the weight at 36 deg
+    Fx = 3.0 - ((alpha - 43.0) / 10.0) ** 2  # propeller horizontal force: maximum at 43 deg
     T = Fz * np.sin(a) + Fx * np.cos(a)      # invert Fz = T sin a + N cos a, Fx = T cos a - N sin a
     N = Fz * np.cos(a) - Fx * np.sin(a)
     data = {
@@ -107,22 +109,28 @@ def modes_ds(eigs_by_V: dict):
 
 def smooth_modes():
     s = V - 0.1
-    lam = np.stack([-5.38 - 0.35 * s, (1.2 - 0.1 * s) + 1j * (2.03 - 0.05 * s),
-                    (1.2 - 0.1 * s) - 1j * (2.03 - 0.05 * s), -1.46 + 0.01 * s, 0.0 * s], axis=1)
+    # hover roots near, not at, the printed -5.38, 1.2 +- 2.03i, -1.46 (issue 18: mutation-resistant)
+    lam = np.stack([-5.11 - 0.35 * s, (1.27 - 0.1 * s) + 1j * (1.91 - 0.05 * s),
+                    (1.27 - 0.1 * s) - 1j * (1.91 - 0.05 * s), -1.52 + 0.01 * s, 0.0 * s], axis=1)
     return modes_ds({v: lam[i] for i, v in enumerate(V)})
 
 
 T_SIM = np.round(np.arange(0.0, 20.0 + 1e-9, 0.01), 10)
-TS = 13.0
+# the synthetic transition's features differ from the published ones (V0 13, V_switch 3, theta0 10,
+# theta at the switch 70, switch at 13 s, altitude variation 6 m): issue 18, a mutant extractor that
+# returns the printed number fails
+TS = 12.7
+V0_SIM, VSW_SIM, TH0_SIM, TH_SW_SIM, ALT_AMP = 12.6, 3.4, 11.3, 71.7, 2.6
 
 
 def sim_ds(with_attr=True):
     t = T_SIM
     post = t >= TS
-    airspeed = np.where(post, 3.0 * np.exp(-(t - TS) / 0.4), 13.0 - 10.0 * t / TS)
-    theta = np.where(post, 80.0 - 10.0 * np.exp(-(t - TS)) * np.cos(3.0 * (t - TS)), 10.0 + 60.0 * t / TS)
-    alpha_w = np.where(post, 0.3, 9.0 + 5.0 * t / TS)
-    altitude = 100.0 + 3.0 * (1.0 - np.cos(np.pi * t / 20.0))
+    airspeed = np.where(post, VSW_SIM * np.exp(-(t - TS) / 0.4), V0_SIM - (V0_SIM - VSW_SIM) * t / TS)
+    theta = np.where(post, TH_SW_SIM + 10.0 - 10.0 * np.exp(-(t - TS)) * np.cos(3.0 * (t - TS)),
+                     TH0_SIM + (TH_SW_SIM - TH0_SIM) * t / TS)
+    alpha_w = np.where(post, 0.3, TH0_SIM - 1.0 + 5.0 * t / TS)
+    altitude = 100.0 + ALT_AMP * (1.0 - np.cos(np.pi * t / 20.0))
     ds = xr.Dataset({"airspeed": ("time", airspeed), "theta": ("time", theta), "alpha_w": ("time", alpha_w),
                      "altitude": ("time", altitude), "controller_mode": ("time", post.astype(np.int8))},
                     coords={"time": t})
@@ -335,8 +343,9 @@ def test_trim_extrema_and_filtering():
 
 def test_propeller_force_decomposition():
     arts = {"vertigo/trim": trim_ds(), "vertigo/tunnel": tunnel_ds()}
-    assert run("V001-PROP-HALF40", arts)[0] == pytest.approx(0.5, abs=1e-9)
-    assert run("V001-PROPX-MAX-ALPHA", arts)[0] == pytest.approx(40.0, abs=1e-9)
+    # PROP-HALF40: the vertical share at alpha = 40 deg is 0.5 + (40 - 36)/100 = 0.54 (not the printed 0.5)
+    assert run("V001-PROP-HALF40", arts)[0] == pytest.approx(0.54, abs=1e-9)
+    assert run("V001-PROPX-MAX-ALPHA", arts)[0] == pytest.approx(43.0, abs=1e-9)
     assert run("V001-PROPZ-INCREASING", arts)[0] == 1.0
     ds = trim_ds()
     ds["thrust"][0] = 1.01 * W  # hover point: thrust above the weight
@@ -415,15 +424,16 @@ def test_eigenvalue_class_absent_is_nan():
 def test_eigenvalues_at_13_use_nearest_grid_point():
     arts = {"vertigo/modes": smooth_modes()}
     value, note = run("V001-EIG13-1", arts)
-    assert value == pytest.approx(-5.38 - 0.35 * 12.8) and "12.9" in note
-    assert run("V001-EIG01-2IM", arts)[0] == pytest.approx(2.03)
+    assert value == pytest.approx(-5.11 - 0.35 * 12.8) and "12.9" in note
+    assert run("V001-EIG01-2IM", arts)[0] == pytest.approx(1.91)
+    assert run("V001-EIG01-1", arts)[0] == pytest.approx(-5.11)
 
 
 def test_mode_sweep_statements():
     arts = {"vertigo/modes": smooth_modes()}
     assert run("V001-EIG-COUNT", arts)[0] == 5.0
-    # Re(pair) = 1.2 - 0.1 (V - 0.1) > 1e-6 for V <= 11.9 m/s: 60 of the 65 speeds are unstable
-    assert run("V001-OL-UNSTABLE-ALL", arts)[0] == pytest.approx(60 / 65)
+    # Re(pair) = 1.27 - 0.1 (V - 0.1) > 1e-6 for V <= 12.7 m/s: 64 of the 65 speeds are unstable
+    assert run("V001-OL-UNSTABLE-ALL", arts)[0] == pytest.approx(64 / 65)
     assert run("V001-POLES-SMOOTH", arts)[0] == 1.0
     ds = smooth_modes()
     ds["eig_real"][20, 0] = -40.0  # a jump
@@ -446,26 +456,27 @@ def test_closed_loop_stability_fraction():
 
 def test_simulation_features():
     arts = {"vertigo/sim_transition": sim_ds()}
-    assert run("V001-SIM-V0", arts)[0] == 13.0
-    assert run("V001-SIM-VSWITCH", arts)[0] == pytest.approx(3.0)
+    assert run("V001-SIM-V0", arts)[0] == V0_SIM
+    assert run("V001-SIM-VSWITCH", arts)[0] == pytest.approx(VSW_SIM)
     assert run("V001-SIM-MODES", arts)[0] == 1.0
-    assert run("V001-SIM-THETA0", arts)[0] == 10.0
-    assert run("V001-SIM-THETA-SWITCH", arts)[0] == pytest.approx(70.0)
+    assert run("V001-SIM-THETA0", arts)[0] == TH0_SIM
+    assert run("V001-SIM-THETA-SWITCH", arts)[0] == pytest.approx(TH_SW_SIM)
     assert run("V001-SIM-THETA-SMOOTH", arts)[0] == 1.0
     assert run("V001-SIM-AW-MAX-LT20", arts)[0] == 1.0
     assert run("V001-SIM-AW0-EQ-THETA0", arts)[0] == pytest.approx(-1.0)
     assert run("V001-SIM-AW-END", arts)[0] == pytest.approx(0.3)
-    assert run("V001-SIM-T-HOVER", arts)[0] == pytest.approx(TS + 0.4 * math.log(6.0), abs=0.011)
+    assert run("V001-SIM-T-HOVER", arts)[0] == pytest.approx(TS + 0.4 * math.log(VSW_SIM / 0.5), abs=0.011)
     assert run("V001-SIM-T-SWITCH", arts)[0] == TS
     assert run("V001-SIM-OSC-DAMPED", arts)[0] == 1.0
-    assert run("V001-SIM-ALT-VAR", arts)[0] == pytest.approx(6.0)
+    assert run("V001-SIM-ALT-VAR", arts)[0] == pytest.approx(2 * ALT_AMP)
 
 
 def test_switch_time_from_controller_mode_and_undamped():
     ds = sim_ds(with_attr=False)
     assert run("V001-SIM-T-SWITCH", {"vertigo/sim_transition": ds})[0] == TS
     t = T_SIM
-    ds["theta"] = ("time", np.where(t >= TS, 80.0 - 10.0 * np.cos(3.0 * (t - TS)), 10.0 + 60.0 * t / TS))
+    ds["theta"] = ("time", np.where(t >= TS, TH_SW_SIM + 10.0 - 10.0 * np.cos(3.0 * (t - TS)),
+                                    TH0_SIM + (TH_SW_SIM - TH0_SIM) * t / TS))
     assert run("V001-SIM-OSC-DAMPED", {"vertigo/sim_transition": ds})[0] == 0.0
     ds["airspeed"] = ds["airspeed"] * 0 + 2.0
     value, note = run("V001-SIM-T-HOVER", {"vertigo/sim_transition": ds})
