@@ -169,12 +169,18 @@ def context(artifacts, validation, notes: dict | None = None):
                            "sat_total": _fmt(a.get("elevon_saturation_s", float("nan"))),
                            "aw_max": _fmt(a.get("alpha_w_max_deg", float("nan"))),
                            "handover": a.get("handover", "")})
+    from vtolstudy.claims.ablation import gains_losses, identification_cost, identification_sentence
+
     paragraphs = []
+    base_cost = identification_cost(artifacts.get("vertigo/variants/default/identified"))
     for v in names[1:]:
         changed, big = _moves(ds, v)
+        gl = gains_losses(ds, v)
         paragraphs.append({"variant": v, "note": (notes or {}).get(v, ""),
                            "overrides": json.dumps(overrides.get(v, {}), sort_keys=True),
-                           "changed": changed, "big": big})
+                           "changed": changed, "big": big, "gained": gl["gained"], "lost": gl["lost"],
+                           "identification": identification_sentence(
+                               identification_cost(artifacts.get(f"vertigo/variants/{v}/identified")), base_cost)})
     return {
         "defaults": DEFAULTS, "names": names, "rows": rows, "counts": counts, "transition": transition,
         "paragraphs": paragraphs,

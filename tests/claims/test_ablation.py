@@ -53,3 +53,25 @@ def test_headline_counts_default_variant_only():
     both = pd.concat([d, v], ignore_index=True)
     assert summary(both) == summary(d)
     assert summary(both)["headline"]["n"] == 2
+
+
+def test_gains_losses_and_identification_cost():
+    """Issue 18 item 7: a variant's paragraph lists the claims it gains AND those it loses, and the
+    identification cost it implies."""
+    import xarray as xr
+
+    from vtolstudy.claims.ablation import gains_losses, identification_cost, identification_sentence
+
+    d = _table([14.0, 120.0, 1.0, 1.22], ["fitted, met", "fail", "pass", "pass"])
+    v = _table([14.0, 100.0, 0.0, 1.22], ["fitted, met", "pass", "fail", "pass"], "x")
+    ds = ablation_table({"default": d, "x": v}, ["default", "x"])
+    assert gains_losses(ds, "x") == {"gained": ["B"], "lost": ["C"]}  # A is calibration: never gained or lost
+    assert gains_losses(ds, "default") == {"gained": [], "lost": []}
+    idf = xr.Dataset({"cost": 2529.0, "chi2": 5058.0, "dof": 2, "chi2_reduced": 2529.0, "Iy": 0.056, "Cm_q": 0.0})
+    idf.attrs["at_bound"] = 1
+    base = identification_cost(xr.Dataset({"cost": 2453.0, "chi2": 4906.0, "dof": 2, "chi2_reduced": 2453.0,
+                                           "Iy": 0.056, "Cm_q": -0.24}))
+    c = identification_cost(idf)
+    assert c["cost"] == 2529.0 and c["at_bound"] and identification_cost(None) is None
+    s = identification_sentence(c, base)
+    assert "cost 2529" in s and "default 2453" in s and "on 2 dof" in s and "bound (Cm_q = 0)" in s

@@ -88,3 +88,43 @@ def headline_counts(ds: xr.Dataset) -> dict[str, dict[str, int]]:
         s = ds["status"].sel(variant=v).values[val]
         out[str(v)] = {k: int((s == k).sum()) for k in ("pass", "fail", "not reproducible")} | {"n": int(val.sum())}
     return out
+
+
+def gains_losses(ds: xr.Dataset, variant: str, base: str = "default") -> dict[str, list[str]]:
+    """The validation claims a variant gains and loses against ``base`` (issue 18 item 7).
+
+    gained: pass in ``variant``, not pass in ``base``; lost: pass in ``base``, not pass in ``variant``
+    (a claim that becomes not reproducible is lost too). Claim ids in the ablation's order."""
+    val = ds["role"].values == "validation"
+    b = ds["status"].sel(variant=base).values
+    v = ds["status"].sel(variant=variant).values
+    claims = [str(c) for c in ds["claim"].values]
+    gained = [c for c, ok, sb, sv in zip(claims, val, b, v) if ok and sv == "pass" and sb != "pass"]
+    lost = [c for c, ok, sb, sv in zip(claims, val, b, v) if ok and sb == "pass" and sv != "pass"]
+    return {"gained": gained, "lost": lost}
+
+
+def identification_cost(identified: xr.Dataset | None) -> dict | None:
+    """The identification a variant implies, from its identified.nc: cost (0.5 chi2), chi2, dof,
+    chi2_reduced, Iy, Cm_q, and whether the fit stopped on a bound (e.g. Cm_q pinned at 0).
+    None when the artifact is absent; a variable an older artifact lacks is NaN."""
+    if identified is None:
+        return None
+
+    def sc(name):
+        return float(identified[name]) if name in identified else float("nan")
+
+    return {"cost": sc("cost"), "chi2": sc("chi2"), "dof": sc("dof"), "chi2_reduced": sc("chi2_reduced"),
+            "Iy": sc("Iy"), "Cm_q": sc("Cm_q"), "at_bound": bool(int(identified.attrs.get("at_bound", 0)))}
+
+
+def identification_sentence(cost: dict | None, base: dict | None = None) -> str:
+    """One sentence on a variant's identification cost, against the default's when given."""
+    if cost is None:
+        return ""
+    s = f"13 m/s identification cost {cost['cost']:.4g} (chi2_red {cost['chi2_reduced']:.4g} on {cost['dof']:.0f} dof)"
+    if base is not None and np.isfinite(base["cost"]):
+        s += f", default {base['cost']:.4g}"
+    if cost["at_bound"]:
+        s += f"; the fit stops on a bound (Cm_q = {cost['Cm_q']:.3g})"
+    return s
