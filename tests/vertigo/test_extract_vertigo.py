@@ -121,17 +121,19 @@ T_SIM = np.round(np.arange(0.0, 20.0 + 1e-9, 0.01), 10)
 # returns the printed number fails
 TS = 12.7
 V0_SIM, VSW_SIM, TH0_SIM, TH_SW_SIM, ALT_AMP = 12.6, 3.4, 11.3, 71.7, 2.6
+DAMP_TAU = 0.4  # s, decay time of the post-switch oscillation (damped to a tenth well within 2 s)
 
 
 def sim_ds(with_attr=True):
     t = T_SIM
     post = t >= TS
     airspeed = np.where(post, VSW_SIM * np.exp(-(t - TS) / 0.4), V0_SIM - (V0_SIM - VSW_SIM) * t / TS)
-    theta = np.where(post, TH_SW_SIM + 10.0 - 10.0 * np.exp(-(t - TS)) * np.cos(3.0 * (t - TS)),
+    theta = np.where(post, TH_SW_SIM + 10.0 - 10.0 * np.exp(-(t - TS) / DAMP_TAU) * np.cos(3.0 * (t - TS)),
                      TH0_SIM + (TH_SW_SIM - TH0_SIM) * t / TS)
     alpha_w = np.where(post, 0.3, TH0_SIM - 1.0 + 5.0 * t / TS)
     altitude = 100.0 + ALT_AMP * (1.0 - np.cos(np.pi * t / 20.0))
     ds = xr.Dataset({"airspeed": ("time", airspeed), "theta": ("time", theta), "alpha_w": ("time", alpha_w),
+                     "q": ("time", np.gradient(theta, t)),
                      "altitude": ("time", altitude), "controller_mode": ("time", post.astype(np.int8))},
                     coords={"time": t})
     if with_attr:
@@ -477,6 +479,7 @@ def test_switch_time_from_controller_mode_and_undamped():
     t = T_SIM
     ds["theta"] = ("time", np.where(t >= TS, TH_SW_SIM + 10.0 - 10.0 * np.cos(3.0 * (t - TS)),
                                     TH0_SIM + (TH_SW_SIM - TH0_SIM) * t / TS))
+    ds["q"] = ("time", np.gradient(ds["theta"].values, t))
     assert run("V001-SIM-OSC-DAMPED", {"vertigo/sim_transition": ds})[0] == 0.0
     ds["airspeed"] = ds["airspeed"] * 0 + 2.0
     value, note = run("V001-SIM-T-HOVER", {"vertigo/sim_transition": ds})
@@ -511,3 +514,23 @@ def test_hover_root_audit_algebra_by_hand():
     assert d["M_w"] == pytest.approx(29.917642 / g) and not d["physical"]
     assert d["Zq_needed"] == pytest.approx(7.3511 / (29.917642 / g))
     assert run("V001-EIG01-SIGN", {})[0] == 0.0
+
+
+def test_osc_damped_can_fail_for_a_run_that_settles():
+    """Issue 18: the former criterion passed any settling run. A slowly damped oscillation (decay time
+    2 s: it settles by the end of the run, but keeps 37 % of its amplitude 2 s after the peak) fails now;
+    mutant killed: 'return 1.0' / the last-quarter-vs-first-quarter test."""
+    t = T_SIM
+    for tau, want in ((0.4, 1.0), (2.0, 0.0), (0.85, 1.0)):
+        ds = sim_ds()
+        th = np.where(t >= TS, TH_SW_SIM + 10.0 - 10.0 * np.exp(-(t - TS) / tau) * np.cos(3.0 * (t - TS)),
+                      TH0_SIM + (TH_SW_SIM - TH0_SIM) * t / TS)
+        ds["theta"] = ("time", th)
+        ds["q"] = ("time", np.gradient(th, t))
+        value, note = run("V001-SIM-OSC-DAMPED", {"vertigo/sim_transition": ds})
+        assert value == want, (tau, note)
+        q = np.abs(ds["q"].values)[t >= TS]
+        assert q[-1] < 0.1 * q.max() or tau == 2.0  # every case settles by the end (7.3 s after the switch)
+    short = sim_ds().sel(time=slice(0.0, TS + 1.0))
+    value, note = run("V001-SIM-OSC-DAMPED", {"vertigo/sim_transition": short})
+    assert value is None and "before the 2 s" in note

@@ -111,17 +111,35 @@ def sim_t_switch(artifacts):
 
 @extractor
 def sim_osc_damped(artifacts):
-    ds, t = _sim(artifacts, "theta")
+    """'this oscillation was quickly damped' (sec. 9.0, Fig. 32, the oscillation of the pitch rate at the
+    commutation), issue 18: a criterion that can fail. P = the peak of |q| (deg/s) within 2 s of the
+    switch, at t_p;
+    damped quickly when max |q| over t >= t_p + DAMP_WINDOW_S is <= DAMP_FRACTION P: the oscillation
+    falls to a tenth within 2 s, the paper's own interval from the switch (13 s) to hover ('in second
+    15'). An undamped or slowly damped oscillation fails; a run shorter than t_p + 2 s is unavailable."""
+    ds, t = _sim(artifacts, "q")
     ts = _switch_time(ds, t)
     m = t >= ts
-    th, tt = ds["theta"].values.astype(float)[m], t[m]
-    if th.size < 8:
+    q, tt = np.abs(ds["q"].values.astype(float))[m], t[m]
+    if q.size < 8:
         raise Unavailable(f"artifact {SIM} has fewer than 8 samples after the switch")
-    e = np.abs(th - th[-1])
-    q = (tt - tt[0]) / (tt[-1] - tt[0])
-    first, last = float(e[q <= 0.25].max()), float(e[q >= 0.75].max())
-    ok = last <= 0.5 * first or first == 0.0
-    return float(ok), f"max |theta - theta_end| after the switch: {first:.3g} deg in the first quarter, {last:.3g} deg in the last"
+    k = int(np.nanargmax(np.where(tt <= ts + DAMP_WINDOW_S, q, -np.inf)))  # the peak AT the commutation
+    peak, tp = float(q[k]), float(tt[k])
+    late = tt >= tp + DAMP_WINDOW_S
+    if not late.any():
+        raise Unavailable(f"artifact {SIM} ends {tt[-1] - tp:.3g} s after the post-switch peak of |q|, "
+                          f"before the {DAMP_WINDOW_S:g} s the criterion needs")
+    rest = float(np.nanmax(q[late]))
+    ok = rest <= DAMP_FRACTION * peak
+    return float(ok), (f"post-switch peak |q| {peak:.3g} deg/s at t = {tp:.3g} s; max |q| from {DAMP_WINDOW_S:g} s "
+                       f"later on {rest:.3g} deg/s ({rest / peak if peak else 0:.2g} of the peak; damped quickly "
+                       f"when <= {DAMP_FRACTION:g})")
+
+
+#: 'quickly damped': within the paper's switch-to-hover interval (sec. 9.0: switch at 13 s, hover in second 15)
+DAMP_WINDOW_S = 2.0
+#: ... the oscillation falls to a tenth of its peak
+DAMP_FRACTION = 0.1
 
 
 @extractor
