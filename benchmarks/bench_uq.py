@@ -5,7 +5,8 @@
 Prints, side by side in one run: the scalar trim solver (vtolstudy.vertigo.trim.sweep)
 per point and the batched trim (vtolstudy.vertigo.batch.sweep_batch) per point over
 `--samples` parameter samples, the speed-up; then the whole propagation (trim sweep,
-linearization, modes, LQR closed loops) of `--samples` samples over the 66-speed grid.
+linearization, modes, LQR closed loops) of `--samples` samples over the 66-speed grid; then the
+calibration-consistent design of issue 18 (targets drawn, calibrated parameters re-solved per sample).
 """
 import argparse
 import time
@@ -69,12 +70,46 @@ def bench_propagation(n):
           f"(trim, linearization, modes, LQR); claim values {t2 - t1:.2f} s wall, {tc2 - tc1:.2f} s CPU")
 
 
+def bench_recalibrated(n):
+    """The calibration-consistent design (issue 18): targets drawn, chord, k_N, eta, Iy, Cm_q re-solved
+    per sample, then the propagation on the re-solve's own sweep (the uq_chunk work, without I/O)."""
+    from dataclasses import asdict
+
+    from vtolstudy.vertigo.extract import EXTRACTORS
+    from vtolstudy.vertigo.propagate import PHYSICAL, propagate
+    from vtolstudy.vertigo.recalibrate import FitSettings, recalibrate
+    from vtolstudy.vertigo.uq_claims import sample_claims
+
+    grid = speed_grid(0.1, 13.0, 0.2)
+    rng = np.random.default_rng(2)
+    targets = {"V001-CM-ZERO": (15.0, 2.0), "V001-DM-MAX": (14.0, 2.0), "V001-P-HOVER": (170.0, 0.5),
+               "V001-EIG13-1": (-9.9, 0.05), "V001-EIG13-2": (5.98, 0.005), "V001-EIG13-3RE": (-0.46, 0.005),
+               "V001-EIG13-3IM": (1.13, 0.005)}
+    values = {k: rng.uniform(v - t, v + t, n) for k, (v, t) in targets.items()}
+    values.update(x_prop=rng.uniform(0.15, 0.25, n), Kp=2.6 + rng.uniform(-0.05, 0.05, n))
+    nominal = {**{k: getattr(PARAMS, k) for k in PHYSICAL}, **asdict(COEF), "Iy": 0.056, "Cm_q": -0.01}
+    s = FitSettings((0.15, 0.9), (0.0, 3.0), (0.005, 0.5), (-50.0, 0.0), 13.0)
+    Q, R = np.diag([1.0, 1.0, 4.0, 100.0, 1e-4]), np.diag([0.04, 4.0])
+    t, tc = time.perf_counter(), time.process_time()
+    full, rec, sw = recalibrate(values, nominal, grid, targets, s)
+    t1, tc1 = time.perf_counter(), time.process_time()
+    ds = propagate(full, nominal, grid, Q, R, sweep=sw)
+    t2, tc2 = time.perf_counter(), time.process_time()
+    sample_claims(ds, EXTRACTORS)
+    t3, tc3 = time.perf_counter(), time.process_time()
+    print(f"re-solve      : {t1 - t:8.2f} s wall, {tc1 - tc:8.2f} s CPU for {n} samples ({', '.join(rec['solved'])}; "
+          f"{int(rec['converged'].all(axis=1).sum())}/{n} converged)")
+    print(f"propagation   : {t2 - t1:8.2f} s wall, {tc2 - tc1:8.2f} s CPU on the re-solve's sweep; claim values "
+          f"{tc3 - tc2:.2f} s CPU; total {tc3 - tc:.2f} s CPU")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--samples", type=int, default=1000)
     args = ap.parse_args()
     bench_trim(args.samples)
     bench_propagation(args.samples)
+    bench_recalibrated(args.samples)
 
 
 if __name__ == "__main__":
