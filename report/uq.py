@@ -154,6 +154,23 @@ def _verdict_class(status: str, in_band) -> str:
     return "fitted, inside the band" if inside else "fitted, outside the band"
 
 
+def calibration_rows(prop: xr.Dataset) -> list[dict]:
+    """The calibration check of propagation.nc (issue 18): each target's 95 % band against its tolerance,
+    with the re-solve's convergence; [] for an artifact without it."""
+    if "calibration_status" not in prop:
+        return []
+    rows = []
+    for k, cid in enumerate(prop["target"].values):
+        lo, hi = (float(x) for x in prop["calibration_band"].values[k])
+        rows.append({"claim_id": str(cid), "published": float(prop["calibration_published"].values[k]),
+                     "tolerance": float(prop["calibration_tolerance"].values[k]), "q025": lo, "q975": hi,
+                     "status": str(prop["calibration_status"].values[k])})
+    conv = prop["refit_converged"].values.astype(bool).all(axis=1) if "refit_converged" in prop else None
+    for r in rows:
+        r["refit"] = f"{int(conv.sum())}/{conv.size}" if conv is not None else ""
+    return rows
+
+
 def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame) -> dict | None:
     prop, sob = artifacts.get(PROP), artifacts.get(SOBOL)
     if prop is None or "q50" not in validation:
@@ -178,6 +195,7 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
         figs.append({"id": "fig-vertigo-uq-sobol", "title": "Sobol indices of the headline outputs (bars: total, "
                      "inner bars: first order; whiskers: bootstrap 95 % intervals)", "src": _png(sobol_figure(sob))})
     return {
+        "calibration": calibration_rows(prop),
         "n_samples": int(prop.sizes["sample"]), "n_V": int(prop.sizes["V"]),
         "method": str(prop.attrs.get("method", "")), "seed": prop.attrs.get("seed", ""),
         "factors": str(prop.attrs.get("factors", "")).replace(",", ", "),

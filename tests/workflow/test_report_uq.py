@@ -43,3 +43,20 @@ def test_section_classifies_misses_and_draws_figures():
     # deterministic figures
     again = uq.context({uq.PROP: _prop()}, _validation())
     assert [f["src"] for f in again["figures"]] == [f["src"] for f in ctx["figures"]]
+
+
+def test_calibration_rows_read_the_check():
+    import numpy as np
+    import xarray as xr
+
+    from report.uq import calibration_rows
+
+    ds = xr.Dataset({"calibration_band": (("target", "bound"), np.array([[12.1, 15.9], [-11.0, -10.6]])),
+                     "calibration_published": ("target", [14.0, -9.9]), "calibration_tolerance": ("target", [2.0, 0.05]),
+                     "calibration_status": ("target", np.array(["inside", "misfit"], dtype=object)),
+                     "refit_converged": (("sample", "solved_parameter"), np.array([[1, 1], [1, 0]], dtype="int8"))},
+                    coords={"target": ["V001-DM-MAX", "V001-EIG13-1"]})
+    rows = calibration_rows(ds)
+    assert [r["status"] for r in rows] == ["inside", "misfit"] and rows[0]["q975"] == 15.9
+    assert rows[0]["refit"] == "1/2"
+    assert calibration_rows(xr.Dataset()) == []
