@@ -461,11 +461,9 @@ def test_simulation_features():
     assert run("V001-SIM-V0", arts)[0] == V0_SIM
     assert run("V001-SIM-VSWITCH", arts)[0] == pytest.approx(VSW_SIM)
     assert run("V001-SIM-MODES", arts)[0] == 1.0
-    assert run("V001-SIM-THETA0", arts)[0] == TH0_SIM
     assert run("V001-SIM-THETA-SWITCH", arts)[0] == pytest.approx(TH_SW_SIM)
     assert run("V001-SIM-THETA-SMOOTH", arts)[0] == 1.0
     assert run("V001-SIM-AW-MAX-LT20", arts)[0] == 1.0
-    assert run("V001-SIM-AW0-EQ-THETA0", arts)[0] == pytest.approx(-1.0)
     assert run("V001-SIM-AW-END", arts)[0] == pytest.approx(0.3)
     assert run("V001-SIM-T-HOVER", arts)[0] == pytest.approx(TS + 0.4 * math.log(VSW_SIM / 0.5), abs=0.011)
     assert run("V001-SIM-T-SWITCH", arts)[0] == TS
@@ -534,3 +532,15 @@ def test_osc_damped_can_fail_for_a_run_that_settles():
     short = sim_ds().sel(time=slice(0.0, TS + 1.0))
     value, note = run("V001-SIM-OSC-DAMPED", {"vertigo/sim_transition": short})
     assert value is None and "before the 2 s" in note
+
+
+def test_start_of_the_transition_is_judged_on_the_trim_at_13():
+    """Issue 18: V001-SIM-THETA0 and V001-SIM-AW0-EQ-THETA0 are trim quantities at 13 m/s (the simulation
+    starts from that equilibrium): read from trim.nc (the fixture's end point 12.9 m/s), not the simulation."""
+    arts = {"vertigo/trim": trim_ds(), "vertigo/sim_transition": sim_ds()}
+    a = 90.0 - 6.5 * 12.9
+    value, note = run("V001-SIM-THETA0", arts)
+    assert value == pytest.approx(a) and value != TH0_SIM and "trim" in note
+    assert run("V001-SIM-AW0-EQ-THETA0", arts)[0] == pytest.approx(18.0 - (a - 30.0) ** 2 / 50.0 - a)
+    value, note = run("V001-SIM-THETA0", {"vertigo/sim_transition": sim_ds()})
+    assert value is None  # no trim artifact: not the simulation's first sample

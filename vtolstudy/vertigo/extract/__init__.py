@@ -48,7 +48,7 @@ from vtolstudy.vertigo.extract.modes import (
     _eig_complex, _eig_real, cl_stable_all, eig_count, ol_unstable_all, poles_smooth
 )
 from vtolstudy.vertigo.extract.sim import (
-    _sim_at_switch, _sim_first, sim_alt_var, sim_aw0_minus_theta0, sim_aw_end, sim_aw_max_lt20, sim_modes,
+    _sim_at_switch, _sim_first, sim_alt_var, sim_aw_end, sim_aw_max_lt20, sim_modes,
     sim_osc_damped, sim_t_hover, sim_t_switch, sim_theta_smooth
 )
 from vtolstudy.vertigo.extract.tunnel import (
@@ -58,7 +58,7 @@ from vtolstudy.vertigo.extract.tunnel import (
 )
 from vtolstudy.vertigo.extract.trim import (
     aw_max, aw_max_alpha, aw_nostall, dm_max, dm_slope_inversion, dm_within_30, power_hover, propx_max_alpha,
-    propz_increasing, trim_converged, trim_relerr, vr_min_V, vr_min_alpha
+    propz_increasing, trim_aw_minus_theta_13, trim_converged, trim_relerr, trim_theta_13, vr_min_V, vr_min_alpha
 )
 
 # ----------------------------------------------------------------------------- registry
@@ -132,11 +132,11 @@ EXTRACTORS: dict = {
     "V001-SIM-V0": _sim_first("airspeed", "airspeed"),
     "V001-SIM-VSWITCH": _sim_at_switch("airspeed", "airspeed"),
     "V001-SIM-MODES": sim_modes,
-    "V001-SIM-THETA0": _sim_first("theta", "pitch"),
+    "V001-SIM-THETA0": trim_theta_13,
     "V001-SIM-THETA-SWITCH": _sim_at_switch("theta", "pitch"),
     "V001-SIM-THETA-SMOOTH": sim_theta_smooth,
     "V001-SIM-AW-MAX-LT20": sim_aw_max_lt20,
-    "V001-SIM-AW0-EQ-THETA0": sim_aw0_minus_theta0,
+    "V001-SIM-AW0-EQ-THETA0": trim_aw_minus_theta_13,
     "V001-SIM-AW-END": sim_aw_end,
     "V001-SIM-T-HOVER": sim_t_hover,
     "V001-SIM-T-SWITCH": sim_t_switch,

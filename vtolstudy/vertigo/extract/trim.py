@@ -169,3 +169,18 @@ def propz_increasing(artifacts):
     return float(n_bad == 0), f"propeller vertical force decreases with alpha at {n_bad} of {d.size} steps"
 
 
+
+
+# issue 18: the start of the transition (sec. 9.0 / Fig. 31) is the trimmed equilibrium at 13 m/s, so
+# its pitch and alpha_w are trim quantities, judged on trim.nc (level flight: theta = alpha)
+@extractor
+def trim_theta_13(artifacts):
+    v, where = _trim_at(artifacts, 13.0, "alpha")
+    return v, f"trim pitch at {where} (level flight: theta = alpha; the transition starts from this equilibrium)"
+
+
+@extractor
+def trim_aw_minus_theta_13(artifacts):
+    aw, where = _trim_at(artifacts, 13.0, "alpha_w")
+    a, _ = _trim_at(artifacts, 13.0, "alpha")
+    return aw - a, f"trim alpha_w - theta at {where} = {aw:.4g} - {a:.4g} deg (theta = alpha in level flight)"
