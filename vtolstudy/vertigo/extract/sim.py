@@ -78,13 +78,6 @@ def sim_aw_max_lt20(artifacts):
 
 
 @extractor
-def sim_aw0_minus_theta0(artifacts):
-    ds, t = _sim(artifacts, "alpha_w", "theta")
-    d = float(ds["alpha_w"].values[0] - ds["theta"].values[0])
-    return d, f"alpha_w(0) - theta(0) = {float(ds['alpha_w'].values[0]):.4g} - {float(ds['theta'].values[0]):.4g} deg"
-
-
-@extractor
 def sim_aw_end(artifacts):
     ds, t = _sim(artifacts, "alpha_w")
     return float(ds["alpha_w"].values[-1]), f"alpha_w at the last sample, t = {t[-1]:g} s"
