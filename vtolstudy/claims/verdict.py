@@ -231,7 +231,8 @@ def _mentions(text: str, ident: str) -> bool:
 
 def _errata_notes(errata: pd.DataFrame | None, claims: pd.DataFrame) -> dict[str, list[str]]:
     """{claim_id: ["erratum E1 (sec. 2) bears on this claim", ...]} for every erratum that
-    names the claim (in printed/corrected/evidence) or that the claim's note names."""
+    names the claim (in printed/corrected/evidence) or that the claim's note names; "disputes this
+    claim" when the erratum's corrected reading names the claim (its printed value is proven wrong)."""
     notes: dict[str, list[str]] = {}
     if errata is None or errata.empty:
         return notes
@@ -243,7 +244,10 @@ def _errata_notes(errata: pd.DataFrame | None, claims: pd.DataFrame) -> dict[str
         text = " ".join(_text(e[c]) for c in ("printed", "corrected", "evidence"))
         for _, c in claims.iterrows():
             cid = str(c["claim_id"])
-            if _mentions(text, cid) or _mentions(_text(c["note"]), eid):
+            if _mentions(_text(e["corrected"]), cid):
+                # the erratum's corrected reading names the claim: the printed value is disputed (issue 18)
+                notes.setdefault(cid, []).append(f"erratum {eid} ({_text(e['location'])}) disputes this claim")
+            elif _mentions(text, cid) or _mentions(_text(c["note"]), eid):
                 notes.setdefault(cid, []).append(f"erratum {eid} ({_text(e['location'])}) bears on this claim")
     return notes
 
@@ -430,14 +434,15 @@ def summary(validation: pd.DataFrame, fits: Iterable[Mapping] | None = None) -> 
             "roles": roles, "missed_calibrations": missed, "fits": fits, "flagged_fits": flags, "text": text}
 
 
-_ERRATUM_NOTE = re.compile(r"erratum (E\d{3}-[A-Z0-9-]+) \(")
+_ERRATUM_NOTE = re.compile(r"erratum (E\d{3}-[A-Z0-9-]+) \([^)]*\) disputes this claim")
 
 
 def decidable(validation: pd.DataFrame) -> dict:
     """The decidable part of the headline (issue 18): of the :func:`counted` rows, those the pipeline
     computes (status pass or fail, not ``not reproducible``) and whose published value no erratum proves
-    wrong (no "erratum E... bears on this claim" in the row's note, which :func:`join` writes for every
-    erratum that names the claim or that the claim names).
+    wrong (no "erratum E... (...) disputes this claim" in the row's note, which :func:`join` writes when an
+    erratum's corrected reading names the claim; an erratum that only bears on the claim, e.g. the
+    sweep grid's, leaves it decidable).
 
     Returns {"n", "pass", "fail", "no_data": [claim ids not reproducible], "erratum": [(claim id,
     erratum ids)]}; n + len(no_data) + len(erratum) = the counted rows.
