@@ -26,6 +26,7 @@ UNITS = {
     "vertigo.dynamics.Iy": "kg m2", "vertigo.dynamics.Cm_q": "rad-1",
     "vertigo.simulate.max_power": "W", "vertigo.simulate.thrust_min": "N", "vertigo.simulate.actuator_tau": "s",
     "vertigo.simulate.handover.window": "s", "vertigo.tunnel.delta_m": "degree",
+    "vertigo.variants.*.simulate.handover.window": "s",  # the hand-over window variants (issue 18)
     "ducted.params.rho": "kg m-3", "ducted.params.g": "m s-2", "ducted.params.Iy": "kg m2",
     "ducted.params.l_duct": "m",
     "ducted.bemt.r_c": "1", "ducted.bemt.a": "1", "ducted.bemt.eta_fan.*": "1", "ducted.bemt.eta_duct.*": "1",
