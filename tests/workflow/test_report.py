@@ -349,7 +349,12 @@ def test_findings_from_artifacts():
     a = {k.split("/")[1]: v for k, v in arts.items() if k.startswith("vertigo/")}
     val = synthetic_validation()
     f = build_mod.findings("vertigo", a, val[val["vehicle"] == "vertigo"])
-    assert f[0].startswith("0 of 3 held-out claims") or f[0].startswith("1 of 3") or "of 3 held-out" in f[0]
+    # by hand (issue 18: the former assertion accepted any count): the counted rows are DM-MAX (pass),
+    # VR-MIN (fail) and CL-DAMP (no extractor value: not reproducible); STRUCT is structural, the
+    # calibration rows never count; decidable = the 2 computed ones, of which 1 passes
+    assert f[0].startswith("1 of 3 held-out claims (quantitative and qualitative, role validation) reproduce "
+                           "within tolerance (1 fail, 1 not reproducible); 1 structural claim")
+    assert "Of the 2 decidable held-out claims" in f[0] and ", 1 pass; set aside: 1 without data" in f[0]
     assert any("13 of 14 speeds" in x for x in f)                     # one unconverged point
     assert any(x.startswith("Open loop: unstable at every V") for x in f)  # re = 0.3 + 0.05 V > 0
     assert any(x.startswith("Closed loop (LQR): no pole with positive real part") for x in f)
