@@ -73,6 +73,13 @@ def test_unconverged_point_is_flagged_not_dropped(params, coef):
     ds = sweep_dataset(pts, heavy, coef)
     assert ds.sizes["V"] == 2
     assert ds["converged"].dtype == bool
+    # issue 18: the case above converges at both points, so a mutant flagging every point converged passed.
+    # A point that really fails: two Newton iterations cannot reach the 8 m/s equilibrium from hover
+    pts = sweep(np.array([0.1, 8.0]), params, coef, tol=1e-10, max_iter=2)
+    ds = sweep_dataset(pts, params, coef)
+    assert ds.sizes["V"] == 2                                   # kept, not dropped
+    assert ds["converged"].values.tolist() == [True, False]     # and flagged
+    assert float(ds["residual"].values[1]) > 1e-10 >= float(ds["residual"].values[0])
 
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
