@@ -74,6 +74,12 @@ def test_lqr_gain_is_R_inv_Bt_P(sys_):
     np.testing.assert_allclose(np.sort_complex(E), np.sort_complex(np.linalg.eigvals(A - B @ K)),
                                atol=1e-7 * max(1, np.abs(E).max()))
     assert np.all(E.real < 0)
+    # issue 18: independent of scipy's solver (which python-control may call itself), P solves the
+    # Riccati equation A'P + PA - P B R^-1 B'P + Q = 0 and is symmetric positive definite
+    res = A.T @ P + P @ A - P @ B @ np.linalg.solve(R, B.T @ P) + Q
+    np.testing.assert_allclose(res, 0.0, atol=1e-7 * max(1.0, np.abs(Q).max(), np.abs(P).max() ** 2))
+    np.testing.assert_allclose(P, P.T, atol=1e-9 * max(1, np.abs(P).max()))
+    assert np.all(np.linalg.eigvalsh(0.5 * (P + P.T)) > 0)
 
 
 def test_scalar_lqr_by_hand():
