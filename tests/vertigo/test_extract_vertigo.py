@@ -544,3 +544,18 @@ def test_start_of_the_transition_is_judged_on_the_trim_at_13():
     assert run("V001-SIM-AW0-EQ-THETA0", arts)[0] == pytest.approx(18.0 - (a - 30.0) ** 2 / 50.0 - a)
     value, note = run("V001-SIM-THETA0", {"vertigo/sim_transition": sim_ds()})
     assert value is None  # no trim artifact: not the simulation's first sample
+
+
+def test_hover_erratum_needs_a_positive_pitch_stiffness():
+    """E001-EIG01-HOVER (issue 18): with Z_q = 0 and physically signed Z_w, M_q, the printed cubic
+    {-5.38, 1.2 +- 2.03i} needs M_theta = Z_w M_q + 7.351 > 0 in the pendulum block (the algebra of the
+    erratum's evidence), e.g. Z_w = -0.5, M_q = -2.48 -> M_theta = 8.59 s-2."""
+    g = 9.81
+    s3 = np.poly([-5.38, 1.2 + 2.03j, 1.2 - 2.03j]).real  # s^3 + 2.98 s^2 - 7.351 s + 29.92
+    for Zw in (-0.1, -0.5, -1.5):
+        Mq = -s3[1] - Zw
+        Mth = Zw * Mq - s3[2]
+        Mw = (s3[3] - Zw * Mth) / g
+        A3 = np.array([[Zw, 0.0, -g], [Mw, Mq, Mth], [0.0, 1.0, 0.0]])
+        assert np.sort_complex(np.linalg.eigvals(A3)) == pytest.approx(np.sort_complex(np.roots(s3)), abs=1e-9)
+        assert Mq <= 0 and Mth >= 7.35
