@@ -175,7 +175,11 @@ vertigo:
     # "At 3 m s-1 a commutation method is applied", "one short oscillation phase")
     handover:
       mode: blend
-      window: {value: 4.0, unit: s, source: assumed, note: "the ramp's rate (10 m/s in 13 s) continued from 3 m/s to hover takes 3.8 s"}
+      # sec. 9.0: the switch at 13 s and "hover flight in second 15" put the hand-over at about 2 s; the
+      # window is set from that sentence, so V001-SIM-T-HOVER is an input of the model (role setting, not
+      # counted); the ramp's rate continued from 3 m/s to hover (3.8 s, the default before
+      # this wave) is run as variant handover_4s, and 1 s as handover_1s
+      window: {value: 2.0, unit: s, source: paper, ref: "001 sec. 9.0: commutation at 13 s ('from 0 to 13 s'), 'hover flight in second 15': 15 - 13 = 2 s; V001-SIM-T-HOVER becomes a setting"}
     method: RK45
     rtol: 1.0e-8
     atol: 1.0e-10
@@ -257,15 +261,16 @@ vertigo:
     abrupt_handover:
       note: "the hover controller takes over in one step at the switch (gain and reference): the behaviour before issue 10"
       simulate: {handover: {mode: abrupt}}
-    # issue 18: the hand-over window is assumed (4 s, the default); sec. 9.0 switches at 13 s and reaches
-    # hover "in second 15", which implies about 2 s, and calls a smooth commutation future work: the window
-    # is run at 1, 2 (and 4) s side by side; the hover time V001-SIM-T-HOVER follows the window
+    # issue 18: the hand-over window is set from sec. 9.0 (switch at 13 s, hover "in second 15": 2 s, the
+    # default); the paper calls a smooth commutation future work, so the window is also run at 1 s and at
+    # 4 s (the ramp's rate continued to hover, the default before) side by side; the hover time
+    # V001-SIM-T-HOVER follows the window
     handover_1s:
-      note: "hand-over window 1 s (the default is 4 s, assumed)"
-      simulate: {handover: {window: {value: 1.0, unit: s, source: assumed, note: "variant of the assumed window"}}}
-    handover_2s:
-      note: "hand-over window 2 s: sec. 9.0's switch at 13 s and hover 'in second 15' imply about 2 s"
-      simulate: {handover: {window: {value: 2.0, unit: s, source: assumed, note: "sec. 9.0: switch at 13 s, hover in second 15"}}}
+      note: "hand-over window 1 s (the default is 2 s, sec. 9.0)"
+      simulate: {handover: {window: {value: 1.0, unit: s, source: assumed, note: "variant of the window"}}}
+    handover_4s:
+      note: "hand-over window 4 s: the ramp's rate (10 m/s in 13 s) continued from 3 m/s to hover takes 3.8 s (the default before issue 18)"
+      simulate: {handover: {window: {value: 4.0, unit: s, source: assumed, note: "the ramp's rate continued from 3 m/s to hover takes 3.8 s"}}}
 
 # ---- report ----
 report:

@@ -182,12 +182,13 @@ def test_claims_table_format(claims):
 
 def test_calibration_targets_are_the_lead_s(claims):
     cal = set(claims.loc[claims["role"] == "calibration", "claim_id"])
-    # fitted parameters' targets; the three simulation settings taken from the paper and the paper's
+    # fitted parameters' targets; the simulation settings taken from the paper (the hand-over window is
+    # 15 - 13 s, sec. 9.0, so the hover time is one) and the paper's
     # own model inputs (x_p, x_e, C_mdm, C_Ldm: config values, issue 18) are role setting
     assert cal == {"V001-CM-ZERO", "V001-DM-MAX", "V001-P-HOVER", "V001-EIG13-1", "V001-EIG13-2",
                    "V001-EIG13-3RE", "V001-EIG13-3IM", "V001-EIG13-ZERO"}
     assert set(claims.loc[claims["role"] == "setting", "claim_id"]) == {
-        "V001-SIM-V0", "V001-SIM-VSWITCH", "V001-SIM-T-SWITCH", "V001-XP", "V001-XE", "V001-CMDM", "V001-CLDM"}
+        "V001-SIM-V0", "V001-SIM-VSWITCH", "V001-SIM-T-SWITCH", "V001-SIM-T-HOVER", "V001-XP", "V001-XE", "V001-CMDM", "V001-CLDM"}
     assert set(claims.loc[claims["role"] == "cross-check", "claim_id"]) == {
         "V001-KP", "V001-KV", "V001-CD0", "V001-KI"}
     row = claims.set_index("claim_id")

@@ -342,7 +342,7 @@ def variant_report_artifacts():
         return {}
     out = {"vertigo/variants/ablation": "results/vertigo/variants/ablation.nc"}
     for v in variant_names():
-        for s in ("trim", "sim_transition"):
+        for s in ("trim", "identified", "sim_transition"):
             out[f"vertigo/variants/{v}/{s}"] = variant_artifact(v, s)
     return out
 
