@@ -34,6 +34,7 @@ from report.inputs import (ReportError, artifact_name, data_check_rows, load_art
                            load_benchmarks, read_figures, read_validation)
 from report.text import fmt, paper_short, pct, slug  # noqa: F401 (re-exported)
 from report import uq as uq_section  # uncertainty stage (report/uq.py)
+from report import verdicts as verdict_table  # the verdict table per paper (issue 21)
 from vtolstudy.claims import verdict as V
 from vtolstudy.claims.provenance import config_hash
 
@@ -107,10 +108,13 @@ def headline_findings(summ: Mapping, rows: pd.DataFrame, n_largest: int = 6) -> 
     return out
 
 
-def findings(vehicle: str, a: Mapping[str, xr.Dataset | None], rows: pd.DataFrame) -> list[str]:
-    """Main findings of one vehicle, computed from its artifacts and validation rows."""
+def findings(vehicle: str, a: Mapping[str, xr.Dataset | None], rows: pd.DataFrame,
+             headline: bool = True) -> list[str]:
+    """Main findings of one vehicle, computed from its artifacts and validation rows
+    (``headline``: begin with :func:`headline_findings`; the report shows those in its verdict
+    table instead, :mod:`report.verdicts`, and passes False)."""
     out = []
-    if len(rows):
+    if len(rows) and headline:
         out.extend(headline_findings(V.summary(rows), rows))
     try:
         if vehicle == "vertigo" and a.get("trim") is not None:
@@ -327,6 +331,9 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
     if not need <= set(validation.columns):
         raise ReportError(f"validation table lacks column(s) {sorted(need - set(validation.columns))}")
     vehicles = list(config.get("vehicles") or sorted({n.split('/')[0] for n in expected}))
+    generic = set((config.get("generic_vehicles") or {}))
+    # a generic vehicle (no paper) has its own section (report/generic_section.py), never a paper section
+    vehicles = [v for v in vehicles if v not in generic or (validation["vehicle"] == v).any()]
     extra_inputs = sections
     sections = []
     for v in vehicles:
@@ -336,9 +343,10 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
         groups, audit, locations = vehicle_tables(v, rows)
         figs = _vehicle_figures(v, a, validation, figures)
         sections.append({
-            "vehicle": v, "title": VEHICLE_TITLES.get(v, v), "counts": counts,
+            "vehicle": v, "title": VEHICLE_TITLES.get(v, v), "counts": counts, "number": len(sections) + 1,
             "paper_short": paper_short(rows["paper"].iloc[0]) if len(rows) else v,
-            "findings": findings(v, a, rows),
+            "verdicts": verdict_table.table(rows, counts),
+            "findings": findings(v, a, rows, headline=False),
             "errata": _errata_rows((errata or {}).get(v)),
             "groups": groups, "audit": audit, "locations": locations, "figures": figs,
             "audit_artifact": _audit_artifact_rows(a.get("audit")) if "audit" in a else None,
@@ -350,19 +358,24 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
     cfg_yaml = yaml.safe_dump(plain, sort_keys=False, allow_unicode=True, width=100)
     cfg_compact = yaml.safe_dump(plain, sort_keys=False, allow_unicode=True, width=120, default_flow_style=None)
     missing_optional = [n for n in expected if artifacts.get(n) is None]
+    variants_ctx = _variants_section(artifacts, validation, config)  # issue 10 (report/variants.py)
+    uq_ctx = uq_section.context(artifacts, validation)  # uncertainty stage (report/uq.py), None when off
+    extra = optional_sections(extra_inputs or {}, validation, config)
+    toc = table_of_contents(sections, variants=variants_ctx is not None, uq=uq_ctx is not None, extra=extra)
     return {
+        "toc": toc, "num": {t["id"]: t["number"] for t in toc},
         "title": title or "vtolstudy: reproduction of two VTOL flight-dynamics studies",
         "sections": sections,
         "claims": all_claims(validation, sections),
         "filters": claim_filters(validation),
-        "extra_sections": optional_sections(extra_inputs or {}, validation, config),
+        "extra_sections": extra,
         "n_claims": int(len(validation)),
         "assumptions": config_assumptions(config),
         "identified": [{**r, "value_s": fmt(r["value"], 5), "stderr_s": fmt(r["stderr"], 3)}
                        for r in identified_values(artifacts)],
         "missing_optional": missing_optional,
-        "variants": _variants_section(artifacts, validation, config),  # issue 10 (report/variants.py)
-        "uq": uq_section.context(artifacts, validation),  # uncertainty stage (report/uq.py), None when off
+        "variants": variants_ctx,
+        "uq": uq_ctx,
         "errata_ids": sorted({str(e["erratum_id"]) for df in (errata or {}).values() if df is not None
                               for _, e in df.iterrows()}),
         "prov": {
@@ -378,6 +391,31 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
             "benchmarks": [{**b, "s_s": fmt(b.get("s"), 4)} for b in provenance.get("benchmarks", [])],
         },
     }
+
+
+def table_of_contents(sections: list[dict], *, variants: bool, uq: bool, extra: list[dict]) -> list[dict]:
+    """The report's numbered sections in their order: per paper (summary, verdicts, figures), the
+    model variants, the uncertainty, the optional sections, the errata, the claims, the
+    assumptions, the provenance.  ``[{id, title, number, subs: [(anchor, label)]}]``."""
+    toc = [{"id": s["vehicle"], "title": s["title"],
+            "subs": [(f"{s['vehicle']}-summary", "summary"), (f"{s['vehicle']}-verdicts", "verdicts"),
+                     (f"{s['vehicle']}-figures", "figures")]} for s in sections]
+    if variants:
+        toc.append({"id": "variants", "title": "Model variants",
+                    "subs": [("variants-ablation", "ablation"), ("fig-variants-trim", "trim of every variant")]})
+    if uq:
+        toc.append({"id": "uncertainty", "title": "Uncertainty of the Vertigo reproduction", "subs": []})
+    for x in extra:
+        toc.append({"id": f"section-{x['name']}", "title": (x.get("ctx") or {}).get("title", x["name"]),
+                    "subs": []})
+    toc += [{"id": "errata", "title": "Errata of the papers",
+             "subs": [(f"{s['vehicle']}-errata", s["vehicle"]) for s in sections]},
+            {"id": "claims", "title": "All claims", "subs": []},
+            {"id": "assumptions", "title": "Assumptions and identified values", "subs": []},
+            {"id": "provenance", "title": "Provenance", "subs": []}]
+    for i, t in enumerate(toc, start=1):
+        t["number"] = i
+    return toc
 
 
 def link_errata(text, ids) -> markupsafe.Markup:

@@ -6,6 +6,7 @@ Every function reads the artifact contracts of docs/architecture.md and raises
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import xarray as xr
@@ -19,18 +20,29 @@ def need(ds: xr.Dataset, name: str, artifact: str, *names: str) -> None:
                          f"(has {sorted(ds.data_vars)})")
 
 
+def units_of(da: xr.DataArray) -> str:
+    """The units of ``da`` as an axis shows them: '-' for '1' or none; a placeholder that names a
+    coordinate (e.g. "input unit (input_unit)") is replaced by that coordinate's distinct values
+    ("N, deg"), or "input units" when ``da`` lacks it."""
+    units = str(da.attrs.get("units", ""))
+    m = re.search(r"\((\w+)\)\s*$", units)
+    if m:
+        coord = m.group(1)
+        if coord in da.coords:
+            vals = list(dict.fromkeys(str(v) for v in np.ravel(da[coord].values)))
+            return ", ".join(vals) if vals else "-"
+        return units[:m.start()].strip() + "s"
+    return "-" if units in ("1", "") else units
+
+
 def label(da: xr.DataArray, name: str | None = None) -> str:
-    """Axis label 'long name [units]' (units '1' shown as '-')."""
+    """Axis label 'long name [units]' (units '1' shown as '-', see :func:`units_of`)."""
     long = da.attrs.get("long_name") or name or da.name or ""
-    units = da.attrs.get("units", "")
-    units = "-" if units in ("1", "") else units
-    return f"{long} [{units}]"
+    return f"{long} [{units_of(da)}]"
 
 
 def short(da: xr.DataArray, name: str) -> str:
-    units = da.attrs.get("units", "")
-    units = "-" if units in ("1", "") else units
-    return f"{name} [{units}]"
+    return f"{name} [{units_of(da)}]"
 
 
 def sweep_dim(da: xr.DataArray) -> str:
@@ -51,6 +63,15 @@ def converged_mask(ds: xr.Dataset, dim: str) -> np.ndarray:
     return np.ones(ds.sizes[dim], dtype=bool)
 
 
+#: |x| below this is rounding noise of a fit (e.g. a standard error of a coefficient held fixed)
+ZERO = 1e-12
+
+
+def _zero(x: float) -> float:
+    """``x`` with rounding noise (|x| < :data:`ZERO`) shown as the zero it is."""
+    return 0.0 if math.isfinite(x) and abs(x) < ZERO else x
+
+
 def coefficient_table(aero: xr.Dataset) -> list[dict]:
     """aero.nc coefficient table: rows {coefficient, <set>: 'value ± stderr'} (one per coefficient)."""
     if "value" not in aero or "coefficient" not in aero.dims:
@@ -61,8 +82,8 @@ def coefficient_table(aero: xr.Dataset) -> list[dict]:
         row = {"coefficient": str(c)}
         for s in sets:
             sel = {"coefficient": c, **({"set": s} if s else {})}
-            v = float(aero["value"].sel(sel))
-            e = float(aero["stderr"].sel(sel)) if "stderr" in aero else math.nan
+            v = _zero(float(aero["value"].sel(sel)))
+            e = _zero(float(aero["stderr"].sel(sel))) if "stderr" in aero else math.nan
             row[s] = f"{v:.4g} ± {e:.2g}" if math.isfinite(e) else f"{v:.4g}"
         rows.append(row)
     return rows

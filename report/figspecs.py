@@ -32,6 +32,8 @@ class FigureSpec:
     caption: Callable | str         # str or (artifacts) -> str
     table: Callable | None = None   # (artifacts) -> list[dict]
     uses: tuple[str, ...] = field(default_factory=tuple)  # optional extra artifacts
+    refs: tuple[str, ...] = field(default_factory=tuple)  # claims whose published value the drawing needs
+    #                                                       (passed as ``published={claim_id: value}``)
 
 
 def _n_converged(ds, dim):
@@ -64,14 +66,14 @@ def _trim_caption(a):
             f"20-24). " + PAPER_MARKS)
 
 
-def _poles_caption(kind, dim_label):
+def _poles_caption(kind, dim_label, ref="as the paper's Fig. 25"):
     def cap(a):
         ds = a["modes"]
         dim = D.sweep_dim(ds["eig_real"])
         s = ds[dim].values
         return (f"{kind} poles of the linearized longitudinal model over {dim_label} "
                 f"({dim} = {s.min():g} to {s.max():g} {ds[dim].attrs.get('units', '')}, {s.size} points), "
-                f"colour = {dim} (as the paper's Fig. 25); the circles mark both ends of the sweep. "
+                f"colour = {dim} ({ref}); the circles mark both ends of the sweep. "
                 f"Right: zoom on the slow poles near the imaginary axis. The table lists damping and "
                 f"frequency of every mode at both ends.")
     return cap
@@ -101,7 +103,8 @@ def _pulse_caption(a):
     pulse = ds.attrs.get("pulse_deg")
     return (f"Response of the hover linear model to a {f'{float(pulse):g}° ' if pulse is not None else ''}pitch "
             f"disturbance ({t.min():g} to {t.max():g} s" + (f"; {'; '.join(parts)}" if parts else "")
-            + "); compare the tethered hover test of the paper (period about 7 s).")
+            + "); the bracket on the pitch panel spans the period the paper measured in its tethered hover test "
+            "(claim D000-EXP-PERIOD), drawn from the first pitch peak.")
 
 
 PAPER_MARKS = ("Diamonds with error bars: the paper's values at their abscissa (tolerance as the bar); dashed "
@@ -173,8 +176,9 @@ FIGURES: dict[str, list[FigureSpec]] = {
                    "Equilibrium with either lift law",
                    lambda a: (f"The equilibrium sweep with the lift law of the study "
                               f"('{a['trim'].attrs.get('lift_law', '')}', solid) and with the other one "
-                              f"('{a['trim_alt'].attrs.get('lift_law', '')}', dashed: model variant lift_polhamus, "
-                              f"its k_N and eta fitted to the same calibration claims): pitch, effective wing AoA, "
+                              f"('{a['trim_alt'].attrs.get('lift_law', '')}', dashed: the trim of the model variant "
+                              f"lift_polhamus, its k_N and eta fitted to the same calibration claims): pitch, "
+                              f"effective wing AoA, "
                               f"elevon and electrical power against V. The "
                               f"validation table judges the solid one (config vertigo.aero.lift_law).")),
         FigureSpec("schedule_check", "", ("schedule_check",),
@@ -187,10 +191,12 @@ FIGURES: dict[str, list[FigureSpec]] = {
                               f"{float(a['schedule_check']['fp_worst_max_real']):.4g} rad/s, smallest damping "
                               f"{float(a['schedule_check']['fp_worst_min_zeta']):.3g}.")),
         FigureSpec("sim_transition", "vertigo-transition", ("sim_transition",),
-                   lambda a, m: figures.time_history_figure(a["sim_transition"], "sim_transition.nc", markers=m),
+                   lambda a, m: figures.transition_figure(a["sim_transition"], "sim_transition.nc", markers=m),
                    "Transition time histories",
-                   _sim_markers_caption("Nonlinear closed-loop transition with the gain-scheduled LQR: airspeed, "
-                                        "pitch, effective wing AoA, altitude, elevon, thrust and controller mode")),
+                   _sim_markers_caption("Nonlinear closed-loop transition with the gain-scheduled LQR, in the panels "
+                                        "of the paper's Figs 30-33 (velocities; pitch and effective wing AoA; pitch "
+                                        "rate; altitude) with the elevon and the controller mode; dotted: the "
+                                        "controller switch")),
     ],
     "ducted": [
         FigureSpec("bemt", "", ("bemt",), lambda a, m: figures.bemt_figure(a["bemt"], "bemt.nc"),
@@ -206,14 +212,17 @@ FIGURES: dict[str, list[FigureSpec]] = {
                               f"attitude: fan and duct thrusts and duct deflection "
                               f"({_n_converged(a['trim_hover'], 'theta')}). " + PAPER_MARKS)),
         FigureSpec("modes", "ducted-hover-roots", ("modes",), _pole_draw("modes"), "Hover root locus over pitch",
-                   lambda a: _poles_caption("Open-loop", "the hover pitch attitude")(a) + " " + PAPER_MARKS,
+                   lambda a: _poles_caption("Open-loop", "the hover pitch attitude",
+                                            "the paper's root locus over -5° to +10° of pitch, whose figure is "
+                                            "not reproduced in its text")(a) + " " + PAPER_MARKS,
                    table=_mode_table),
         FigureSpec("lqr", "", ("lqr",), _pole_draw("lqr"), "Closed-loop poles",
                    _cl_caption("the hover pitch attitude"), uses=("modes",)),
         FigureSpec("sim_pitch_pulse", "", ("sim_pitch_pulse",),
-                   lambda a, m: figures.time_history_figure(a["sim_pitch_pulse"], "sim_pitch_pulse.nc"),
+                   lambda a, m, published=None: figures.pitch_pulse_figure(
+                       a["sim_pitch_pulse"], "sim_pitch_pulse.nc", period=(published or {}).get("D000-EXP-PERIOD")),
                    "Pitch pulse response",
-                   _pulse_caption),
+                   _pulse_caption, refs=("D000-EXP-PERIOD",)),
     ],
 }
 
@@ -232,28 +241,41 @@ def _marker_row(m: M.Marker) -> dict:
 
 
 def draw_vehicle(vehicle: str, artifacts: Mapping[str, xr.Dataset | None],
-                 validation: pd.DataFrame | None = None) -> list[dict]:
+                 validation: pd.DataFrame | None = None, sources: Mapping[str, str] | None = None) -> list[dict]:
     """Draw every figure of ``vehicle`` (``artifacts`` by short name, e.g. ``"trim"``).
 
     Returns manifest entries ``{key, id, figure_id, title, needs, missing | (src, width, height,
     caption, table, markers, listed)}``: ``src`` is a PNG data URI; ``markers`` the paper's values
     drawn (:meth:`report.markers.Marker.record`, with their place in the image), ``listed`` the
-    figure's claims that are not drawn as a value, each with the reason.
+    figure's claims that are not drawn as a value, each with the reason.  ``sources``: the file
+    each artifact was read from, by short name (default ``results/<vehicle>/<name>.nc``); the
+    figure's "Source:" names these, so it never names a file that is not an input.
     """
+    sources = dict(sources or {})
+
+    def src(n):
+        return sources.get(n, f"results/{vehicle}/{n}.nc")
+
     out = []
     rows = validation if validation is not None else pd.DataFrame()
     for spec in FIGURES.get(vehicle, []):
         fd = {"key": spec.key, "id": f"fig-{vehicle}-{spec.key}", "figure_id": spec.figure_id,
-              "title": spec.title, "needs": [f"results/{vehicle}/{n}.nc" for n in spec.needs]}
+              "title": spec.title, "needs": [src(n) for n in (*spec.needs, *spec.uses)
+                                               if n in spec.needs or artifacts.get(n) is not None]}
         missing = [n for n in spec.needs if artifacts.get(n) is None]
         if missing:
-            fd["missing"] = [f"results/{vehicle}/{n}.nc" for n in missing]
+            fd["missing"] = [src(n) for n in missing]
             out.append(fd)
             continue
         av = {n: artifacts.get(n) for n in (*spec.needs, *spec.uses)}
         marks = M.claim_markers(rows, spec.figure_id) if spec.figure_id and len(rows) else []
         try:
-            fig = spec.draw(av, marks)
+            if spec.refs:
+                pub = {} if not len(rows) else {
+                    str(c): float(v) for c, v in zip(rows["claim_id"], rows["published"]) if str(c) in spec.refs}
+                fig = spec.draw(av, marks, published=pub)
+            else:
+                fig = spec.draw(av, marks)
             png = style.png_bytes(fig)
             overlay.positions(fig)
             fd["caption"] = spec.caption(av) if callable(spec.caption) else spec.caption

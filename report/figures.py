@@ -35,6 +35,9 @@ def aero_figure(aero: xr.Dataset, markers=None):
     alpha = aero["alpha"].values
     panels = [("CL", "lift coefficient $C_L$"), ("CD", "drag coefficient $C_D$"),
               ("LD", "lift-to-drag ratio $L/D$"), ("Cm_cg", "pitching moment $C_m$(CG)")]
+    lo, hi = _fit_range(aero)
+    inside = (alpha >= lo - 1e-9) & (alpha <= hi + 1e-9)
+    shown = alpha <= hi + 15.0          # the models beyond the fit, dotted, to 15 deg past it
     for ax, (name, title) in zip(axes.ravel(), panels):
         if name not in aero:
             if name == "LD":
@@ -47,19 +50,32 @@ def aero_figure(aero: xr.Dataset, markers=None):
             curve = aero[name]
         for i, s in enumerate(sets):
             y = curve.sel(set=s).values if s is not None else curve.values
-            ax.plot(alpha, y, color=style.COLORS[i], label=f"model, {s} set" if s else "model", **style.FIT_LINE)
+            ax.plot(alpha[inside], y[inside], color=style.COLORS[i], label=f"model, {s} set" if s else "model",
+                    **style.FIT_LINE)
+            out = shown & ~inside
+            ax.plot(np.where(out, alpha, np.nan), np.where(out, y, np.nan), color=style.COLORS[i], linestyle=":",
+                    linewidth=1.0, label="model beyond the fitted range" if i == 0 else None)
             if name == "CL" and "CL_linear" in aero:
                 yl = aero["CL_linear"].sel(set=s).values if s is not None else aero["CL_linear"].values
-                ax.plot(alpha, yl, color=style.COLORS[i], linestyle="--", linewidth=0.9,
+                ax.plot(alpha[inside], yl[inside], color=style.COLORS[i], linestyle="--", linewidth=0.9,
                         label=f"linear law, {s} set" if s else "linear law")
         ext = _ext_points(aero, name)
         if ext is not None:
             ax.plot(ext[0], ext[1], color=style.COLORS[6], label="digitized data (external)", **style.DATA_MARKER)
+        ax.set_xlim(float(alpha.min()), float(alpha[shown].max()))
         if name == "CL":
-            top = np.nanmax(np.abs(curve.values))
+            top = np.nanmax(np.abs(np.asarray(curve.values)[..., shown]))
             ax.set_ylim(min(-0.2, float(np.nanmin(curve.values))) - 0.05, 1.15 * top if np.isfinite(top) else None)
         if name == "LD":
-            ax.set_ylim(-2, 1.4 * max(1.0, float(np.nanmax(np.where(alpha[None, :] <= 30, curve.values, np.nan)))))
+            ax.set_ylim(-2, 1.4 * max(1.0, float(np.nanmax(np.where(shown[None, :], curve.values, np.nan)))))
+        if name in ("CD", "Cm_cg"):
+            vals = np.asarray(curve.values, dtype=float)[..., shown]
+            pts = ext[1] if ext is not None else np.array([])
+            both = np.concatenate([vals.ravel(), np.asarray(pts, dtype=float).ravel()])
+            both = both[np.isfinite(both)]
+            if both.size:
+                pad = 0.08 * (both.max() - both.min() or 1.0)
+                ax.set_ylim(both.min() - pad, both.max() + pad)
         ax.set_title(title)
         ax.set_xlabel(r"$\alpha$ [deg]")
         ax.set_ylabel(name.replace("_cg", "(CG)"))
@@ -71,6 +87,24 @@ def aero_figure(aero: xr.Dataset, markers=None):
     drawn = _overlay_panels(fig, where.get, markers, aero["alpha"].attrs.get("units", "degree"), None, {})
     _legend(axes.ravel()[0], drawn)
     return fig
+
+
+def _fit_range(aero: xr.Dataset) -> tuple[float, float]:
+    """The angle-of-attack range the coefficients are fitted on (attribute ``external_fit_range_deg``
+    "lo..hi" of aero.nc), else that of the digitized points, else the whole sweep [deg]."""
+    txt = str(aero.attrs.get("external_fit_range_deg", ""))
+    if ".." in txt:
+        try:
+            lo, hi = (float(x) for x in txt.split("..", 1))
+            return lo, hi
+        except ValueError:
+            pass
+    for n in ("ext_CL_residual_alpha", "ext_alpha_CL", "ext_alpha"):
+        if n in aero and aero[n].size:
+            v = np.asarray(aero[n].values, dtype=float)
+            return float(np.nanmin(v)), float(np.nanmax(v))
+    a = aero["alpha"].values
+    return float(a.min()), float(a.max())
 
 
 def _ext_points(aero: xr.Dataset, name: str):
@@ -186,7 +220,7 @@ def curves_figure(ds: xr.Dataset, dim: str, panels, artifact: str, markers=None,
         if len(variables) > 1 or p == "V_R":
             ax.legend(loc="best")
     for ax in axes[len(present):]:
-        ax.set_visible(False)
+        ax.remove()
     drawn = _overlay_panels(fig, lambda name: where.get(_panel_of(name, present)), markers, x_unit, None, curves)
     _legend(axes[0], drawn)
     return fig
@@ -245,6 +279,10 @@ def pole_map_figure(ds: xr.Dataset, artifact: str = "modes.nc", re: str = "eig_r
     mag = np.hypot(R, I)[finite]
     zoom = float(np.nanpercentile(mag, 50)) * 1.5 if mag.size else 1.0
     zoom = zoom if zoom > 0 else 1.0
+    if mag.size:   # the zoom holds the slow poles: never an empty panel (issue 21)
+        Rf, If = np.abs(R[finite]), np.abs(I[finite])
+        if not ((Rf <= zoom) & (If <= zoom)).any():
+            zoom = 1.15 * float(np.min(np.maximum(Rf, If)))
     roots = [m for m in (markers or []) if m.shape == "pole"]
     if roots:
         far = max(max(abs(m.published) + m.tolerance, abs(m.imag) + m.imag_tolerance) for m in roots)
@@ -273,18 +311,18 @@ def pole_map_figure(ds: xr.Dataset, artifact: str = "modes.nc", re: str = "eig_r
                            label=f"model, {dim} = {s[i]:g} {units}" if k == 0 else None)
         ax.axvline(0.0, color="0.3", linewidth=0.7)
         ax.axhline(0.0, color="0.3", linewidth=0.7)
-        ax.set_xlabel("real part [rad s-1]")
-        ax.set_ylabel("imaginary part [rad s-1]")
+        ax.set_xlabel("real part [rad/s]")
+        ax.set_ylabel("imaginary part [rad/s]")
         if k == 1:
             ax.set_xlim(-zoom, zoom)
             ax.set_ylim(-zoom, zoom)
-            ax.set_title(f"{title}: zoom |λ| ≤ {zoom:.3g} rad s-1")
+            ax.set_title(f"{title}: zoom |λ| ≤ {zoom:.3g} rad/s")
         else:
             ax.set_title(f"{title}: all")
     drawn = overlay.draw_poles(axes, roots, shapes)
     rest = [m for m in (markers or []) if m.shape != "pole"]
     for m in rest:
-        m.reason = m.reason or f"not a root in rad s-1 (unit '{m.unit}'): judged from the poles, listed"
+        m.reason = m.reason or f"not a root in rad/s (unit '{m.unit}'): judged from the poles, listed"
         m.shape = "listed"
     overlay.listed(fig, rest)
     axes[0].legend(loc="best")
@@ -350,7 +388,7 @@ def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "t
         if k > 1:
             ax.legend(loc="best", fontsize=6.5)
     for ax in axes[len(panels):]:
-        ax.set_visible(False)
+        ax.remove()
     where = {n: (ax, sim[n].attrs.get("units", "")) for ax, n in zip(axes, panels)}
     curves = {n: (t, np.asarray(sim[n].values, dtype=float)) for n in panels if sim[n].ndim == 1}
     for p in {m.panel for m in (markers or [])}:
@@ -469,7 +507,7 @@ def lift_law_figure(trim: xr.Dataset, alt: xr.Dataset):
             ax.plot(V[ok], ds[var].values[ok], color=style.COLORS[i], label=f"{lab} lift law"
                     + (" (main)" if i == 0 else ""), linestyle="-" if i == 0 else "--")
             ax.set_title(title)
-            ax.set_xlabel("V [m s-1]")
+            ax.set_xlabel("V [m/s]")
     axes.ravel()[0].legend(loc="best")
     return fig
 
@@ -482,7 +520,7 @@ def schedule_check_figure(sc: xr.Dataset):
     V = sc[dim].values
     on = sc["on_design_grid"].values.astype(bool)
     fig, axes = style.figure(1, 2, height=2.6)
-    for ax, var, title in ((axes[0], "fp_max_real", "largest real part [rad s-1]"),
+    for ax, var, title in ((axes[0], "fp_max_real", "largest real part [rad/s]"),
                            (axes[1], "fp_min_zeta", "smallest damping ratio")):
         y = sc[var].values
         ax.plot(V, y, color=style.COLORS[0], label="interpolated gain, plant at V")
@@ -491,4 +529,95 @@ def schedule_check_figure(sc: xr.Dataset):
         ax.set_xlabel(f"{dim.replace('_fine', '')} [{sc[dim].attrs.get('units', '')}]")
     axes[0].axhline(0.0, color=style.COLORS[1], linewidth=0.8)
     axes[0].legend(loc="best")
+    return fig
+
+
+# ----------------------------------------------------------------- the transition as the paper shows it
+#: panels of the transition figure (issue 21): the paper's Figs 30-33 and the two control records;
+#: (panel, title, variables drawn in it (first solid, the others dashed))
+TRANSITION_PANELS = (
+    ("airspeed", "velocities (Fig. 30)", ("airspeed", "V_ref", "u", "w")),
+    ("theta", r"pitch $\theta$ and wing AoA $\alpha_w$ (Fig. 31)", ("theta", "alpha_w")),
+    ("q", "pitch rate $q$ (Fig. 32)", ("q",)),
+    ("altitude", "altitude (Fig. 33)", ("altitude",)),
+    ("delta_m", r"elevon $\delta_m$", ("delta_m", "delta_m_demand")),
+    ("controller_mode", "controller mode (0 level flight, 1 hover)", ("controller_mode",)),
+)
+#: marker panel -> panel of :data:`TRANSITION_PANELS` that holds its variable
+TRANSITION_PANEL_OF = {v: p for p, _, vs in TRANSITION_PANELS for v in vs} | {"z": "altitude"}
+
+
+@style.styled
+def transition_figure(sim: xr.Dataset, artifact: str = "sim_transition.nc", markers=None):
+    """The closed-loop transition in the panels of the paper's Figs 30-33 (velocities; pitch and
+    effective wing AoA; pitch rate; altitude) and the elevon and controller mode, 2 x 3 panels;
+    the controller switch (``switch_time``) dotted; the paper's values (``markers``) on top.
+    sim_transition.nc contract (dim time)."""
+    need(sim, "airspeed", artifact, "theta")
+    present = [(p, t, tuple(v for v in vs if v in sim and sim[v].dims == ("time",))) for p, t, vs in TRANSITION_PANELS]
+    present = [x for x in present if x[2]]
+    fig, axes = style.figure(2, 3, height=5.2)
+    axes = np.atleast_1d(axes).ravel()
+    t = sim["time"].values
+    switch = sim.attrs.get("switch_time")
+    where, curves = {}, {}
+    for ax, (p, title, variables) in zip(axes, present):
+        for i, v in enumerate(variables):
+            y = np.asarray(sim[v].values, dtype=float)
+            kw = dict(color=style.COLORS[i % len(style.COLORS)], linewidth=1.3 if i == 0 else 1.0,
+                      linestyle="-" if i == 0 else "--", label=short(sim[v], v))
+            if v == "controller_mode" or sim[v].dtype.kind in "iub":
+                ax.step(t, y, where="post", **kw)
+            else:
+                ax.plot(t, y, **kw)
+            curves.setdefault(v, (t, y))
+        if switch is not None:
+            ax.axvline(float(switch), color="0.4", linestyle=":", linewidth=0.9)
+        units = sim[variables[0]].attrs.get("units", "")
+        ax.set_title(title)
+        ax.set_xlabel(f"time [{sim['time'].attrs.get('units', 's')}]")
+        ax.set_ylabel(f"[{'-' if units in ('1', '') else units}]")
+        if len(variables) > 1:
+            ax.legend(loc="best", fontsize=7)
+        where[p] = (ax, units)
+        for v in variables:
+            where[v] = (ax, sim[v].attrs.get("units", units))
+    for ax in axes[len(present):]:
+        ax.remove()
+    for p in {m.panel for m in (markers or [])}:
+        target = TRANSITION_PANEL_OF.get(p, p)
+        if target in where and p not in where:
+            where[p] = where[target]
+            curves.setdefault(p, curves.get(target))
+    drawn = _overlay_panels(fig, where.get, markers, sim["time"].attrs.get("units", "s"), None,
+                            {k: v for k, v in curves.items() if v is not None})
+    if drawn:
+        _legend(axes[0], drawn)
+    return fig
+
+
+@style.styled
+def pitch_pulse_figure(sim: xr.Dataset, artifact: str = "sim_pitch_pulse.nc", period: float | None = None):
+    """The hover pitch-pulse response (:func:`time_history_figure`) with the paper's measured
+    oscillation period (``period`` [s], the published value of its claim) drawn as a bracket
+    on the pitch panel from the first peak of the response; no bracket when ``period`` is None."""
+    fig = time_history_figure(sim, artifact)
+    if period is None or not np.isfinite(period):
+        return fig
+    pitch = [n for n in ("theta", "pitch", "dtheta") if n in sim and "time" in sim[n].dims]
+    if not pitch:
+        return fig
+    n = pitch[0]
+    ax = [a for a in fig.axes if a.get_title() == sim[n].attrs.get("long_name", n)]
+    if not ax:
+        return fig
+    ax = ax[0]
+    da = sim[n].transpose("time", ...)
+    y = np.asarray(da.values, dtype=float).reshape(da.sizes["time"], -1)[:, 0]
+    t = sim["time"].values
+    k = int(np.nanargmax(np.abs(y)))
+    y0 = float(y[k])
+    ax.annotate("", xy=(t[k] + period, y0), xytext=(t[k], y0),
+                arrowprops=dict(arrowstyle="|-|", color="k", linewidth=0.9, shrinkA=0, shrinkB=0))
+    ax.text(t[k] + period / 2, y0, f"paper: period {period:g} s", ha="center", va="bottom", fontsize=7)
     return fig

@@ -23,6 +23,34 @@ TOP_FACTORS = 6
 #: (only claims judged at the trimmed condition that the bands show; the section-3 tunnel claims are
 #: drawn on the tunnel figure, not on these trimmed bands)
 PUBLISHED_POINTS = {"V001-P-HOVER": ("power", 0.1), "V001-VR-MIN-ALPHA": ("alpha", "V001-VR-MIN-V")}
+#: published levels without a speed (a maximum over the sweep): claim -> panel; drawn as a dotted
+#: line with the claim's own 95 % band (q025..q975 of validation.csv) as a bar at the speed where
+#: the median curve reaches its maximum
+PUBLISHED_LEVELS = {"V001-AW-MAX": "alpha_w", "V001-DM-MAX": "delta_m"}
+#: readable names of the Sobol outputs that are not claim ids
+OUTPUT_LABELS = {"trim:power_min": "minimum trimmed power", "trim:power_min_V": "speed of the minimum power",
+                 "trim:power_min_alpha": "pitch at the minimum power",
+                 "cl_worst_real": "closed loop: largest real part over the sweep"}
+VAR_LABELS = {"alpha": "pitch α", "alpha_w": "wing AoA α_w", "delta_m": "elevon δm", "power": "power"}
+
+
+def output_label(name: str, validation: pd.DataFrame | None = None, width: int = 48) -> str:
+    """A readable title of a Sobol output: a claim id with its quantity, ``trim:<var>@<V>`` as
+    "trimmed <var> at V = <V> m/s", or :data:`OUTPUT_LABELS`."""
+    import re
+    name = str(name)
+    m = re.fullmatch(r"trim:(\w+)@([\d.]+)", name)
+    if m:
+        return f"trimmed {VAR_LABELS.get(m.group(1), m.group(1))} at V = {m.group(2)} m/s"
+    if name in OUTPUT_LABELS:
+        return OUTPUT_LABELS[name]
+    if validation is not None and "claim_id" in validation:
+        r = validation[validation["claim_id"].astype(str) == name]
+        if len(r):
+            q = str(r["quantity"].iloc[0])
+            q = q if len(q) <= width else q[:width - 1].rstrip() + "…"
+            return f"{name}: {q}"
+    return name.replace("_", " ")
 
 
 def _png(fig) -> str:
@@ -62,12 +90,29 @@ def trim_bands_figure(prop: xr.Dataset, trim: xr.Dataset | None, validation: pd.
         ax.plot(V, med, color=style.COLORS[0], label="median")
         if trim is not None and var in trim:
             ax.plot(trim["V"].values, trim[var].values, color=style.COLORS[1], linestyle="--", label="nominal run")
+        for cid, panel in PUBLISHED_LEVELS.items():
+            if panel != var or validation is None:
+                continue
+            r = validation[validation["claim_id"].astype(str) == cid]
+            if r.empty or not np.isfinite(float(r["published"].iloc[0])):
+                continue
+            r = r.iloc[0]
+            ax.axhline(float(r["published"]), color="k", linestyle=":", linewidth=1.0,
+                       label=f"published {cid}")
+            if "q025" in r and r["q025"] is not None and np.isfinite(float(r["q025"] if r["q025"] == r["q025"] else np.nan)):
+                k = int(np.nanargmax(med)) if np.isfinite(med).any() else 0
+                ax.errorbar([V[k]], [float(r["q50"])], yerr=[[float(r["q50"]) - float(r["q025"])],
+                                                              [float(r["q975"]) - float(r["q50"])]],
+                            fmt="o", color=style.COLORS[2], markersize=3.5, capsize=3, zorder=6,
+                            label=f"{cid}: model's 95 % band")
         pts = points.get(var, [])
         if pts:
             ax.scatter([p[0] for p in pts], [p[1] for p in pts], marker="x", color="k", s=25, zorder=5,
                        label="published")
         ax.set_xlabel("V (m/s)")
         ax.set_ylabel(label)
+        if ax is not np.ravel(axes)[0] and len(ax.get_legend_handles_labels()[0]) > 3:
+            ax.legend(fontsize=6.5)
     np.ravel(axes)[0].legend()
     return fig
 
@@ -98,7 +143,7 @@ def pole_cloud_figure(prop: xr.Dataset, published: Mapping[str, list]):
     return fig
 
 
-def sobol_figure(sob: xr.Dataset):
+def sobol_figure(sob: xr.Dataset, validation: pd.DataFrame | None = None):
     outs = [str(o) for o in sob["output"].values]
     ncol = 3
     nrow = int(np.ceil(len(outs) / ncol))
@@ -118,7 +163,7 @@ def sobol_figure(sob: xr.Dataset):
                 label="first order", error_kw={"elinewidth": 0.6})
         ax.set_yticks(y, fac[top], fontsize=6.5)
         ax.set_xlim(0, 1.05)
-        ax.set_title(out, fontsize=7.5)
+        ax.set_title(output_label(out, validation), fontsize=7.5)
         ax.tick_params(axis="x", labelsize=6.5)
     for ax in np.ravel(axes)[len(outs):]:
         ax.axis("off")
@@ -176,7 +221,10 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
              "src": _png(pole_cloud_figure(prop, _published_roots(validation)))}]
     if sob is not None:
         figs.append({"id": "fig-vertigo-uq-sobol", "title": "Sobol indices of the headline outputs (bars: total, "
-                     "inner bars: first order; whiskers: bootstrap 95 % intervals)", "src": _png(sobol_figure(sob))})
+                     "inner bars: first order; whiskers: bootstrap 95 % intervals). For the true indices the first-order "
+                     "index never exceeds the total one (S1 ≤ ST); where an inner bar is longer, the difference lies "
+                     "within the bootstrap whiskers: estimation noise of the Saltelli design, not an interaction "
+                     "of negative size", "src": _png(sobol_figure(sob, validation))})
     return {
         "n_samples": int(prop.sizes["sample"]), "n_V": int(prop.sizes["V"]),
         "method": str(prop.attrs.get("method", "")), "seed": prop.attrs.get("seed", ""),

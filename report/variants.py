@@ -49,8 +49,11 @@ DEFAULTS = [
 
 #: published markers of the overlay: panel -> [(x claim id or a fixed speed, y claim id)]; a y-only
 #: claim (x None) is drawn as a horizontal line, an x-only claim (y None) as a vertical line
+#: (only quantitative claims judged on the trimmed sweep: the section-3 tunnel claims V001-REG-ALPHA*
+#: are judged at the tunnel condition and drawn on the tunnel figure, and a true/false claim has no
+#: value to draw; :func:`_drawable` checks both against the validation table)
 MARKERS = {
-    "alpha": [(13.0, "V001-REG-ALPHA13"), (9.0, "V001-REG-ALPHA9"), (4.0, "V001-REG-ALPHA4")],
+    "alpha": [("V001-VR-MIN-V", "V001-VR-MIN-ALPHA")],
     "alpha_w": [(None, "V001-AW-MAX")],
     "delta_m": [(None, "V001-DM-MAX")],
     "V_R": [("V001-VR-MIN-V", None)],
@@ -76,30 +79,81 @@ def _published(validation, cid):
     return float(r["published"].iloc[0])
 
 
+#: trimmed-sweep stage label of validation.csv (vtolstudy.claims.verdict.STAGE_LABELS["trim"])
+TRIM_STAGE = "trim (equilibrium)"
+#: colour of a published marker by the default model's verdict (as the paper marks of the main figures)
+VERDICT_COLORS = {"pass": "#009E73", "fail": "#D55E00"}
+LINESTYLES = ("-", "--", "-.", ":", (0, (5, 1)), (0, (3, 1, 1, 1, 1, 1)), (0, (1, 2)), (0, (8, 2, 2, 2)))
+
+
+def _row(validation, cid):
+    if validation is None or "claim_id" not in validation or cid is None:
+        return None
+    r = validation[validation["claim_id"].astype(str) == cid]
+    return None if r.empty else r.iloc[0]
+
+
+def _drawable(validation, cid) -> bool:
+    """A claim drawn on the trim overlay: quantitative and judged on the trimmed sweep."""
+    r = _row(validation, cid)
+    return r is not None and str(r.get("kind", "quantitative")) == "quantitative" and \
+        str(r.get("stage", TRIM_STAGE)) == TRIM_STAGE
+
+
+def _verdict_color(validation, cid) -> str:
+    r = _row(validation, cid)
+    st = str(r["status"]) if r is not None else ""
+    return VERDICT_COLORS.get(st, "0.45")
+
+
+def _same(a, b) -> bool:
+    return a.shape == b.shape and bool(np.allclose(a, b, rtol=1e-9, atol=1e-12, equal_nan=True))
+
+
 def overlay_figure(trims: dict, validation):
-    """Main trim curves of every variant (default thick, first) with the published markers."""
-    fig, axes = style.figure(1, len(PANELS), height=3.0)
+    """Main trim curves of every variant (default first and thick, each variant its own colour and
+    line style; a curve equal to the default's is named so in the legend, since it lies under it)
+    with the published markers, coloured by the default's verdict (green pass, orange fail, grey other)."""
+    fig, axes = style.figure(1, len(PANELS), height=3.3)
+    default = next(iter(trims.values()), None)
+    same_all = {n: True for n in trims}
     for k, (var, label) in enumerate(PANELS):
         ax = axes[k]
         for j, (name, ds) in enumerate(trims.items()):
             if ds is None or var not in ds:
+                same_all[name] = False
                 continue
             ok = ds["converged"].values.astype(bool)
-            ax.plot(ds["V"].values[ok], ds[var].values[ok], color=style.COLORS[j % len(style.COLORS)],
-                    linewidth=2.2 if j == 0 else 1.0, label=name, zorder=3 if j == 0 else 2)
+            y = np.asarray(ds[var].values, dtype=float)
+            if j and default is not None and var in default:
+                same_all[name] &= _same(np.where(ok, y, np.nan), np.where(
+                    default["converged"].values.astype(bool), np.asarray(default[var].values, dtype=float), np.nan))
+            ax.plot(ds["V"].values[ok], y[ok], color=style.COLORS[j % len(style.COLORS)],
+                    linewidth=2.4 if j == 0 else 1.1, linestyle=LINESTYLES[j % len(LINESTYLES)],
+                    alpha=0.55 if j == 0 else 1.0, zorder=2 if j == 0 else 3)
         for xs, ys in MARKERS.get(var, []):
+            if not all(_drawable(validation, c) for c in (xs, ys) if isinstance(c, str)):
+                continue
             x = _published(validation, xs) if isinstance(xs, str) else xs
             y = _published(validation, ys) if isinstance(ys, str) else ys
+            col = _verdict_color(validation, ys if isinstance(ys, str) else xs)
             if x is not None and y is not None:
-                ax.plot([x], [y], marker="s", color="black", markerfacecolor="none", linestyle="none", zorder=4)
+                ax.plot([x], [y], marker="D", color=col, markeredgecolor="k", markeredgewidth=0.6,
+                        linestyle="none", markersize=5, zorder=5)
             elif y is not None:
-                ax.axhline(y, color="black", linestyle=":", linewidth=0.9)
+                ax.axhline(y, color=col, linestyle=":", linewidth=1.2, zorder=4)
             elif x is not None:
-                ax.axvline(x, color="black", linestyle=":", linewidth=0.9)
+                ax.axvline(x, color=col, linestyle=":", linewidth=1.2, zorder=4)
         ax.set_xlabel("V [m/s]")
         ax.set_title(label)
-    h, lab = axes[0].get_legend_handles_labels()
-    fig.legend(h, lab, loc="outside lower center", ncols=min(len(lab), 4), fontsize=6.5)
+    from matplotlib.lines import Line2D
+    handles = [Line2D([], [], color=style.COLORS[j % len(style.COLORS)], linewidth=2.4 if j == 0 else 1.1,
+                      linestyle=LINESTYLES[j % len(LINESTYLES)], alpha=0.55 if j == 0 else 1.0,
+                      label=name + (" (= default: under it)" if j and same_all[name] else ""))
+               for j, name in enumerate(trims)]
+    handles += [Line2D([], [], marker="D", color=c, markeredgecolor="k", linestyle="none", label=f"paper, {v}")
+                for v, c in (("pass", VERDICT_COLORS["pass"]), ("fail", VERDICT_COLORS["fail"]), ("other", "0.45"))]
+    fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 6), fontsize=6.5)
     return fig
 
 
@@ -150,6 +204,8 @@ def context(artifacts, validation, notes: dict | None = None):
         unit = str(ds["unit"].values[i])
         cells = [{"value": _fmt(float(ds["reproduced"].values[i, j])), "status": str(ds["status"].values[i, j]),
                   "cls": _badge(str(ds["status"].values[i, j]))} for j in range(len(names))]
+        for c in cells[1:]:   # the cells that differ from the default's (value as shown, or verdict)
+            c["differs"] = (c["value"], c["status"]) != (cells[0]["value"], cells[0]["status"])
         rows.append({"claim_id": str(c), "quantity": str(ds["quantity"].values[i]), "role": str(ds["role"].values[i]),
                      "published": _fmt(float(ds["published"].values[i])), "tolerance": _fmt(float(ds["tolerance"].values[i])),
                      "unit": unit, "cells": cells})
@@ -176,7 +232,7 @@ def context(artifacts, validation, notes: dict | None = None):
                            "overrides": json.dumps(overrides.get(v, {}), sort_keys=True),
                            "changed": changed, "big": big})
     return {
-        "defaults": DEFAULTS, "names": names, "rows": rows, "counts": counts, "transition": transition,
+        "defaults": DEFAULTS, "names": names, "name_parts": [n.split("_") for n in names], "rows": rows, "counts": counts, "transition": transition,
         "paragraphs": paragraphs,
         "overlay_src": _png(overlay_figure(trims, validation)),
         "transition_src": _png(transition_figure(sims)) if any(s is not None for s in sims.values()) else None,

@@ -33,7 +33,8 @@ def main(snakemake):
         for n in spec.needs:
             short.setdefault(n, None)
     try:
-        manifest = figspecs.draw_vehicle(vehicle, short, validation[validation["vehicle"] == vehicle])
+        manifest = figspecs.draw_vehicle(vehicle, short, validation[validation["vehicle"] == vehicle],
+                                         sources={n.split("/", 1)[1]: f for n, f in paths.items()})
     except figspecs.FigureError as e:
         _common.fail(str(e))
     n_marks = sum(len(f.get("markers", [])) for f in manifest)
