@@ -20,6 +20,18 @@ def need(ds: xr.Dataset, name: str, artifact: str, *names: str) -> None:
                          f"(has {sorted(ds.data_vars)})")
 
 
+def pretty_units(units: str) -> str:
+    """CF units as a figure prints them without a line break inside: 'm s-1' -> 'm/s',
+    'rad s-1' -> 'rad/s', 'm s-2' -> 'm/s²'; '1' or '' -> '-'."""
+    u = str(units).strip()
+    if u in ("1", ""):
+        return "-"
+    m = re.fullmatch(r"(.+?) s-([12])", u)
+    if m:
+        return f"{m.group(1)}/s" + ("²" if m.group(2) == "2" else "")
+    return u
+
+
 def units_of(da: xr.DataArray) -> str:
     """The units of ``da`` as an axis shows them: '-' for '1' or none; a placeholder that names a
     coordinate (e.g. "input unit (input_unit)") is replaced by that coordinate's distinct values
@@ -32,7 +44,7 @@ def units_of(da: xr.DataArray) -> str:
             vals = list(dict.fromkeys(str(v) for v in np.ravel(da[coord].values)))
             return ", ".join(vals) if vals else "-"
         return units[:m.start()].strip() + "s"
-    return "-" if units in ("1", "") else units
+    return pretty_units(units)
 
 
 def label(da: xr.DataArray, name: str | None = None) -> str:

@@ -17,7 +17,7 @@ from report import overlay, style
 
 
 from report.data import (coefficient_table, converged_mask, label, mode_table, need, numeric,  # noqa: F401
-                         short, sweep_dim)
+                         pretty_units, short, sweep_dim)
 
 _need, _numeric, _converged_mask = need, numeric, converged_mask
 
@@ -216,7 +216,7 @@ def curves_figure(ds: xr.Dataset, dim: str, panels, artifact: str, markers=None,
         where[p] = (ax, units)
         ax.set_title(title)
         ax.set_xlabel(label(ds[dim], dim))
-        ax.set_ylabel(f"[{'-' if units in ('1', '') else units}]")
+        ax.set_ylabel(f"[{pretty_units(units)}]")
         if len(variables) > 1 or p == "V_R":
             ax.legend(loc="best")
     for ax in axes[len(present):]:
@@ -273,6 +273,7 @@ def pole_map_figure(ds: xr.Dataset, artifact: str = "modes.nc", re: str = "eig_r
     units = ds[dim].attrs.get("units", "")
     if not units and background is not None and dim in background.coords:
         units = background[dim].attrs.get("units", "")
+    units = pretty_units(units) if units else ""
     fig, axes = style.figure(1, 2, height=4.2)
     norm = Normalize(vmin=float(np.nanmin(s)), vmax=float(np.nanmax(s)))
     finite = np.isfinite(R) & np.isfinite(I)
@@ -327,7 +328,7 @@ def pole_map_figure(ds: xr.Dataset, artifact: str = "modes.nc", re: str = "eig_r
     overlay.listed(fig, rest)
     axes[0].legend(loc="best")
     _legend(axes[0], drawn, shapes, labels)
-    fig.colorbar(sc, ax=list(axes), label=f"{dim} [{units or '-'}]", shrink=0.9)
+    fig.colorbar(sc, ax=list(axes), label=f"{dim} [{pretty_units(units)}]", shrink=0.9)
     return fig
 
 
@@ -431,7 +432,7 @@ def sweep_panels_figure(ds: xr.Dataset, dim: str, artifact: str, variables: list
             if (~ok).any():
                 ax.plot(x[~ok], y[~ok], "x", color=style.COLORS[1], markersize=4)
         ax.set_xlabel(label(ds[dim], dim))
-        ax.set_ylabel(f"[{'-' if u in ('1', '') else u}]")
+        ax.set_ylabel(f"[{pretty_units(u)}]")
         ax.set_title((titles or {}).get(u, ", ".join(groups[u])))
         ax.legend(loc="best")
     where = {n: (ax, u) for ax, u in zip(axes, units) for n in groups[u]}
@@ -464,7 +465,7 @@ def bemt_figure(bemt: xr.Dataset, artifact: str = "bemt.nc"):
             pick = np.unique(np.linspace(0, ov.size - 1, min(ov.size, 6)).round().astype(int))
             norm = Normalize(vmin=float(np.min(ov)), vmax=float(np.max(ov)) if ov.size > 1 else float(ov[0]) + 1)
             cmap = matplotlib_cmap(style.SWEEP_CMAP)
-            ou = bemt[o].attrs.get("units", "") if o in bemt.coords else ""
+            ou = pretty_units(bemt[o].attrs.get("units", "")) if o in bemt.coords else ""
             for k in pick:
                 ax.plot(x, da.isel({o: int(k)}).transpose(d).values, color=cmap(norm(ov[k])),
                         label=f"{o} = {ov[k]:g} {ou}".strip())
@@ -576,7 +577,7 @@ def transition_figure(sim: xr.Dataset, artifact: str = "sim_transition.nc", mark
         units = sim[variables[0]].attrs.get("units", "")
         ax.set_title(title)
         ax.set_xlabel(f"time [{sim['time'].attrs.get('units', 's')}]")
-        ax.set_ylabel(f"[{'-' if units in ('1', '') else units}]")
+        ax.set_ylabel(f"[{pretty_units(units)}]")
         if len(variables) > 1:
             ax.legend(loc="best", fontsize=7)
         where[p] = (ax, units)

@@ -151,7 +151,7 @@ EXTRACTORS = dict(sorted(EXTRACTORS.items()))
 _LOW_ALPHA = ("the equilibrium pitch is lower than the paper's at every speed: the elevon deflection that "
               "trims the pitch-up moment of N_p also adds lift C_Ldm*dm (C_Ldm = 1.1 per rad), so less "
               "alpha is needed; the N_p law is ours (the paper's empirical formula is not printed) and its "
-              "coefficient k_N is fitted to the 14 deg elevon maximum (see the trim_alt comparison and "
+              "coefficient k_N is fitted to the 14 deg elevon maximum (see the lift-law figure, model variant lift_polhamus, and "
               "vertigo.propulsion.k_N)")
 _POWER = ("one constant efficiency eta (fitted at hover) times the ideal actuator-disk power; the paper's "
           "fixed small-pitch propeller loses efficiency at high advance ratio (sec. 3.1: 'power increases "
