@@ -362,8 +362,13 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
     uq_ctx = uq_section.context(artifacts, validation)  # uncertainty stage (report/uq.py), None when off
     extra = optional_sections(extra_inputs or {}, validation, config)
     toc = table_of_contents(sections, variants=variants_ctx is not None, uq=uq_ctx is not None, extra=extra)
+    verdict_ids = {c["claim_id"] for s in sections for g in s["verdicts"]["causes"] for c in g["claims"]}
+    for s in sections:
+        for g in s["groups"] + [{"rows": s["audit"]}]:
+            for r in g["rows"]:
+                r["vehicle_number"] = s["number"]
     return {
-        "toc": toc, "num": {t["id"]: t["number"] for t in toc},
+        "toc": toc, "num": {t["id"]: t["number"] for t in toc}, "verdict_ids": verdict_ids,
         "title": title or "vtolstudy: reproduction of two VTOL flight-dynamics studies",
         "sections": sections,
         "claims": all_claims(validation, sections),

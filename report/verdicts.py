@@ -104,7 +104,8 @@ def table(rows: pd.DataFrame, summ: Mapping) -> dict:
 
     ``summ``: :func:`vtolstudy.claims.verdict.summary` of the same rows (with its ``fits``).
     Returns ``{"causes": [{key, label, meaning, n, claims: [{claim_id, size, band, quantity,
-    cause}]}] (only causes with claims, in :data:`CAUSES` order), "n_miss", "caveats": [{kind,
+    cause}], clusters: [{cause, claims}] (the claims grouped by their cause text, largest miss
+    first)}] (only causes with claims, in :data:`CAUSES` order), "n_miss", "caveats": [{kind,
     text}]}``; a caveat is a fit parameter at a bound of its search, another fit flag, or a
     missed calibration.
     """
@@ -120,8 +121,15 @@ def table(rows: pd.DataFrame, summ: Mapping) -> dict:
                                                    -(d.get("rel_error") if _finite(d.get("rel_error")) else 0.0),
                                                    str(d["claim_id"])))
         if items:
-            causes.append({"key": key, "label": label, "meaning": meaning, "n": len(items),
-                           "claims": [_claim_item(d) for d in items]})
+            claims = [_claim_item(d) for d in items]
+            if key == "no data":      # no analysed cause: the reason is the first clause of the note
+                for c, d in zip(claims, items):
+                    c["cause"] = c["cause"] or str(d.get("note", "")).split(";")[0].strip()
+            clusters: dict[str, list] = {}
+            for c in claims:          # claims that share their cause are listed together
+                clusters.setdefault(c["cause"], []).append(c)
+            causes.append({"key": key, "label": label, "meaning": meaning, "n": len(items), "claims": claims,
+                           "clusters": [{"cause": k, "claims": v} for k, v in clusters.items()]})
     caveats = []
     for f in summ.get("fits", []):
         for p in f.get("params", []):

@@ -136,3 +136,60 @@ def test_missing_chromium_fails_in_ci(monkeypatch):
     monkeypatch.setattr(tb, "IN_CI", False)
     with pytest.raises(pytest.skip.Exception):
         tb.require_chromium()
+
+
+# ----------------------------------------------------------------- issue 21: the real report at a glance
+REAL_REPORT = ROOT / "report" / "report.html"
+WINDOW = 1400
+
+
+def open_at(url: str, tmp: Path, width: int = WINDOW) -> dict:
+    res = chromium([f"--window-size={width},1000", "--virtual-time-budget=20000", "--dump-dom", url],
+                   tmp / f"profile-{width}")
+    assert res.returncode == 0, res.stderr[-2000:]
+    return {"dom": res.stdout, **body_attrs(res.stdout)}
+
+
+@needs_chromium
+def test_real_report_verdicts_contents_and_widths(tmp_path):
+    """The report the study built (report/report.html, written by `snakemake --cores 2`): a verdict
+    table per paper with a cause per miss, numbered contents in the order of the sections, and no
+    table wider than a 1400-px window."""
+    if not REAL_REPORT.is_file():
+        pytest.skip("report/report.html is not built (run the study: snakemake --cores 2)")
+    page = open_at(REAL_REPORT.resolve().as_uri(), tmp_path)
+    dom = page["dom"]
+    assert page["data-images-ok"] == "yes"
+    for paper in ("vertigo", "ducted"):
+        m = re.search(rf'<table class="verdicts" id="{paper}-verdict-table" data-misses="(\d+)">(.*?)</table>', dom, re.S)
+        assert m, f"no verdict table for {paper}"
+        listed = re.findall(r'<li><a href="#claim-', m.group(2))
+        assert len(listed) == int(m.group(1)) > 0           # every counted miss under one cause
+    toc = re.search(r'<nav class="toc" id="contents">(.*?)</nav>', dom, re.S).group(1)
+    entries = re.findall(r'<li><a href="#([^"]+)">(\d+)\. ', toc)
+    h2 = re.findall(r'<section id="([^"]+)"[^>]*>\s*(?:<div[^>]*>\s*)?<h2[^>]*>(\d+)\. ', dom)
+    assert [int(n) for _, n in entries] == list(range(1, len(entries) + 1))
+    assert [(i, n) for i, n in entries] == [(i, n) for i, n in h2 if i in dict(entries)]
+    assert len(entries) >= 8
+    assert int(page["data-widest-table"]) <= int(page["data-window-width"]) == WINDOW, page["data-widest-table-id"]
+    assert int(page["data-page-width"]) <= WINDOW
+
+
+@needs_chromium
+@pytest.mark.parametrize("query, named, expect", [
+    ("paper=002", "paper=002", lambda v: v.paper.notna()),                       # unknown: named, ignored
+    ("status=Fail", None, lambda v: v.status == "fail"),                          # any case
+    ("paper=001;stat=fail", "'stat' is not a filter", lambda v: v.paper.str.startswith("001")),
+])
+def test_unknown_filter_is_named_and_ignored(tmp_path, query, named, expect):
+    _, html_path, _ = make(tmp_path, pdf=False)
+    val = synthetic_validation()
+    want = sorted(val.loc[expect(val), "claim_id"])
+    page = open_at(html_path.resolve().as_uri() + "#claims:" + query, tmp_path)
+    assert sorted(visible_rows(page["dom"])) == want
+    warn = re.search(r'<p class="warning" id="claims-filter-warning"([^>]*)>([^<]*)</p>', page["dom"])
+    if named:
+        assert "hidden" not in warn.group(1) and named in warn.group(2), warn.group(0)
+        assert page["data-filter-unknown"] == "1"
+    else:
+        assert "hidden" in warn.group(1) and page["data-filter-unknown"] == "0"
