@@ -204,8 +204,8 @@ def context(artifacts, validation, notes: dict | None = None):
         unit = str(ds["unit"].values[i])
         cells = [{"value": _fmt(float(ds["reproduced"].values[i, j])), "status": str(ds["status"].values[i, j]),
                   "cls": _badge(str(ds["status"].values[i, j]))} for j in range(len(names))]
-        for c in cells[1:]:   # the cells that differ from the default's (value as shown, or verdict)
-            c["differs"] = (c["value"], c["status"]) != (cells[0]["value"], cells[0]["status"])
+        for cell in cells[1:]:   # the cells that differ from the default's (value as shown, or verdict)
+            cell["differs"] = (cell["value"], cell["status"]) != (cells[0]["value"], cells[0]["status"])
         rows.append({"claim_id": str(c), "quantity": str(ds["quantity"].values[i]), "role": str(ds["role"].values[i]),
                      "published": _fmt(float(ds["published"].values[i])), "tolerance": _fmt(float(ds["tolerance"].values[i])),
                      "unit": unit, "cells": cells})

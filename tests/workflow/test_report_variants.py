@@ -43,6 +43,11 @@ def test_variants_context_rows_columns_and_moves():
     ctx = RV.context(arts, d, {"abrupt": "one-step hand-over"})
     assert ctx["names"] == ["default", "abrupt"]
     assert [r["claim_id"] for r in ctx["rows"]] == ["V001-DM-MAX", "V001-P-13", "V001-SIM-AW-MAX-LT20"]
+    # the ablation marks the cells that differ from the default's (value as shown or verdict)
+    for r in ctx["rows"]:
+        d = r["cells"][0]
+        assert [c["differs"] for c in r["cells"][1:]] == [(c["value"], c["status"]) != (d["value"], d["status"])
+                                                         for c in r["cells"][1:]]
     assert [c["status"] for c in ctx["rows"][1]["cells"]] == ["fail", "pass"]
     assert ctx["counts"] == [{"variant": "default", "pass": 1, "n": 2}, {"variant": "abrupt", "pass": 1, "n": 2}]
     p = ctx["paragraphs"][0]
