@@ -203,6 +203,7 @@ def context(artifacts, validation, notes: dict | None = None):
     for i, c in enumerate(ds["claim"].values):
         unit = str(ds["unit"].values[i])
         cells = [{"value": _fmt(float(ds["reproduced"].values[i, j])), "status": str(ds["status"].values[i, j]),
+                  "short": _short_status(str(ds["status"].values[i, j])),
                   "cls": _badge(str(ds["status"].values[i, j]))} for j in range(len(names))]
         for cell in cells[1:]:   # the cells that differ from the default's (value as shown, or verdict)
             cell["differs"] = (cell["value"], cell["status"]) != (cells[0]["value"], cells[0]["status"])
@@ -248,6 +249,11 @@ def from_config(artifacts, validation, config):
 def _png(fig):
     import base64
     return "data:image/png;base64," + base64.b64encode(style.png_bytes(fig)).decode("ascii")
+
+
+def _short_status(status: str) -> str:
+    """The status without its residual ('fitted, missed (residual ..)' -> 'fitted, missed'): fits a cell."""
+    return status.split(" (", 1)[0]
 
 
 def _badge(status: str) -> str:
