@@ -163,7 +163,7 @@ def test_real_report_verdicts_contents_and_widths(tmp_path):
     for paper in ("vertigo", "ducted"):
         m = re.search(rf'<table class="verdicts" id="{paper}-verdict-table" data-misses="(\d+)">(.*?)</table>', dom, re.S)
         assert m, f"no verdict table for {paper}"
-        listed = re.findall(r'<li><a href="#claim-', m.group(2))
+        listed = re.findall(r'<a href="#claim-', m.group(2))
         assert len(listed) == int(m.group(1)) > 0           # every counted miss under one cause
     toc = re.search(r'<nav class="toc" id="contents">(.*?)</nav>', dom, re.S).group(1)
     entries = re.findall(r'<li><a href="#([^"]+)">(\d+)\. ', toc)
