@@ -17,7 +17,7 @@ import pandas as pd
 import xarray as xr
 
 from report import data as D
-from report import figures, overlay, style
+from report import figures, overlay, style, timefigures
 from report import markers as M
 from report.text import fmt
 
@@ -191,7 +191,7 @@ FIGURES: dict[str, list[FigureSpec]] = {
                               f"{float(a['schedule_check']['fp_worst_max_real']):.4g} rad/s, smallest damping "
                               f"{float(a['schedule_check']['fp_worst_min_zeta']):.3g}.")),
         FigureSpec("sim_transition", "vertigo-transition", ("sim_transition",),
-                   lambda a, m: figures.transition_figure(a["sim_transition"], "sim_transition.nc", markers=m),
+                   lambda a, m: timefigures.transition_figure(a["sim_transition"], "sim_transition.nc", markers=m),
                    "Transition time histories",
                    _sim_markers_caption("Nonlinear closed-loop transition with the gain-scheduled LQR, in the panels "
                                         "of the paper's Figs 30-33 (velocities; pitch and effective wing AoA; pitch "
@@ -219,7 +219,7 @@ FIGURES: dict[str, list[FigureSpec]] = {
         FigureSpec("lqr", "", ("lqr",), _pole_draw("lqr"), "Closed-loop poles",
                    _cl_caption("the hover pitch attitude"), uses=("modes",)),
         FigureSpec("sim_pitch_pulse", "", ("sim_pitch_pulse",),
-                   lambda a, m, published=None: figures.pitch_pulse_figure(
+                   lambda a, m, published=None: timefigures.pitch_pulse_figure(
                        a["sim_pitch_pulse"], "sim_pitch_pulse.nc", period=(published or {}).get("D000-EXP-PERIOD")),
                    "Pitch pulse response",
                    _pulse_caption, refs=("D000-EXP-PERIOD",)),

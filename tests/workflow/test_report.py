@@ -373,7 +373,8 @@ def test_pdf_is_written_and_paginated(full_report):
     printed = build_mod.render_html(ctx, "print")
     assert "<script" not in printed.split("</style>", 1)[1].split("<script>\n  /* Marks", 1)[0]  # no table script
     assert 'id="claims-table"' not in printed and 'class="claims condensed"' in printed
-    assert 'class="config-compact"' in printed
+    # the full config is in the HTML (issue 21: a PDF of at most 30 pages); the print names where it is
+    assert 'class="config-compact"' not in printed and "The full configuration as run" in printed
     doc = pdf_mod.document(printed)
     assert len(doc.pages) >= 4
     text = []

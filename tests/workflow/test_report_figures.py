@@ -14,7 +14,7 @@ from test_report import synthetic_artifacts, synthetic_validation  # noqa: E402
 
 from report import build as build_mod  # noqa: E402
 from report import data as D  # noqa: E402
-from report import figspecs, figures, style, uq, variants, verdicts  # noqa: E402
+from report import figspecs, figures, style, timefigures, uq, variants, verdicts  # noqa: E402
 from vtolstudy.claims import fits as F  # noqa: E402
 from vtolstudy.claims import verdict as V  # noqa: E402
 
@@ -93,7 +93,7 @@ def test_a_unit_placeholder_is_replaced_by_the_coordinate_values():
     assert D.units_of(ds["control"]) == "N, degree"
     assert D.units_of(ds["control"].drop_vars("input_unit")) == "input units"
     assert D.units_of(ds["theta"]) == "degree"
-    labels = texts(figures.pitch_pulse_figure(ds, period=7.0))
+    labels = texts(timefigures.pitch_pulse_figure(ds, period=7.0))
     assert "control [N, degree]" in labels and not any(PLACEHOLDER.search(x) for x in labels)
 
 
@@ -206,7 +206,7 @@ def test_transition_is_in_the_papers_panels():
          ("delta_m_demand", "degree"), ("thrust", "N"), ("delta_x", "W")])}
                      | {"controller_mode": ("time", (t > 13).astype(np.int32), {"units": "1"})},
                      coords={"time": ("time", t, {"units": "s"})}, attrs={"switch_time": 13.0})
-    fig = figures.transition_figure(sim)
+    fig = timefigures.transition_figure(sim)
     titles = [ax.get_title() for ax in fig.axes]
     assert len(fig.axes) == 6
     for n in (30, 31, 32, 33):
@@ -280,3 +280,15 @@ def test_report_shows_the_verdict_table_once_and_numbers_every_section(tmp_path)
         order = [t["id"] for t in ctx["toc"]]
         assert order.index("errata") > order.index("ducted") and order.index("claims") > order.index("errata")
         assert " | " not in html.split('id="contents"')[1].split('id="errata"')[0]
+
+
+def test_a_generic_vehicle_has_no_paper_section():
+    """config/generic_example.yaml lists generic vehicles in `vehicles`: they get their own section
+    (report/generic_section.py), never an empty numbered paper section ("0 of 0 held-out claims")."""
+    from test_report import CONFIG, PROV
+    a = synthetic_artifacts()
+    cfg = {**CONFIG, "vehicles": ["vertigo", "ducted", "demo"], "generic_vehicles": {"demo": {"file": "x.yaml"}}}
+    ctx = build_mod.context(a, synthetic_validation(), cfg, PROV, optional=["vertigo/sim_transition", "ducted/audit",
+                                                                             "ducted/sim_pitch_pulse"], expected=sorted(a))
+    assert [s["vehicle"] for s in ctx["sections"]] == ["vertigo", "ducted"]
+    assert "demo" not in [t["id"] for t in ctx["toc"]]

@@ -46,7 +46,7 @@ rule report_figures:
             )
             for a in vehicle_artifacts(w.vehicle)
         ],
-        code=FIGURE_CODE,
+        code=FIGURE_CODE + ["report/timefigures.py"],
     output:
         "results/report/figures_{vehicle}.json",
     log:
@@ -80,7 +80,15 @@ rule report_html:
         template=["report/templates/report.html.j2", "report/templates/_claims_table.html.j2"],
         variants=lambda w: sorted(set(variant_report_artifacts().values())),
         uq=uq_targets(),
-        code=REPORT_CODE + ["report/variants.py", "report/style.py", "report/uq.py", "report/templates/_uq.html.j2"],
+        code=REPORT_CODE
+        + [
+            "report/variants.py",
+            "report/style.py",
+            "report/uq.py",
+            "report/verdicts.py",
+            "report/templates/_uq.html.j2",
+            "report/templates/_variants.html.j2",
+        ],
     output:
         html="report/report.html",
         print_html="results/report/print.html",
