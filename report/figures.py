@@ -17,7 +17,7 @@ from report import overlay, style
 
 
 from report.data import (coefficient_table, converged_mask, label, mode_table, need, numeric,  # noqa: F401
-                         short, sweep_dim)
+                         pretty_units, short, sweep_dim)
 
 _need, _numeric, _converged_mask = need, numeric, converged_mask
 
@@ -35,6 +35,9 @@ def aero_figure(aero: xr.Dataset, markers=None):
     alpha = aero["alpha"].values
     panels = [("CL", "lift coefficient $C_L$"), ("CD", "drag coefficient $C_D$"),
               ("LD", "lift-to-drag ratio $L/D$"), ("Cm_cg", "pitching moment $C_m$(CG)")]
+    lo, hi = _fit_range(aero)
+    inside = (alpha >= lo - 1e-9) & (alpha <= hi + 1e-9)
+    shown = alpha <= hi + 15.0          # the models beyond the fit, dotted, to 15 deg past it
     for ax, (name, title) in zip(axes.ravel(), panels):
         if name not in aero:
             if name == "LD":
@@ -47,19 +50,32 @@ def aero_figure(aero: xr.Dataset, markers=None):
             curve = aero[name]
         for i, s in enumerate(sets):
             y = curve.sel(set=s).values if s is not None else curve.values
-            ax.plot(alpha, y, color=style.COLORS[i], label=f"model, {s} set" if s else "model", **style.FIT_LINE)
+            ax.plot(alpha[inside], y[inside], color=style.COLORS[i], label=f"model, {s} set" if s else "model",
+                    **style.FIT_LINE)
+            out = shown & ~inside
+            ax.plot(np.where(out, alpha, np.nan), np.where(out, y, np.nan), color=style.COLORS[i], linestyle=":",
+                    linewidth=1.0, label="model beyond the fitted range" if i == 0 else None)
             if name == "CL" and "CL_linear" in aero:
                 yl = aero["CL_linear"].sel(set=s).values if s is not None else aero["CL_linear"].values
-                ax.plot(alpha, yl, color=style.COLORS[i], linestyle="--", linewidth=0.9,
+                ax.plot(alpha[inside], yl[inside], color=style.COLORS[i], linestyle="--", linewidth=0.9,
                         label=f"linear law, {s} set" if s else "linear law")
         ext = _ext_points(aero, name)
         if ext is not None:
             ax.plot(ext[0], ext[1], color=style.COLORS[6], label="digitized data (external)", **style.DATA_MARKER)
+        ax.set_xlim(float(alpha.min()), float(alpha[shown].max()))
         if name == "CL":
-            top = np.nanmax(np.abs(curve.values))
+            top = np.nanmax(np.abs(np.asarray(curve.values)[..., shown]))
             ax.set_ylim(min(-0.2, float(np.nanmin(curve.values))) - 0.05, 1.15 * top if np.isfinite(top) else None)
         if name == "LD":
-            ax.set_ylim(-2, 1.4 * max(1.0, float(np.nanmax(np.where(alpha[None, :] <= 30, curve.values, np.nan)))))
+            ax.set_ylim(-2, 1.4 * max(1.0, float(np.nanmax(np.where(shown[None, :], curve.values, np.nan)))))
+        if name in ("CD", "Cm_cg"):
+            vals = np.asarray(curve.values, dtype=float)[..., shown]
+            pts = ext[1] if ext is not None else np.array([])
+            both = np.concatenate([vals.ravel(), np.asarray(pts, dtype=float).ravel()])
+            both = both[np.isfinite(both)]
+            if both.size:
+                pad = 0.08 * (both.max() - both.min() or 1.0)
+                ax.set_ylim(both.min() - pad, both.max() + pad)
         ax.set_title(title)
         ax.set_xlabel(r"$\alpha$ [deg]")
         ax.set_ylabel(name.replace("_cg", "(CG)"))
@@ -71,6 +87,24 @@ def aero_figure(aero: xr.Dataset, markers=None):
     drawn = _overlay_panels(fig, where.get, markers, aero["alpha"].attrs.get("units", "degree"), None, {})
     _legend(axes.ravel()[0], drawn)
     return fig
+
+
+def _fit_range(aero: xr.Dataset) -> tuple[float, float]:
+    """The angle-of-attack range the coefficients are fitted on (attribute ``external_fit_range_deg``
+    "lo..hi" of aero.nc), else that of the digitized points, else the whole sweep [deg]."""
+    txt = str(aero.attrs.get("external_fit_range_deg", ""))
+    if ".." in txt:
+        try:
+            lo, hi = (float(x) for x in txt.split("..", 1))
+            return lo, hi
+        except ValueError:
+            pass
+    for n in ("ext_CL_residual_alpha", "ext_alpha_CL", "ext_alpha"):
+        if n in aero and aero[n].size:
+            v = np.asarray(aero[n].values, dtype=float)
+            return float(np.nanmin(v)), float(np.nanmax(v))
+    a = aero["alpha"].values
+    return float(a.min()), float(a.max())
 
 
 def _ext_points(aero: xr.Dataset, name: str):
@@ -182,11 +216,11 @@ def curves_figure(ds: xr.Dataset, dim: str, panels, artifact: str, markers=None,
         where[p] = (ax, units)
         ax.set_title(title)
         ax.set_xlabel(label(ds[dim], dim))
-        ax.set_ylabel(f"[{'-' if units in ('1', '') else units}]")
+        ax.set_ylabel(f"[{pretty_units(units)}]")
         if len(variables) > 1 or p == "V_R":
             ax.legend(loc="best")
     for ax in axes[len(present):]:
-        ax.set_visible(False)
+        ax.remove()
     drawn = _overlay_panels(fig, lambda name: where.get(_panel_of(name, present)), markers, x_unit, None, curves)
     _legend(axes[0], drawn)
     return fig
@@ -239,12 +273,17 @@ def pole_map_figure(ds: xr.Dataset, artifact: str = "modes.nc", re: str = "eig_r
     units = ds[dim].attrs.get("units", "")
     if not units and background is not None and dim in background.coords:
         units = background[dim].attrs.get("units", "")
+    units = pretty_units(units) if units else ""
     fig, axes = style.figure(1, 2, height=4.2)
     norm = Normalize(vmin=float(np.nanmin(s)), vmax=float(np.nanmax(s)))
     finite = np.isfinite(R) & np.isfinite(I)
     mag = np.hypot(R, I)[finite]
     zoom = float(np.nanpercentile(mag, 50)) * 1.5 if mag.size else 1.0
     zoom = zoom if zoom > 0 else 1.0
+    if mag.size:   # the zoom holds the slow poles: never an empty panel (issue 21)
+        Rf, If = np.abs(R[finite]), np.abs(I[finite])
+        if not ((Rf <= zoom) & (If <= zoom)).any():
+            zoom = 1.15 * float(np.min(np.maximum(Rf, If)))
     roots = [m for m in (markers or []) if m.shape == "pole"]
     if roots:
         far = max(max(abs(m.published) + m.tolerance, abs(m.imag) + m.imag_tolerance) for m in roots)
@@ -273,23 +312,23 @@ def pole_map_figure(ds: xr.Dataset, artifact: str = "modes.nc", re: str = "eig_r
                            label=f"model, {dim} = {s[i]:g} {units}" if k == 0 else None)
         ax.axvline(0.0, color="0.3", linewidth=0.7)
         ax.axhline(0.0, color="0.3", linewidth=0.7)
-        ax.set_xlabel("real part [rad s-1]")
-        ax.set_ylabel("imaginary part [rad s-1]")
+        ax.set_xlabel("real part [rad/s]")
+        ax.set_ylabel("imaginary part [rad/s]")
         if k == 1:
             ax.set_xlim(-zoom, zoom)
             ax.set_ylim(-zoom, zoom)
-            ax.set_title(f"{title}: zoom |λ| ≤ {zoom:.3g} rad s-1")
+            ax.set_title(f"{title}: zoom |λ| ≤ {zoom:.3g} rad/s")
         else:
             ax.set_title(f"{title}: all")
     drawn = overlay.draw_poles(axes, roots, shapes)
     rest = [m for m in (markers or []) if m.shape != "pole"]
     for m in rest:
-        m.reason = m.reason or f"not a root in rad s-1 (unit '{m.unit}'): judged from the poles, listed"
+        m.reason = m.reason or f"not a root in rad/s (unit '{m.unit}'): judged from the poles, listed"
         m.shape = "listed"
     overlay.listed(fig, rest)
     axes[0].legend(loc="best")
     _legend(axes[0], drawn, shapes, labels)
-    fig.colorbar(sc, ax=list(axes), label=f"{dim} [{units or '-'}]", shrink=0.9)
+    fig.colorbar(sc, ax=list(axes), label=f"{dim} [{pretty_units(units)}]", shrink=0.9)
     return fig
 
 
@@ -350,7 +389,7 @@ def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "t
         if k > 1:
             ax.legend(loc="best", fontsize=6.5)
     for ax in axes[len(panels):]:
-        ax.set_visible(False)
+        ax.remove()
     where = {n: (ax, sim[n].attrs.get("units", "")) for ax, n in zip(axes, panels)}
     curves = {n: (t, np.asarray(sim[n].values, dtype=float)) for n in panels if sim[n].ndim == 1}
     for p in {m.panel for m in (markers or [])}:
@@ -393,7 +432,7 @@ def sweep_panels_figure(ds: xr.Dataset, dim: str, artifact: str, variables: list
             if (~ok).any():
                 ax.plot(x[~ok], y[~ok], "x", color=style.COLORS[1], markersize=4)
         ax.set_xlabel(label(ds[dim], dim))
-        ax.set_ylabel(f"[{'-' if u in ('1', '') else u}]")
+        ax.set_ylabel(f"[{pretty_units(u)}]")
         ax.set_title((titles or {}).get(u, ", ".join(groups[u])))
         ax.legend(loc="best")
     where = {n: (ax, u) for ax, u in zip(axes, units) for n in groups[u]}
@@ -426,7 +465,7 @@ def bemt_figure(bemt: xr.Dataset, artifact: str = "bemt.nc"):
             pick = np.unique(np.linspace(0, ov.size - 1, min(ov.size, 6)).round().astype(int))
             norm = Normalize(vmin=float(np.min(ov)), vmax=float(np.max(ov)) if ov.size > 1 else float(ov[0]) + 1)
             cmap = matplotlib_cmap(style.SWEEP_CMAP)
-            ou = bemt[o].attrs.get("units", "") if o in bemt.coords else ""
+            ou = pretty_units(bemt[o].attrs.get("units", "")) if o in bemt.coords else ""
             for k in pick:
                 ax.plot(x, da.isel({o: int(k)}).transpose(d).values, color=cmap(norm(ov[k])),
                         label=f"{o} = {ov[k]:g} {ou}".strip())
@@ -469,7 +508,7 @@ def lift_law_figure(trim: xr.Dataset, alt: xr.Dataset):
             ax.plot(V[ok], ds[var].values[ok], color=style.COLORS[i], label=f"{lab} lift law"
                     + (" (main)" if i == 0 else ""), linestyle="-" if i == 0 else "--")
             ax.set_title(title)
-            ax.set_xlabel("V [m s-1]")
+            ax.set_xlabel("V [m/s]")
     axes.ravel()[0].legend(loc="best")
     return fig
 
@@ -482,7 +521,7 @@ def schedule_check_figure(sc: xr.Dataset):
     V = sc[dim].values
     on = sc["on_design_grid"].values.astype(bool)
     fig, axes = style.figure(1, 2, height=2.6)
-    for ax, var, title in ((axes[0], "fp_max_real", "largest real part [rad s-1]"),
+    for ax, var, title in ((axes[0], "fp_max_real", "largest real part [rad/s]"),
                            (axes[1], "fp_min_zeta", "smallest damping ratio")):
         y = sc[var].values
         ax.plot(V, y, color=style.COLORS[0], label="interpolated gain, plant at V")
