@@ -13,7 +13,16 @@ commit), and runs there, with ``PYTHONPATH`` set to the copy so that its own ``v
 - ``noop``: the same command again (nothing to do);
 - ``dry``: ``snakemake -n``;
 - ``lqr_edit``: one LQR weight of ``config/config.yaml`` changed (vertigo ``Q_diag.q`` x 1.1),
-  then ``snakemake --cores N`` (reruns lqr and what depends on it).
+  then ``snakemake --cores N`` (reruns lqr and what depends on it);
+- ``variant_edit``: one variant's override changed (``vertigo.variants.thrust_command.lqr.R_diag.delta_x``
+  x 1.1): reruns that variant's lqr, simulation and validation, the ablation table and the report;
+- ``report_edit``: a report-only edit (``report.title`` gets a suffix): reruns only the report.
+
+The edit scenarios also give ``html_s``: from the start of the run to the new ``report/report.html``
+(its modification time), the goal "edit -> report.html updated" of issue 20.
+
+At the end the goals of issue 20 are printed beside the measured figures (``GOALS``): scenario wall
+and CPU times, and per stage the CPU time of its jobs (the import hook's process CPU).
 
 For each scenario it prints the minimum / median / maximum of the wall time and of the CPU time of
 the child processes (user + sys, ``resource.getrusage(RUSAGE_CHILDREN)``): on a shared machine the
@@ -47,7 +56,24 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-SCENARIOS = ("cold", "noop", "dry", "lqr_edit")
+SCENARIOS = ("cold", "noop", "dry", "lqr_edit", "variant_edit", "report_edit")
+#: the goals of issue 20 (on 2 cores): (label, kind, key, limit in s). kind "wall"/"cpu"/"html": a
+#: scenario's median wall / CPU / time to report.html; "stage": the largest process CPU of one job
+#: of the rules named; "stage_sum": the sum over the jobs of the rules named (median over repeats)
+GOALS = (
+    ("cold study wall", "wall", "cold", 60.0),
+    ("cold study CPU", "cpu", "cold", 90.0),
+    ("LQR weight edit -> report.html", "html", "lqr_edit", 20.0),
+    ("variant override edit -> report.html", "html", "variant_edit", 10.0),
+    ("report-only edit -> report.html", "html", "report_edit", 20.0),
+    ("no-op", "wall", "noop", 1.5),
+    ("dry run -n", "wall", "dry", 1.5),
+    ("one transition simulation (CPU, largest job)", "stage", ("simulate", "variant_simulate"), 1.0),
+    ("Sobol design (CPU, all jobs)", "stage_sum", ("uq_sobol_chunk", "uq_sobol"), 8.0),
+    ("uncertainty propagation (CPU, all jobs)", "stage_sum", ("uq_chunk", "uq_gather"), 5.0),
+    ("report_pdf (CPU)", "stage_sum", ("report_pdf",), 3.0),
+    ("figures + HTML (CPU)", "stage_sum", ("report_figures", "report_html"), 5.0),
+)
 #: packages whose presence in a job's imports is reported (the heavy ones)
 HEAVY = ("control", "weasyprint", "matplotlib", "pandas", "xarray", "netCDF4", "scipy.optimize",
          "scipy.integrate", "scipy.linalg", "scipy.interpolate", "frictionless", "jinja2", "jsonschema")
@@ -123,6 +149,75 @@ def edit_lqr_weight(config: Path) -> str:
     assert before == after, "the edit changed more than vertigo.lqr.Q_diag.q"
     config.write_text(text)
     return f"vertigo.lqr.Q_diag.q: {old} -> {after['vertigo']['lqr']['Q_diag']['q']}"
+
+
+def _edit_number(config: Path, pattern: str, factor: float, key: str, path: tuple) -> str:
+    """Multiply the number that ``pattern``'s group 1 matches by ``factor``; check that only the value
+    at ``path`` of the YAML changed; returns a label."""
+    import yaml
+
+    text = config.read_text()
+    before = yaml.safe_load(text)
+    m = re.search(pattern, text, re.M)
+    if not m:
+        raise SystemExit(f"benchmark: config/config.yaml has no {key} to edit")
+    old = float(m.group(1))
+    text = text[:m.start(1)] + repr(round(old * factor, 12)) + text[m.end(1):]
+    after = yaml.safe_load(text)
+    b, a = before, after
+    for k in path[:-1]:
+        b, a = b[k], a[k]
+    b[path[-1]] = a[path[-1]]
+    assert before == after, f"the edit changed more than {key}"
+    config.write_text(text)
+    return f"{key}: {old} -> {a[path[-1]]}"
+
+
+def edit_variant_override(config: Path) -> str:
+    """Multiply vertigo.variants.thrust_command.lqr.R_diag.delta_x by 1.1 (one variant's override)."""
+    return _edit_number(config, r"^    thrust_command:\n(?:      .*\n)*?      lqr: \{R_diag: \{delta_x: ([0-9.eE+-]+)",
+                        1.1, "vertigo.variants.thrust_command.lqr.R_diag.delta_x",
+                        ("vertigo", "variants", "thrust_command", "lqr", "R_diag", "delta_x"))
+
+
+def edit_report_title(config: Path) -> str:
+    """Append ' (edited)' to report.title (a report-only edit)."""
+    import yaml
+
+    text = config.read_text()
+    before = yaml.safe_load(text)
+    m = re.search(r'^report:\n(?:.*\n)*?  title: "([^"\n]*)"', text, re.M)
+    if not m:
+        raise SystemExit("benchmark: config/config.yaml has no report.title to edit")
+    text = text[:m.end(1)] + " (edited)" + text[m.end(1):]
+    after = yaml.safe_load(text)
+    before["report"]["title"] = after["report"]["title"]
+    assert before == after, "the edit changed more than report.title"
+    config.write_text(text)
+    return f"report.title: + ' (edited)'"
+
+
+EDITS = {"lqr_edit": lambda c: edit_lqr_weight(c), "variant_edit": lambda c: edit_variant_override(c),
+         "report_edit": lambda c: edit_report_title(c)}
+
+
+def goal_figures(result: dict) -> list[dict]:
+    """Each goal of ``GOALS`` with its measured figure (median over repeats; None if not measured)."""
+    out = []
+    sc, rules = result.get("scenarios", {}), result.get("rules", {})
+    for label, kind, key, limit in GOALS:
+        val = None
+        if kind in ("wall", "cpu", "html") and key in sc:
+            val = sc[key][{"wall": "wall_s", "cpu": "cpu_s", "html": "html_s"}[kind]]["median"]
+        elif kind in ("stage", "stage_sum"):
+            cpu = [(v["process_cpu_s"]["median"] if v["process_cpu_s"]["median"] is not None else v["cpu_s"]["median"])
+                   for v in rules.values() if v["rule"] in key]
+            cpu = [c for c in cpu if c is not None]
+            if cpu:
+                val = max(cpu) if kind == "stage" else sum(cpu)
+        out.append({"goal": label, "limit_s": limit, "measured_s": val,
+                    "met": None if val is None else bool(val <= limit)})
+    return out
 
 
 def n_jobs(output: str) -> int | None:
@@ -239,7 +334,8 @@ def main(argv=None):
     ap.add_argument("--rev", help="benchmark this git revision (git archive) instead of the work tree")
     ap.add_argument("--scenarios", default=",".join(SCENARIOS), help=f"subset of {','.join(SCENARIOS)}")
     ap.add_argument("--imports-only", action="store_true", help="only the import time of each script")
-    ap.add_argument("--keep", action="store_true", help="keep the temporary copies (their paths are printed)")
+    ap.add_argument("--keep", action="store_true", help="keep the temporary copies (their paths are printed; "
+                    "results_cold/ in each: the artifacts of the cold study, for tools/compare_artifacts.py)")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "out" / "pipeline.json"))
     args = ap.parse_args(argv)
     scenarios = [s for s in args.scenarios.split(",") if s]
@@ -253,7 +349,7 @@ def main(argv=None):
     per_rule: dict[str, list[dict]] = {}
     per_job: dict[str, list[dict]] = {}
     n_job = {}
-    edit_label = None
+    edit_labels = {}
     tmp_root = Path(tempfile.mkdtemp(prefix="vtolbench-"))
     try:
         for i in range(args.repeat if scenarios else 0):
@@ -272,12 +368,18 @@ def main(argv=None):
                     runs["cold"].append(r)
                 for job, row in read_benchmarks(copy, rules).items():
                     per_rule.setdefault(job, []).append(row)
+                if args.keep:          # the cold study's artifacts, before any edit scenario changes them
+                    shutil.copytree(copy / "results", copy / "results_cold", symlinks=True)
             for s in scenarios:
                 if s == "cold":
                     continue
-                if s == "lqr_edit":
-                    edit_label = edit_lqr_weight(copy / "config" / "config.yaml")
+                if s in EDITS:
+                    edit_labels[s] = EDITS[s](copy / "config" / "config.yaml")
+                t_start = time.time()
                 r = timed(snake + (["-n"] if s == "dry" else []), copy)
+                if s in EDITS:
+                    html = copy / "report" / "report.html"
+                    r["html_s"] = html.stat().st_mtime - t_start if html.is_file() else float("nan")
                 n_job[s] = n_jobs(r["output"])
                 runs[s].append(r)
             print(f"repeat {i + 1}/{args.repeat}: " + ", ".join(
@@ -309,9 +411,10 @@ def main(argv=None):
                                  text=True).stdout.strip(),
         "machine": {"cpus": os.cpu_count(), "loadavg_1min": os.getloadavg()[0], "python": platform.python_version(),
                     "platform": platform.platform()},
-        "cores": args.cores, "repeat": args.repeat, "lqr_edit": edit_label,
+        "cores": args.cores, "repeat": args.repeat, "edits": edit_labels,
         "scenarios": {s: {"wall_s": stats([r["wall_s"] for r in runs[s]]),
-                          "cpu_s": stats([r["cpu_s"] for r in runs[s]]), "jobs": n_job.get(s)}
+                          "cpu_s": stats([r["cpu_s"] for r in runs[s]]),
+                          "html_s": stats([r.get("html_s", float("nan")) for r in runs[s]]), "jobs": n_job.get(s)}
                       for s in scenarios},
         "rules": {}, "imports": {}, "rules_without_benchmark": missing,
     }
@@ -360,8 +463,9 @@ def main(argv=None):
             print(f"{s:<10} {fmt(v['jobs'], 'd') if v['jobs'] is not None else '-':>4}  "
                   f"{fmt(w['min']):>8} {fmt(w['median']):>8} {fmt(w['max']):>8}    "
                   f"{fmt(c['min']):>8} {fmt(c['median']):>8} {fmt(c['max']):>8}")
-        if edit_label:
-            print(f"(lqr_edit: {edit_label})")
+        for s, label in edit_labels.items():
+            h = result["scenarios"][s]["html_s"]["median"]
+            print(f"({s}: {label}; report.html ready after {fmt(h)} s)")
     if result["rules"]:
         print("\ncold runs, per job: Snakemake benchmark: wall and (sampled) CPU; import hook: the job "
               "interpreter's CPU, its import CPU (every import) and share, median over repeats")
@@ -387,6 +491,13 @@ def main(argv=None):
         share_cpu = "-" if v["share_cpu"] is None else f"{100 * v['share_cpu']:.0f} %"
         print(f"{rule:<20} {v['import_s']:>15.2f} {share:>6} {v['import_cpu_s']:>14.2f} {share_cpu:>6}  "
               f"{', '.join(v['heavy'])}")
+    result["goals"] = goal_figures(result)
+    print("\ngoals of issue 20 (2 cores; median over repeats; stage figures: the jobs' process CPU):")
+    print(f"{'goal':<46} {'goal (s)':>8} {'measured (s)':>12}  met")
+    for g in result["goals"]:
+        met = "-" if g["met"] is None else ("yes" if g["met"] else "NO")
+        print(f"{g['goal']:<46} {g['limit_s']:>8.1f} {fmt(g['measured_s']):>12}  {met}")
+    print("(the test-suite goals, <= 5 min and a fast subset <= 60 s, are not measured here)")
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(result, indent=1, sort_keys=True) + "\n")
