@@ -76,6 +76,20 @@ def test_lqr_gain_is_R_inv_Bt_P(sys_):
     assert np.all(E.real < 0)
 
 
+@SETTINGS
+@given(systems())
+def test_care_lqr_is_python_controls_lqr_to_the_bit(sys_):
+    # the LQR jobs call scipy's CARE solver directly (no python-control import); python-control's
+    # lqr(method="scipy") makes the same calls, so gains, Riccati solution and poles are identical
+    ct = pytest.importorskip("control")
+    A, B, Q, R = sys_
+    K, P, E = vc_lqr.care_lqr(A, B, Q, R)
+    K_ct, P_ct, E_ct = ct.lqr(A, B, Q, R, method="scipy")
+    np.testing.assert_array_equal(K, np.asarray(K_ct))
+    np.testing.assert_array_equal(P, np.asarray(P_ct))
+    np.testing.assert_array_equal(E, np.asarray(E_ct))
+
+
 def test_scalar_lqr_by_hand():
     # a' = a x + b u, J = int q x^2 + r u^2: K = (a + sqrt(a^2 + q b^2/r)) / b
     a, b, q, r = 2.0, 0.5, 3.0, 4.0

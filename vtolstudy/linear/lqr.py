@@ -26,7 +26,6 @@ from __future__ import annotations
 import json
 from typing import Mapping, Sequence
 
-import control as ct
 import numpy as np
 import xarray as xr
 
@@ -178,8 +177,23 @@ def uncontrollable_modes(A, B) -> list[tuple[complex, int, int]]:
     return bad
 
 
+def care_lqr(A, B, Q, R):
+    """(K, P, closed-loop eigenvalues) of the LQR problem by scipy's CARE solver: the three calls
+    python-control's ``control.lqr(A, B, Q, R, method="scipy")`` makes (python-control 0.10,
+    ``control.mateqn.care``: ``solve_continuous_are``, ``K = solve(R, B^T P)``, ``eig(A - B K)``),
+    so the numbers are the same to the bit (tests/linear/test_lqr.py compares them), without
+    python-control's 1.8 s import in every LQR job. A (n, n), B (n, m), Q (n, n), R (m, m)."""
+    from scipy.linalg import solve_continuous_are
+
+    P = solve_continuous_are(A, B, Q, R)
+    K = np.linalg.solve(R, B.T @ P)
+    E, _ = np.linalg.eig(A - B @ K)
+    return K, P, E
+
+
 def lqr_gain(A, B, Q, R, point: str = "the design point", state_names: Sequence[str] | None = None):
-    """LQR gain of one linear model via ``control.lqr`` (scipy's CARE solver).
+    """LQR gain of one linear model: scipy's CARE solver as python-control's ``lqr`` calls it
+    (:func:`care_lqr`).
 
     Parameters
     ----------
@@ -214,7 +228,7 @@ def lqr_gain(A, B, Q, R, point: str = "the design point", state_names: Sequence[
                          f"{lam.imag:+.4g}j rad s-1 (mostly state '{names[j]}') has Re >= 0 and no input "
                          f"reaches it (PBH rank {r} < {n})")
     try:
-        K, P, E = ct.lqr(A, B, Q, R, method="scipy")
+        K, P, E = care_lqr(A, B, Q, R)
     except Exception as e:  # scipy LinAlgError / ValueError from the CARE solver
         raise ValueError(f"Riccati solve failed at {point}: {e}; a mode on the imaginary axis "
                          f"that Q does not weight has no stabilising solution") from None

@@ -7,9 +7,12 @@ leaving the force balances along and normal to the thrust line and the pitching 
 the unknowns (T, alpha, delta_m). Newton's method runs on arrays of shape (n,) (one entry
 per parameter sample) with the 3x3 Jacobian from complex-step differentiation (exact to
 rounding), so one speed of every sample costs a handful of vectorised evaluations.
-Continuation along the speed grid as in :func:`vtolstudy.vertigo.trim.sweep`: each point
-starts from the sample's last converged one, linearly extrapolated; a failed point is
-retried from the last converged point, then from the hover guess; it is kept and flagged.
+The residual is the scalar trim's own (:func:`vtolstudy.vertigo.trim.residuals`, written on
+arrays; its balances :func:`~vtolstudy.vertigo.trim.balance_residuals` are the reduced system),
+and the continuation along the speed grid is the scalar sweeps' loop
+(:func:`vtolstudy.vertigo.continuation.speed_continuation`): each point starts from the sample's
+last converged one, linearly extrapolated; a failed point is retried from the last converged
+point, then from the hover guess; it is kept and flagged.
 
 Parameters: a :class:`BatchParams` and a :class:`~vtolstudy.vertigo.aero.WingCoefficients`
 whose fields are floats or arrays of shape (n,) (broadcast). SI units, angles in rad.
@@ -20,9 +23,10 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from .aero import WingCoefficients, cm_total, drag_coefficient, lift_coefficient
-from .dynamics import _induced_ratio_cs
-from .trim import NP_LAWS, UNKNOWNS, VertigoParams, elevon_lift_input, normal_force_of
+from .aero import WingCoefficients, drag_coefficient, lift_coefficient
+from .continuation import speed_continuation
+from .trim import (NP_LAWS, UNKNOWNS, VertigoParams, balance_residuals, elevon_lift_input, inflow, normal_force_of,
+                   residuals)
 
 PHYSICAL = ("mass", "g", "rho", "prop_diameter", "ref_length", "x_cg", "x_prop", "k_N", "eta")
 #: model options of VertigoParams (one value for all samples)
@@ -91,11 +95,10 @@ def explicit_state(T, alpha, dm, V, p: BatchParams, c: WingCoefficients):
     """The 10 unknowns (rows, in trim.UNKNOWNS order) from (T, alpha, dm) by the explicit relations.
 
     Complex-safe (for complex-step derivatives). T (N), alpha and dm (rad): arrays (n,).
+    The inflow is the propulsion interface's :func:`vtolstudy.vertigo.trim.inflow`.
     Returns an array (10, n).
     """
-    A = p.disk_area
-    w0 = np.sqrt(T / (2.0 * p.rho * A))
-    w = w0 * _induced_ratio_cs(V / w0, alpha)
+    w0, w = inflow(T, V, alpha, p)
     ax = V + 2.0 * w * np.cos(alpha)
     az = 2.0 * w * np.sin(alpha)
     VR = np.sqrt(ax**2 + az**2)
@@ -107,41 +110,17 @@ def explicit_state(T, alpha, dm, V, p: BatchParams, c: WingCoefficients):
 
 
 def reduced_residuals(y, V, p: BatchParams, c: WingCoefficients):
-    """Residuals 1, 2, 9 of Fig. 19 (N, N, N m) at y = (T, alpha, dm), shape (3, n); complex-safe."""
+    """Residuals 1, 2, 9 of Fig. 19 (N, N, N m) at y = (T, alpha, dm), shape (3, n); complex-safe.
+    The other seven hold by construction (:func:`explicit_state`); the three are the shared
+    :func:`vtolstudy.vertigo.trim.balance_residuals`."""
     T, a, CD, CL, w, a_s, w0, VR, dm, aw = explicit_state(y[0], y[1], y[2], V, p, c)
-    A = p.disk_area
-    qA = 0.5 * p.rho * VR**2 * A
-    wt = p.mass * p.g
-    Np = normal_force_of(T, w, V, a, p)
-    return np.stack([
-        T - qA * CD * np.cos(aw) + qA * CL * np.sin(aw) - wt * np.sin(a),
-        wt * np.cos(a) - qA * CD * np.sin(aw) - qA * CL * np.cos(aw) - Np,
-        qA * p.ref_length * cm_total(aw, dm, c, p.x_cg, p.ref_length) + p.x_prop * Np,
-    ])
+    return np.stack(balance_residuals(T, a, CD, CL, VR, dm, aw, normal_force_of(T, w, V, a, p), V, p, c))
 
 
 def full_residuals(Z, V, p: BatchParams, c: WingCoefficients):
-    """The 10 residuals of :func:`vtolstudy.vertigo.trim.residuals`, vectorised: Z (10, n) -> (10, n)."""
-    T, a, CD, CL, w, a_s, w0, VR, dm, aw = Z
-    A = p.disk_area
-    q = 0.5 * p.rho * VR**2
-    wt = p.mass * p.g
-    Np = normal_force_of(T, w, V, a, p)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        x = np.where(w0 != 0, w / w0, np.inf)
-        v = np.where(w0 != 0, V / w0, np.inf)
-        return np.stack([
-            T - q * A * CD * np.cos(aw) + q * A * CL * np.sin(aw) - wt * np.sin(a),
-            wt * np.cos(a) - q * A * CD * np.sin(aw) - q * A * CL * np.cos(aw) - Np,
-            CD - drag_coefficient(CL, c),
-            CL - lift_coefficient(aw, elevon_lift_input(dm, p), c, p.lift_law),
-            x**4 + 2 * x**3 * v * np.cos(a) + x**2 * v**2 - 1.0,
-            a_s - np.arcsin(np.clip(2 * w * np.sin(a) / VR, -1, 1)),
-            w0 - np.sqrt(np.maximum(T, 0.0) / (2 * p.rho * A)),
-            VR - np.sqrt((V + 2 * w * np.cos(a)) ** 2 + (2 * w * np.sin(a)) ** 2),
-            q * p.ref_length * A * cm_total(aw, dm, c, p.x_cg, p.ref_length) + p.x_prop * Np,
-            aw - a + a_s,
-        ])
+    """The 10 residuals of Fig. 19 for Z (10, n) -> (10, n): :func:`vtolstudy.vertigo.trim.residuals`
+    itself (written on arrays)."""
+    return residuals(Z, V, p, c)
 
 
 def _jacobian(y, V, p, c, h=1e-30):
@@ -215,40 +194,20 @@ def solve_batch(V, y0, p: BatchParams, c: WingCoefficients, tol=1e-10, max_iter=
 
 
 def sweep_batch(V_grid, p: BatchParams, c: WingCoefficients, n: int, tol=1e-10, max_iter=50):
-    """Continuation over V_grid (strictly increasing, m s-1) for n samples.
+    """Continuation over V_grid (strictly increasing, m s-1) for n samples: the loop of
+    :func:`vtolstudy.vertigo.continuation.speed_continuation` (the scalar sweeps' loop), iterating
+    in (T, alpha, dm); the iterations of the retries of a point are added to its count.
 
     Returns dict of arrays: Z (n_V, 10, n), residual (n_V, n), converged (n_V, n), iterations (n_V, n).
     """
-    V_grid = np.asarray(V_grid, dtype=float)
-    if np.any(np.diff(V_grid) <= 0):
-        raise ValueError("the speed grid must be strictly increasing")
-    nV = V_grid.size
-    Z = np.full((nV, 10, n), np.nan)
-    R = np.full((nV, n), np.inf)
-    C = np.zeros((nV, n), dtype=bool)
-    It = np.zeros((nV, n), dtype=np.int64)
-    last = np.full((2, 3, n), np.nan)  # the last two converged (T, alpha, dm) of each sample
-    lastV = np.full((2, n), np.nan)
-    for i, V in enumerate(V_grid):
-        have2 = np.isfinite(lastV).all(axis=0)
-        have1 = np.isfinite(lastV[1])
-        with np.errstate(invalid="ignore", divide="ignore"):
-            extrap = last[1] + (last[1] - last[0]) * ((V - lastV[1]) / (lastV[1] - lastV[0]))
-        guess = np.where(have2, extrap, np.where(have1, last[1], hover_guess_batch(V, p, n)))
-        z, r, ok, it = solve_batch(V, guess, p, c, tol, max_iter)
-        for retry in ("last", "hover"):
-            bad = np.flatnonzero(~ok & (have1 if retry == "last" else True))
-            if bad.size == 0:
-                continue
-            g = last[1][:, bad] if retry == "last" else hover_guess_batch(V, p, n)[:, bad]
-            z2, r2, ok2, it2 = solve_batch(V, g, p.take(bad), take_coefficients(c, bad), tol, max_iter)
-            better = ok2 | (r2 < r[bad])
-            sel = bad[better]
-            z[:, sel], r[sel], ok[sel] = z2[:, better], r2[better], ok2[better]
-            it[bad] += it2
-        Z[i], R[i], C[i], It[i] = z, r, ok, it
-        last[0] = np.where(ok, last[1], last[0])
-        lastV[0] = np.where(ok, lastV[1], lastV[0])
-        last[1] = np.where(ok, z[[0, 1, 8]], last[1])
-        lastV[1] = np.where(ok, V, lastV[1])
-    return {"Z": Z, "residual": R, "converged": C, "iterations": It, "unknowns": UNKNOWNS}
+    def solve(V, guess, idx):
+        pp, cc = (p, c) if idx is None else (p.take(idx), take_coefficients(c, idx))
+        z, r, ok, it = solve_batch(V, guess, pp, cc, tol, max_iter)
+        return {"y": z[[0, 1, 8]], "Z": z, "residual": r, "converged": ok, "iterations": it}
+
+    out = speed_continuation(V_grid, solve, lambda V: hover_guess_batch(V, p, n), n, summed=("iterations",))
+    return {"Z": np.array([o["Z"] for o in out]).reshape(len(out), 10, n),
+            "residual": np.array([o["residual"] for o in out]).reshape(len(out), n),
+            "converged": np.array([o["converged"] for o in out], dtype=bool).reshape(len(out), n),
+            "iterations": np.array([o["iterations"] for o in out], dtype=np.int64).reshape(len(out), n),
+            "unknowns": UNKNOWNS}

@@ -30,7 +30,7 @@ import numpy as np
 import xarray as xr
 
 from .aero import WingCoefficients, cm_total, drag_coefficient, lift_coefficient
-from .propeller import induced_ratio
+from .propeller import induced_ratio, induced_ratio_cs as _induced_ratio_cs  # noqa: F401 (used below)
 from .trim import VertigoParams, elevon_lift_input, normal_force_of
 
 STATES = ("u", "w", "q", "theta", "z")
@@ -55,25 +55,6 @@ class DynamicParams:
             raise ValueError(f"pitch inertia Iy must be > 0 kg m2, got {self.Iy}")
         if not (np.isfinite(self.Cm_q) and self.Cm_q <= 0):
             raise ValueError(f"pitch damping Cm_q must be <= 0 (a damping), got {self.Cm_q}")
-
-
-def _induced_ratio_cs(v, alpha):
-    """Positive root of eq. (8), complex-safe: real root, then one complex Newton step.
-
-    For complex-step inputs v + i h dv, alpha + i h da the step adds i h dx
-    exactly to first order (implicit-function theorem), because the real
-    root satisfies f = 0.
-    """
-    if not (np.iscomplexobj(v) or np.iscomplexobj(alpha)):
-        if np.ndim(v) == 0 and np.ndim(alpha) == 0:  # the simulation's path: plain floats
-            return induced_ratio(float(v), min(max(float(alpha), -np.pi / 2), np.pi / 2))
-        return induced_ratio(v, np.clip(alpha, -np.pi / 2, np.pi / 2))
-    vr, ar = np.real(v), np.real(alpha)
-    x0 = induced_ratio(vr, np.clip(ar, -np.pi / 2, np.pi / 2))
-    c = np.cos(alpha)
-    f = x0**4 + 2 * v * c * x0**3 + v**2 * x0**2 - 1.0
-    df = 4 * x0**3 + 6 * v * c * x0**2 + 2 * v**2 * x0
-    return x0 - f / df
 
 
 def _power_residual(T, u, V, alpha, P, p: VertigoParams):

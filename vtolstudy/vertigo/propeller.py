@@ -98,6 +98,25 @@ def induced_ratio(v, alpha, iters: int = 60):
     return x
 
 
+def induced_ratio_cs(v, alpha):
+    """Positive root of eq. (8), complex-safe: real root, then one complex Newton step.
+
+    For complex-step inputs v + i h dv, alpha + i h da the step adds i h dx
+    exactly to first order (implicit-function theorem), because the real
+    root satisfies f = 0.
+    """
+    if not (np.iscomplexobj(v) or np.iscomplexobj(alpha)):
+        if np.ndim(v) == 0 and np.ndim(alpha) == 0:  # the simulation's path: plain floats
+            return induced_ratio(float(v), min(max(float(alpha), -np.pi / 2), np.pi / 2))
+        return induced_ratio(v, np.clip(alpha, -np.pi / 2, np.pi / 2))
+    vr, ar = np.real(v), np.real(alpha)
+    x0 = induced_ratio(vr, np.clip(ar, -np.pi / 2, np.pi / 2))
+    c = np.cos(alpha)
+    f = x0**4 + 2 * v * c * x0**3 + v**2 * x0**2 - 1.0
+    df = 4 * x0**3 + 6 * v * c * x0**2 + 2 * v**2 * x0
+    return x0 - f / df
+
+
 def induced_velocity(T, V, alpha, rho, A):
     """Induced velocity w at the disk (m s-1) from eq. (8); T > 0 required."""
     T = np.asarray(T, dtype=float)

@@ -17,7 +17,7 @@ import numpy as np
 import xarray as xr
 
 from .aero import WingCoefficients, cm_total, drag_coefficient, lift_coefficient
-from .propeller import hover_induced_velocity, induced_velocity, slipstream
+from .propeller import hover_induced_velocity, induced_ratio_cs, induced_velocity, slipstream
 
 UNKNOWNS = ("T", "alpha", "CD", "CL", "w", "alpha_s", "w0", "V_R", "delta_m", "alpha_w")
 
@@ -128,27 +128,67 @@ def electrical_power(T, w, V, alpha, eta):
     return T * (V * np.cos(alpha) + w) / eta
 
 
-def residuals(z, V, p: VertigoParams, c: WingCoefficients):
-    """The 10 residuals of Fig. 19 (N, N, -, -, -, rad, m s-1, m s-1, N m, rad)."""
-    T, a, CD, CL, w, a_s, w0, VR, dm, aw = z
+# ---- the propulsion terms of Fig. 19: the seam a propeller model plugs into ----
+# The residual below touches the propeller only through these three functions (and the thrust T,
+# one of the unknowns): the inflow relations (eqs. 7-8), their explicit solution, and N_p
+# (:func:`normal_force_of`). A propeller model with another inflow or in-plane force law replaces
+# them; everything else (force and moment balances, slipstream, wing) stays.
+def inflow_residuals(T, w, w0, V, alpha, p):
+    """Residuals of McCormick's eq. (8) (in x = w/w0, v = V/w0; -) and eq. (7) (w0 - sqrt(T/2 rho A);
+    m s-1) for thrust T (N), induced velocity w and static induced velocity w0 (m s-1), airspeed V
+    (m s-1), incidence alpha (rad). Arrays of any common shape (or floats); ``p`` a VertigoParams
+    or a BatchParams."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # [()]: a numpy scalar for scalar input (its power differs from a 0-d array's in the last bit)
+        x = np.where(w0 != 0, w / w0, np.inf)[()]
+        v = np.where(w0 != 0, V / w0, np.inf)[()]
+        return (x**4 + 2 * x**3 * v * np.cos(alpha) + x**2 * v**2 - 1.0,
+                w0 - np.sqrt(np.maximum(T, 0.0) / (2 * p.rho * p.disk_area)))
+
+
+def inflow(T, V, alpha, p):
+    """(w0, w) (m s-1) solving :func:`inflow_residuals` explicitly for thrust T > 0 (N): eq. (7)
+    and the positive root of eq. (8). Complex-safe (complex-step derivatives); arrays or floats."""
+    w0 = np.sqrt(T / (2.0 * p.rho * p.disk_area))
+    return w0, w0 * induced_ratio_cs(V / w0, alpha)
+
+
+def balance_residuals(T, a, CD, CL, VR, dm, aw, Np, V, p, c: WingCoefficients):
+    """Fig. 19's force balances along and normal to the thrust line (N, N) and the pitching moment
+    about the CG (N m): residuals 1, 2 and 9. Arrays of a common shape (or floats), complex-safe;
+    ``Np`` the propeller normal force (N) of :func:`normal_force_of`."""
     A = p.disk_area
     q = 0.5 * p.rho * VR**2
     wt = p.mass * p.g
+    return (T - q * A * CD * np.cos(aw) + q * A * CL * np.sin(aw) - wt * np.sin(a),
+            wt * np.cos(a) - q * A * CD * np.sin(aw) - q * A * CL * np.cos(aw) - Np,
+            q * p.ref_length * A * cm_total(aw, dm, c, p.x_cg, p.ref_length) + p.x_prop * Np)
+
+
+def residuals(z, V, p, c: WingCoefficients):
+    """The 10 residuals of Fig. 19 (N, N, -, -, -, rad, m s-1, m s-1, N m, rad) at the unknowns z.
+
+    z: shape (10,) or (10, n) (one column per sample) in :data:`UNKNOWNS` order; ``p`` a
+    VertigoParams, or a :class:`~vtolstudy.vertigo.batch.BatchParams` and ``c`` with fields of shape
+    (n,) (the batched trim uses this same function). Returns an array of z's shape.
+    """
+    T, a, CD, CL, w, a_s, w0, VR, dm, aw = z
     Np = normal_force_of(T, w, V, a, p)
-    x = w / w0 if w0 != 0 else np.inf
-    v = V / w0 if w0 != 0 else np.inf
-    return np.array([
-        T - q * A * CD * np.cos(aw) + q * A * CL * np.sin(aw) - wt * np.sin(a),
-        wt * np.cos(a) - q * A * CD * np.sin(aw) - q * A * CL * np.cos(aw) - Np,
-        CD - drag_coefficient(CL, c),
-        CL - lift_coefficient(aw, elevon_lift_input(dm, p), c, p.lift_law),
-        x**4 + 2 * x**3 * v * np.cos(a) + x**2 * v**2 - 1.0,
-        a_s - np.arcsin(np.clip(2 * w * np.sin(a) / VR, -1, 1)),
-        w0 - np.sqrt(max(T, 0.0) / (2 * p.rho * A)),
-        VR - np.sqrt((V + 2 * w * np.cos(a)) ** 2 + (2 * w * np.sin(a)) ** 2),
-        q * p.ref_length * A * cm_total(aw, dm, c, p.x_cg, p.ref_length) + p.x_prop * Np,
-        aw - a + a_s,
-    ])
+    r_force, r_normal, r_moment = balance_residuals(T, a, CD, CL, VR, dm, aw, Np, V, p, c)
+    r_inflow, r_w0 = inflow_residuals(T, w, w0, V, a, p)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.stack(np.broadcast_arrays(
+            r_force,
+            r_normal,
+            CD - drag_coefficient(CL, c),
+            CL - lift_coefficient(aw, elevon_lift_input(dm, p), c, p.lift_law),
+            r_inflow,
+            a_s - np.arcsin(np.clip(2 * w * np.sin(a) / VR, -1, 1)),
+            r_w0,
+            VR - np.sqrt((V + 2 * w * np.cos(a)) ** 2 + (2 * w * np.sin(a)) ** 2),
+            r_moment,
+            aw - a + a_s,
+        ))
 
 
 def complete_state(T, alpha, delta_m, V, p: VertigoParams, c: WingCoefficients):
@@ -182,37 +222,51 @@ def solve_point(V, guess, p: VertigoParams, c: WingCoefficients, tol=1e-10, max_
     """Solve Fig. 19 at airspeed V (m s-1) from ``guess`` (10 unknowns).
 
     scipy's MINPACK hybrid Powell method, then Newton steps on the same
-    residual (finite-difference Jacobian) until ||F||_2 <= tol.
+    residual (finite-difference Jacobian) until ||F||_2 <= tol (:func:`solve_root`).
     """
+    z, r, nfev, message = solve_root(residuals, guess, (V, p, c), tol, max_iter)
+    return point_of(V, z, r, tol, nfev, message)
+
+
+def solve_root(fun, guess, args, tol=1e-10, max_iter=200):
+    """MINPACK hybrid Powell (scipy.optimize.root, method 'hybr') on ``fun(z, *args)``, then up to
+    5 Newton steps with a central finite-difference Jacobian until ||F||_2 <= tol. The point solver
+    of the trim and the tunnel sweeps. Returns (z, ||F||_2, residual evaluations, MINPACK message)."""
     from scipy.optimize import root   # here, not at import: jobs that only read a trim table skip scipy.optimize
 
-    sol = root(residuals, guess, args=(V, p, c), method="hybr", options={"xtol": 1e-14, "maxfev": max_iter * 20})
+    sol = root(fun, guess, args=args, method="hybr", options={"xtol": 1e-14, "maxfev": max_iter * 20})
     z = sol.x
-    r = float(np.linalg.norm(residuals(z, V, p, c)))
+    r = float(np.linalg.norm(fun(z, *args)))
     nfev = int(sol.nfev)
     for _ in range(5):  # Newton polish
         if r <= tol or not np.all(np.isfinite(z)):
             break
-        J = _jac(z, V, p, c)
         try:
-            dz = np.linalg.solve(J, -residuals(z, V, p, c))
+            z = z + np.linalg.solve(_jac(fun, z, args), -fun(z, *args))
         except np.linalg.LinAlgError:
             break
-        z = z + dz
-        r = float(np.linalg.norm(residuals(z, V, p, c)))
-        nfev += 11
-    physical = np.all(np.isfinite(z)) and z[0] > 0 and z[4] > 0 and 0 <= z[1] <= np.pi / 2 + 1e-9
+        r = float(np.linalg.norm(fun(z, *args)))
+        nfev += z.size + 1
+    return z, r, nfev, sol.message
+
+
+def point_of(V, z, r, tol, nfev, message, z_full=None) -> TrimPoint:
+    """The TrimPoint of a solve: converged when ||F||_2 <= tol and the root is physical (T > 0, w > 0,
+    0 <= alpha <= 90 deg, read from z's first and fifth entries); ``z_full`` the stored 10-vector
+    (default z)."""
+    physical = bool(np.all(np.isfinite(z)) and z[0] > 0 and z[4] > 0 and 0 <= z[1] <= np.pi / 2 + 1e-9)
     ok = bool(r <= tol and physical)
-    msg = "" if ok else (sol.message if r > tol else "non-physical root (T<=0, w<=0 or alpha outside 0-90 deg)")
-    return TrimPoint(float(V), z, r, ok, msg, nfev)
+    msg = "" if ok else (message if r > tol else "non-physical root (T<=0, w<=0 or alpha outside 0-90 deg)")
+    return TrimPoint(float(V), z if z_full is None else z_full, r, ok, msg, nfev)
 
 
-def _jac(z, V, p, c, h=1e-7):
-    J = np.empty((10, 10))
-    for j in range(10):
-        dz = np.zeros(10)
+def _jac(fun, z, args, h=1e-7):
+    """Central finite-difference Jacobian of fun(z, *args) (square)."""
+    J = np.empty((z.size, z.size))
+    for j in range(z.size):
+        dz = np.zeros(z.size)
         dz[j] = h * max(1.0, abs(z[j]))
-        J[:, j] = (residuals(z + dz, V, p, c) - residuals(z - dz, V, p, c)) / (2 * dz[j])
+        J[:, j] = (fun(z + dz, *args) - fun(z - dz, *args)) / (2 * dz[j])
     return J
 
 
@@ -232,41 +286,33 @@ def speed_grid(V_start: float, V_stop: float, V_step: float) -> np.ndarray:
 def sweep(V_grid, p: VertigoParams, c: WingCoefficients, tol=1e-10, max_iter=200, progress=None):
     """Equilibrium sweep by continuation from the lowest speed upward.
 
-    Each point starts from the previous converged one, linearly extrapolated
-    from the last two. A point that fails is retried from the hover guess;
-    if it still fails it is kept, flagged converged=False with its residual,
-    and continuation goes on from the last converged point.
+    The loop of :func:`vtolstudy.vertigo.continuation.speed_continuation`: each point starts
+    from the previous converged one, linearly extrapolated from the last two. A point that fails
+    is retried from the last converged point, then from the hover guess; if it still fails it is
+    kept, flagged converged=False with its residual, and continuation goes on from the last
+    converged point.
     ``progress`` is an optional callable(i, n, point) for logging.
     Returns a list of TrimPoint, one per speed, in grid order.
     """
-    V_grid = np.asarray(V_grid, dtype=float)
-    if np.any(np.diff(V_grid) <= 0):
-        raise ValueError("the speed grid must be strictly increasing")
-    out = []
-    good = []  # (V, z) of converged points
-    for i, V in enumerate(V_grid):
-        if len(good) >= 2:
-            (V1, z1), (V2, z2) = good[-2], good[-1]
-            guess = z2 + (z2 - z1) * (V - V2) / (V2 - V1)
-        elif good:
-            guess = good[-1][1]
-        else:
-            guess = hover_guess(V, p, c)
-        pt = solve_point(V, guess, p, c, tol, max_iter)
-        if not pt.converged and good:
-            pt2 = solve_point(V, good[-1][1], p, c, tol, max_iter)
-            if pt2.converged or pt2.residual < pt.residual:
-                pt = pt2
-        if not pt.converged:
-            pt2 = solve_point(V, hover_guess(V, p, c), p, c, tol, max_iter)
-            if pt2.converged or pt2.residual < pt.residual:
-                pt = pt2
-        if pt.converged:
-            good.append((V, pt.z))
-        out.append(pt)
-        if progress is not None:
-            progress(i, len(V_grid), pt)
-    return out
+    return point_continuation(V_grid, lambda V, guess: solve_point(V, guess, p, c, tol, max_iter),
+                              lambda V: hover_guess(V, p, c), lambda pt: pt.z, progress)
+
+
+def point_continuation(V_grid, solve, hover, guess_of, progress=None):
+    """:func:`vtolstudy.vertigo.continuation.speed_continuation` for one sample whose solver returns
+    a TrimPoint: ``solve(V, guess)``, ``hover(V)`` the hover guess, ``guess_of(point)`` the guess
+    vector of a converged point. Returns the list of TrimPoint in grid order."""
+    from .continuation import speed_continuation
+
+    def solve1(V, guess, idx):
+        pt = solve(V, guess[:, 0])
+        return {"y": np.asarray(guess_of(pt), dtype=float)[:, None], "residual": np.array([pt.residual]),
+                "converged": np.array([pt.converged]), "point": np.array([pt], dtype=object)}
+
+    tell = None if progress is None else (lambda i, n, res: progress(i, n, res["point"][0]))
+    out = speed_continuation(V_grid, solve1, lambda V: np.asarray(hover(V), dtype=float)[:, None], 1,
+                             progress=tell)
+    return [res["point"][0] for res in out]
 
 
 def sweep_dataset(points, p: VertigoParams, c: WingCoefficients) -> xr.Dataset:

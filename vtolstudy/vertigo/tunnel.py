@@ -17,10 +17,10 @@ from __future__ import annotations
 
 import numpy as np
 import xarray as xr
-from scipy.optimize import root
 
 from .aero import WingCoefficients
-from .trim import TrimPoint, VertigoParams, complete_state, residuals, sweep_dataset
+from .trim import (TrimPoint, VertigoParams, complete_state, point_continuation, point_of, residuals, solve_root,
+                   sweep_dataset)
 
 #: index of delta_m in the trim unknowns and of the moment equation in the trim residuals
 _DM = 8
@@ -42,38 +42,14 @@ def pitching_moment(z10, V, p: VertigoParams, c: WingCoefficients):
     return float(residuals(np.asarray(z10, dtype=float), V, p, c)[_MOMENT])
 
 
-def _jac(z9, V, p, c, dm, h=1e-7):
-    J = np.empty((9, 9))
-    for j in range(9):
-        dz = np.zeros(9)
-        dz[j] = h * max(1.0, abs(z9[j]))
-        J[:, j] = (tunnel_residuals(z9 + dz, V, p, c, dm) - tunnel_residuals(z9 - dz, V, p, c, dm)) / (2 * dz[j])
-    return J
-
-
 def solve_tunnel_point(V, guess9, p: VertigoParams, c: WingCoefficients, delta_m=0.0, tol=1e-10,
                        max_iter=200) -> TrimPoint:
     """Tunnel equilibrium at airspeed V (m s-1) from ``guess9`` (9 unknowns): MINPACK hybrid
-    Powell then Newton polish until ||F||_2 <= tol. The returned point carries the full
-    10-vector (delta_m inserted) so that :func:`vtolstudy.vertigo.trim.sweep_dataset` applies."""
-    sol = root(tunnel_residuals, guess9, args=(V, p, c, delta_m), method="hybr",
-               options={"xtol": 1e-14, "maxfev": max_iter * 20})
-    z = sol.x
-    r = float(np.linalg.norm(tunnel_residuals(z, V, p, c, delta_m)))
-    nfev = int(sol.nfev)
-    for _ in range(5):
-        if r <= tol or not np.all(np.isfinite(z)):
-            break
-        try:
-            z = z + np.linalg.solve(_jac(z, V, p, c, delta_m), -tunnel_residuals(z, V, p, c, delta_m))
-        except np.linalg.LinAlgError:
-            break
-        r = float(np.linalg.norm(tunnel_residuals(z, V, p, c, delta_m)))
-        nfev += 10
-    physical = bool(np.all(np.isfinite(z)) and z[0] > 0 and z[4] > 0 and 0 <= z[1] <= np.pi / 2 + 1e-9)
-    ok = bool(r <= tol and physical)
-    msg = "" if ok else (sol.message if r > tol else "non-physical root (T<=0, w<=0 or alpha outside 0-90 deg)")
-    return TrimPoint(float(V), _expand(z, delta_m), r, ok, msg, nfev)
+    Powell then Newton polish until ||F||_2 <= tol (the trim's :func:`~vtolstudy.vertigo.trim.solve_root`).
+    The returned point carries the full 10-vector (delta_m inserted) so that
+    :func:`vtolstudy.vertigo.trim.sweep_dataset` applies."""
+    z, r, nfev, message = solve_root(tunnel_residuals, guess9, (V, p, c, delta_m), tol, max_iter)
+    return point_of(V, z, r, tol, nfev, message, _expand(z, delta_m))
 
 
 def _hover_guess9(V, p, c, delta_m):
@@ -82,37 +58,14 @@ def _hover_guess9(V, p, c, delta_m):
 
 def tunnel_sweep(V_grid, p: VertigoParams, c: WingCoefficients, delta_m=0.0, tol=1e-10, max_iter=200,
                  progress=None):
-    """Tunnel-condition sweep by continuation from the lowest speed upward (as
-    :func:`vtolstudy.vertigo.trim.sweep`): linear extrapolation from the last two converged
-    points, retries from the last converged point and from the hover guess; a point that still
+    """Tunnel-condition sweep by continuation from the lowest speed upward: the loop of
+    :func:`vtolstudy.vertigo.trim.sweep` (:func:`vtolstudy.vertigo.continuation.speed_continuation`):
+    linear extrapolation from the last two converged points, retries from the last converged point and from the hover guess; a point that still
     fails is kept with ``converged=False`` and its residual. ``delta_m`` in rad."""
-    V_grid = np.asarray(V_grid, dtype=float)
-    if np.any(np.diff(V_grid) <= 0):
-        raise ValueError("the speed grid must be strictly increasing")
     if not np.isfinite(delta_m):
         raise ValueError(f"vertigo.tunnel delta_m must be a finite angle, got {delta_m}")
-    out, good = [], []
-    for i, V in enumerate(V_grid):
-        if len(good) >= 2:
-            (V1, z1), (V2, z2) = good[-2], good[-1]
-            guess = z2 + (z2 - z1) * (V - V2) / (V2 - V1)
-        elif good:
-            guess = good[-1][1]
-        else:
-            guess = _hover_guess9(V, p, c, delta_m)
-        pt = solve_tunnel_point(V, guess, p, c, delta_m, tol, max_iter)
-        for retry in ([good[-1][1]] if good else []) + [_hover_guess9(V, p, c, delta_m)]:
-            if pt.converged:
-                break
-            pt2 = solve_tunnel_point(V, retry, p, c, delta_m, tol, max_iter)
-            if pt2.converged or pt2.residual < pt.residual:
-                pt = pt2
-        if pt.converged:
-            good.append((V, np.delete(pt.z, _DM)))
-        out.append(pt)
-        if progress is not None:
-            progress(i, len(V_grid), pt)
-    return out
+    return point_continuation(V_grid, lambda V, guess: solve_tunnel_point(V, guess, p, c, delta_m, tol, max_iter),
+                              lambda V: _hover_guess9(V, p, c, delta_m), lambda pt: np.delete(pt.z, _DM), progress)
 
 
 def tunnel_dataset(points, p: VertigoParams, c: WingCoefficients) -> xr.Dataset:
