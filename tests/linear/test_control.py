@@ -375,3 +375,21 @@ def test_modes_and_lqr_rules_on_a_hand_made_linear_nc(tmp_path):
                          capture_output=True, text=True)
     assert run.returncode != 0
     assert "ERROR: config toy.lqr.Q_diag names state(s) ['h']" in run.stderr + run.stdout
+
+
+@SETTINGS
+@given(st.lists(st.floats(-2.0, 16.0), min_size=1, max_size=20))
+def test_schedule_scalar_lookup_equals_the_array_lookup(Vs):
+    # the simulation's scalar path (precomputed grid lists, bisect) gives the array path's numbers
+    lin = toy_linear(N=7)
+    s = vc_schedule.GainSchedule(sweep="V", grid=lin["V"].values, K=np.random.default_rng(3).standard_normal((7, 2, 5)),
+                                 state_names=tuple(STATES), input_names=tuple(INPUTS),
+                                 x_trim=lin["x_trim"].values, u_trim=lin["u_trim"].values)
+    Vs = Vs + list(lin["V"].values[:3])
+    K_arr = s.gain(np.array(Vs))
+    x_arr, u_arr = s.trim(np.array(Vs))
+    for j, V in enumerate(Vs):
+        np.testing.assert_array_equal(s.gain(float(V)), K_arr[j])
+        xt, ut = s.trim(float(V))
+        np.testing.assert_array_equal(xt, x_arr[j])
+        np.testing.assert_array_equal(ut, u_arr[j])

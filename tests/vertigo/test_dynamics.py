@@ -123,3 +123,60 @@ def test_power_input_damps_heave_at_hover(trim_ds):
 def test_unknown_thrust_input():
     with pytest.raises(ValueError, match="thrust_input 'rpm' is not known"):
         DynamicParams(Iy=0.1, Cm_q=-1.0, thrust_input="rpm")
+
+
+# ---- the float path of the simulation's right-hand side (issue 20) equals the array code
+
+
+def _model(lift_law, np_law, np_hub, elevon_lift):
+    from dataclasses import replace
+
+    from vtolstudy.vertigo.aero import WingCoefficients
+    from vtolstudy.vertigo.trim import VertigoParams
+    c = WingCoefficients(2.6, 1.25, 0.054, 0.29, 0.25, 0.4, 0.54, 1.1, -0.32)
+    p = VertigoParams(1.6, 9.81, 1.225, 0.5, 0.5, 0.145, 0.2, k_N=0.44, eta=0.57)
+    return replace(p, lift_law=lift_law, np_law=np_law, np_hub=np_hub, elevon_lift=elevon_lift), c
+
+
+@settings(max_examples=150, deadline=None, derandomize=True)
+@given(V=st.floats(0.05, 15.0), a=st.floats(-0.3, np.pi / 2), q=st.floats(-2.0, 2.0), theta=st.floats(-0.5, 1.7),
+       cmd=st.floats(0.05, 1.0), dm=st.floats(-0.5, 0.5),
+       opts=st.tuples(st.sampled_from(["linear", "polhamus"]), st.sampled_from(["kN_momentum", "glauert"]),
+                      st.booleans(), st.booleans()),
+       thrust_input=st.sampled_from(["thrust", "power", None]))
+def test_float_path_equals_array_code(V, a, q, theta, cmd, dm, opts, thrust_input):
+    from vtolstudy.vertigo.dynamics import _forces_array, _forces_real, forces
+    p, c = _model(*opts)
+    dyn = DynamicParams(0.05, -0.3, thrust_input) if thrust_input else None
+    x = np.array([V * np.cos(a), V * np.sin(a), q, theta, 0.2])
+    u = np.array([cmd * (300.0 if thrust_input == "power" else 25.0), dm])
+    fast, ref = _forces_real(x, u, p, c, dyn), _forces_array(x, u, p, c, dyn)
+    assert set(fast) == set(ref)
+    for k in ref:   # rounding only: the terms are O(1..100), cancellations leave ~1e-14 absolute
+        assert abs(fast[k] - float(ref[k])) <= 1e-12 * max(1.0, abs(float(ref[k]))), k
+    assert isinstance(forces(x, u, p, c, dyn)["X"], float)               # the dispatch takes the float path
+    if dyn is not None:
+        F = ref
+        expect = np.array([F["X"] / p.mass - p.g * np.sin(theta) - q * x[1], F["Z"] / p.mass + p.g * np.cos(theta) + q * x[0],
+                           F["M"] / dyn.Iy, q, -x[0] * np.sin(theta) + x[1] * np.cos(theta)])
+        np.testing.assert_allclose(state_derivative(x, u, p, c, dyn), expect, rtol=1e-12, atol=1e-12)
+
+
+@settings(max_examples=100, deadline=None, derandomize=True)
+@given(V=st.floats(0.0, 15.0), a=st.floats(-0.3, np.pi / 2), P=st.floats(2.0, 300.0))
+def test_power_inflow_solves_the_power_balance_as_thrust_of(V, a, P):
+    import math
+
+    from vtolstudy.vertigo.dynamics import _power_inflow, thrust_of
+    from vtolstudy.vertigo.propeller import induced_ratio
+    p, _ = _model("linear", "kN_momentum", False, True)
+    u = V * math.cos(a)
+    T, wi = _power_inflow(u, V, max(math.cos(a), 0.0), P, p)
+    assert T > 0 and wi > 0
+    # the power balance and eq. (8) hold at (T, w_i)
+    assert abs(T * (u + wi) - p.eta * P) <= 1e-12 * p.eta * P
+    w0 = math.sqrt(T / (2 * p.rho * p.disk_area))
+    assert abs(wi - w0 * induced_ratio(V / w0, a)) <= 1e-12 * wi
+    T_ref = thrust_of(np.array([u, V * math.sin(a), 0.0, 0.0, 0.0]), np.array([P, 0.0]), p,
+                      DynamicParams(0.05, -0.3, "power"))
+    assert abs(T - T_ref) <= 1e-12 * T_ref

@@ -4,6 +4,7 @@ Conventions as in vtolstudy.linear.lqr: ``u = -K x``, ``K`` (n_input, n_state).
 """
 from __future__ import annotations
 
+import bisect
 import json
 from dataclasses import dataclass, field
 from typing import Callable
@@ -18,6 +19,8 @@ from vtolstudy.linear.modes import is_stable
 def _interp(grid: np.ndarray, Y: np.ndarray, V):
     """Piecewise-linear interpolation of Y (N, ...) over a strictly increasing grid
     (N,), clamped to the end values outside; V scalar or 1-D."""
+    if isinstance(V, (float, int, np.floating, np.integer)):
+        return _interp_scalar(grid, Y, float(V))
     V = np.asarray(V, dtype=float)
     scalar = V.ndim == 0
     Vv = np.atleast_1d(V)
@@ -36,6 +39,35 @@ def _interp(grid: np.ndarray, Y: np.ndarray, V):
         last = c == grid[-1]
         out[last] = Y[-1]
     return out[0] if scalar else out
+
+
+def _locate(glist: list, v: float):
+    """(i, t) of float v on the increasing grid ``glist`` (a list of floats) as :func:`_interp`
+    computes them: t None where v is (clamped to) a grid point i, else the weight of point i + 1."""
+    if v != v or v in (float("inf"), float("-inf")):
+        raise ValueError("the scheduling variable must be finite")
+    n = len(glist)
+    if n == 1:
+        return 0, None
+    c = min(max(v, glist[0]), glist[-1])
+    i = min(max(bisect.bisect_right(glist, c) - 1, 0), n - 2)
+    if c == glist[i]:
+        return i, None
+    if c == glist[-1]:
+        return n - 1, None
+    return i, (c - glist[i]) / (glist[i + 1] - glist[i])
+
+
+def _at(Y: np.ndarray, loc):
+    """Y interpolated at the location ``loc`` of :func:`_locate` (the formula of :func:`_interp`)."""
+    i, t = loc
+    return Y[i].copy() if t is None else (1.0 - t) * Y[i] + t * Y[i + 1]
+
+
+def _interp_scalar(grid: np.ndarray, Y: np.ndarray, v: float):
+    """:func:`_interp` at one float v: the same formulas (the same numbers), without the array
+    set-up that dominates a call from the simulation's right-hand side."""
+    return _at(Y, _locate(grid.tolist(), v))
 
 
 def _clean_grid(grid, arrays: list, name: str):
@@ -95,6 +127,9 @@ class GainSchedule:
             object.__setattr__(self, "u_trim", ut)
             skipped = skipped + tskip
         object.__setattr__(self, "skipped_points", tuple(sorted(set(tuple(self.skipped_points) + skipped))))
+        # the grids as lists of floats, for the scalar lookups of the simulation's right-hand side
+        object.__setattr__(self, "_grid_list", self.grid.tolist())
+        object.__setattr__(self, "_trim_list", None if self.trim_grid is None else self.trim_grid.tolist())
 
     @classmethod
     def from_dataset(cls, lqr: xr.Dataset, trim: xr.Dataset | None = None) -> "GainSchedule":
@@ -126,12 +161,17 @@ class GainSchedule:
 
     def gain(self, V):
         """K(V): (m, n) for scalar V, (len(V), m, n) for 1-D V."""
+        if isinstance(V, (float, np.floating)):
+            return _at(self.K, _locate(self._grid_list, float(V)))
         return _interp(self.grid, self.K, V)
 
     def trim(self, V):
         """(x_trim(V) (n,), u_trim(V) (m,)) (leading len(V) dim for 1-D V)."""
         if self.x_trim is None:
             raise ValueError("this gain schedule has no trim tables (x_trim, u_trim)")
+        if isinstance(V, (float, np.floating)):
+            loc = _locate(self._trim_list, float(V))
+            return _at(self.x_trim, loc), _at(self.u_trim, loc)
         return _interp(self.trim_grid, self.x_trim, V), _interp(self.trim_grid, self.u_trim, V)
 
     def control(self, V: float, x) -> np.ndarray:

@@ -24,13 +24,14 @@ differentiation (exact to rounding), checked against central differences.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
 
 from .aero import WingCoefficients, cm_total, drag_coefficient, lift_coefficient
-from .propeller import induced_ratio, induced_ratio_cs as _induced_ratio_cs  # noqa: F401 (used below)
+from .propeller import _root_scalar, induced_ratio, induced_ratio_cs as _induced_ratio_cs  # noqa: F401
 from .trim import VertigoParams, elevon_lift_input, normal_force_of
 
 STATES = ("u", "w", "q", "theta", "z")
@@ -115,7 +116,16 @@ def forces(x, c_in, p: VertigoParams, coef: WingCoefficients, dyn: DynamicParams
     """Body-axis forces X, Z (N) and pitching moment M (N m) about the CG, and the flow quantities.
 
     Returns dict with X, Z, M, T, V, alpha, w_i, V_R, alpha_s, alpha_w, N_p, CL, CD (rad, SI).
+    One real point (x (5,), c_in (2,) real) takes the float path :func:`_forces_real` (the
+    simulation's); complex (complex-step) or array arguments the array code :func:`_forces_array`.
     """
+    if np.ndim(x) == 1 and not (np.iscomplexobj(x) or np.iscomplexobj(c_in)):
+        return _forces_real(x, c_in, p, coef, dyn)
+    return _forces_array(x, c_in, p, coef, dyn)
+
+
+def _forces_array(x, c_in, p: VertigoParams, coef: WingCoefficients, dyn: DynamicParams | None = None):
+    """:func:`forces` in array code, complex-safe (the reference of the float path)."""
     u, w, q, theta, _z = x
     T = thrust_of(x, c_in, p, dyn)
     dm = c_in[1]
@@ -154,10 +164,103 @@ def _atan2_cs(y, x):
     return base + 1j * (xr * np.imag(y) - yr * np.imag(x)) / (xr**2 + yr**2)
 
 
+def _power_inflow(u, V, cos_a, P, p: VertigoParams) -> tuple[float, float]:
+    """Thrust T (N) and induced velocity w_i (m s-1) of the power input in float arithmetic (the
+    simulation's path): the solution of :func:`thrust_of`'s T (u + w_i(T)) = eta P with eq. (8)
+    (``cos_a`` = max(cos alpha, 0), as :func:`~vtolstudy.vertigo.propeller.induced_ratio` clips it).
+
+    With w0^2 = T / (2 rho A) and T = eta P / (u + w_i), eq. (8) times w0^4 is one equation in
+    W = w_i: g(W) = W^2 (W^2 + 2 V cos_a W + V^2) (u + W)^2 - K^2 = 0, K = eta P / (2 rho A).
+    On W > max(0, -u) g is a product of positive, increasing, convex factors minus a constant:
+    increasing and convex, negative at the left end, so the root is unique and Newton's method
+    from the upper bound W = max(0, -u) + K^(1/3) (where g >= 0) decreases monotonically to it.
+    One scalar Newton loop instead of a secant loop around eq. (8)'s own Newton loop: the same
+    root to rounding (tested against :func:`thrust_of`)."""
+    if not P > 0:
+        raise ValueError(f"power command must be > 0 W, got {P}")
+    K = p.eta * P / (2 * p.rho * p.disk_area)
+    lo = max(0.0, -u)
+    W = lo + K ** (1.0 / 3.0)
+    b = 2 * V * cos_a
+    V2 = V * V
+    K2 = K * K
+    for _ in range(100):
+        h = W * W * (W * W + b * W + V2)
+        dh = 4 * W**3 + 3 * b * W * W + 2 * V2 * W
+        s = u + W
+        g = h * s * s - K2
+        dg = dh * s * s + 2 * h * s
+        Wn = W - g / dg
+        if Wn <= lo:                 # cannot happen in exact arithmetic (monotone from above)
+            Wn = 0.5 * (lo + W)
+        if abs(Wn - W) <= 4e-16 * W:
+            W = Wn
+            break
+        W = Wn
+    return p.eta * P / (u + W), W
+
+
+def _forces_real(x, c_in, p: VertigoParams, coef: WingCoefficients, dyn: DynamicParams | None) -> dict:
+    """:func:`forces` for one real point in float arithmetic (``math``): the equations of
+    :func:`_forces_array` and of the aero, propeller and N_p laws written out for one point, some
+    20 times faster than the array code on scalars (the simulation calls it ~15 000 times per run).
+    Equal to the array code to rounding (tests/vertigo/test_dynamics.py)."""
+    u, w, q = float(x[0]), float(x[1]), float(x[2])
+    dx, dm = float(c_in[0]), float(c_in[1])
+    A = p.disk_area
+    V = math.sqrt(u * u + w * w)
+    alpha = math.atan2(w, u)
+    cos_a = max(math.cos(min(max(alpha, -math.pi / 2), math.pi / 2)), 0.0)
+    if dyn is not None and dyn.thrust_input == "power":
+        T, wi = _power_inflow(u, V, cos_a, dx, p)
+    else:
+        T = dx
+        w0 = math.sqrt(T / (2 * p.rho * A))
+        wi = w0 * _root_scalar(V / w0, cos_a, 60)
+    ax = V * math.cos(alpha) + 2 * wi
+    az = V * math.sin(alpha)
+    VR = math.sqrt(ax * ax + az * az)
+    aw = math.atan(az / ax)
+    sw, cw = math.sin(aw), math.cos(aw)
+    dml = dm if p.elevon_lift else 0.0
+    if p.lift_law == "linear":
+        CL = coef.Kp * aw + coef.CL_dm * dml
+    else:
+        CL = coef.Kp * sw * (cw * cw) + coef.Kv * cw * sw * abs(sw) + coef.CL_dm * dml
+    CD = coef.CD0 + coef.Ki * (CL * CL)
+    qd = 0.5 * p.rho * (VR * VR)
+    L, D = qd * A * CL, qd * A * CD
+    v_plane = az - p.x_prop * q if p.np_hub else az
+    if p.np_law == "kN_momentum":
+        Np = p.k_N * T / (2.0 * wi) * v_plane
+    else:
+        g0 = math.sqrt(T / (2.0 * p.rho * A))
+        vv = V / g0
+        Np = p.k_N * T * (v_plane / g0) * ((V * math.cos(alpha) + wi) / g0) * (1.0 - vv / (2.0 * math.sqrt(vv * vv + 4.0)))
+    l = p.ref_length
+    cm_le = -(coef.chord / l) * (coef.xp * coef.Kp * sw * cw + coef.xe * coef.Kv * sw * abs(sw))
+    cn = coef.Kp * sw * cw + coef.Kv * sw * abs(sw)
+    Cm = cm_le + cn * p.x_cg / l + coef.Cm_dm * dm
+    M = qd * l * A * Cm + p.x_prop * Np
+    if dyn is not None:
+        M = M + 0.25 * p.rho * A * (l * l) * VR * dyn.Cm_q * q
+    return {"X": T - D * cw + L * sw, "Z": -D * sw - L * cw - Np, "M": M, "T": T, "V": V, "alpha": alpha,
+            "w_i": wi, "V_R": VR, "alpha_s": alpha - aw, "alpha_w": aw, "N_p": Np, "CL": CL, "CD": CD}
+
+
 def state_derivative(x, c_in, p: VertigoParams, coef: WingCoefficients, dyn: DynamicParams):
-    """dx/dt of the 5-state longitudinal model (array of 5, same dtype as x)."""
+    """dx/dt of the 5-state longitudinal model (array of 5, same dtype as x).
+
+    Real x and c_in of one point take the float path of :func:`forces` (the simulation's
+    right-hand side); complex ones (complex-step derivatives) the array code."""
     u, w, q, theta, _z = x
     F = forces(x, c_in, p, coef, dyn)
+    if isinstance(F["X"], float):     # the float path: one real point
+        u, w, q, theta = float(u), float(w), float(q), float(theta)
+        st, ct = math.sin(theta), math.cos(theta)
+        g = p.g
+        return np.array([F["X"] / p.mass - g * st - q * w, F["Z"] / p.mass + g * ct + q * u, F["M"] / dyn.Iy,
+                         q, -u * st + w * ct])
     g = p.g
     return np.array([
         F["X"] / p.mass - g * np.sin(theta) - q * w,

@@ -94,6 +94,14 @@ def speed_reference(t, cfg: SimConfig):
     return cfg.V_start + (cfg.V_switch - cfg.V_start) * s
 
 
+def _speed_reference_at(t: float, cfg: SimConfig) -> float:
+    """:func:`speed_reference` at one time t (s), in float arithmetic (the right-hand side's path)."""
+    s = min(max(t / cfg.ramp_duration, 0.0), 1.0)
+    if cfg.shape == "cosine":
+        s = 0.5 * (1 - np.cos(np.pi * s))
+    return cfg.V_start + (cfg.V_switch - cfg.V_start) * s
+
+
 def check_range(cfg: SimConfig, schedule: GainSchedule):
     """The ramp must stay within the trimmed and scheduled speed range."""
     lo, hi = float(np.min(schedule.trim_grid)), float(np.max(schedule.trim_grid))
@@ -155,14 +163,14 @@ def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg
         """The controller's command before the actuator limits."""
         xm = measured(t, x)
         if mode == 0:
-            return schedule.control(float(speed_reference(t, cfg)), xm)
+            return schedule.control(_speed_reference_at(float(t), cfg), xm)
         _, xr, ur, K = hover_reference(t)
         return ur - K @ (xm - xr)
 
     def command(t, x, mode):
         u = demand(t, x, mode)
-        return np.array([np.clip(u[0], cfg.dx_min, cfg.dx_max),
-                         np.clip(u[1], -cfg.elevon_limit, cfg.elevon_limit)])
+        return np.array([min(max(float(u[0]), cfg.dx_min), cfg.dx_max),
+                         min(max(float(u[1]), -cfg.elevon_limit), cfg.elevon_limit)])
 
     def rhs(t, y, mode):
         x = y[:n]
