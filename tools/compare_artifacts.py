@@ -2,7 +2,8 @@
 
     python tools/compare_artifacts.py OLD_RESULTS NEW_RESULTS
 
-Prints one line per artifact (identical / differs: which variables) and exits 1 when any
+Prints one line per artifact (identical / differs: which variables, and for each numeric one how far
+it moved: max |new - old| in its unit beside its largest |old|) and exits 1 when any
 artifact differs or is missing on one side. Attributes (provenance: commit, hashes) are ignored;
 data variables and coordinates must be equal (NaN equal to NaN). validation.csv is compared too.
 """
@@ -11,8 +12,27 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import xarray as xr
+
+
+def _moved(a: xr.Dataset, b: xr.Dataset, name: str) -> str:
+    """How far a numeric variable present in both moved: max |new - old| and the largest |old| (its
+    unit); '' when it cannot be said (missing on one side, other shape, not numeric)."""
+    if name not in a.variables or name not in b.variables:
+        return ""
+    x, y = a[name].values, b[name].values
+    if x.shape != y.shape or x.dtype.kind not in "fiub" or y.dtype.kind not in "fiub":
+        return f"shape {x.shape} -> {y.shape}" if x.shape != y.shape else ""
+    x, y = x.astype(float), y.astype(float)
+    d = np.abs(x - y)
+    d = d[np.isfinite(d)]
+    nan_moved = int(np.sum(np.isnan(x) != np.isnan(y)))
+    big = float(np.nanmax(np.abs(x))) if np.isfinite(x).any() else float("nan")
+    unit = a[name].attrs.get("units", "")
+    out = f"max |diff| {float(d.max()) if d.size else 0.0:.3g} {unit} (max |old| {big:.3g})"
+    return out + (f", {nan_moved} NaN flags moved" if nan_moved else "")
 
 
 def compare(old: Path, new: Path) -> list[str]:
@@ -28,6 +48,10 @@ def compare(old: Path, new: Path) -> list[str]:
             diff += [c for c in sorted(set(a.coords) | set(b.coords))
                      if c not in a.coords or c not in b.coords or not a[c].equals(b[c])]
             print(f"{rel}: {'identical' if not diff else 'differs: ' + ', '.join(diff)} ({len(a.data_vars)} variables)")
+            for v in diff:
+                moved = _moved(a, b, v)
+                if moved:
+                    print(f"    {v}: {moved}")
             if diff:
                 problems.append(f"{rel}: {', '.join(diff)}")
     for rel in sorted(p.relative_to(old) for p in old.rglob("*.csv")):
