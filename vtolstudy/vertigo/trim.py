@@ -11,6 +11,7 @@ paper's Glauert law of sec. 4.2 reduced with the data the paper gives
 """
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -138,12 +139,20 @@ def inflow_residuals(T, w, w0, V, alpha, p):
     m s-1) for thrust T (N), induced velocity w and static induced velocity w0 (m s-1), airspeed V
     (m s-1), incidence alpha (rad). Arrays of any common shape (or floats); ``p`` a VertigoParams
     or a BatchParams."""
+    x, v = _ratio(w, w0), _ratio(V, w0)
+    return (x**4 + 2 * x**3 * v * np.cos(alpha) + x**2 * v**2 - 1.0,
+            w0 - np.sqrt((max(T, 0.0) if np.ndim(T) == 0 else np.maximum(T, 0.0)) / (2 * p.rho * p.disk_area)))
+
+
+_NO_CONTEXT = contextlib.nullcontext()   # one point: numpy's warnings as before (no errstate cost)
+
+
+def _ratio(a, b):
+    """a / b, and inf where b = 0 (the solver's iterates may reach w0 = 0); floats or arrays."""
+    if np.ndim(b) == 0 and np.ndim(a) == 0:      # one point (the scalar solver's many calls): no array set-up
+        return a / b if b != 0 else np.inf
     with np.errstate(divide="ignore", invalid="ignore"):
-        # [()]: a numpy scalar for scalar input (its power differs from a 0-d array's in the last bit)
-        x = np.where(w0 != 0, w / w0, np.inf)[()]
-        v = np.where(w0 != 0, V / w0, np.inf)[()]
-        return (x**4 + 2 * x**3 * v * np.cos(alpha) + x**2 * v**2 - 1.0,
-                w0 - np.sqrt(np.maximum(T, 0.0) / (2 * p.rho * p.disk_area)))
+        return np.where(b != 0, a / b, np.inf)
 
 
 def inflow(T, V, alpha, p):
@@ -176,8 +185,9 @@ def residuals(z, V, p, c: WingCoefficients):
     Np = normal_force_of(T, w, V, a, p)
     r_force, r_normal, r_moment = balance_residuals(T, a, CD, CL, VR, dm, aw, Np, V, p, c)
     r_inflow, r_w0 = inflow_residuals(T, w, w0, V, a, p)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.stack(np.broadcast_arrays(
+    one = np.ndim(T) == 0
+    with (_NO_CONTEXT if one else np.errstate(divide="ignore", invalid="ignore")):
+        rows = (
             r_force,
             r_normal,
             CD - drag_coefficient(CL, c),
@@ -188,7 +198,8 @@ def residuals(z, V, p, c: WingCoefficients):
             VR - np.sqrt((V + 2 * w * np.cos(a)) ** 2 + (2 * w * np.sin(a)) ** 2),
             r_moment,
             aw - a + a_s,
-        ))
+        )
+    return np.array(rows) if one else np.stack(np.broadcast_arrays(*rows))
 
 
 def complete_state(T, alpha, delta_m, V, p: VertigoParams, c: WingCoefficients):
