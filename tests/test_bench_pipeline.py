@@ -50,3 +50,37 @@ def test_import_probe_imports_what_the_script_imports(tmp_path):
     out = subprocess.run([sys.executable, str(probe)], cwd=REPO, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert "PROBE_CPU" in out.stderr
+
+
+def test_variant_and_report_edits_change_only_their_value(tmp_path):
+    cfg = tmp_path / "config.yaml"
+    shutil.copy(REPO / "config" / "config.yaml", cfg)
+    before = yaml.safe_load(cfg.read_text())
+    assert "delta_x" in bench.edit_variant_override(cfg)
+    mid = yaml.safe_load(cfg.read_text())
+    old = before["vertigo"]["variants"]["thrust_command"]["lqr"]["R_diag"]["delta_x"]
+    assert mid["vertigo"]["variants"]["thrust_command"]["lqr"]["R_diag"]["delta_x"] == round(old * 1.1, 12) != old
+    assert mid["vertigo"]["lqr"] == before["vertigo"]["lqr"]
+    bench.edit_report_title(cfg)
+    after = yaml.safe_load(cfg.read_text())
+    assert after["report"]["title"] == before["report"]["title"] + " (edited)"
+    after["report"]["title"] = before["report"]["title"]
+    after["vertigo"]["variants"]["thrust_command"]["lqr"]["R_diag"]["delta_x"] = old
+    assert after == before
+
+
+def test_goal_figures_pick_the_measured_value_and_say_whether_it_is_met():
+    stats = lambda v: {"min": v, "median": v, "max": v}
+    result = {"scenarios": {"cold": {"wall_s": stats(70.0), "cpu_s": stats(80.0), "html_s": stats(None)},
+                            "variant_edit": {"wall_s": stats(9.0), "cpu_s": stats(8.0), "html_s": stats(7.5)}},
+              "rules": {"sim_a": {"rule": "simulate", "process_cpu_s": stats(0.8), "cpu_s": stats(0.5)},
+                        "sim_b": {"rule": "variant_simulate", "process_cpu_s": stats(1.4), "cpu_s": stats(1.0)},
+                        "pdf": {"rule": "report_pdf", "process_cpu_s": stats(None), "cpu_s": stats(2.0)}}}
+    goals = {g["goal"]: g for g in bench.goal_figures(result)}
+    assert goals["cold study wall"]["measured_s"] == 70.0 and goals["cold study wall"]["met"] is False
+    assert goals["cold study CPU"]["met"] is True
+    assert goals["variant override edit -> report.html"]["measured_s"] == 7.5
+    sim = goals["one transition simulation (CPU, largest job)"]
+    assert sim["measured_s"] == 1.4 and sim["met"] is False                  # the largest job, not the sum
+    assert goals["report_pdf (CPU)"]["measured_s"] == 2.0                    # falls back to Snakemake's figure
+    assert goals["no-op"]["measured_s"] is None and goals["no-op"]["met"] is None
