@@ -36,6 +36,7 @@ UNITS = {
     "vertigo.optimise.regularisation": "1", "vertigo.optimise.acceleration_tf": "s",
     "vertigo.robustness.sigma_multiple": "1", "vertigo.robustness.x_prop_range": "m",
     "vertigo.robustness.airspeed_range": "m s-1",
+    "vertigo.variants.*.simulate.handover.window": "s",  # the hand-over window variants (issue 18)
     "ducted.params.rho": "kg m-3", "ducted.params.g": "m s-2", "ducted.params.Iy": "kg m2",
     "ducted.params.l_duct": "m",
     "ducted.bemt.r_c": "1", "ducted.bemt.a": "1", "ducted.bemt.eta_fan.*": "1", "ducted.bemt.eta_duct.*": "1",
