@@ -1,16 +1,20 @@
 # Provenance of every file of the data package. tools/build_datapackage.py turns
 # this into data/datapackage.json (Table Schema inferred by frictionless, sha256
-# computed). Add one entry per file; paths are relative to data/.
+# computed). Add one entry per file; paths are relative to data/. A file whose
+# header spans several rows says `header_rows: N`: its dialect skips them
+# (commentRows) and the schema names its columns from them (the label row by row).
 resources:
   - path: external/low_ar_wings/inverse_zimmerman_CL.csv
     title: Inverse-Zimmerman flat-plate wings, lift coefficient vs angle of attack (raw digitized, wide)
-    tabular: false
+    tabular: true
+    header_rows: 2
     sources:
       - title: "GuidodiPasquo/AeroVECTOR, '2 - Tests/Wind Tunnel Data/' (digitized); planforms of Torres & Mueller, AIAA J. 42(5), 2004"
     description: Copied verbatim from the low-aspect-ratio wing data set described in data/external/low_ar_wings/README.md. Coefficients on wing planform area. Digitizing error about +-0.3 deg, +-0.01.
   - path: external/low_ar_wings/inverse_zimmerman_CD.csv
     title: Inverse-Zimmerman flat-plate wings, drag coefficient vs angle of attack (raw digitized, wide)
-    tabular: false
+    tabular: true
+    header_rows: 2
     sources:
       - title: "GuidodiPasquo/AeroVECTOR, '2 - Tests/Wind Tunnel Data/' (digitized); planforms of Torres & Mueller, AIAA J. 42(5), 2004"
     description: Copied verbatim from the low-aspect-ratio wing data set described in data/external/low_ar_wings/README.md. Coefficients on wing planform area.

@@ -5,12 +5,13 @@ Table Schema inferred by frictionless (then checked by the check_data rule).
 Run from the repository root after adding or deliberately changing a data
 file: ``python tools/build_datapackage.py``. Commit both files.
 """
+import csv
 import hashlib
 import json
 from pathlib import Path
 
 import yaml
-from frictionless import describe
+from frictionless import Dialect, describe
 
 DATA = Path("data")
 
@@ -21,6 +22,23 @@ def sha256(path):
 
 def name_of(path: str) -> str:
     return path.replace("/", "-").replace(".", "-").replace("_", "-").lower()
+
+
+def multirow_names(path: Path, n_rows: int) -> list[str]:
+    """Column names of a file whose header spans ``n_rows`` rows.
+
+    Each row's labels are carried right over blank cells (a label spans the
+    columns up to the next one: ``AR = 0.5,,AR = 0.75`` over ``X,Y,X``), then the
+    rows are joined with a space: ``AR = 0.5 X``, ``AR = 0.5 Y``, ...
+    """
+    with path.open(newline="", encoding="utf-8") as f:
+        rows = [row for _, row in zip(range(n_rows), csv.reader(f))]
+    width = max(len(r) for r in rows)
+    filled = []
+    for row in rows:
+        row, last = row + [""] * (width - len(row)), ""
+        filled.append([last := (c.strip() or last) for c in row])
+    return [" ".join(p for p in parts if p) for parts in zip(*filled)]
 
 
 def main():
@@ -38,9 +56,18 @@ def main():
             "bytes": path.stat().st_size,
         }
         if entry.get("tabular", False):
-            described = describe(str(path), type="resource")
+            n_header = int(entry.get("header_rows", 1))
+            # a multi-row header is not one a Table Schema can name (blank and repeated labels):
+            # the dialect skips those rows and the schema names the columns from them
+            dialect = {"header": False, "commentRows": list(range(1, n_header + 1))} if n_header > 1 else None
+            described = describe(str(path), type="resource",
+                                 **({"dialect": Dialect.from_descriptor(dialect)} if dialect else {}))
+            schema = described.schema.to_dict()
+            if dialect:
+                for field, label in zip(schema["fields"], multirow_names(path, n_header)):
+                    field["name"] = field["title"] = label
             res.update({"profile": "tabular-data-resource", "format": "csv", "encoding": "utf-8",
-                        "schema": described.schema.to_dict()})
+                        **({"dialect": dialect} if dialect else {}), "schema": schema})
         else:
             res["format"] = path.suffix.lstrip(".")
         resources.append(res)
