@@ -53,9 +53,10 @@ def test_calibration_with_an_unreachable_target_is_reported_missed():
     reproduced = fit.x[0] * 4.0
     c = table([("S-CAL", "quantitative", "calibration", target, tol)])
     out = V.join(c, {"S-CAL": (reproduced, "a fitted")})
-    status = out.iloc[0]["status"]
-    assert status.startswith("fitted, missed (residual +4")
-    assert "tolerance 0.1" in status and V.status_class(status) == "fitted, missed"
+    status, detail = out.iloc[0]["status"], out.iloc[0]["status_detail"]
+    assert status == "fitted, missed" and status in V.STATUSES
+    assert detail.startswith("residual +4") and "tolerance 0.1" in detail
+    assert V.status_class("fitted, missed (residual +4, tolerance 0.1)") == "fitted, missed"  # older tables
     summ = V.summary(out, fits=[fit_record("toy", {"a": (fit.x[0], 0.0)}, cost=fit.cost, at_bound=["a"])])
     assert [m["claim_id"] for m in summ["missed_calibrations"]] == ["S-CAL"]
     assert summ["missed_calibrations"][0]["residual"] == pytest.approx(reproduced - target)

@@ -93,7 +93,8 @@ def test_claim_note_explains_when_the_extractor_does_not():
 def test_calibration_never_counts_as_pass_even_when_off():
     c = claims_table()
     out = V.join(c[c["claim_id"] == "T-CAL"], {"T-CAL": (40.0, "")}).iloc[0]
-    assert out["status"] == "fitted, missed (residual +25 degree, tolerance 1)"
+    assert out["status"] == "fitted, missed"
+    assert out["status_detail"] == "residual +25 degree, tolerance 1"
     assert out["abs_error"] == pytest.approx(25.0)
 
 

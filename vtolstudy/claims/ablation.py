@@ -63,11 +63,11 @@ def ablation_table(tables: dict[str, pd.DataFrame], order: list[str], overrides:
 
     ds = xr.Dataset(
         {
-            "reproduced": (("claim", "variant"), value, {"units": "claim unit (see `unit`)", "long_name": "value the variant reproduces"}),
+            "reproduced": (("claim", "variant"), value, {"units_variable": "unit", "long_name": "value the variant reproduces (in the claim's unit)"}),
             "status": (("claim", "variant"), status.astype(str), {"units": "1", "long_name": "verdict of the variant"}),
             "note": (("claim", "variant"), note.astype(str), {"units": "1", "long_name": "verdict note"}),
-            "published": ("claim", np.array(col("published", np.nan), dtype=float), {"units": "claim unit", "long_name": "published value"}),
-            "tolerance": ("claim", np.array(col("tolerance", np.nan), dtype=float), {"units": "claim unit", "long_name": "tolerance"}),
+            "published": ("claim", np.array(col("published", np.nan), dtype=float), {"units_variable": "unit", "long_name": "published value (in the claim's unit)"}),
+            "tolerance": ("claim", np.array(col("tolerance", np.nan), dtype=float), {"units_variable": "unit", "long_name": "tolerance (in the claim's unit)"}),
             "unit": ("claim", np.array([str(u) for u in col("unit")]), {"units": "1", "long_name": "unit of the claim"}),
             "quantity": ("claim", np.array([str(u) for u in col("quantity")]), {"units": "1", "long_name": "claimed quantity"}),
             "role": ("claim", np.array([str(u) for u in col("role")]), {"units": "1", "long_name": "role of the claim"}),

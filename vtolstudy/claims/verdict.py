@@ -35,8 +35,9 @@ CLAIM_COLUMNS = ("claim_id", "paper", "location", "quantity", "condition", "valu
                  "role", "tolerance", "tolerance_reason", "figure", "figure_panel", "figure_x", "note")
 ERRATA_COLUMNS = ("erratum_id", "paper", "location", "printed", "corrected", "evidence")
 ROLES = ("calibration", "validation", "audit", "setting", "cross-check")
-#: ``fitted, missed`` is written ``fitted, missed (residual R, tolerance T)`` in the table;
-#: :func:`status_class` maps such a cell back to one of these
+#: the fixed vocabulary of the ``status`` column (report/validation.schema.json); the numbers of a verdict
+#: are in ``status_detail`` (issue 23). :func:`status_class` still maps an older cell
+#: ``fitted, missed (residual R, tolerance T)`` back to one of these
 STATUSES = ("pass", "fail", "not reproducible", "fitted, met", "fitted, missed", "shown")
 #: quantitative: a number with a tolerance; qualitative: a stated behaviour tested by the
 #: criterion written in the row; structural: true by construction (shown, never counted)
@@ -52,7 +53,7 @@ COUNTED_ROLE = "validation"
 VALIDATION_COLUMNS = ("claim_id", "paper", "location", "quantity", "condition", "unit",
                       "published", "reproduced", "abs_error", "rel_error", "tolerance",
                       "status", "role", "note", "vehicle", "stage", "kind", "figure", "figure_panel",
-                      "figure_x")
+                      "figure_x", "status_detail")
 
 #: pipeline order of the artifacts; a claim's stage is the most downstream one it reads
 STAGE_ORDER = ("aero", "propulsion", "bemt", "trim", "tunnel", "trim_alt", "trim_hover", "identified", "linear",
@@ -299,6 +300,7 @@ def join(claims: pd.DataFrame, extracted: Mapping[str, Extracted | tuple],
         claim_note = _text(c["note"])
         abs_err = rel_err = math.nan
         reproduced = math.nan
+        detail = ""  # issue 23: the numbers behind the status, in their own column
         stage = stage_of(e.read) if e is not None else NO_STAGE
         if e is None:
             status = "shown" if kind == "structural" else "not reproducible"
@@ -316,6 +318,7 @@ def join(claims: pd.DataFrame, extracted: Mapping[str, Extracted | tuple],
             unit = "" if _text(c["unit"]) in ("", "1") else " " + _text(c["unit"])
             within = abs_err <= tol * (1 + _TOL_SLACK) + 1e-12 * max(1.0, abs(published))
             diff = f"{reproduced - published:+.4g}{unit}"
+            detail = f"{'residual' if role == 'calibration' else 'difference'} {diff}, tolerance {tol:.4g}"
             if kind == "structural":
                 status = "shown"
                 note = _join_notes(f"structural, not counted: true by construction of the model or method "
@@ -335,7 +338,7 @@ def join(claims: pd.DataFrame, extracted: Mapping[str, Extracted | tuple],
                     note = _join_notes(f"calibration target: the fitted model meets it (residual {diff}, "
                                        f"tolerance {tol:.4g}); not a reproduction", e.note, _claim(claim_note), erratum)
                 else:
-                    status = f"fitted, missed (residual {diff}, tolerance {tol:.4g})"
+                    status = "fitted, missed"
                     note = _join_notes(f"calibration target: the fitted model misses it by {abs_err:.4g}{unit} "
                                        f"(tolerance {tol:.4g}); not a reproduction", e.note, _claim(claim_note),
                                        erratum)
@@ -357,6 +360,7 @@ def join(claims: pd.DataFrame, extracted: Mapping[str, Extracted | tuple],
             "vehicle": (vehicle_of or {}).get(cid, ""), "stage": stage, "kind": kind,
             "figure": _text(c["figure"]), "figure_panel": _text(c["figure_panel"]),
             "figure_x": float(c["figure_x"]) if _text(c["figure_x"]) else math.nan,
+            "status_detail": detail,
         })
     return pd.DataFrame(rows, columns=list(VALIDATION_COLUMNS))
 

@@ -13,6 +13,7 @@ command by the chain rule through the implicit thrust T(u, w, P) of T (u + w_i(T
 """
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,6 +30,11 @@ COEFFS = ("Kp", "Kv", "CD0", "Ki", "xp", "xe", "chord", "CL_dm", "Cm_dm")
 DYNAMIC = ("Iy", "Cm_q")
 #: every parameter an input may name
 PARAMETERS = PHYSICAL + COEFFS + DYNAMIC
+#: UDUNITS unit of every parameter (the config's units, vtolstudy.configcheck.units.UNITS)
+PARAMETER_UNITS = {"mass": "kg", "g": "m s-2", "rho": "kg m-3", "prop_diameter": "m", "ref_length": "m", "x_cg": "m",
+                   "x_prop": "m", "k_N": "1", "eta": "1", "Kp": "rad-1", "Kv": "rad-1", "CD0": "1", "Ki": "1",
+                   "xp": "1", "xe": "1", "chord": "m", "CL_dm": "rad-1", "Cm_dm": "rad-1", "Iy": "kg m2",
+                   "Cm_q": "rad-1"}
 TRIM_VARS = ("alpha", "alpha_w", "delta_m", "thrust", "power", "V_R", "N_p")
 @dataclass(frozen=True)
 class BatchDynamics:
@@ -187,12 +193,12 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
     )
     for k in PARAMETERS:
         if k in values:
-            ds[f"input_{k}"] = ("sample", np.asarray(values[k], dtype=float), {"units": "SI", "long_name": f"drawn value of {k}"})
+            ds[f"input_{k}"] = ("sample", np.asarray(values[k], dtype=float), {"units": PARAMETER_UNITS[k], "long_name": f"drawn value of {k}"})
     for name in ("mass", "g"):
         ds.attrs[name] = float(nominal[name])
     ds.attrs["lift_law"] = lift_law
     ds.attrs["thrust_input"] = thrust_input
-    ds.attrs["model_options"] = str(sorted((model or {}).items()))
+    ds.attrs["model_options"] = json.dumps(dict(sorted((model or {}).items())), sort_keys=True, default=str)
     return ds
 
 

@@ -144,6 +144,15 @@ CLAIMS = ("trim:alpha@13", "trim:alpha@9", "trim:alpha@4", "trim:power_min", "tr
           "V001-VR-MIN-ALPHA", "V001-EIG01-1", "V001-EIG01-2RE", "V001-EIG01-2IM", "V001-EIG01-3",
           "V001-EIG13-1", "V001-EIG13-2", "V001-EIG13-3RE", "V001-EIG13-3IM", "cl_worst_real")
 
+#: UDUNITS unit of each of CLAIMS (the claims table's `unit` for the V001-* ids; tests/vertigo/test_uq_claims.py)
+CLAIM_UNITS = {
+    "trim:alpha@13": "degree", "trim:alpha@9": "degree", "trim:alpha@4": "degree", "trim:power_min": "W",
+    "trim:power_min_V": "m s-1", "trim:power_min_alpha": "degree", "V001-P-HOVER": "W", "trim:power@13": "W",
+    "V001-AW-MAX": "degree", "V001-AW-MAX-ALPHA": "degree", "V001-DM-MAX": "degree", "V001-VR-MIN-V": "m s-1",
+    "V001-VR-MIN-ALPHA": "degree", "cl_worst_real": "rad s-1",
+    **{c: "rad s-1" for c in CLAIMS if c.startswith(("V001-EIG01", "V001-EIG13"))},
+}
+
 
 def sample_claims(ds: xr.Dataset, extractors: dict, claim_ids=CLAIMS) -> np.ndarray:
     """(n_sample, n_claim) value of each claim in each sample; NaN where not reproducible.

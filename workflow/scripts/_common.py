@@ -5,6 +5,7 @@ import contextlib
 import errno
 import hashlib
 import importlib.metadata
+import importlib.util
 import json
 import logging
 import os
@@ -17,7 +18,11 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:   # not at run time: check_data writes no netCDF and need not load xarray
     import xarray as xr
 
-from vtolstudy.claims.provenance import PACKAGES, cf_attrs
+# A job in the conda env of workflow/envs/vtolstudy.yaml has the dependencies but not the project: it imports
+# the library from this checkout (appended: an installed vtolstudy, e.g. the editable one of .venv, wins)
+if importlib.util.find_spec("vtolstudy") is None:
+    sys.path.append(str(Path(__file__).resolve().parents[2]))
+from vtolstudy.claims.provenance import PACKAGES, cf_attrs  # noqa: E402
 
 if str(Path(__file__).parent) not in sys.path:  # appended, never first: 'report' must stay the package
     sys.path.append(str(Path(__file__).parent))
@@ -244,16 +249,31 @@ def provenance(snakemake, title: str, vehicle: str, config_slice) -> dict:
 
 
 def write_nc(ds: xr.Dataset, path, attrs: dict) -> None:
-    """Write a netCDF4 file (never the NETCDF3 fallback) atomically."""
+    """Write a netCDF4 file (never the NETCDF3 fallback) atomically, with the CF metadata of
+    vtolstudy.claims.cf: a structured global attribute (list, tuple, dict, or its Python repr) as JSON
+    text, a ``<name>_units`` companion for each numeric global attribute of known unit, a ``units`` text
+    describing per-element units moved to ``units_comment``, no ``_FillValue`` on coordinates."""
+    from vtolstudy.claims import cf
+
     ds = ds.copy()
     ds.attrs.update(attrs)
+    for k, v in list(ds.attrs.items()):
+        if isinstance(v, (dict, list, tuple)):
+            ds.attrs[k] = cf.json_attribute(v)
+        elif isinstance(v, bool):
+            ds.attrs[k] = int(v)
+        else:
+            ds.attrs[k] = cf.structured_as_json(v)
+    ds.attrs.update(cf.attribute_units(ds.attrs))
     for name in list(ds.variables):
         var = ds[name]
+        var.attrs = cf.split_units(var.attrs)
         if var.dtype.kind in "OSU":  # text labels (state names, cases): dimensionless by nature
             var.attrs.setdefault("units", "1")
             var.attrs.setdefault("long_name", f"{name} label")
+    encoding = {name: {"_FillValue": None} for name in ds.coords if ds[name].dtype.kind in "iufc"}
     with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4")
+        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
 
 
 def fail(message: str):

@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 from vtolstudy.vertigo.extract import EXTRACTORS  # noqa: E402
 from vtolstudy.vertigo.propagate import propagate  # noqa: E402
 from vtolstudy.vertigo.uncertainty import chunk_slices, draw  # noqa: E402
-from vtolstudy.vertigo.uq_claims import CLAIMS, sample_claims  # noqa: E402
+from vtolstudy.vertigo.uq_claims import CLAIM_UNITS, CLAIMS, sample_claims  # noqa: E402
 
 
 def main(snakemake):
@@ -33,8 +33,9 @@ def main(snakemake):
     ds = ds.assign_coords(sample=("sample", np.arange(sl[i].start, sl[i].stop),
                                   {"units": "1", "long_name": "sample index (global)"}))
     ds["claim_value"] = (("sample", "claim"), sample_claims(ds, EXTRACTORS), {
-        "units": "claim unit", "long_name": "reproduced value of the claim in the sample (claim's extractor)"})
-    ds = ds.assign_coords(claim=("claim", list(CLAIMS)))
+        "units_variable": "claim_unit", "long_name": "reproduced value of the claim in the sample (claim's extractor)"})
+    ds = ds.assign_coords(claim=("claim", list(CLAIMS)),
+                          claim_unit=("claim", [CLAIM_UNITS[c] for c in CLAIMS], {"long_name": "unit of the claim"}))
     conv = ds["converged"].values
     log.info("chunk %d: samples %d-%d, %d of %d trim points converged, LQR solved at %d", i, sl[i].start,
              sl[i].stop - 1, int(conv.sum()), conv.size, int(ds["lqr_ok"].values.sum()))

@@ -28,7 +28,8 @@ def main(snakemake):
     vals = ds["claim_value"].values
     with np.errstate(all="ignore"):
         q = np.nanquantile(vals, QUANTILES, axis=0).T if vals.size else np.full((0, 3), np.nan)
-    ds["claim_q"] = (("claim", "quantile"), q, {"units": "claim unit", "long_name": "quantiles of the claim over the samples"})
+    ds["claim_q"] = (("claim", "quantile"), q, {"units_variable": "claim_unit",
+                                                 "long_name": "quantiles of the claim over the samples"})
     ds["claim_n"] = ("claim", np.isfinite(vals).sum(axis=0), {"units": "1", "long_name": "samples that reproduce the claim"})
     ds = ds.assign_coords(quantile=("quantile", list(QUANTILES), {"units": "1", "long_name": "probability"}))
     for k in ("chunk",):
