@@ -33,6 +33,7 @@ include: "workflow/rules/uq.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/variants.smk"
 include: "workflow/rules/history.smk"
+include: "workflow/rules/ecosystem.smk"
 
 
 check_variants()

@@ -109,3 +109,20 @@ def test_chunked_and_unchunked_propagations_are_identical(nominal):
     fw = uq_claims.sample_claims(whole, EXTRACTORS)
     fg = np.concatenate([uq_claims.sample_claims(p, EXTRACTORS) for p in parts])
     assert np.array_equal(fw, fg, equal_nan=True)
+
+
+def test_claim_units_are_udunits_and_those_of_the_claims_table():
+    """The uq artifacts name each claim's unit (claim_unit): every one of CLAIMS, the table's for a V001 id."""
+    from pathlib import Path
+
+    import pandas as pd
+
+    from vtolstudy.claims import cf
+    from vtolstudy.vertigo.uq_claims import CLAIM_UNITS, CLAIMS
+
+    assert sorted(CLAIM_UNITS) == sorted(CLAIMS)
+    assert all(cf.parsable(u) for u in CLAIM_UNITS.values())
+    table = pd.read_csv(Path(__file__).resolve().parents[2] / "data/published/claims_vertigo.csv").set_index("claim_id")
+    for cid, unit in CLAIM_UNITS.items():
+        if cid in table.index:
+            assert table.loc[cid, "unit"] == unit, cid

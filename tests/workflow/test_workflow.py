@@ -336,6 +336,37 @@ def test_deleted_intermediate_is_rebuilt(built):
     assert planned_jobs(built) == set()
 
 
+# ---------------------------------------------------------------- issue 23: CF units, the validation schema
+def test_every_artifact_meets_the_cf_conventions(built):
+    """Every unit string UDUNITS (cf_xarray's registry), units on numeric global attributes, no _FillValue on a
+    coordinate, structured attributes as JSON (vtolstudy.claims.cf.problems), on every artifact of the study."""
+    from vtolstudy.claims import cf
+
+    files = sorted((built / "results").rglob("*.nc"))
+    assert len(files) > 20
+    n_units, bad = 0, []
+    for p in files:
+        with xr.open_dataset(p, engine="netcdf4") as ds:
+            n_units += len(cf.unit_strings(ds))
+            bad += [f"{p.relative_to(built)}: {x}" for x in cf.problems(ds)]
+    assert n_units > 500
+    assert not bad, f"{len(bad)} breaches, e.g. {bad[:15]}"
+
+
+def test_validation_table_matches_its_table_schema(built):
+    import json
+
+    from tests.claims.test_validation_schema import SCHEMA, validate_table
+
+    csv = built / "results/validation.csv"
+    header = csv.read_text().splitlines()[0].split(",")
+    assert header == [f["name"] for f in json.loads(SCHEMA.read_text())["fields"]]   # the uq stage is on
+    report = validate_table(csv)
+    assert report.valid, [(e.type, getattr(e, "field_name", None), e.note) for t in report.tasks for e in t.errors][:10]
+    for variant in sorted((built / "results/vertigo/variants").glob("*/validation.csv")):
+        assert validate_table(variant).valid, variant
+
+
 @pytest.mark.browser
 def test_pipeline_report_in_browser(built, tmp_path):
     """The report the pipeline built, opened in headless Chromium: every image loads, a row per claim."""

@@ -60,9 +60,17 @@ _JSON_START = re.compile(r"^\s*[\[{(]")
 
 @lru_cache(maxsize=1)
 def registry():
-    """cf_xarray's pint UnitRegistry (UDUNITS-2 syntax)."""
-    from cf_xarray.units import units
+    """cf_xarray's pint UnitRegistry (UDUNITS-2 syntax). Its import redefines a few of pint's units
+    (``degrees``, ``[speed]``), which pint logs as warnings: silenced, they are cf_xarray's by design."""
+    import logging
 
+    pint_log = logging.getLogger("pint.util")
+    level = pint_log.level
+    pint_log.setLevel(logging.ERROR)
+    try:
+        from cf_xarray.units import units
+    finally:
+        pint_log.setLevel(level)
     return units
 
 
@@ -105,7 +113,7 @@ def split_units(attrs: Mapping) -> dict:
     """A variable's attributes with a ``units`` text that describes per-element units (``"unit of input
     per unit of state"``, ``"SI (see state_units)"``) moved to ``units_comment``; unchanged otherwise."""
     unit = attrs.get("units")
-    if not isinstance(unit, str) or parsable(unit) or not any(m in unit for m in MIXED_MARKERS):
+    if not isinstance(unit, str) or not any(m in unit for m in MIXED_MARKERS) or parsable(unit):
         return dict(attrs)
     out = {k: v for k, v in attrs.items() if k != "units"}
     out["units_comment"] = unit if "units_comment" not in attrs else f"{attrs['units_comment']}; {unit}"
@@ -174,8 +182,9 @@ def problems(ds, encodings: Mapping[str, Mapping] | None = None) -> list[str]:
         var = ds[name]
         if var.dtype.kind in "iufcb" and "units" not in var.attrs:
             ref = var.attrs.get("units_variable")
-            if ref is None and not var.attrs.get("units_comment"):
-                bad.append(f"{name}: numeric variable without units (nor units_variable, units_comment)")
+            if ref is None:
+                if not var.attrs.get("units_comment"):
+                    bad.append(f"{name}: numeric variable without units (nor units_variable, units_comment)")
             elif ref not in ds.variables or ds[ref].dtype.kind not in "OSU":
                 bad.append(f"{name}: units_variable {ref!r} is not a string variable of the dataset")
         if name in ds.coords:
