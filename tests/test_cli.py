@@ -87,12 +87,14 @@ def test_where_names_the_rule_and_the_recorded_provenance(tmp_path):
                     attrs={"title": "toy", "git_commit": "abc123", "config_sha256": "f" * 64,
                            "input_sha256": json.dumps({"data/in.csv": "e" * 64})})
     ds.to_netcdf(nc, engine="netcdf4")
-    (folder / "results/x.nc.sha256").write_text("d" * 64 + "  x.nc\n")
+    (folder / "results/x.nc.sha256").write_text(json.dumps({"file": "results/x.nc", "sha256": "d" * 64,
+                                                             "rule": "make_x", "bytes": 1}))
     proc = cli("where", "results/x.nc", cwd=folder)
     assert proc.returncode == 0, proc.stderr[-2000:]
     info = json.loads(proc.stdout)
     assert info["rule"] == "make_x" and info["git_commit"] == "abc123"
     assert info["input_sha256"] == {"data/in.csv": "e" * 64} and info["recorded_sha256"] == "d" * 64
+    assert info["recorded_by_rule"] == "make_x"
     proc = cli("where", "results/nothing.nc", cwd=folder)
     assert proc.returncode == 1 and "neither a file nor an output" in proc.stderr
 

@@ -63,10 +63,14 @@ def cmd_compare(root: Path, args) -> int:
 
 def provenance_of(path: Path) -> dict:
     """What an artifact records about where it comes from (netCDF global attributes, or the JSON sidecar)."""
-    out = {"artifact": str(path)}
+    out: dict = {"artifact": str(path)}
     sidecar = path.with_name(path.name + ".sha256")
-    if sidecar.is_file():
-        out["recorded_sha256"] = sidecar.read_text().split()[0]
+    if sidecar.is_file():  # the producer's record (workflow/scripts/_common.py record_hash): JSON
+        try:
+            rec = json.loads(sidecar.read_text())
+            out.update({"recorded_sha256": rec.get("sha256"), "recorded_by_rule": rec.get("rule")})
+        except ValueError:
+            out["recorded_sha256"] = sidecar.read_text().split()[0]
     if path.suffix == ".nc":
         import xarray as xr
 
@@ -104,7 +108,7 @@ def cmd_where(root: Path, args) -> int:
         rel = str(path)
     info = {"rule": _producer(root, rel)}
     if path.is_file():
-        info.update(provenance_of(path))
+        info.update(provenance_of(path), artifact=rel)
     elif info["rule"] is None:
         print(f"vtolstudy: {rel} is neither a file nor an output of the workflow", file=sys.stderr)
         return 1
