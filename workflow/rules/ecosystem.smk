@@ -27,6 +27,5 @@ localrules:
     verify,
     uq_gather,
     validate,
-    variant_validate,
     variants_ablation,
     snapshot,
