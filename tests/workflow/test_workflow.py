@@ -355,6 +355,16 @@ def test_every_artifact_meets_the_cf_conventions(built):
     assert not bad, f"{len(bad)} breaches, e.g. {bad[:15]}"
 
 
+def test_sidecars_are_outputs_snakemake_knows(built):
+    """Every <artifact>.sha256 is a declared output (multiext): none is untracked; the uq chunks are temp()
+    and gone with their sidecars once gathered."""
+    proc = snakemake(built, "--list-untracked")
+    untracked = [ln for ln in (proc.stdout + proc.stderr).splitlines() if ln.strip().endswith(".sha256")]
+    assert not untracked, untracked[:10]
+    assert len(list((built / "results").rglob("*.sha256"))) > 30
+    assert not list((built / "results/vertigo/uq").glob("chunk_*")) and (built / "results/vertigo/uq/propagation.nc").is_file()
+
+
 def test_validation_table_matches_its_table_schema(built):
     import json
 

@@ -6,7 +6,7 @@ rule check_data:
         package="data/datapackage.json",
         files=datapackage_files(),
     output:
-        "results/data_check.json",
+        multiext("results/data_check", ".json", ".json.sha256"),
     log:
         "logs/check_data.log",
     benchmark:

@@ -11,7 +11,7 @@ rule trim_hover:
         check="results/data_check.json",
         claims=DUCTED_CLAIMS,
     output:
-        "results/ducted/trim_hover.nc",
+        multiext("results/ducted/trim_hover", ".nc", ".nc.sha256"),
     log:
         "logs/ducted/trim_hover.log",
     benchmark:
@@ -35,7 +35,7 @@ rule bemt:
         table1=_ducted_file("table1"),
         trim="results/ducted/trim_hover.nc",
     output:
-        "results/ducted/bemt.nc",
+        multiext("results/ducted/bemt", ".nc", ".nc.sha256"),
     log:
         "logs/ducted/bemt.log",
     benchmark:
@@ -60,7 +60,7 @@ rule hover_linear:
         trim="results/ducted/trim_hover.nc",
         bemt="results/ducted/bemt.nc",
     output:
-        "results/ducted/linear.nc",
+        multiext("results/ducted/linear", ".nc", ".nc.sha256"),
     log:
         "logs/ducted/hover_linear.log",
     benchmark:
@@ -87,7 +87,7 @@ rule ducted_audit:
         table4=_ducted_file("table4"),
         trim="results/ducted/trim_hover.nc",
     output:
-        "results/ducted/audit.nc",
+        multiext("results/ducted/audit", ".nc", ".nc.sha256"),
     log:
         "logs/ducted/ducted_audit.log",
     benchmark:
@@ -111,7 +111,7 @@ rule sim_pitch_pulse:
         linear="results/ducted/linear.nc",
         lqr="results/ducted/lqr.nc",
     output:
-        "results/ducted/sim_pitch_pulse.nc",
+        multiext("results/ducted/sim_pitch_pulse", ".nc", ".nc.sha256"),
     log:
         "logs/ducted/sim_pitch_pulse.log",
     benchmark:
@@ -137,7 +137,7 @@ rule linear_generic:
         check="results/data_check.json",
         table=_generic_file,
     output:
-        "results/{gvehicle}/linear.nc",
+        multiext("results/{gvehicle}/linear", ".nc", ".nc.sha256"),
     log:
         "logs/{gvehicle}/linear_generic.log",
     benchmark:

@@ -9,7 +9,7 @@ rule modes:
     input:
         vehicle_linear,
     output:
-        "results/{vehicle}/{vdir}modes.nc",
+        multiext("results/{vehicle}/{vdir}modes", ".nc", ".nc.sha256"),
     log:
         "logs/{vehicle}/{vdir}modes.log",
     benchmark:
@@ -33,7 +33,7 @@ rule lqr:
     input:
         vehicle_linear,
     output:
-        "results/{vehicle}/{vdir}lqr.nc",
+        multiext("results/{vehicle}/{vdir}lqr", ".nc", ".nc.sha256"),
     log:
         "logs/{vehicle}/{vdir}lqr.log",
     benchmark:

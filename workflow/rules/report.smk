@@ -14,7 +14,7 @@ rule validate:
         artifacts=validate_artifacts,
         uq=validate_uq,
     output:
-        "results/{valdir}validation.csv",
+        multiext("results/{valdir}validation", ".csv", ".csv.sha256"),
     log:
         "logs/{valdir}validate.log",
     benchmark:
@@ -83,7 +83,9 @@ rule report_html:
         code=REPORT_CODE + ["report/variants.py", "report/style.py", "report/uq.py", "report/templates/_uq.html.j2"],
     output:
         html="report/report.html",
+        html_sha256="report/report.html.sha256",
         print_html="results/report/print.html",
+        print_html_sha256="results/report/print.html.sha256",
     log:
         "logs/report_html.log",
     benchmark:

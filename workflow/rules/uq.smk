@@ -8,7 +8,7 @@ rule uq_chunk:
         propulsion="results/vertigo/propulsion.nc",
         identified="results/vertigo/identified.nc",
     output:
-        "results/vertigo/uq/chunk_{i}.nc",
+        temp(multiext("results/vertigo/uq/chunk_{i}", ".nc", ".nc.sha256")),
     log:
         "logs/vertigo/uq_chunk_{i}.log",
     benchmark:
@@ -37,7 +37,7 @@ rule uq_gather:
     input:
         chunks=uq_chunk_files(),
     output:
-        "results/vertigo/uq/propagation.nc",
+        multiext("results/vertigo/uq/propagation", ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/uq_gather.log",
     benchmark:
@@ -58,7 +58,7 @@ rule uq_sobol_chunk:
         propulsion="results/vertigo/propulsion.nc",
         identified="results/vertigo/identified.nc",
     output:
-        "results/vertigo/uq/sobol_runs_{i}.nc",
+        temp(multiext("results/vertigo/uq/sobol_runs_{i}", ".nc", ".nc.sha256")),
     log:
         "logs/vertigo/uq_sobol_chunk_{i}.log",
     benchmark:
@@ -90,7 +90,7 @@ rule uq_sobol:
         propulsion="results/vertigo/propulsion.nc",
         identified="results/vertigo/identified.nc",
     output:
-        "results/vertigo/uq/sobol.nc",
+        multiext("results/vertigo/uq/sobol", ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/uq_sobol.log",
     benchmark:

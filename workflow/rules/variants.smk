@@ -11,7 +11,7 @@ rule variants_ablation:
         default="results/validation.csv",
         variants=lambda w: [f"results/vertigo/variants/{v}/validation.csv" for v in variant_names() if v != "default"],
     output:
-        "results/vertigo/variants/ablation.nc",
+        multiext("results/vertigo/variants/ablation", ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/variants/ablation.log",
     benchmark:

@@ -20,7 +20,7 @@ rule calibrate:
         wings="data/external/low_ar_wings/inverse_zimmerman_tidy.csv",
         claims=VERTIGO_CLAIMS,
     output:
-        "results/vertigo/{vdir}aero.nc",
+        multiext("results/vertigo/{vdir}aero", ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/{vdir}calibrate.log",
     benchmark:
@@ -47,7 +47,7 @@ rule identify_propulsion:
         aero=chain_input("aero"),
         claims=VERTIGO_CLAIMS,
     output:
-        "results/vertigo/{vdir}propulsion.nc",
+        multiext("results/vertigo/{vdir}propulsion", ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/{vdir}identify_propulsion.log",
     benchmark:
@@ -74,7 +74,7 @@ rule trim:
         aero=chain_input("aero"),
         propulsion=chain_input("propulsion"),
     output:
-        "results/vertigo/{vdir}trim.nc",
+        multiext("results/vertigo/{vdir}trim", ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/{vdir}trim.log",
     benchmark:
@@ -100,7 +100,7 @@ rule tunnel:
         aero=chain_input("aero"),
         propulsion=chain_input("propulsion"),
     output:
-        "results/vertigo/{vdir}tunnel.nc",
+        multiext("results/vertigo/{vdir}tunnel", ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/{vdir}tunnel.log",
     benchmark:
@@ -130,7 +130,7 @@ rule identify:
         propulsion=chain_input("propulsion"),
         claims=VERTIGO_CLAIMS,
     output:
-        "results/vertigo/{vdir}identified.nc",
+        multiext("results/vertigo/{vdir}identified", ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/{vdir}identify.log",
     benchmark:
@@ -158,7 +158,7 @@ rule linearize:
         propulsion=chain_input("propulsion"),
         identified=chain_input("identified"),
     output:
-        "results/vertigo/{vdir}linear.nc",
+        multiext("results/vertigo/{vdir}linear", ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/{vdir}linearize.log",
     benchmark:
@@ -186,7 +186,7 @@ rule simulate:
         linear=chain_input("linear"),
         lqr=chain_input("lqr"),
     output:
-        "results/vertigo/{vdir}sim_transition.nc",
+        multiext("results/vertigo/{vdir}sim_transition", ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/{vdir}simulate.log",
     benchmark:
@@ -215,7 +215,7 @@ rule schedule_check:
         linear=chain_input("linear"),
         lqr=chain_input("lqr"),
     output:
-        "results/vertigo/{vdir}schedule_check.nc",
+        multiext("results/vertigo/{vdir}schedule_check", ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/{vdir}schedule_check.log",
     benchmark:
