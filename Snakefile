@@ -24,6 +24,9 @@ DATA_RESOURCES = check_datapackage()
 check_config_in_place(DATA_RESOURCES)  # also fills the schema's defaults (snakemake.utils.validate costs 0.7 s)
 
 
+report: "workflow/report/workflow.rst"
+
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/data.smk"
 include: "workflow/rules/vertigo.smk"
@@ -34,6 +37,7 @@ include: "workflow/rules/report.smk"
 include: "workflow/rules/variants.smk"
 include: "workflow/rules/history.smk"
 include: "workflow/rules/ecosystem.smk"
+include: "workflow/rules/snakemake_report.smk"
 
 
 check_variants()
@@ -43,6 +47,7 @@ rule all:
     default_target: True
     input:
         all_targets(),
+        report_figure_dirs(),
 
 
 onsuccess:

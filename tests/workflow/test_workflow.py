@@ -147,8 +147,8 @@ def test_tunnel_edit_reruns_only_the_tunnel_and_validation(built):
         _edit(built, lambda c: c["vertigo"]["tunnel"]["delta_m"].__setitem__("value", 0.0))
     # the variants whose upstream differs from the default rerun their own tunnel sweep; nothing upstream reruns
     assert {"tunnel", "validate", "report_html"} <= jobs
-    assert jobs <= {"tunnel", "variants_ablation", "validate", "snapshot", "report_figures", "report_html",
-                    "report_pdf"}
+    assert jobs <= {"tunnel", "variants_ablation", "validate", "snapshot", "report_figures", "report_figure_files",
+                    "report_html", "report_pdf"}
 
 
 def test_rerun_without_edit_does_nothing(built):
@@ -176,7 +176,8 @@ def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
     # every variant that does not override the weights inherits them: its lqr and what follows rerun too;
     # the uncertainty stage designs the same LQR for every sample, so it reruns too
     assert jobs == {"lqr", "schedule_check", "simulate", "validate", "snapshot", "report_figures", "report_html",
-                    "report_pdf", "variants_ablation", "uq_chunk", "uq_gather", "uq_sobol_chunk", "uq_sobol"}
+                    "report_pdf", "variants_ablation", "uq_chunk", "uq_gather", "uq_sobol_chunk", "uq_sobol",
+                    "report_figure_files"}
     # ... and the variants' own lqr and simulate jobs (one rule per stage, the variant a wildcard)
     assert {("lqr", "np_cg"), ("simulate", "np_cg"), ("validate", "np_cg")} <= variant_jobs
     assert planned_jobs(built) == set()
@@ -326,7 +327,7 @@ def test_verify_rehashes_every_artifact_and_names_a_changed_one(built):
     assert not (built / "results/ducted/audit.nc").exists()      # the failed job wrote nothing
     jobs = planned_jobs(built)
     assert {"ducted_audit", "validate"} <= jobs <= {"ducted_audit", "validate", "variants_ablation", "report_figures",
-                                                 "report_html", "report_pdf", "snapshot"}
+                                                 "report_figure_files", "report_html", "report_pdf", "snapshot"}
 
 
 def test_deleted_intermediate_is_rebuilt(built):
@@ -363,6 +364,19 @@ def test_sidecars_are_outputs_snakemake_knows(built):
     assert not untracked, untracked[:10]
     assert len(list((built / "results").rglob("*.sha256"))) > 30
     assert not list((built / "results/vertigo/uq").glob("chunk_*")) and (built / "results/vertigo/uq/propagation.nc").is_file()
+
+
+def test_snakemake_report_holds_the_report_tables_and_figures(built, tmp_path):
+    import zipfile
+
+    snakemake(built, "--report", str(tmp_path / "sm.zip"))
+    names = zipfile.ZipFile(tmp_path / "sm.zip").namelist()
+    assert any(n.endswith("/report.html") and "/data/raw/" in n for n in names)
+    assert any(n.endswith("/report.pdf") for n in names)
+    assert sum(n.endswith("/validation.csv") for n in names) == 1 + len(list((built / "results/vertigo/variants")
+                                                                                .glob("*/validation.csv")))
+    pngs = [n for n in names if n.endswith(".png") and "fig-" in n]
+    assert any("fig-vertigo-trim.png" in n for n in pngs) and any("fig-ducted-bemt.png" in n for n in pngs)
 
 
 def test_validation_table_matches_its_table_schema(built):

@@ -13,6 +13,11 @@ def check_slurm_account():
         )
 
 
+def report_figure_dirs():
+    """The report's figures as PNG files (results/report/figures/<vehicle>/), for `snakemake --report`."""
+    return [f"results/report/figures/{v}" for v in report_vehicles()]
+
+
 onstart:
     # the executor is known once the run starts (not while the Snakefile is parsed); a dry run submits nothing
     check_slurm_account()
@@ -29,3 +34,4 @@ localrules:
     validate,
     variants_ablation,
     snapshot,
+    report_figure_files,

@@ -14,7 +14,12 @@ rule validate:
         artifacts=validate_artifacts,
         uq=validate_uq,
     output:
-        multiext("results/{valdir}validation", ".csv", ".csv.sha256"),
+        report(
+            "results/{valdir}validation.csv",
+            caption="../report/validation.rst",
+            category="Verdicts",
+        ),
+        "results/{valdir}validation.csv.sha256",
     log:
         "logs/{valdir}validate.log",
     benchmark:
@@ -82,7 +87,7 @@ rule report_html:
         uq=uq_targets(),
         code=REPORT_CODE + ["report/variants.py", "report/style.py", "report/uq.py", "report/templates/_uq.html.j2"],
     output:
-        html="report/report.html",
+        html=report("report/report.html", caption="../report/report.rst", category="Report"),
         html_sha256="report/report.html.sha256",
         print_html="results/report/print.html",
         print_html_sha256="results/report/print.html.sha256",
@@ -115,7 +120,7 @@ rule report_pdf:
         print_html="results/report/print.html",
         code="report/pdf.py",
     output:
-        pdf="report/report.pdf",
+        pdf=report("report/report.pdf", caption="../report/report.rst", category="Report"),
     log:
         "logs/report_pdf.log",
     benchmark:
