@@ -99,11 +99,13 @@ def test_pipeline_builds_every_artifact(built):
 
 
 def test_every_variable_has_units_and_long_name(built):
+    """units, or for a variable of per-element units units_variable / units_comment (vtolstudy.claims.cf)."""
     missing = []
     for f in sorted((built / "results").glob("*/*.nc")):
         with xr.open_dataset(f) as ds:
             for v in list(ds.variables):
-                if not {"units", "long_name"} <= set(ds[v].attrs):
+                attrs = set(ds[v].attrs)
+                if "long_name" not in attrs or not attrs & {"units", "units_variable", "units_comment"}:
                     missing.append(f"{f.parent.name}/{f.name}:{v}")
             assert ds.attrs.get("Conventions", "").startswith("CF"), f
     assert not missing, missing
