@@ -213,7 +213,8 @@ def identified_values(artifacts: Mapping[str, xr.Dataset | None]) -> list[dict]:
                 elif k in ds.attrs and isinstance(ds.attrs[k], (int, float, np.number)):
                     se = float(ds.attrs[k])
             rows.append({"artifact": art, "name": n, "value": val, "stderr": se,
-                         "units": attrs.get("units", ""), "long_name": attrs.get("long_name", "")})
+                         "units": attrs.get("units", attrs.get("units_comment", "")),
+                         "long_name": attrs.get("long_name", "")})
     return rows
 
 

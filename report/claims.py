@@ -78,7 +78,8 @@ def _audit_artifact_rows(ds: xr.Dataset | None, max_size: int = 12) -> list[dict
         else:
             continue
         rows.append({"name": n + (f" ({', '.join(v.dims)})" if v.ndim else ""), "value": val,
-                     "units": v.attrs.get("units", ""), "long_name": v.attrs.get("long_name", "")})
+                     "units": v.attrs.get("units", v.attrs.get("units_comment", "")),  # per-element units (cf.py)
+                     "long_name": v.attrs.get("long_name", "")})
     return rows
 
 
