@@ -99,11 +99,13 @@ def test_pipeline_builds_every_artifact(built):
 
 
 def test_every_variable_has_units_and_long_name(built):
+    """units, or for a variable of per-element units units_variable / units_comment (vtolstudy.claims.cf)."""
     missing = []
     for f in sorted((built / "results").glob("*/*.nc")):
         with xr.open_dataset(f) as ds:
             for v in list(ds.variables):
-                if not {"units", "long_name"} <= set(ds[v].attrs):
+                attrs = set(ds[v].attrs)
+                if "long_name" not in attrs or not attrs & {"units", "units_variable", "units_comment"}:
                     missing.append(f"{f.parent.name}/{f.name}:{v}")
             assert ds.attrs.get("Conventions", "").startswith("CF"), f
     assert not missing, missing
@@ -147,8 +149,8 @@ def test_tunnel_edit_reruns_only_the_tunnel_and_validation(built):
         _edit(built, lambda c: c["vertigo"]["tunnel"]["delta_m"].__setitem__("value", 0.0))
     # the variants whose upstream differs from the default rerun their own tunnel sweep; nothing upstream reruns
     assert {"tunnel", "validate", "report_html"} <= jobs
-    assert jobs <= {"tunnel", "variants_ablation", "validate", "snapshot", "report_figures", "report_html",
-                    "report_pdf"}
+    assert jobs <= {"tunnel", "variants_ablation", "validate", "snapshot", "report_figures", "report_figure_files",
+                    "report_html", "report_pdf"}
 
 
 def test_rerun_without_edit_does_nothing(built):
@@ -179,7 +181,7 @@ def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
     # the optimisation itself does not)
     assert jobs == {"lqr", "schedule_check", "simulate", "validate", "snapshot", "report_figures", "report_html",
                     "report_pdf", "variants_ablation", "uq_chunk", "uq_gather", "uq_sobol_chunk", "uq_sobol",
-                    "track_optimum", "robustness"}
+                    "track_optimum", "robustness", "report_figure_files"}
     # ... and the variants' own lqr and simulate jobs (one rule per stage, the variant a wildcard)
     assert {("lqr", "np_cg"), ("simulate", "np_cg"), ("validate", "np_cg")} <= variant_jobs
     assert planned_jobs(built) == set()
@@ -329,7 +331,7 @@ def test_verify_rehashes_every_artifact_and_names_a_changed_one(built):
     assert not (built / "results/ducted/audit.nc").exists()      # the failed job wrote nothing
     jobs = planned_jobs(built)
     assert {"ducted_audit", "validate"} <= jobs <= {"ducted_audit", "validate", "variants_ablation", "report_figures",
-                                                 "report_html", "report_pdf", "snapshot"}
+                                                 "report_figure_files", "report_html", "report_pdf", "snapshot"}
 
 
 def test_deleted_intermediate_is_rebuilt(built):
@@ -339,6 +341,60 @@ def test_deleted_intermediate_is_rebuilt(built):
     snakemake(built)
     assert target.is_file()
     assert planned_jobs(built) == set()
+
+
+# ---------------------------------------------------------------- issue 23: CF units, the validation schema
+def test_every_artifact_meets_the_cf_conventions(built):
+    """Every unit string UDUNITS (cf_xarray's registry), units on numeric global attributes, no _FillValue on a
+    coordinate, structured attributes as JSON (vtolstudy.claims.cf.problems), on every artifact of the study."""
+    from vtolstudy.claims import cf
+
+    files = sorted((built / "results").rglob("*.nc"))
+    assert len(files) > 20
+    n_units, bad = 0, []
+    for p in files:
+        with xr.open_dataset(p, engine="netcdf4") as ds:
+            n_units += len(cf.unit_strings(ds))
+            bad += [f"{p.relative_to(built)}: {x}" for x in cf.problems(ds)]
+    assert n_units > 500
+    assert not bad, f"{len(bad)} breaches, e.g. {bad[:15]}"
+
+
+def test_sidecars_are_outputs_snakemake_knows(built):
+    """Every <artifact>.sha256 is a declared output (multiext): none is untracked; the uq chunks are temp()
+    and gone with their sidecars once gathered."""
+    proc = snakemake(built, "--list-untracked")
+    untracked = [ln for ln in (proc.stdout + proc.stderr).splitlines() if ln.strip().endswith(".sha256")]
+    assert not untracked, untracked[:10]
+    assert len(list((built / "results").rglob("*.sha256"))) > 30
+    assert not list((built / "results/vertigo/uq").glob("chunk_*")) and (built / "results/vertigo/uq/propagation.nc").is_file()
+
+
+def test_snakemake_report_holds_the_report_tables_and_figures(built, tmp_path):
+    import zipfile
+
+    snakemake(built, "--report", str(tmp_path / "sm.zip"))
+    names = zipfile.ZipFile(tmp_path / "sm.zip").namelist()
+    assert any(n.endswith("/report.html") and "/data/raw/" in n for n in names)
+    assert any(n.endswith("/report.pdf") for n in names)
+    assert sum(n.endswith("/validation.csv") for n in names) == 1 + len(list((built / "results/vertigo/variants")
+                                                                                .glob("*/validation.csv")))
+    pngs = [n for n in names if n.endswith(".png") and "fig-" in n]
+    assert any("fig-vertigo-trim.png" in n for n in pngs) and any("fig-ducted-bemt.png" in n for n in pngs)
+
+
+def test_validation_table_matches_its_table_schema(built):
+    import json
+
+    from tests.claims.test_validation_schema import SCHEMA, validate_table
+
+    csv = built / "results/validation.csv"
+    header = csv.read_text().splitlines()[0].split(",")
+    assert header == [f["name"] for f in json.loads(SCHEMA.read_text())["fields"]]   # the uq stage is on
+    report = validate_table(csv)
+    assert report.valid, [(e.type, getattr(e, "field_name", None), e.note) for t in report.tasks for e in t.errors][:10]
+    for variant in sorted((built / "results/vertigo/variants").glob("*/validation.csv")):
+        assert validate_table(variant).valid, variant
 
 
 @pytest.mark.browser

@@ -22,7 +22,7 @@ rule optimise_transition:
         identified="results/vertigo/identified.nc",
         trim="results/vertigo/trim.nc",
     output:
-        BEYOND_OPTIMAL,
+        multiext(BEYOND_OPTIMAL[: -len(".nc")], ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/optimise_transition.log",
     benchmark:
@@ -54,7 +54,7 @@ rule track_optimum:
         optimal=BEYOND_OPTIMAL,
         ramp="results/vertigo/sim_transition.nc",
     output:
-        BEYOND_TRACKED,
+        multiext(BEYOND_TRACKED[: -len(".nc")], ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/track_optimum.log",
     benchmark:
@@ -84,7 +84,7 @@ rule robustness:
         lqr="results/vertigo/lqr.nc",
         propagation="results/vertigo/uq/propagation.nc",
     output:
-        BEYOND_ROBUSTNESS,
+        multiext(BEYOND_ROBUSTNESS[: -len(".nc")], ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/robustness.log",
     benchmark:

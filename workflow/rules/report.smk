@@ -14,7 +14,12 @@ rule validate:
         artifacts=validate_artifacts,
         uq=validate_uq,
     output:
-        "results/{valdir}validation.csv",
+        report(
+            "results/{valdir}validation.csv",
+            caption="../report/validation.rst",
+            category="Verdicts",
+        ),
+        "results/{valdir}validation.csv.sha256",
     log:
         "logs/{valdir}validate.log",
     benchmark:
@@ -90,8 +95,10 @@ rule report_html:
             "report/templates/_variants.html.j2",
         ],
     output:
-        html="report/report.html",
+        html=report("report/report.html", caption="../report/report.rst", category="Report"),
+        html_sha256="report/report.html.sha256",
         print_html="results/report/print.html",
+        print_html_sha256="results/report/print.html.sha256",
     log:
         "logs/report_html.log",
     benchmark:
@@ -121,7 +128,7 @@ rule report_pdf:
         print_html="results/report/print.html",
         code="report/pdf.py",
     output:
-        pdf="report/report.pdf",
+        pdf=report("report/report.pdf", caption="../report/report.rst", category="Report"),
     log:
         "logs/report_pdf.log",
     benchmark:

@@ -12,7 +12,7 @@ rule uq_chunk:
         identified="results/vertigo/identified.nc",
         claims=VERTIGO_CLAIMS,
     output:
-        "results/vertigo/uq/chunk_{i}.nc",
+        temp(multiext("results/vertigo/uq/chunk_{i}", ".nc", ".nc.sha256")),
     log:
         "logs/vertigo/uq_chunk_{i}.log",
     benchmark:
@@ -46,7 +46,7 @@ rule uq_gather:
         identified="results/vertigo/identified.nc",
         claims=VERTIGO_CLAIMS,
     output:
-        "results/vertigo/uq/propagation.nc",
+        multiext("results/vertigo/uq/propagation", ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/uq_gather.log",
     benchmark:
@@ -68,7 +68,7 @@ rule uq_sobol_chunk:
         identified="results/vertigo/identified.nc",
         claims=VERTIGO_CLAIMS,
     output:
-        "results/vertigo/uq/sobol_runs_{i}.nc",
+        temp(multiext("results/vertigo/uq/sobol_runs_{i}", ".nc", ".nc.sha256")),
     log:
         "logs/vertigo/uq_sobol_chunk_{i}.log",
     benchmark:
@@ -104,7 +104,7 @@ rule uq_sobol:
         identified="results/vertigo/identified.nc",
         claims=VERTIGO_CLAIMS,
     output:
-        "results/vertigo/uq/sobol.nc",
+        multiext("results/vertigo/uq/sobol", ".nc", ".nc.sha256"),
     log:
         "logs/vertigo/uq_sobol.log",
     benchmark:

@@ -15,7 +15,7 @@ import numpy as np  # noqa: E402
 from vtolstudy.vertigo.extract import EXTRACTORS  # noqa: E402
 from vtolstudy.vertigo.propagate import propagate  # noqa: E402
 from vtolstudy.vertigo.uncertainty import chunk_slices, draw  # noqa: E402
-from vtolstudy.vertigo.uq_claims import CLAIMS, sample_claims  # noqa: E402
+from vtolstudy.vertigo.uq_claims import CLAIM_UNITS, CLAIMS, sample_claims  # noqa: E402
 
 CALIBRATION = ("V001-CM-ZERO", "V001-DM-MAX", "V001-P-HOVER", "V001-EIG13-1", "V001-EIG13-2", "V001-EIG13-3RE",
                "V001-EIG13-3IM")
@@ -42,8 +42,9 @@ def main(snakemake):
     ds = ds.assign_coords(sample=("sample", np.arange(sl[i].start, sl[i].stop),
                                   {"units": "1", "long_name": "sample index (global)"}))
     ds["claim_value"] = (("sample", "claim"), sample_claims(ds, EXTRACTORS), {
-        "units": "claim unit", "long_name": "reproduced value of the claim in the sample (claim's extractor)"})
-    ds = ds.assign_coords(claim=("claim", list(CLAIMS)))
+        "units_variable": "claim_unit", "long_name": "reproduced value of the claim in the sample (claim's extractor)"})
+    ds = ds.assign_coords(claim=("claim", list(CLAIMS)),
+                          claim_unit=("claim", [CLAIM_UNITS[c] for c in CLAIMS], {"long_name": "unit of the claim"}))
     _uq.add_record(ds, rec, values, CALIBRATION, CLAIMS)
     nconv = rec["converged"].all(axis=1)
     log.info("chunk %d: re-solved %s; %d of %d samples re-fitted (all converged), dynamic fit on a bound in %d",
