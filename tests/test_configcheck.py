@@ -152,7 +152,7 @@ def test_compatible_unit_is_converted_and_recorded(cfg):
     checked, notes = cc.check_config(cfg, SCHEMA, RESOURCES)
     m = checked["vertigo"]["params"]["mass"]
     assert m["unit"] == "kg" and m["value"] == pytest.approx(3.5 * 0.45359237)
-    assert m["converted_from"] == "3.5 lb"
+    assert "converted_from" not in m and any("mass: 3.5 lb converted to" in n for n in notes)  # a NOTE only
     assert checked["ducted"]["hover"]["theta_duct_max"]["value"] == pytest.approx(90.0)
     assert checked["vertigo"]["aero"]["paper"]["Kp"]["value"] == pytest.approx(2.6)
     assert len(notes) == 3 and all("converted to" in n for n in notes)

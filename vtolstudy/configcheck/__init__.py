@@ -8,6 +8,9 @@ resource paths) in; a checked (and unit-normalised) config dict or a one-line
 What is checked, in order (the first fault found is reported, in one line naming the key
 and what is allowed):
 
+0. Bounded input (:mod:`vtolstudy.configcheck.bounds`): the text's size, the YAML aliases
+   expanded size (an alias bomb is refused before anything walks it), string and key lengths,
+   keys with leading/trailing white space (shown quoted), integer ranges (seeds 0 .. 2**32 - 1).
 1. YAML: syntax errors and duplicate keys, with line and column (:func:`load_yaml`).
 2. Non-finite numbers (``.nan``, ``.inf``) anywhere.
 3. The JSON schema (workflow/schemas/config.schema.yaml), closed at every level: an
@@ -16,11 +19,14 @@ and what is allowed):
    name, and its block is present.
 5. Units of the tagged parameters ``{value, unit, ...}``: each key has the unit of
    :data:`UNITS`; a different but compatible unit (pint) is converted to it, the original
-   recorded in ``converted_from``; an incompatible or unparsable one is refused.  pint is
+   printed as a note (never stored: an equal value reruns nothing); an incompatible or unparsable one is refused.  pint is
    imported only when a unit string differs from the key's own.
 6. Cross-field rules: ranges ordered, bounds bracketing their initial guess, sample
    times within durations, grid sizes under :data:`MAX_POINTS`, tolerances above
    :data:`TOL_FLOOR` (machine precision with margin).
+6b. Plausibility (:mod:`vtolstudy.configcheck.plausible`): chunks <= samples, Sobol base a power
+   of two, LQR weight names are states/inputs, the signs the papers fix, implausible magnitudes
+   (a unit typed wrong), ``variants.default`` takes no override.
 7. Data paths: every path in config is a data-package resource under ``data/`` with no
    ``..`` (the symlink part of the check needs the file system and is made by the
    Snakefile, workflow/rules/common.smk).
@@ -33,6 +39,7 @@ import math
 import re
 from typing import Any, Iterable, Mapping
 
+from vtolstudy.configcheck import bounds, plausible
 from vtolstudy.configcheck.units import (  # noqa: F401 (UNITS, unit_of_key: part of this module's API)
     SYSTEM_KEYS, UNITS, ConfigError, _norm, convert_unit, unit_of_key)
 
@@ -69,8 +76,15 @@ def load_yaml(text: str, source: str = "config/config.yaml") -> dict:
         return yaml.constructor.SafeConstructor.construct_mapping(loader, node, deep=deep)
 
     StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, construct_mapping)
+    bounds.check_text_size(text, source)
     try:
-        data = yaml.load(text, Loader=StrictLoader)
+        loader = StrictLoader(text)
+        try:
+            node = loader.get_single_node()              # composed, aliases not yet expanded
+            bounds.check_alias_budget(node, source)
+            data = loader.construct_document(node) if node is not None else None
+        finally:
+            loader.dispose()
     except yaml.MarkedYAMLError as e:
         m = e.problem_mark or e.context_mark
         where = f" line {m.line + 1} column {m.column + 1}" if m is not None else ""
@@ -129,9 +143,11 @@ def _schema_message(err) -> str:
         pats = list(sch.get("patternProperties", {}))
         extra = sorted(k for k in inst if k not in allowed and not any(re.search(p, str(k)) for p in pats))
         bad = extra[0] if extra else "?"
-        near = difflib.get_close_matches(str(bad), allowed, n=1, cutoff=0.5)
+        missing = [k for k in sch.get("required", []) if k not in inst]   # the key it was meant to be, first
+        near = difflib.get_close_matches(str(bad), missing, n=1, cutoff=0.5) or \
+            difflib.get_close_matches(str(bad), allowed, n=1, cutoff=0.5)
         hint = f"; did you mean '{near[0]}'?" if near else ""
-        return f"config {key}: unknown key '{bad}'{hint} (allowed: {', '.join(allowed) or 'none'})"
+        return f"config {key}: unknown key {str(bad)!r}{hint} (allowed: {', '.join(allowed) or 'none'})"
     if v == "required":
         m = re.match(r"'([^']+)' is a required property", err.message)
         missing = m.group(1) if m else err.message
@@ -168,7 +184,10 @@ def check_schema(config: Mapping, schema: Mapping) -> None:
 
     if _VALIDATOR.get("schema") is not schema:        # one validator per schema object (a process)
         _VALIDATOR.update(schema=schema, validator=jsonschema.validators.validator_for(schema)(schema))
-    err = best_match(_VALIDATOR["validator"].iter_errors(config))
+    errors = list(_VALIDATOR["validator"].iter_errors(config))
+    # a misspelled key also makes its correct name "missing": name the key as typed first
+    unknown = [e for e in errors if e.validator == "additionalProperties"]
+    err = best_match(unknown or errors)
     if err is not None:
         raise ConfigError(_schema_message(err))
 
@@ -203,6 +222,12 @@ def check_vehicles(config: Mapping) -> None:
 
 
 # ---------------------------------------------------------------- 5. units (vtolstudy.configcheck.units)
+def _round(x: float) -> float:
+    """A converted value to 15 significant digits (1600 g * 1e-3 = 1.6000000000000003 kg -> 1.6):
+    the float a user would have typed in the key's unit."""
+    return float(f"{float(x):.15g}")
+
+
 def check_units(config: dict, notes: list[str]) -> None:
     """Check (and convert in place) the unit of every tagged parameter with a declared unit."""
     for path, node in list(_walk(config)):
@@ -218,8 +243,11 @@ def check_units(config: dict, notes: list[str]) -> None:
             continue            # a generic vehicle keeps its own unit system (the table's)
         note = f"{node['value']!r} {node['unit']}"
         if "bounds" in node:
-            node["bounds"] = [convert_unit(b, str(node["unit"]), target, key) for b in node["bounds"]]
-        node["value"], node["unit"], node["converted_from"] = new, target, note
+            node["bounds"] = [_round(convert_unit(b, str(node["unit"]), target, key)) for b in node["bounds"]]
+        # the converted node is the one written in the key's own unit: a conversion that gives the
+        # same value (1600 g for 1.6 kg) leaves every rule's params, so every result, unchanged;
+        # the conversion itself is a NOTE (returned), never part of the config
+        node["value"], node["unit"] = _round(new), target
         notes.append(f"config {key}: {note} converted to {new:.6g} {target}")
 
 
@@ -391,6 +419,7 @@ def check_config(config: Mapping, schema: Mapping, resources: Iterable[str] | No
     ------
     ConfigError with a one-line message naming the key and what is allowed.
     """
+    bounds.check_bounded(config)         # before any deep walk or copy: sizes, keys, integers
     cfg = copy.deepcopy(dict(config))
     notes: list[str] = []
     check_finite(cfg)
@@ -399,6 +428,7 @@ def check_config(config: Mapping, schema: Mapping, resources: Iterable[str] | No
     check_vehicles(cfg)
     check_units(cfg, notes)
     check_cross_fields(cfg)
+    plausible.check_plausible(cfg)
     if resources is not None:
         res = list(resources)
         for key, path in data_paths(cfg):
