@@ -27,6 +27,7 @@ import pandas as pd  # noqa: E402
 
 from report import history as RH  # noqa: E402
 from vtolstudy.claims import history as H  # noqa: E402
+from vtolstudy.claims.content import neutral_frame  # noqa: E402  (no cell a spreadsheet would run)
 
 TITLES = {"config": "Config keys changed", "rules": "Rules rerun", "headline": "Headline counts changed",
           "flips": "Claims whose status changed", "moves": "Value changes (largest relative change first)"}
@@ -112,7 +113,7 @@ def main(argv=None) -> int:
     if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
         for name, table in c.tables().items():
-            table.to_csv(args.out / f"{name}.csv", index=False, float_format="%.10g")
+            neutral_frame(table).to_csv(args.out / f"{name}.csv", index=False, float_format="%.10g")
         print(f"\nwrote {', '.join(f'{n}.csv' for n in c.tables())} to {args.out}")
     return 0
 

@@ -1,6 +1,8 @@
 """Access to the published-claims table (a pandas DataFrame, see data/published/README.md)."""
 from __future__ import annotations
 
+import math
+
 import pandas as pd
 
 from .verdict import ROLES  # noqa: F401  (one definition of the roles)
@@ -20,7 +22,10 @@ def calibration_target(claims: pd.DataFrame, claim_id: str) -> tuple[float, floa
     row = rows.iloc[0]
     if row["role"] != "calibration":
         raise ValueError(f"claim '{claim_id}' has role '{row['role']}'; only 'calibration' claims may be fitted")
-    tol = float(row["tolerance"])
-    if not tol > 0:
-        raise ValueError(f"claim '{claim_id}' needs a tolerance > 0 to weight its fit, got {tol}")
-    return float(row["value"]), tol
+    value, tol = float(row["value"]), float(row["tolerance"])
+    if not math.isfinite(value):
+        raise ValueError(f"calibration target: claim '{claim_id}' has value {row['value']!r}; a finite number is "
+                         f"required to fit a parameter to it")
+    if not (math.isfinite(tol) and tol > 0):
+        raise ValueError(f"calibration target: claim '{claim_id}' needs a finite tolerance > 0 to weight its fit, got {tol}")
+    return value, tol

@@ -202,8 +202,8 @@ def check_claims(claims: pd.DataFrame, name: str = "claims") -> pd.DataFrame:
                 x = float(row[col])
             except (TypeError, ValueError):
                 x = math.nan
-            if math.isnan(x):
-                raise ValueError(f"{name}: claim '{cid}' has non-numeric {col} {row[col]!r}; a number is required")
+            if not math.isfinite(x):   # NaN, or inf (an infinite tolerance passes everything)
+                raise ValueError(f"{name}: claim '{cid}' has non-numeric {col} {row[col]!r}; a finite number is required")
             if col == "tolerance" and x < 0:
                 raise ValueError(f"{name}: claim '{cid}' has negative tolerance {x}; must be >= 0")
             df.at[i, col] = x

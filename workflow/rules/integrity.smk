@@ -122,10 +122,33 @@ def _check_sources(listed, path="data/sources.yaml"):
             )
 
 
+def check_claims_content(resources):
+    """Every claims table of the package checked for content (finite values and tolerances, each
+    tolerance within its policy code: vtolstudy.claims.content), read with csv (no pandas at parse)."""
+    import csv
+
+    from vtolstudy.claims.content import check_claim_rows
+
+    for r in resources:
+        p = r["path"]
+        if not (p.startswith("data/published/claims_") and p.endswith(".csv")):
+            continue
+        try:
+            with open(p, newline="", encoding="utf-8") as f:
+                rows = list(csv.DictReader(f))
+        except (OSError, UnicodeDecodeError, csv.Error) as e:
+            stop(f"{p} cannot be read as a claims table ({e.__class__.__name__}: {e})")
+        try:
+            check_claim_rows(rows, p)
+        except (ValueError, KeyError) as e:
+            stop(f"{e}" if isinstance(e, ValueError) else f"{p}: missing column {e}")
+
+
 def check_datapackage():
     resources = read_datapackage()
     listed = {r["path"] for r in resources}
     _check_sources(listed)
+    check_claims_content(resources)
     extra = _unlisted_data_files(listed)
     if extra:
         stop(

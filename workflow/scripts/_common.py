@@ -74,6 +74,7 @@ def atomic_path(path):
         yield tmp
         with open(tmp, "rb") as f:
             os.fsync(f.fileno())
+        os.chmod(tmp, 0o666 & ~_umask())   # mkstemp makes 0600: give the mode a plain open() gives
         digest = sha256_file(tmp)
         os.replace(tmp, path)
         record_hash(path, digest)
@@ -86,6 +87,21 @@ def atomic_path(path):
         if state is not None:
             disk_fault(path, state)
         raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def write_csv(df, path, **kw) -> None:
+    """Write a DataFrame as CSV atomically, every text cell a spreadsheet would execute made inert
+    (vtolstudy.claims.content.neutral_frame: '=HYPERLINK(...)' -> "'=HYPERLINK(...)")."""
+    from vtolstudy.claims.content import neutral_frame
+
+    with atomic_path(path) as tmp:
+        neutral_frame(df).to_csv(tmp, index=False, **kw)
 
 
 def _disk_state(folder) -> OSError | None:

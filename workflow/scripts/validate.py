@@ -91,8 +91,7 @@ def main(snakemake):
     if dup:
         _common.fail(f"claim id(s) {sorted(set(dup))} appear in more than one claims file; ids must be unique")
     path = Path(snakemake.output[0])
-    with _common.atomic_path(path) as tmp:
-        out.to_csv(tmp, index=False, float_format="%.10g")
+    _common.write_csv(out, path, float_format="%.10g")   # formula-like text cells neutralised
     log.info("wrote %s (%d claims)", path, len(out))
 
 
