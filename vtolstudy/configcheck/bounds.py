@@ -122,3 +122,18 @@ def check_bounded(config: Any) -> None:
     if isinstance(config, Mapping):
         check_keys_and_strings(config)
         check_integers(config)
+
+
+# ---------------------------------------------------------------- config as code (issue 22, item 6)
+#: the environment variable that opts in to YTE templating (documented in README.md, "Config as code")
+YTE_OPT_IN = "VTOLSTUDY_ALLOW_YTE"
+
+
+def check_no_yte(data: Any, source: str, opted_in: bool = False) -> None:
+    """Refuse a config that asks for YTE templating (``__use_yte__: true`` at its top level): its
+    ``?``-prefixed keys and values are Python, run while Snakemake reads the file. Allowed only
+    with the documented opt-in (``opted_in``: the caller reads ``VTOLSTUDY_ALLOW_YTE=1``)."""
+    if isinstance(data, Mapping) and data.get("__use_yte__") and not opted_in:
+        raise ConfigError(f"{source}: __use_yte__ makes this config file a YTE template whose ?-entries run "
+                          f"Python; refused (a config is data). Write plain values, or opt in for a file you "
+                          f"trust with {YTE_OPT_IN}=1 (README.md, 'Config as code')")

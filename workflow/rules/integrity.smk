@@ -160,15 +160,20 @@ def check_datapackage():
 
 
 def check_config_text(path="config/config.yaml"):
-    """YAML syntax and duplicate keys of the config file, with line and column."""
+    """YAML syntax and duplicate keys of the config file, with line and column; the bounded-input
+    checks (size, alias budget); and YTE templating refused without the opt-in (issue 22): for
+    config/config.yaml before Snakemake reads it, so no ?-expression of it ever runs."""
     from vtolstudy.configcheck import ConfigError, load_yaml
+    from vtolstudy.configcheck.bounds import YTE_OPT_IN, check_no_yte
 
     try:
         text = open(path, encoding="utf-8").read()
     except OSError as e:
         stop(f"{path} cannot be read ({e.__class__.__name__}: {e})")
+    except UnicodeDecodeError as e:
+        stop(f"{path} is not UTF-8 text ({e})")
     try:
-        load_yaml(text, path)
+        check_no_yte(load_yaml(text, path), path, _ios.environ.get(YTE_OPT_IN) == "1")
     except ConfigError as e:
         stop(str(e))
 
