@@ -33,6 +33,7 @@ include: "workflow/rules/uq.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/variants.smk"
 include: "workflow/rules/history.smk"
+include: "workflow/rules/provenance.smk"
 
 
 check_variants()
@@ -42,6 +43,7 @@ rule all:
     default_target: True
     input:
         all_targets(),
+        provenance_hook,  # no file: every stale artifact is forced, with its reason (issue 22)
 
 
 onsuccess:

@@ -369,6 +369,7 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
             "git_commit": provenance.get("git_commit", "unknown"),
             "built_utc": provenance.get("built_utc", ""),
             "command": provenance.get("command", ""),
+            "reruns": list(provenance.get("reruns") or []),   # issue 22: why this run rebuilt what it did
             "config_sha256": config_hash(config),
             "config_yaml": cfg_yaml,
             "config_compact": cfg_compact,

@@ -198,7 +198,13 @@ def context(inputs: Mapping, validation=None, config=None) -> dict:
     "results/history/latest.json", ...}`` from rule snapshot; no pointer: ``recorded`` False.
     Raises ValueError naming an unreadable snapshot."""
     pointer = (inputs or {}).get("pointer")
-    return section_context(load_pair(pointer) if pointer else None)
+    if not pointer:
+        return section_context(None)
+    pair, note = load_pair_tolerant(pointer)        # a damaged pointer or snapshot: named, not raised
+    out = section_context(pair) if pair is not None else {"title": TITLE, "recorded": False}
+    if note:
+        out["note"] = note
+    return out
 
 
 def section_context(pair: tuple[H.Snapshot | None, H.Snapshot] | None, top: int = TOP_MOVES) -> dict:
@@ -232,3 +238,102 @@ def section_context(pair: tuple[H.Snapshot | None, H.Snapshot] | None, top: int 
     out["headline"] = [{"vehicle": r.vehicle, "role": r.role, "count": r.count, "old": _fmt(r.old),
                         "new": _fmt(r.new)} for r in head.itertuples()]
     return out
+
+
+# ----------------------------------------------------------------- issue 22: history that heals
+#: where a damaged pointer or snapshot folder is set aside (moved, never deleted)
+DAMAGED = "damaged"
+SNAPSHOT_FILES = ("meta.json", "config.json", "summary.json", "artifacts.json", "validation.csv")
+
+
+def snapshot_fault(folder: str | Path) -> str | None:
+    """Why a snapshot folder cannot be read (one line), or None when every file parses."""
+    folder = Path(folder)
+    for name in SNAPSHOT_FILES:
+        p = folder / name
+        if not p.is_file():
+            return f"{p} is missing"
+        if name.endswith(".json"):
+            try:
+                obj = json.loads(p.read_text(encoding="utf-8"))
+            except (OSError, UnicodeDecodeError, ValueError) as e:
+                return f"{p} is not valid JSON ({type(e).__name__})"
+            if not isinstance(obj, dict):
+                return f"{p} is not a JSON object"
+            if name == "meta.json" and not {"id", "config_sha256"} <= set(obj):
+                return f"{p} lacks id or config_sha256"
+    return None
+
+
+def pointer_fault(pointer: str | Path) -> str | None:
+    """Why results/history/latest.json cannot be used (one line), or None."""
+    pointer = Path(pointer)
+    try:
+        ptr = json.loads(pointer.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        return None
+    except (OSError, UnicodeDecodeError, ValueError) as e:
+        return f"{pointer} is not valid JSON ({type(e).__name__})"
+    if not (isinstance(ptr, dict) and isinstance(ptr.get("latest"), str) and isinstance(ptr.get("ids"), list)
+            and (ptr.get("previous") is None or isinstance(ptr.get("previous"), str))):
+        return f"{pointer} is not of the form {{latest, previous, ids}}"
+    for key in ("latest", "previous"):
+        sid = ptr.get(key)
+        if sid and not (pointer.parent / sid / "meta.json").is_file():
+            return f"{pointer} names snapshot {sid}, whose folder is missing"
+    return None
+
+
+def set_aside(path: str | Path, folder: str | Path) -> Path:
+    """Move ``path`` into ``folder/damaged/`` under a free name; return where it went."""
+    path, dest_dir = Path(path), Path(folder) / DAMAGED
+    dest_dir.mkdir(parents=True, exist_ok=True)
+    dest, n = dest_dir / path.name, 1
+    while dest.exists():
+        n += 1
+        dest = dest_dir / f"{path.name}.{n}"
+    os.replace(path, dest)
+    return dest
+
+
+def heal(folder: str | Path, pointer: str | Path | None = None) -> list[str]:
+    """Set aside every damaged snapshot folder (and a damaged pointer), remove the temporary
+    folders of killed or failed snapshot jobs; one line per action. The pointer itself is always
+    rebuilt from the folders by rule snapshot."""
+    import shutil
+
+    folder = Path(folder)
+    notes: list[str] = []
+    if not folder.is_dir():
+        return notes
+    for p in sorted(folder.iterdir()):
+        if p.is_dir() and p.name.startswith(".") and p.name.endswith(".tmp"):
+            shutil.rmtree(p, ignore_errors=True)
+            notes.append(f"removed {p}, the unfinished folder of an interrupted snapshot")
+        elif p.is_dir() and H.parse_id(p.name) is not None:
+            why = snapshot_fault(p)
+            if why:
+                notes.append(f"{why}: snapshot {p.name} set aside as {set_aside(p, folder)}")
+    if pointer is not None and Path(pointer).exists():
+        why = pointer_fault(pointer)
+        if why:
+            notes.append(f"{why}: set aside as {set_aside(pointer, folder)}; rebuilt from the snapshot folders")
+    return notes
+
+
+def load_pair_tolerant(pointer: str | Path) -> tuple[tuple[H.Snapshot | None, H.Snapshot] | None, str | None]:
+    """:func:`load_pair`, but a damaged pointer or snapshot is named (second item) instead of
+    raised: the pair then comes from the readable snapshot folders (None when there is none)."""
+    pointer = Path(pointer)
+    why = pointer_fault(pointer) if pointer.exists() else f"{pointer} is missing"
+    if why is None:
+        try:
+            return load_pair(pointer), None
+        except (ValueError, KeyError, TypeError) as e:
+            why = str(e)
+    ids = [i for i in history_ids(pointer.parent) if snapshot_fault(pointer.parent / i) is None]
+    if not ids:
+        return None, why
+    new = read_snapshot(pointer.parent / ids[-1])
+    old = read_snapshot(pointer.parent / ids[-2]) if len(ids) > 1 else None
+    return (old, new), f"{why}; compared the newest readable snapshots instead"

@@ -5,6 +5,7 @@ rule check_data:
     input:
         package="data/datapackage.json",
         files=datapackage_files(),
+        provenance=lambda w: provenance_hook(w),  # no file: stale artifacts forced (provenance.smk)
     output:
         "results/data_check.json",
     log:

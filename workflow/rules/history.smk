@@ -18,6 +18,7 @@ rule snapshot:
         data_check="results/data_check.json",
         artifacts=report_artifacts(),
         variants=lambda w: history_variant_inputs(),
+        uq=lambda w: uq_targets(),  # the uncertainty stage is part of every snapshot (issue 22)
         code="report/history.py",
     output:
         HISTORY_POINTER,

@@ -144,10 +144,27 @@ def check_claims_content(resources):
             stop(f"{e}" if isinstance(e, ValueError) else f"{p}: missing column {e}")
 
 
+def check_data_hashes(resources):
+    """Every data file hashed at parse time (about 250 kB in all) against data/datapackage.json:
+    an edit whose mtime was restored, or whose package was not rebuilt, is caught before any job
+    (check_data, which also validates the Table Schemas, reruns only when a file looks newer)."""
+    import hashlib
+
+    for r in resources:
+        with open(r["path"], "rb") as f:
+            actual = hashlib.sha256(f.read()).hexdigest()
+        if actual != r["sha256"]:
+            stop(
+                f"data file {r['path']} changed: expected sha256 {r['sha256']}, got {actual} (if the change "
+                f"is deliberate, run python tools/build_datapackage.py and commit; else restore it with git)"
+            )
+
+
 def check_datapackage():
     resources = read_datapackage()
     listed = {r["path"] for r in resources}
     _check_sources(listed)
+    check_data_hashes(resources)
     check_claims_content(resources)
     extra = _unlisted_data_files(listed)
     if extra:

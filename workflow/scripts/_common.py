@@ -54,7 +54,7 @@ def disk_fault(path, exc: OSError):
     """Stop the job naming the file and the disk fault (full, read-only, no permission)."""
     what = _DISK.get(exc.errno, exc.strerror or str(exc))
     fail(f"cannot write {path}: {what} ({errno.errorcode.get(exc.errno, exc.errno)}); free space or fix "
-         f"the permissions, then rerun (snakemake --cores 2 --rerun-incomplete)")
+         f"the permissions, then rerun (snakemake --cores 2): the unfinished file was removed")
 
 
 @contextlib.contextmanager
@@ -135,9 +135,13 @@ def hash_record_path(path) -> Path:
 
 
 def record_hash(path, digest: str | None = None) -> None:
-    """Write <artifact>.sha256: the hash the producing rule saw (re-checked by consumers and `verify`)."""
-    rec = {"file": str(path), "sha256": digest or sha256_file(path), "bytes": Path(path).stat().st_size,
-           "rule": RULE["name"]}
+    """Write <artifact>.sha256: the hash the producing rule saw (re-checked by consumers and `verify`)
+    and the job's provenance (params, input hashes, script hash: vtolstudy.claims.staleness), which
+    the Snakefile compares with the current config on every run (workflow/rules/provenance.smk)."""
+    from vtolstudy.claims.staleness import sidecar_record
+
+    rec = sidecar_record(str(path), digest or sha256_file(path), Path(path).stat().st_size, RULE["name"],
+                         RULE.get("params"), RULE.get("inputs"), RULE.get("code_sha256"))
     side = hash_record_path(path)
     tmp = side.with_name(f".{side.name}.{os.getpid()}.tmp")
     try:
@@ -209,6 +213,19 @@ def guard_inputs(snakemake) -> None:
 COMMIT_ENV = "VTOLSTUDY_GIT_COMMIT"
 
 
+#: environment variable carrying the parse-time provenance check's reasons to the jobs (JSON list)
+RERUN_ENV = "VTOLSTUDY_RERUN_REASONS"
+
+
+def rerun_reasons() -> list[str]:
+    """The one-line reasons the parse-time provenance check gave for this run's reruns."""
+    try:
+        out = json.loads(os.environ.get(RERUN_ENV, "[]"))
+    except ValueError:
+        return []
+    return [str(x) for x in out] if isinstance(out, list) else []
+
+
 def git_commit() -> str:
     """The commit of the study: $VTOLSTUDY_GIT_COMMIT when set (every Snakemake job), else asked of git."""
     env = os.environ.get(COMMIT_ENV)
@@ -227,10 +244,40 @@ def versions() -> dict:
     return out
 
 
+def _script_sha256(snakemake) -> str | None:
+    """sha256 of the running stage's script (workflow/scripts/<name>.py): Snakemake runs a copy
+    named .snakemake/scripts/tmp<random>.<name>.py, whose last two name parts are the original's."""
+    main = getattr(sys.modules.get("__main__"), "__file__", None)
+    scriptdir = getattr(snakemake, "scriptdir", None)
+    if not main or not scriptdir:
+        return None
+    name = ".".join(Path(main).name.split(".")[-2:])
+    original = Path(scriptdir) / name
+    return sha256_file(original) if original.is_file() else None
+
+
+def set_job(snakemake) -> None:
+    """Remember the running job (rule, params, script hash) for the sidecars it writes."""
+    from vtolstudy.claims.staleness import params_record
+
+    RULE["name"] = snakemake.rule
+    try:
+        RULE["params"] = params_record(dict(snakemake.params.items()))
+    except (TypeError, ValueError, AttributeError):
+        RULE["params"] = None
+    RULE["code_sha256"] = _script_sha256(snakemake)
+    RULE["inputs"] = {}
+
+
+def record_inputs(snakemake) -> None:
+    """The sha256 of every file input (hashed once per job: sha256_file caches), for the sidecars."""
+    RULE["inputs"] = {str(p): sha256_file(p) for p in snakemake.input if Path(p).is_file()}
+
+
 def setup_log(snakemake):
     """Route logging to the rule's log file (if any) and stderr, then guard the inputs
     (:func:`guard_inputs`: a corrupt artifact or a changed data file stops the job, named)."""
-    RULE["name"] = snakemake.rule
+    set_job(snakemake)
     handlers = [logging.StreamHandler(sys.stderr)]
     if len(snakemake.log):
         try:
@@ -241,6 +288,7 @@ def setup_log(snakemake):
     logging.basicConfig(level=logging.INFO, handlers=handlers, force=True,
                         format="%(levelname)s %(name)s: %(message)s")
     guard_inputs(snakemake)
+    record_inputs(snakemake)
     return logging.getLogger(snakemake.rule)
 
 

@@ -68,6 +68,8 @@ def main(snakemake):
         "git_commit": _common.git_commit(),
         "built_utc": time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime()),
         "command": "snakemake --cores 2 (rules report_figures, report_html, report_pdf; workflow/scripts/report*.py)",
+        # the parse-time provenance check's reasons for this run's reruns (workflow/rules/provenance.smk)
+        "reruns": _common.rerun_reasons(),
         "data_check": data_check,
         "input_sha256": {str(f): _common.sha256_file(f) for f in hashed},
         "versions": versions,

@@ -38,6 +38,7 @@ def main(snakemake):
         _common.fail(str(e))
     n_marks = sum(len(f.get("markers", [])) for f in manifest)
     build.write_all({snakemake.output[0]: json.dumps(manifest, sort_keys=True, allow_nan=True).encode("utf-8")})
+    _common.record_hash(snakemake.output[0])   # its provenance, compared on every run (issue 22)
     log.info("%s: %d figures (%d missing), %d paper values drawn", vehicle, len(manifest),
              sum("missing" in f for f in manifest), n_marks)
 

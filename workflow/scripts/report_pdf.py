@@ -9,6 +9,8 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # repository root: the report/ package
+sys.path.insert(0, str(Path(__file__).parent))
+import _common  # noqa: E402  (atomic write, the sidecar; imports neither xarray nor matplotlib)
 
 from report import pdf  # noqa: E402
 
@@ -24,10 +26,10 @@ def main(snakemake):
     doc = pdf.document(html)
     data = doc.write_pdf()
     out = Path(snakemake.output.pdf)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.tmp")
-    tmp.write_bytes(data)
-    tmp.replace(out)
+    _common.set_job(snakemake)
+    _common.record_inputs(snakemake)
+    with _common.atomic_path(out) as tmp:      # records report.pdf's hash and provenance (issue 22)
+        tmp.write_bytes(data)
     log.info("wrote %s (%d pages)", out, len(doc.pages))
 
 

@@ -31,9 +31,12 @@ def main(snakemake):
     p = snakemake.params
     config = json.loads(json.dumps(dict(p.config), default=str))   # plain JSON values, as hashed
     folder = Path(p.history)
+    out = Path(snakemake.output[0])
+    for note in RH.heal(folder, out):     # damaged folders and pointer set aside, stray temp folders removed
+        log.warning("history: %s", note)
     validation = RH.read_validation(snakemake.input.validation)
     files = [snakemake.input.validation, snakemake.input.data_check, *snakemake.input.artifacts,
-             *getattr(snakemake.input, "variants", [])]
+             *getattr(snakemake.input, "variants", []), *getattr(snakemake.input, "uq", [])]
     artifacts = RH.artifact_records(files)
     cfg_sha = config_hash(config)
     val_sha = H.validation_digest(validation)
@@ -52,23 +55,24 @@ def main(snakemake):
                 "rules_rerun": rules["rule"].tolist()}
         tmp = folder / f".{sid}.{os.getpid()}.tmp"
         shutil.rmtree(tmp, ignore_errors=True)
-        tmp.mkdir(parents=True)
-        (tmp / "config.json").write_text(_dump(config))
-        (tmp / "summary.json").write_text(_dump(H.summaries(validation)))
-        (tmp / "artifacts.json").write_text(_dump(artifacts))
-        shutil.copyfile(snakemake.input.validation, tmp / "validation.csv")
-        (tmp / "meta.json").write_text(_dump(meta))    # last: a folder without meta.json is ignored
-        tmp.rename(folder / sid)
+        try:
+            tmp.mkdir(parents=True)
+            (tmp / "config.json").write_text(_dump(config))
+            (tmp / "summary.json").write_text(_dump(H.summaries(validation)))
+            (tmp / "artifacts.json").write_text(_dump(artifacts))
+            shutil.copyfile(snakemake.input.validation, tmp / "validation.csv")
+            (tmp / "meta.json").write_text(_dump(meta))    # last: a folder without meta.json is ignored
+            tmp.rename(folder / sid)
+        except OSError as e:    # a full disk: no half-written folder left, the snapshots before kept
+            shutil.rmtree(tmp, ignore_errors=True)
+            _common.disk_fault(folder / sid, e)
         ids.append(sid)
         log.info("new snapshot %s (previous %s); rules rerun: %s", sid, meta["previous"],
                  ", ".join(meta["rules_rerun"]) or "none")
     else:
         log.info("config and results equal snapshot %s: no new snapshot", ids[-1])
     pointer = {"latest": ids[-1], "previous": ids[-2] if len(ids) > 1 else None, "ids": ids}
-    out = Path(snakemake.output[0])
-    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
-    tmp.write_text(_dump(pointer))
-    tmp.replace(out)
+    _common.write_text(out, _dump(pointer))   # atomic; rebuilt from the folders on every run
 
 
 main(snakemake)  # noqa: F821

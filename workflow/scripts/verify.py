@@ -15,10 +15,18 @@ def main(snakemake):
         if not path.is_file():
             problems.append(f"{f} is missing (rebuild: snakemake --cores 2)")
             continue
-        if not side.is_file():   # a producer that records no hash (report_pdf keeps its imports minimal)
-            log.warning("%s: its producer records no hash; not verified", f)
+        if not side.is_file():   # every producer records one (issue 22): a missing sidecar is a fault
+            problems.append(f"{f} has no {side.name} (its provenance record was deleted or never written; "
+                            f"rebuild: snakemake --cores 2 -R {f})")
             continue
-        rec = json.loads(side.read_text())
+        try:
+            rec = json.loads(side.read_text(encoding="utf-8"))
+            if not isinstance(rec, dict):
+                raise ValueError("not a JSON object")
+        except (OSError, UnicodeDecodeError, ValueError) as e:   # a garbage sidecar: named, no traceback
+            problems.append(f"{side} cannot be read ({type(e).__name__}: {' '.join(str(e).split())[:80]}); "
+                            f"rebuild: snakemake --cores 2 -R {f}")
+            continue
         actual = _common.sha256_file(path)
         if actual != rec.get("sha256"):
             problems.append(f"{f} changed since rule {rec.get('rule')} wrote it (sha256 {actual[:12]}... != "
