@@ -234,6 +234,11 @@ def section_context(pair: tuple[H.Snapshot | None, H.Snapshot] | None, top: int 
                      "new_value": _fmt(r.new_value), "change": _fmt(r.change), "rel_change": _pct(r.rel_change),
                      "status": r.new_status if r.old_status == r.new_status else f"{r.old_status} → {r.new_status}"}
                     for r in c.moves.head(top).itertuples()]
+    bands = c.bands if c.bands is not None else pd.DataFrame()
+    out["bands"] = [{"claim_id": r.claim_id, "quantity": r.quantity, "unit": r.unit, "published": _fmt(r.published),
+                     "old": f"{_fmt(r.old_q025)} .. {_fmt(r.old_q975)}" if math.isfinite(r.old_q025) else "(none)",
+                     "new": f"{_fmt(r.new_q025)} .. {_fmt(r.new_q975)}" if math.isfinite(r.new_q025) else "(none)"}
+                    for r in bands.head(top).itertuples()]
     head = c.headline[c.headline["role"] == "headline"] if (c.headline["role"] == "headline").any() else c.headline
     out["headline"] = [{"vehicle": r.vehicle, "role": r.role, "count": r.count, "old": _fmt(r.old),
                         "new": _fmt(r.new)} for r in head.itertuples()]

@@ -30,23 +30,28 @@ from vtolstudy.claims import history as H  # noqa: E402
 from vtolstudy.claims.content import neutral_frame  # noqa: E402  (no cell a spreadsheet would run)
 
 TITLES = {"config": "Config keys changed", "rules": "Rules rerun", "headline": "Headline counts changed",
-          "flips": "Claims whose status changed", "moves": "Value changes (largest relative change first)"}
+          "flips": "Claims whose status changed", "moves": "Value changes (largest relative change first)",
+          "bands": "Uncertainty bands that moved (95 %)"}
 SHOWN = {"config": ["key", "old", "new", "unit"], "rules": ["rule", "why", "outputs"],
          "headline": ["vehicle", "role", "count", "old", "new"],
          "flips": ["claim_id", "role", "quantity", "unit", "published", "tolerance", "old_value", "new_value",
                    "old_status", "new_status"],
-         "moves": ["claim_id", "quantity", "unit", "old_value", "new_value", "change", "rel_change", "new_status"]}
+         "moves": ["claim_id", "quantity", "unit", "old_value", "new_value", "change", "rel_change", "new_status"],
+         "bands": ["claim_id", "quantity", "unit", "published", "old_q025", "old_q975", "new_q025", "new_q975"]}
 
 
 def resolved_config(path: Path, schema: Path) -> dict:
-    """The config file as the workflow resolves it (schema validation with defaults)."""
+    """The config file as the workflow resolves it: the strict config layer (vtolstudy.configcheck:
+    the schema's defaults filled in, units converted to each key's unit, so 1600 g and 1.6 kg are
+    the same config)."""
     import yaml
-    from snakemake.utils import validate
+
+    from vtolstudy.configcheck import ConfigError, check_config, load_yaml
 
     try:
-        cfg = yaml.safe_load(path.read_text())
-        validate(cfg, str(schema))
-    except Exception as e:  # unreadable or invalid: one line naming the file
+        cfg, _ = check_config(load_yaml(path.read_text(encoding="utf-8"), str(path)),
+                              yaml.safe_load(schema.read_text(encoding="utf-8")))
+    except (ConfigError, OSError, UnicodeDecodeError, yaml.YAMLError) as e:  # one line naming the file
         raise ValueError(f"{path}: cannot resolve the config of 'current': {str(e).splitlines()[0]}") from None
     return json.loads(json.dumps(cfg, default=str))
 

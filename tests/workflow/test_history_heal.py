@@ -93,3 +93,21 @@ def test_set_aside_never_overwrites(tmp_path):
         RH.set_aside(a, tmp_path)
     got = sorted(p.read_text() for p in (tmp_path / "damaged").iterdir())
     assert got == ["0", "1", "2"]
+
+
+def test_band_changes_lists_moved_and_new_bands():
+    import pandas as pd
+
+    from vtolstudy.claims import history as H
+
+    base = {"vehicle": "vertigo", "quantity": "q", "unit": "1", "value": 1.0, "variant": "default"}
+    old = pd.DataFrame([{**base, "claim_id": "A", "q025": 0.9, "q975": 1.1},
+                        {**base, "claim_id": "B", "q025": 0.5, "q975": 0.6},
+                        {**base, "claim_id": "C", "q025": float("nan"), "q975": float("nan")}])
+    new = pd.DataFrame([{**base, "claim_id": "A", "q025": 0.9, "q975": 1.1},
+                        {**base, "claim_id": "B", "q025": 0.4, "q975": 0.6},
+                        {**base, "claim_id": "C", "q025": 0.1, "q975": 0.2}])
+    b = H.band_changes(old, new)
+    assert b["claim_id"].tolist() == ["B", "C"]
+    assert b.iloc[0]["old_q025"] == 0.5 and b.iloc[0]["new_q025"] == 0.4
+    assert H.band_changes(old.drop(columns=["q025", "q975"]), new.drop(columns=["q025", "q975"])).empty

@@ -99,7 +99,7 @@ def test_snapshot_only_when_config_or_results_change(study):
                                                                                                    p2["latest"]]
     meta = json.loads((study / "results/history" / p2["latest"] / "meta.json").read_text())
     assert meta["rules_rerun"] == ["lqr", "validate"] and meta["commit"] == "def"
-    assert sorted(p.name for p in (study / "results/history").iterdir()) == sorted(p2["ids"] + ["latest.json"])
+    assert sorted(p.name for p in (study / "results/history").iterdir()) == sorted(p2["ids"] + ["latest.json", "latest.json.sha256"])
 
     ctx = RH.section_context(RH.load_pair(study / "results/history/latest.json"))
     assert not ctx["first_run"] and (ctx["old_id"], ctx["new_id"]) == (p1["latest"], p2["latest"])

@@ -303,6 +303,39 @@ def value_changes(old: pd.DataFrame, new: pd.DataFrame, rtol: float = VALUE_RTOL
     return m.reindex(columns=cols).reset_index(drop=True)
 
 
+BAND_COLUMNS = ("claim_id", "vehicle", "quantity", "unit", "published", "old_q025", "old_q975",
+                "new_q025", "new_q975")
+
+
+def band_changes(old: pd.DataFrame, new: pd.DataFrame, rtol: float = VALUE_RTOL) -> pd.DataFrame:
+    """Claims whose uncertainty band (q025, q975: 95 % of the propagated samples, issue 11) moved or
+    appeared/vanished (issue 22: the uncertainty stage's reruns are part of the history); claim order.
+    Columns ``BAND_COLUMNS``; empty when neither table has bands."""
+    cols = ("q025", "q975")
+    if not all(c in old.columns for c in cols) and not all(c in new.columns for c in cols):
+        return pd.DataFrame(columns=list(BAND_COLUMNS))
+    key = ["claim_id"] + (["variant"] if "variant" in old.columns and "variant" in new.columns else [])
+
+    def part(df, tag):
+        d = df.reindex(columns=[*key, "vehicle", "quantity", "unit", "value", *cols]).copy()
+        for c in cols:
+            d[c] = pd.to_numeric(d[c], errors="coerce")
+        return d.rename(columns={c: f"{tag}_{c}" for c in cols})
+
+    m = part(old, "old").merge(part(new, "new")[[*key, "new_q025", "new_q975"]], on=key, how="outer")
+    rows = []
+    for r in m.sort_values(key, kind="stable").itertuples(index=False):
+        a, b = (r.old_q025, r.old_q975), (r.new_q025, r.new_q975)
+        fa, fb = all(map(math.isfinite, a)), all(map(math.isfinite, b))
+        if not fa and not fb:
+            continue
+        if fa and fb and all(abs(x - y) <= rtol * max(abs(x), abs(y)) for x, y in zip(a, b)):
+            continue
+        rows.append({"claim_id": r.claim_id, "vehicle": r.vehicle, "quantity": r.quantity, "unit": r.unit,
+                     "published": r.value, "old_q025": a[0], "old_q975": a[1], "new_q025": b[0], "new_q975": b[1]})
+    return pd.DataFrame(rows, columns=list(BAND_COLUMNS))
+
+
 def _flat_counts(summary: Mapping, prefix: tuple = ()) -> dict[tuple, float]:
     out = {}
     for k in sorted(summary, key=str):
@@ -348,6 +381,7 @@ class Comparison:
     flips: pd.DataFrame
     moves: pd.DataFrame
     headline: pd.DataFrame
+    bands: pd.DataFrame | None = None     # uncertainty bands that moved (band_changes)
 
     @property
     def first_run(self) -> bool:
@@ -355,13 +389,16 @@ class Comparison:
 
     @property
     def unchanged(self) -> bool:
-        return not self.first_run and all(t.empty for t in (self.config, self.rules, self.flips, self.moves,
-                                                            self.headline))
+        return not self.first_run and all(t is None or t.empty for t in (self.config, self.rules, self.flips,
+                                                                         self.moves, self.headline, self.bands))
 
     def tables(self) -> dict[str, pd.DataFrame]:
         """``{name: table}`` in display order (the CSV file stems of the compare command)."""
-        return {"config": self.config, "rules": self.rules, "headline": self.headline, "flips": self.flips,
-                "moves": self.moves}
+        out = {"config": self.config, "rules": self.rules, "headline": self.headline, "flips": self.flips,
+               "moves": self.moves}
+        if self.bands is not None:
+            out["bands"] = self.bands
+        return out
 
 
 def compare(old: Snapshot | None, new: Snapshot) -> Comparison:
@@ -377,7 +414,8 @@ def compare(old: Snapshot | None, new: Snapshot) -> Comparison:
                       else pd.DataFrame(columns=list(RULE_COLUMNS)),
                       status_flips(old.validation, new.validation),
                       value_changes(old.validation, new.validation),
-                      headline_changes(old.summary, new.summary))
+                      headline_changes(old.summary, new.summary),
+                      band_changes(old.validation, new.validation))
 
 
 def summaries(validation: pd.DataFrame) -> dict:

@@ -24,7 +24,7 @@ def _prov_files():
     out = set()
     for root in PROVENANCE_ROOTS:
         for d, dirs, files in _pos.walk(root) if _pos.path.isdir(root) else ():
-            dirs[:] = sorted(x for x in dirs if x != "history")   # snapshot folders: not outputs of a job
+            dirs[:] = sorted(x for x in dirs if x != "history")  # snapshot folders: not outputs of a job
             for f in files:
                 if not f.endswith((".sha256", ".tmp")) and not f.startswith("."):
                     out.add(_pos.path.join(d, f).replace(_pos.sep, "/"))
@@ -44,7 +44,6 @@ def _prov_sidecar(path, cache):
 def _prov_file_sha(path, cache):
     key = ("sha", path)
     if key not in cache:
-        from vtolstudy.claims.staleness import sha256_text  # noqa: F401  (same module as the check)
         import hashlib
 
         try:
@@ -147,8 +146,16 @@ def provenance_stale(resources=None):
                 inputs[p] = _prov_file_sha(p, cache)
         script = _pos.path.normpath(_pos.path.join(_pos.path.dirname(prule.snakefile), prule.script))
         code = _prov_file_sha(script, cache) if _pos.path.isfile(script) else None
-        reason = stale_reason(f, rec, size=_pos.path.getsize(f), rule=prule.name, params=params,
-                              input_hashes=inputs, code_sha256=code, config_key=_prov_config_key(params))
+        reason = stale_reason(
+            f,
+            rec,
+            size=_pos.path.getsize(f),
+            rule=prule.name,
+            params=params,
+            input_hashes=inputs,
+            code_sha256=code,
+            config_key=_prov_config_key(params),
+        )
         if reason:
             stale[f] = (prule.name, reason)
     _PROV["stale"] = stale
@@ -226,7 +233,9 @@ def _clean_temp_files():
                     p = _pos.path.join(d, name)
                     try:
                         if _pos.path.isdir(p):
-                            size += sum(_pos.path.getsize(_pos.path.join(a, b)) for a, _, bs in _pos.walk(p) for b in bs)
+                            size += sum(
+                                _pos.path.getsize(_pos.path.join(a, b)) for a, _, bs in _pos.walk(p) for b in bs
+                            )
                             shutil.rmtree(p)
                         else:
                             size += _pos.path.getsize(p)
@@ -248,8 +257,10 @@ def run_guard():
     other = _other_run()
     dry = bool(getattr(workflow, "dryrun", False))
     if other is not None:
-        msg = (f"another run of this study (pid {other}) is active in this folder; wait for it to finish "
-               f"(its jobs are not 'incomplete': do not use --rerun-incomplete or --unlock while it runs)")
+        msg = (
+            f"another run of this study (pid {other}) is active in this folder; wait for it to finish "
+            f"(its jobs are not 'incomplete': do not use --rerun-incomplete or --unlock while it runs)"
+        )
         if dry:
             _psys.stderr.write(f"WARNING: {msg}\n")
             return
