@@ -9,7 +9,7 @@ from vtolstudy.claims import staleness as S
 P = {"trim": {"V_step": 0.2, "V_start": 0.0, "tol": 1e-10}, "lift_law": "linear", "model": None}
 REC = S.sidecar_record("results/vertigo/trim.nc", "a" * 64, 1000, "trim", P,
                        {"results/vertigo/aero.nc": "b" * 64, "data/x.csv": "c" * 64}, "d" * 64)
-NOW = dict(size=1000, rule="trim", params=P,
+NOW = dict(size=1000, producer="trim", params=P,
            input_hashes={"results/vertigo/aero.nc": "b" * 64, "data/x.csv": "c" * 64}, code_sha256="d" * 64)
 
 
@@ -23,7 +23,7 @@ def test_matching_record_is_not_stale():
 
 def test_tuple_and_list_params_compare_equal():
     rec = S.sidecar_record("f", "a", 1, "r", {"x": (1, 2)}, {}, None)
-    assert S.stale_reason("f", rec, size=1, rule="r", params={"x": [1, 2]}, input_hashes={}, code_sha256=None) is None
+    assert S.stale_reason("f", rec, size=1, producer="r", params={"x": [1, 2]}, input_hashes={}, code_sha256=None) is None
 
 
 def test_config_edit_names_the_key_and_both_values():
@@ -71,3 +71,8 @@ def test_unknown_input_hash_is_not_a_mismatch():
 def test_long_values_are_shortened():
     r = _reason(params={**P, "lift_law": "x" * 200})
     assert len(r) < 250 and r.endswith("...")
+
+
+def test_a_param_the_producer_did_not_have_is_a_change():
+    r = _reason(params={**P, "uncertainty": {"n_samples": 48}})
+    assert r.endswith("params.uncertainty = (absent); the config says {\"n_samples\": 48}")

@@ -88,7 +88,7 @@ def describe_change(recorded: Mapping, current: Mapping, config_key=None) -> str
     return f"{key} = {_show(old)}; the config says {_show(new)}"
 
 
-def stale_reason(path: str, record: Mapping | None, *, size: int, rule: str, params: Mapping | None,
+def stale_reason(path: str, record: Mapping | None, *, size: int, producer: str, params: Mapping | None,
                  input_hashes: Mapping[str, str | None], code_sha256: str | None, config_key=None) -> str | None:
     """Why the existing artifact ``path`` is not what the current run would make, in one line; or None.
 
@@ -96,7 +96,7 @@ def stale_reason(path: str, record: Mapping | None, *, size: int, rule: str, par
     ----------
     record : the artifact's sidecar (:func:`sidecar_record`), or None when absent or unreadable.
     size : the artifact's size now (bytes).
-    rule : the rule that makes ``path`` in the current DAG.
+    producer : the rule that makes ``path`` in the current DAG (not named ``rule``: a Snakemake keyword).
     params : the params the current config gives that job (only those that could be evaluated at
         parse time: the others are not compared), or None to skip the comparison.
     input_hashes : {input path: its current sha256 (from its sidecar or the data package), or None
@@ -107,15 +107,16 @@ def stale_reason(path: str, record: Mapping | None, *, size: int, rule: str, par
         return f"{path} has no provenance record of this version ({path}.sha256 missing, unreadable or older)"
     if record.get("file") != path:
         return f"{path} was made as {record.get('file')} (copied in from elsewhere)"
-    if record.get("rule") not in (rule, None):
-        return f"{path} was made by rule {record.get('rule')}, not {rule}"
+    if record.get("rule") not in (producer, None):
+        return f"{path} was made by rule {record.get('rule')}, not {producer}"
     if record.get("bytes") != size:
         return f"{path} has {size:,} bytes, its producer wrote {record.get('bytes'):,} (truncated or replaced)"
     if params is not None:
+        # every param evaluated now is compared (one the producer did not have is a change, as for
+        # Snakemake's own params trigger); a recorded one that could not be evaluated now is not
         rec = record.get("params") or {}
         now = params_record(params)
-        common = {k: now[k] for k in now if k in rec}
-        change = describe_change({k: rec[k] for k in common}, common, config_key)
+        change = describe_change({k: rec[k] for k in now if k in rec}, now, config_key)
         if change:
             return f"{path} was made with {change}"
     for p, h in sorted((record.get("inputs") or {}).items()):
@@ -123,5 +124,5 @@ def stale_reason(path: str, record: Mapping | None, *, size: int, rule: str, par
         if cur is not None and cur != h:
             return f"{path} was made from another {p} (sha256 {h[:12]}..., now {cur[:12]}...)"
     if code_sha256 is not None and record.get("code_sha256") not in (None, code_sha256):
-        return f"{path} was made by another version of its script (rule {rule})"
+        return f"{path} was made by another version of its script (rule {producer})"
     return None

@@ -150,7 +150,7 @@ def provenance_stale(resources=None):
             f,
             rec,
             size=_pos.path.getsize(f),
-            rule=prule.name,
+            producer=prule.name,
             params=params,
             input_hashes=inputs,
             code_sha256=code,

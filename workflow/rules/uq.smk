@@ -48,6 +48,10 @@ rule uq_gather:
     resources:
         mem_mb=2000,
         runtime=10,
+    params:
+        # the samples it gathers, recorded in its provenance: an edit reruns it even when the chunk
+        # files are gone (killed or cleaned), issue 22
+        uncertainty=lambda w: uq_slice("n_samples", "seed", "method", "chunks", "inputs"),
     script:
         "../scripts/uq_gather.py"
 

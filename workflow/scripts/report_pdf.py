@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # repository root: the report/ package
-sys.path.insert(0, str(Path(__file__).parent))
+sys.path.append(str(Path(__file__).parent))  # appended: "report" must stay the package
 import _common  # noqa: E402  (atomic write, the sidecar; imports neither xarray nor matplotlib)
 
 from report import pdf  # noqa: E402
