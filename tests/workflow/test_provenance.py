@@ -211,3 +211,20 @@ def test_snapshot_records_the_uncertainty_stage(built):
     latest = json.loads((built / "results/history/latest.json").read_text())["latest"]
     arts = json.loads((built / "results/history" / latest / "artifacts.json").read_text())
     assert {"results/vertigo/uq/propagation.nc", "results/vertigo/uq/sobol.nc"} <= set(arts)
+
+
+def test_copy_without_metadata_edit_run_for_real_and_the_report_says_why(copy):
+    """The issue's closing scenario, run: the jobs that ran are the planned ones, the report's
+    Provenance table says why, and the next run has nothing to do."""
+    key = "vertigo.simulate.duration"
+    old = yaml.safe_load((copy / "config/config.yaml").read_text())["vertigo"]["simulate"]["duration"]
+    _edit(copy, _set(key, old + 6.0))
+    planned = planned_jobs(copy)
+    proc = snakemake(copy)
+    ran = {ln.split()[1].rstrip(":") for ln in (proc.stdout + proc.stderr).splitlines()
+           if ln.startswith(("rule ", "localrule "))}
+    assert ran - {"all"} == planned - {"all"}, (ran, planned)
+    html = (copy / "report/report.html").read_text()
+    assert "rebuilt because" in html
+    assert (f"results/vertigo/sim_transition.nc was made with {key} = {old}; the config says {old + 6.0}") in html
+    assert "Nothing to be done" in _dry(copy)
