@@ -45,14 +45,17 @@ def test_tampered_claims_write_no_artifact(project):
     assert not (project / "results/data_check.json").exists()
 
 
-def test_data_edited_after_check_with_mtime_restored_is_caught_by_the_consumer(project):
+def test_data_edited_after_check_with_mtime_restored_is_caught(project):
+    """Caught at parse time since issue 22 (every data file hashed against the package), before the
+    consumer's own guard (which still checks against results/data_check.json)."""
     snakemake(project, "results/data_check.json")
     f = project / "data/published/claims_ducted.csv"
     st = f.stat()
     f.write_text(f.read_text().replace("D000", "D000", 1) + "\n")
     os.utime(f, ns=(st.st_atime_ns, st.st_mtime_ns))
     os.utime(project / "results/data_check.json")          # the check looks newer than the data
-    _fails(project, "results/ducted/trim_hover.nc", expect="changed after check_data verified it")
+    _fails(project, "results/ducted/trim_hover.nc",
+           expect="data file data/published/claims_ducted.csv changed: expected sha256")
     assert not (project / "results/ducted/trim_hover.nc").exists()
 
 
