@@ -200,7 +200,7 @@ def test_compare_first_run_and_identical_runs():
     assert all(t.empty for t in first.tables().values())
     same = H.compare(s, s)
     assert not same.first_run and same.unchanged
-    assert list(same.tables()) == ["config", "rules", "headline", "flips", "moves"]
+    assert list(same.tables()) == ["config", "rules", "headline", "flips", "moves", "bands"]
     assert s.config_sha256 == H.config_hash(CFG)
 
 

@@ -407,7 +407,8 @@ def compare(old: Snapshot | None, new: Snapshot) -> Comparison:
         empty = new.validation.iloc[0:0]
         return Comparison(None, new.id, None, new.commit, pd.DataFrame(columns=list(CONFIG_COLUMNS)),
                           pd.DataFrame(columns=list(RULE_COLUMNS)), status_flips(empty, empty),
-                          value_changes(empty, empty), pd.DataFrame(columns=list(HEADLINE_COLUMNS)))
+                          value_changes(empty, empty), pd.DataFrame(columns=list(HEADLINE_COLUMNS)),
+                          pd.DataFrame(columns=list(BAND_COLUMNS)))
     return Comparison(old.id, new.id, old.commit, new.commit,
                       config_changes(old.config, new.config),
                       rules_rerun(old.artifacts, new.artifacts) if old.artifacts and new.artifacts
