@@ -113,3 +113,22 @@ def test_alias_bomb_config_refused_fast(project):
     cfg = project / "config/config.yaml"
     cfg.write_text(cfg.read_text() + "bomb:\n" + "\n".join("  " + ln for ln in lines) + "\n")
     _one_error(snakemake(project, "-n", check=False), "expand to more than 200,000 nodes")
+
+
+@pytest.mark.parametrize("drop", ["lift_polhamus", "the whole block"])
+def test_variants_block_is_optional(project, drop):
+    """Removing the lift_polhamus variant, or vertigo.variants altogether, plans a study (it used to
+    stop with a MissingInputException for trim_alt.nc)."""
+    import yaml
+
+    p = project / "config/config.yaml"
+    cfg = yaml.safe_load(p.read_text())
+    if drop == "lift_polhamus":
+        del cfg["vertigo"]["variants"]["lift_polhamus"]
+    else:
+        del cfg["vertigo"]["variants"]
+    p.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    proc = snakemake(project, "-n", check=False)
+    text = proc.stdout + proc.stderr
+    assert proc.returncode == 0 and "MissingInputException" not in text, text[-2000:]
+    assert "trim_alt" not in text

@@ -306,7 +306,10 @@ def test_verify_rehashes_every_artifact_and_names_a_changed_one(built):
     f = built / "results/ducted/trim_hover.nc"
     data, st = f.read_bytes(), f.stat()
     try:
-        f.write_bytes(data[: len(data) // 2])                      # truncated, mtime restored
+        # corrupted in place (same size, mtime restored): the parse-time provenance check compares sizes
+        # only (issue 22; a truncated file is rerun, tests/workflow/test_provenance.py), so this one is
+        # left to the hashes of verify and of the consumer's input guard
+        f.write_bytes(data[: len(data) // 2] + bytes(len(data) - len(data) // 2))
         os.utime(f, ns=(st.st_atime_ns, st.st_mtime_ns))
         proc = snakemake(built, "verify", check=False)
         text = proc.stdout + proc.stderr

@@ -358,8 +358,12 @@ REPORT_SECTION_INPUTS = globals().get("REPORT_SECTION_INPUTS", {})
 
 
 def vehicle_artifacts(v):
-    """Artifact names of vehicle ``v``."""
-    return list(REPORT_ARTIFACTS[v])
+    """Artifact names of vehicle ``v``; trim_alt (variant lift_polhamus's trim) only when that variant
+    is declared: the variants block is optional (issue 22; the lift-law figure then says it is missing)."""
+    names = list(REPORT_ARTIFACTS[v])
+    if v == "vertigo" and "lift_polhamus" not in variant_names():
+        names.remove("trim_alt")
+    return names
 
 
 def report_vehicles():
