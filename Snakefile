@@ -33,7 +33,7 @@ include: "workflow/rules/uq.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/variants.smk"
 include: "workflow/rules/history.smk"
-include: "workflow/rules/provenance.smk"
+include: "workflow/rules/provenance.smk"  # helpers only: the parse-time provenance check (issue 22)
 
 
 check_variants()

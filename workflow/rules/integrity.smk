@@ -164,8 +164,8 @@ def check_datapackage():
     resources = read_datapackage()
     listed = {r["path"] for r in resources}
     _check_sources(listed)
+    check_claims_content(resources)  # first: a bad row is named even before the package is rebuilt
     check_data_hashes(resources)
-    check_claims_content(resources)
     extra = _unlisted_data_files(listed)
     if extra:
         stop(

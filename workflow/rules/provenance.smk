@@ -1,5 +1,5 @@
 # Provenance checked on every run, before any job (issue 22, item 1). Included at the end of the
-# Snakefile, once every rule is defined. For each existing output of each prule, the sidecar
+# Snakefile, once every rule is defined. For each existing output of each rdef, the sidecar
 # <artifact>.sha256 (what its producer recorded: params, input hashes, script hash, size) is
 # compared with what the current config, inputs and code give that job
 # (vtolstudy.claims.staleness.stale_reason). A mismatch prints one line naming the file and why,
@@ -18,6 +18,12 @@ PROVENANCE_SKIP_RULES = ("all", "verify", "snapshot")
 #: roots walked once for existing outputs
 PROVENANCE_ROOTS = ("results", "report")
 _PROV = {"stale": None, "printed": False}
+#: the reasons reach every job (report_html lists them); "[]" until the check finds a stale artifact
+_pos.environ.setdefault("VTOLSTUDY_RERUN_REASONS", "[]")
+
+
+envvars:
+    "VTOLSTUDY_RERUN_REASONS",
 
 
 def _prov_files():
@@ -34,7 +40,7 @@ def _prov_files():
 def _prov_sidecar(path, cache):
     if path not in cache:
         try:
-            with open(path + ".sha256", encoding="utf-8") as f:
+            with open(f"{path}.sha256", encoding="utf-8") as f:
                 cache[path] = _pjson.load(f)
         except (OSError, ValueError):
             cache[path] = None
@@ -57,14 +63,14 @@ def _prov_file_sha(path, cache):
     return cache[key]
 
 
-def _prov_params(prule, wildcards):
+def _prov_params(rdef, wildcards):
     """{name: value} of the rule's params for these wildcards; the callables that need more than
     the wildcards (input, output, threads) are left out (not compared)."""
     from snakemake.iocontainers import Wildcards
 
     w = Wildcards(fromdict=wildcards)
     out = {}
-    for name, value in prule.params._allitems():
+    for name, value in rdef.params._allitems():
         if name is None:
             continue
         if callable(value):
@@ -110,54 +116,54 @@ def provenance_stale(resources=None):
     producers = {}
     from snakemake.io import is_flagged
 
-    for prule in workflow.rules:
-        if prule.name in PROVENANCE_SKIP_RULES or not prule.script:
+    for rdef in workflow.rules:
+        if rdef.name in PROVENANCE_SKIP_RULES or not rdef.script:
             continue
-        for pattern in prule.output:
+        for pattern in rdef.output:
             if is_flagged(pattern, "directory"):
                 continue
             if not pattern.get_wildcard_names():
                 if str(pattern) in files:
-                    producers.setdefault(str(pattern), []).append((prule, {}))
+                    producers.setdefault(str(pattern), []).append((rdef, {}))
                 continue
             for f in sorted(files):
                 m = pattern.match(f)
                 if m:
-                    producers.setdefault(f, []).append((prule, m.groupdict()))
+                    producers.setdefault(f, []).append((rdef, m.groupdict()))
     for f, cands in sorted(producers.items()):
         rec = _prov_sidecar(f, cache)
         if len(cands) > 1:  # two rules' patterns match: the one its sidecar names, else not compared
             cands = [c for c in cands if isinstance(rec, dict) and c[0].name == rec.get("rule")]
             if len(cands) != 1:
                 continue
-        prule, wc = cands[0]
+        rdef, wc = cands[0]
         try:
-            params = _prov_params(prule, wc)
+            params = _prov_params(rdef, wc)
         except Exception:  # noqa: BLE001 - an output the current config does not ask for (a removed variant)
             continue
         inputs = {}
         for p in sorted((rec or {}).get("inputs") or {}) if isinstance(rec, dict) else ():
             if p in data:
                 inputs[p] = data[p]
-            elif _pos.path.isfile(p + ".sha256"):
+            elif _pos.path.isfile(f"{p}.sha256"):
                 side = _prov_sidecar(p, cache)
                 inputs[p] = side.get("sha256") if isinstance(side, dict) else None
             elif _pos.path.isfile(p):
                 inputs[p] = _prov_file_sha(p, cache)
-        script = _pos.path.normpath(_pos.path.join(_pos.path.dirname(prule.snakefile), prule.script))
+        script = _pos.path.normpath(_pos.path.join(_pos.path.dirname(rdef.snakefile), rdef.script))
         code = _prov_file_sha(script, cache) if _pos.path.isfile(script) else None
         reason = stale_reason(
             f,
             rec,
             size=_pos.path.getsize(f),
-            producer=prule.name,
+            producer=rdef.name,
             params=params,
             input_hashes=inputs,
             code_sha256=code,
             config_key=_prov_config_key(params),
         )
         if reason:
-            stale[f] = (prule.name, reason)
+            stale[f] = (rdef.name, reason)
     _PROV["stale"] = stale
     return stale
 
@@ -172,7 +178,7 @@ def provenance_hook(wildcards=None):
         dag.forcefiles.update(stale)
     if stale and not _PROV["printed"]:
         _PROV["printed"] = True
-        lines = [f"{reason}: rerunning {prule} and what depends on it" for f, (prule, reason) in sorted(stale.items())]
+        lines = [f"{reason}: rerunning {rdef} and what depends on it" for f, (rdef, reason) in sorted(stale.items())]
         for line in lines:
             _psys.stderr.write(f"PROVENANCE: {line}\n")
         _pos.environ["VTOLSTUDY_RERUN_REASONS"] = _pjson.dumps(lines)  # the report lists them (report.py)
