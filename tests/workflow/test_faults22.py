@@ -132,3 +132,17 @@ def test_variants_block_is_optional(project, drop):
     text = proc.stdout + proc.stderr
     assert proc.returncode == 0 and "MissingInputException" not in text, text[-2000:]
     assert "trim_alt" not in text
+
+
+def test_compare_runs_current_config_sees_no_change_for_a_unit_conversion(tmp_path):
+    """`compare_runs latest current` resolves the config with the strict layer: 1600 g is 1.6 kg."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    import compare_runs
+
+    text = (ROOT / "config/config.yaml").read_text()
+    a, b = tmp_path / "a.yaml", tmp_path / "b.yaml"
+    a.write_text(text)
+    b.write_text(text.replace("mass:          {value: 1.6,   unit: kg", "mass:          {value: 1600,   unit: g", 1))
+    schema = ROOT / "workflow/schemas/config.schema.yaml"
+    assert a.read_text() != b.read_text()
+    assert compare_runs.resolved_config(a, schema) == compare_runs.resolved_config(b, schema)
