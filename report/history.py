@@ -94,6 +94,12 @@ def artifact_records(paths: Iterable[str | Path], root: str | Path = ".") -> dic
         rule = OTHER_RULES.get(full.name, full.stem)
         rec = {"rule": f"variant_{rule}" if "variants" in Path(rel).parts[:-1] else rule, "sha256": _sha256(full),
                "config_sha256": ""}
+        try:   # the producer's own record names its rule (issue 22 sidecars; the single chain has no variant_*)
+            recorded = json.loads(Path(f"{full}.sha256").read_text(encoding="utf-8")).get("rule")
+            if isinstance(recorded, str) and recorded not in ("", "?"):
+                rec["rule"] = recorded
+        except (OSError, ValueError, AttributeError):
+            pass
         if full.suffix == ".nc":
             with netCDF4.Dataset(full) as nc:
                 attrs = {k: nc.getncattr(k) for k in nc.ncattrs()}
