@@ -39,6 +39,7 @@ include: "workflow/rules/history.smk"
 include: "workflow/rules/beyond.smk"
 include: "workflow/rules/ecosystem.smk"
 include: "workflow/rules/snakemake_report.smk"
+include: "workflow/rules/provenance.smk"  # helpers only: the parse-time provenance check (issue 22)
 
 
 check_variants()
@@ -49,6 +50,7 @@ rule all:
     input:
         all_targets(),
         report_figure_dirs(),
+        provenance_hook,  # no file: every stale artifact is forced, with its reason (issue 22)
 
 
 onsuccess:

@@ -83,6 +83,7 @@ rule robustness:
         linear="results/vertigo/linear.nc",
         lqr="results/vertigo/lqr.nc",
         propagation="results/vertigo/uq/propagation.nc",
+        claims=VERTIGO_CLAIMS,
     output:
         multiext(BEYOND_ROBUSTNESS[: -len(".nc")], ".nc", ".nc.sha256"),
     log:

@@ -122,10 +122,50 @@ def _check_sources(listed, path="data/sources.yaml"):
             )
 
 
+def check_claims_content(resources):
+    """Every claims table of the package checked for content (finite values and tolerances, each
+    tolerance within its policy code: vtolstudy.claims.content), read with csv (no pandas at parse)."""
+    import csv
+
+    from vtolstudy.claims.content import check_claim_rows
+
+    for r in resources:
+        p = r["path"]
+        if not (p.startswith("data/published/claims_") and p.endswith(".csv")):
+            continue
+        try:
+            with open(p, newline="", encoding="utf-8") as f:
+                rows = list(csv.DictReader(f))
+        except (OSError, UnicodeDecodeError, csv.Error) as e:
+            stop(f"{p} cannot be read as a claims table ({e.__class__.__name__}: {e})")
+        try:
+            check_claim_rows(rows, p)
+        except (ValueError, KeyError) as e:
+            stop(f"{e}" if isinstance(e, ValueError) else f"{p}: missing column {e}")
+
+
+def check_data_hashes(resources):
+    """Every data file hashed at parse time (about 250 kB in all) against data/datapackage.json:
+    an edit whose mtime was restored, or whose package was not rebuilt, is caught before any job
+    (check_data, which also validates the Table Schemas, reruns only when a file looks newer)."""
+    import hashlib
+
+    for r in resources:
+        with open(r["path"], "rb") as f:
+            actual = hashlib.sha256(f.read()).hexdigest()
+        if actual != r["sha256"]:
+            stop(
+                f"data file {r['path']} changed: expected sha256 {r['sha256']}, got {actual} (if the change "
+                f"is deliberate, run python tools/build_datapackage.py and commit; else restore it with git)"
+            )
+
+
 def check_datapackage():
     resources = read_datapackage()
     listed = {r["path"] for r in resources}
     _check_sources(listed)
+    check_claims_content(resources)  # first: a bad row is named even before the package is rebuilt
+    check_data_hashes(resources)
     extra = _unlisted_data_files(listed)
     if extra:
         stop(
@@ -137,15 +177,20 @@ def check_datapackage():
 
 
 def check_config_text(path="config/config.yaml"):
-    """YAML syntax and duplicate keys of the config file, with line and column."""
+    """YAML syntax and duplicate keys of the config file, with line and column; the bounded-input
+    checks (size, alias budget); and YTE templating refused without the opt-in (issue 22): for
+    config/config.yaml before Snakemake reads it, so no ?-expression of it ever runs."""
     from vtolstudy.configcheck import ConfigError, load_yaml
+    from vtolstudy.configcheck.bounds import YTE_OPT_IN, check_no_yte
 
     try:
         text = open(path, encoding="utf-8").read()
     except OSError as e:
         stop(f"{path} cannot be read ({e.__class__.__name__}: {e})")
+    except UnicodeDecodeError as e:
+        stop(f"{path} is not UTF-8 text ({e})")
     try:
-        load_yaml(text, path)
+        check_no_yte(load_yaml(text, path), path, _ios.environ.get(YTE_OPT_IN) == "1")
     except ConfigError as e:
         stop(str(e))
 
