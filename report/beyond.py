@@ -52,7 +52,7 @@ def svg_chart(series, xlabel, ylabel, width=420, height=220, title=""):
     L, R, T, B = 48, 10, 18, 34
     X = lambda v: L + (v - x0) / (x1 - x0) * (width - L - R)  # noqa: E731
     Y = lambda v: height - B - (v - y0) / (y1 - y0) * (height - T - B)  # noqa: E731
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" class="beyond-chart" role="img">',
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" class="beyond-chart" role="img">',
            f'<title>{title}</title>',
            f'<rect x="{L}" y="{T}" width="{width - L - R}" height="{height - T - B}" fill="none" stroke="#999"/>']
     for v in np.linspace(x0, x1, 5):

@@ -39,7 +39,7 @@ CASES = [
      "vertigo.variants.thrust_command.lqr.R_diag: 'delta_t' is not an input"),
     ("x_prop-sign", "x_prop:        {value: 0.20", "x_prop:        {value: -0.20", "vertigo.params.x_prop: -0.2 has the wrong sign"),
     ("Cm_dm-sign", "Cm_dm: {value: -0.32", "Cm_dm: {value: 0.32", "vertigo.aero.paper.Cm_dm: 0.32 has the wrong sign"),
-    ("window-in-ms", "window: {value: 4.0, unit: s", "window: {value: 4.0, unit: ms", "handover.window: 0.004 s is shorter"),
+    ("window-in-ms", "window: {value: 2.0, unit: s", "window: {value: 2.0, unit: ms", "handover.window: 0.002 s is shorter"),
     ("mass-typed-in-g-as-kg", "mass:          {value: 1.6,   unit: kg", "mass:          {value: 1600,   unit: kg",
      "vertigo.params.mass: 1600 kg is implausible"),
     ("variants-default-nonempty", "default: {}", "default: {aero: {lift_law: polhamus}}", "vertigo.variants.default"),
