@@ -81,7 +81,9 @@ def test_cluster_generic_equals_local(tmp_path):
          "--jobs", "3", "--latency-wait", "30", *UQ, env=env)
     submitted = (cluster / "submitted.log").read_text().split("\n")
     pids = {line.split()[0] for line in submitted if line.strip()}
-    assert len(pids) == 8  # 3 chunks, gather, 3 Sobol chunks, sobol: eight separate processes
+    # 3 chunks, 3 Sobol chunks, sobol: seven separate processes (uq_gather is a localrule: it runs on the
+    # submitting host, issue 23)
+    assert len(pids) == 7
     for f in UQ:
         commits = _same(local / f, cluster / f)
         assert commits == ("test-commit-resolved-at-parse-time",) * 2  # the jobs took it from the environment

@@ -45,6 +45,8 @@ ATTRIBUTE_UNITS = {
     "command_max_from_power": "W", "residual_tolerance": "1", "tolerance": "1", "cl_zeta_min": "1",
     "max_error_vs_expm": "mixed: the largest difference over the states, each in its state's unit "
                          "(m s-1, rad s-1, rad)",
+    # issue 24: the optimised transitions and the robustness of the schedule
+    "all_success": "1", "omega_points": "1", "omega_mu_points": "1", "hover_speed": "m s-1",
     # fit statistics, flags, counts, seeds
     "fit_cost": "1", "chord_fit_cost_external": "1", "chord_fit_cost_paper": "1", "fit_jac_rank": "1",
     "fit_corr_mass_ratio": "1", "at_bound": "1", "success": "1", "well_posed": "1", "cl_all_stable": "1",

@@ -431,7 +431,7 @@ def summary(validation: pd.DataFrame, fits: Iterable[Mapping] | None = None) -> 
     text = (f"{head['pass']} of {head['n']} held-out claims (quantitative and qualitative, role validation) "
             f"reproduce within tolerance ({head['fail']} fail, {head['not reproducible']} not reproducible); "
             f"{n_struct} structural claim{'s' if n_struct != 1 else ''} (true by construction) set aside. "
-            f"Of the {dec['n']} decidable held-out claims (computed by the pipeline, the paper's value not "
+            f"Of the {dec['n']} decidable held-out claims (computed by the pipeline, the published value not "
             f"proven wrong by an erratum), {dec['pass']} pass; set aside: {len(dec['no_data'])} without data, "
             f"{len(dec['erratum'])} bound to an erratum.")
     return {"headline": head, "decidable": dec, "structural_set_aside": n_struct, "structural": int(len(structural)),

@@ -8,7 +8,7 @@ BEYOND_ROBUSTNESS = "results/vertigo/robustness.nc"
 globals().setdefault("REPORT_SECTION_INPUTS", {})["beyond"] = {
     "optimal": BEYOND_OPTIMAL,
     "tracked": BEYOND_TRACKED,
-    "robustness": BEYOND_ROBUSTNESS,
+    **({"robustness": BEYOND_ROBUSTNESS} if uq_enabled() else {}),  # it reads the uncertainty samples
     "ramp": "results/vertigo/sim_transition.nc",
     "code": "report/beyond.py",
     "template": "report/templates/_beyond.html.j2",
@@ -77,6 +77,7 @@ rule track_optimum:
 
 rule robustness:
     input:
+        check="results/data_check.json",
         aero="results/vertigo/aero.nc",
         propulsion="results/vertigo/propulsion.nc",
         identified="results/vertigo/identified.nc",

@@ -469,4 +469,6 @@ def beyond_targets():
     """The issue-24 artifacts when the Vertigo study runs (rule all)."""
     if "vertigo" not in config.get("vehicles", []):
         return []
-    return ["results/vertigo/optimal.nc", "results/vertigo/sim_optimal.nc", "results/vertigo/robustness.nc"]
+    out = ["results/vertigo/optimal.nc", "results/vertigo/sim_optimal.nc"]
+    # the robustness of the schedule reads the uncertainty samples (vertigo.uncertainty): only with that stage
+    return out + (["results/vertigo/robustness.nc"] if uq_enabled() else [])

@@ -22,6 +22,7 @@ rule snapshot:
         code="report/history.py",
     output:
         HISTORY_POINTER,
+        f"{HISTORY_POINTER}.sha256",
     log:
         "logs/snapshot.log",
     benchmark:

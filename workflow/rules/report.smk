@@ -53,7 +53,7 @@ rule report_figures:
         ],
         code=FIGURE_CODE + ["report/timefigures.py"],
     output:
-        "results/report/figures_{vehicle}.json",
+        multiext("results/report/figures_{vehicle}", ".json", ".json.sha256"),
     log:
         "logs/report_figures_{vehicle}.log",
     benchmark:
@@ -129,6 +129,7 @@ rule report_pdf:
         code="report/pdf.py",
     output:
         pdf=report("report/report.pdf", caption="../report/report.rst", category="Report"),
+        pdf_sha256="report/report.pdf.sha256",
     log:
         "logs/report_pdf.log",
     benchmark:

@@ -7,6 +7,7 @@
 
 rule uq_chunk:
     input:
+        check="results/data_check.json",
         aero="results/vertigo/aero.nc",
         propulsion="results/vertigo/propulsion.nc",
         identified="results/vertigo/identified.nc",
@@ -42,6 +43,7 @@ rule uq_chunk:
 
 rule uq_gather:
     input:
+        check="results/data_check.json",
         chunks=uq_chunk_files(),
         identified="results/vertigo/identified.nc",
         claims=VERTIGO_CLAIMS,
@@ -67,6 +69,7 @@ rule uq_gather:
 
 rule uq_sobol_chunk:
     input:
+        check="results/data_check.json",
         aero="results/vertigo/aero.nc",
         propulsion="results/vertigo/propulsion.nc",
         identified="results/vertigo/identified.nc",
@@ -102,6 +105,7 @@ rule uq_sobol_chunk:
 
 rule uq_sobol:
     input:
+        check="results/data_check.json",
         runs=uq_sobol_chunk_files(),
         aero="results/vertigo/aero.nc",
         propulsion="results/vertigo/propulsion.nc",
