@@ -247,6 +247,14 @@ def rule_files(copy: Path) -> dict[str, dict]:
     return rules
 
 
+def _bench_label(path: str) -> str:
+    """A job's label: its benchmark file under benchmarks/out/ without .tsv ('vertigo/variants/np_cg/simulate'):
+    the stem alone is not unique since the chain's variants write benchmarks/out/vertigo/{vdir}<rule>.tsv."""
+    p = Path(path)
+    parts = p.with_suffix("").parts
+    return "/".join(parts[2:]) if parts[:2] == ("benchmarks", "out") else p.stem
+
+
 def read_benchmarks(copy: Path, rules: dict) -> dict[str, dict]:
     """{job label: {rule, s, cpu_time}} from benchmarks/out/*.tsv of a copy."""
     out = {}
@@ -255,7 +263,7 @@ def read_benchmarks(copy: Path, rules: dict) -> dict[str, dict]:
         rule = next((r for r, e in rules.items() if e.get("benchmark") and re.fullmatch(e["benchmark"], rel)), None)
         with tsv.open() as f:
             row = next(csv.DictReader(f, delimiter="\t"))
-        out[tsv.stem] = {"rule": rule, "s": float(row["s"]), "cpu_time": float(row.get("cpu_time") or "nan"),
+        out[_bench_label(rel)] = {"rule": rule, "s": float(row["s"]), "cpu_time": float(row.get("cpu_time") or "nan"),
                          "max_rss_MB": float(row.get("max_rss") or "nan")}
     return out
 
@@ -269,7 +277,7 @@ def read_job_records(jobs_dir: Path, rules: dict) -> list[dict]:
             out.append({**rec, "job": "(snakemake)" if "snakemake" in " ".join(rec["argv"]) else "(other python)"})
             continue
         bench = rules.get(rec["rule"], {}).get("benchmark_path")
-        label = Path(bench.format(**rec["wildcards"])).stem if bench else rec["rule"]
+        label = _bench_label(bench.format(**rec["wildcards"])) if bench else rec["rule"]
         out.append({**rec, "job": label})
     return out
 
