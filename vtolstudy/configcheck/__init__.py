@@ -101,18 +101,8 @@ def load_yaml(text: str, source: str = "config/config.yaml") -> dict:
 
 
 # ---------------------------------------------------------------- helpers
-def _key(path: Iterable) -> str:
-    return ".".join(str(p) for p in path) or "(top level)"
-
-
-def _walk(node, path=()):
-    yield path, node
-    if isinstance(node, Mapping):
-        for k, v in node.items():
-            yield from _walk(v, (*path, k))
-    elif isinstance(node, list):
-        for i, v in enumerate(node):
-            yield from _walk(v, (*path, i))
+# _key (a dotted key path) and _walk (every node with its path): one definition, in bounds.py
+_key, _walk = bounds._key, bounds._walk
 
 
 def _is_tagged(node) -> bool:
