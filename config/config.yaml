@@ -116,7 +116,7 @@ vertigo:
     n_samples: 1000        # propagation samples
     seed: 20111            # of the sampling (LHS / Sobol scrambling) and of the Sobol design
     method: lhs            # lhs | sobol (scipy.stats.qmc)
-    chunks: 2              # propagation jobs (scatter); the gathered result does not depend on it
+    chunks: 1              # propagation jobs (scatter; 1: none, computed in uq_gather/uq_sobol, issue 27); the result does not depend on it
     sobol:
       base_samples: 256    # Saltelli base samples N (power of 2): N (k + 2) runs for k factors
       bootstrap: 200       # bootstrap resamples of the confidence intervals

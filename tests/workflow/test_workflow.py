@@ -173,18 +173,35 @@ def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
     try:
         jobs = planned_jobs(built)
         variant_jobs = planned_variant_jobs(built)
+        outputs = {r: planned_outputs(built, r) for r in ("lqr", "simulate", "validate")}
     finally:
         _edit(built, lambda c: c["vertigo"]["lqr"]["Q_diag"].__setitem__("theta", 100.0))
     # every variant that does not override the weights inherits them: its lqr and what follows rerun too;
     # the uncertainty stage designs the same LQR for every sample, so it reruns too
     # (issue 24: the tracking of the optimised transitions and the robustness of the schedule read lqr.nc;
     # the optimisation itself does not)
+    # (issue 27: the ablation table is written by the validate job)
     assert jobs == {"lqr", "schedule_check", "simulate", "validate", "snapshot", "report_figures", "report_html",
-                    "report_pdf", "variants_ablation", "uq_chunk", "uq_gather", "uq_sobol_chunk", "uq_sobol",
+                    "report_pdf", "uq_chunk", "uq_gather", "uq_sobol_chunk", "uq_sobol",
                     "track_optimum", "robustness", "report_figure_files"}
-    # ... and the variants' own lqr and simulate jobs (one rule per stage, the variant a wildcard)
-    assert {("lqr", "np_cg"), ("simulate", "np_cg"), ("validate", "np_cg")} <= variant_jobs
+    # ... one job per stage (issue 27): the variants' own lqr, simulate and validation tables are outputs
+    # of those jobs, none of them a job of its own
+    assert {r for r, v in variant_jobs if v} == set()
+    for rule, out in (("lqr", "results/vertigo/variants/np_cg/lqr.nc"),
+                      ("simulate", "results/vertigo/variants/np_cg/sim_transition.nc"),
+                      ("validate", "results/vertigo/variants/np_cg/validation.csv")):
+        assert out in outputs[rule], (rule, outputs[rule])
     assert planned_jobs(built) == set()
+
+
+def planned_outputs(folder: Path, rule: str) -> list:
+    """The output files of the planned job of ``rule`` (from a dry run's 'output:' line)."""
+    out = snakemake(folder, "-n").stdout
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", out):
+        if re.match(rf"(?:local)?rule {rule}:", block.strip()):
+            m = re.search(r"^\s+output: (.*)$", block, re.M)
+            return [p.strip() for p in m.group(1).split(",")] if m else []
+    return []
 
 
 def planned_variant_jobs(folder: Path) -> set:
@@ -200,18 +217,67 @@ def planned_variant_jobs(folder: Path) -> set:
     return jobs
 
 
+def _variant_edit(c):
+    c["vertigo"]["variants"]["np_cg"]["simulate"] = {"duration": 15.0}
+
+
 def test_variant_override_reruns_that_variant_only(built):
-    def edit(c):
-        c["vertigo"]["variants"]["np_cg"]["simulate"] = {"duration": 15.0}
-    _edit(built, edit)
+    _edit(built, _variant_edit)
     try:
         jobs = planned_variant_jobs(built)
+        sim_outputs = planned_outputs(built, "simulate")
     finally:
         _edit(built, lambda c: c["vertigo"]["variants"]["np_cg"].pop("simulate"))
-    # the figures do not depend on the variants: only the HTML (the variants section) and the PDF rerun
-    assert jobs == {("simulate", "np_cg"), ("validate", "np_cg"), ("variants_ablation", ""),
-                    ("snapshot", ""), ("report_html", ""), ("report_pdf", "")}
+    # the figures do not depend on the variants: only the HTML (the variants section) and the PDF rerun;
+    # one job per stage (issue 27): the simulate job (every variant's transition, the edited one's among
+    # them), the validate job (every table and the ablation); no variant job, nothing upstream of it
+    assert jobs == {("simulate", ""), ("validate", ""), ("snapshot", ""), ("report_html", ""), ("report_pdf", "")}
+    assert "results/vertigo/variants/np_cg/sim_transition.nc" in sim_outputs
     assert planned_jobs(built) == set()
+
+
+def _files(folder: Path) -> dict:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted((folder / "results").rglob("*"))
+            if p.is_file() and "history" not in p.parts and p.suffix in (".nc", ".csv", ".sha256")}
+
+
+def test_variant_override_leaves_the_untouched_variants_byte_identical(built):
+    """Issue 27: the batched simulate and validate jobs recompute every variant, but only the edited
+    variant's artifacts (and the ablation table, which holds it) change: every other artifact, its
+    sidecar included, is byte-identical, and the run comparison names only that variant's outputs."""
+    import json
+
+    from vtolstudy.claims import history
+
+    folder = built.parent / "variant_edit"
+    if folder.exists():
+        shutil.rmtree(folder)
+    shutil.copytree(built, folder, symlinks=True)
+    before = _files(folder)
+    _edit(folder, _variant_edit)
+    snakemake(folder)
+    after = _files(folder)
+    edited = "results/vertigo/variants/np_cg/"
+    changed = {p for p in after if before.get(p) != after[p]}
+    assert f"{edited}sim_transition.nc" in changed and f"{edited}sim_transition.nc.sha256" in changed
+    assert changed <= {f"{edited}sim_transition.nc", f"{edited}sim_transition.nc.sha256",
+                       f"{edited}validation.csv", f"{edited}validation.csv.sha256",
+                       "results/vertigo/variants/ablation.nc", "results/vertigo/variants/ablation.nc.sha256"}, changed
+    # every other variant's transition was recomputed in the same job and came out to the byte
+    sims = [p for p in after if p.endswith("sim_transition.nc") and not p.startswith(edited)]
+    assert len(sims) >= 2 and all(before[p] == after[p] for p in sims)
+    # each artifact's sidecar records its own variant's params
+    rec = json.loads(after[f"{edited}sim_transition.nc.sha256"])
+    assert rec["rule"] == "simulate" and rec["params"]["simulate"]["duration"] == 15.0
+    assert json.loads(after["results/vertigo/sim_transition.nc.sha256"])["params"]["simulate"]["duration"] == 16.0
+    # the run comparison (the snapshots' artifact records) names the edited variant's outputs only
+    pointer = json.loads((folder / "results/history/latest.json").read_text())
+    old, new = (json.loads((folder / "results/history" / pointer[k] / "artifacts.json").read_text())
+                for k in ("previous", "latest"))
+    rules = history.rules_rerun(old, new).set_index("rule")
+    assert rules.loc["simulate", "outputs"] == f"{edited}sim_transition.nc"
+    assert all(edited in o or "ablation" in o for o in " ".join(rules["outputs"]).split()), rules
+    assert planned_jobs(folder) == set()
 
 
 def test_variant_override_reaches_its_rules_params(built):

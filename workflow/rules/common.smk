@@ -70,8 +70,11 @@ def uq_enabled():
 
 
 def uq_chunk_files():
-    """results/vertigo/uq/chunk_{i}.nc for i < vertigo.uncertainty.chunks (none when the block is absent)."""
+    """results/vertigo/uq/chunk_{i}.nc for i < vertigo.uncertainty.chunks (none when the block is absent,
+    none for a single chunk)."""
     n = int(config.get("vertigo", {}).get("uncertainty", {}).get("chunks", 0))
+    if n == 1:  # no scatter: uq_gather / uq_sobol compute the one chunk in their own job (issue 27)
+        return []
     return expand("results/vertigo/uq/chunk_{i}.nc", i=range(n))
 
 
@@ -124,10 +127,6 @@ def datapackage_path(name):
 # variants.smk; the logic is vtolstudy.configcheck.chain, pure and unit-tested)
 from vtolstudy.configcheck import chain as _chain
 
-#: the {vdir} wildcard of the chain's rules: '' (default) or 'variants/<name>/'
-VDIR_PATTERN = _chain.VDIR_PATTERN
-#: the {valdir} wildcard of the validate rule ('' for results/validation.csv, or 'vertigo/variants/<name>/')
-VALDIR_PATTERN = r"(vertigo/variants/(?!default/)[a-z][a-z0-9_]*/)?"
 #: artifacts a variant's validation table reads (the Vertigo extractors' inputs)
 VARIANT_VALIDATION_STAGES = ("aero", "trim", "tunnel", "modes", "lqr", "sim_transition")
 vertigo_model = _chain.vertigo_model
@@ -189,71 +188,153 @@ def check_variants():
         variant_config(v)
 
 
-def _variant(w):
-    return _chain.variant_of(w.vdir)
+# ---- issue 27: the batched chain. One job per stage writes every variant's artifact at its own path
+# (the variants whose stage key differs from the default's: chain.artifact); its one param `batch`
+# lists an item per artifact {variant, output, inputs, params, wildcards}, the params and inputs being
+# exactly those of the per-variant rule before (workflow/scripts/_batch.py gives each item its own
+# sidecar record; provenance_artifact_params gives the parse-time check that item's params).
+#: rule -> (stage, fixed inputs {name: path} before the chain's, the chain inputs (stages), fixed after)
+CHAIN_RULES = {
+    "calibrate": ("aero", {"check": "results/data_check.json",
+                           "wings": "data/external/low_ar_wings/inverse_zimmerman_tidy.csv",
+                           "claims": "data/published/claims_vertigo.csv"}, (), {}),
+    "identify_propulsion": ("propulsion", {"check": "results/data_check.json"}, ("aero",),
+                            {"claims": "data/published/claims_vertigo.csv"}),
+    "trim": ("trim", {}, ("aero", "propulsion"), {}),
+    "tunnel": ("tunnel", {}, ("aero", "propulsion"), {}),
+    "identify": ("identified", {"check": "results/data_check.json"}, ("trim", "aero", "propulsion"),
+                 {"claims": "data/published/claims_vertigo.csv"}),
+    "linearize": ("linear", {}, ("trim", "aero", "propulsion", "identified"), {}),
+    "simulate": ("sim_transition", {}, ("aero", "propulsion", "identified", "linear", "lqr"), {}),
+    "schedule_check": ("schedule_check", {}, ("aero", "propulsion", "identified", "linear", "lqr"), {}),
+}
+#: stages built for the variants too (every other stage, schedule_check, for the default only)
+BATCH_VARIANT_STAGES = set(VARIANT_STAGES) | set(VARIANT_VALIDATION_STAGES)
 
 
-def chain_param(stage, key):
-    """params: entry ``key`` of the chain's ``stage`` for the job's variant (chain.stage_params)."""
-    return lambda w: _chain.stage_params(variant_config(_variant(w)), stage)[key]
+def _variants_on():
+    return "vertigo" in config.get("vehicles", []) and len(variant_names()) >= 2
 
 
-def chain_input(stage):
-    """input: the artifact of ``stage`` the job's variant reads (its own, or the default's)."""
-    return lambda w: variant_artifact(_variant(w), stage)
+def chain_owners(stage):
+    """[(variant, path)] of the artifacts of ``stage`` the batched job writes: the default's and each
+    variant's own (chain.artifact: only where its stage key differs from the default's), first owner
+    of a path wins."""
+    if "vertigo" not in config:
+        return []
+    names = variant_names() if (stage in BATCH_VARIANT_STAGES and _variants_on()) else ["default"]
+    seen = {}
+    for v in names:
+        seen.setdefault(variant_artifact(v, stage), v)
+    return [(v, p) for p, v in seen.items()]
 
 
-def vehicle_linear(w):
-    """input of modes and lqr: results/<vehicle>/linear.nc, or a Vertigo variant's linear model."""
-    if w.vehicle == "vertigo":
-        return variant_artifact(_variant(w), "linear")
-    if w.vdir:
-        raise ValueError(f"results/{w.vehicle}/{w.vdir}: only the Vertigo study has model variants")
-    return f"results/{w.vehicle}/linear.nc"
+def _chain_item(rule, v, path):
+    stage, before, ups, after = CHAIN_RULES[rule]
+    inputs = {**before, **{s: variant_artifact(v, s) for s in ups}, **after}
+    return {"variant": v, "output": path, "inputs": inputs,
+            "params": _chain.stage_params(variant_config(v), stage),
+            "wildcards": {"vdir": _chain.variant_dir(v)}}
 
 
-def vehicle_spec(w, key):
-    """params.spec of modes and lqr: the vehicle's block ``key`` (a Vertigo variant's merged one)."""
-    if w.vehicle == "vertigo" and "vertigo" in config:
-        return _chain.stage_params(variant_config(_variant(w)), key)["spec"]
-    if w.vdir:
-        raise ValueError(f"results/{w.vehicle}/{w.vdir}: only the Vertigo study has model variants")
-    return _vehicle_block(w.vehicle, key, required=(key == "lqr"))
+def _vehicle_items(key):
+    """modes / lqr items: every Vertigo variant's, then the ducted and generic vehicles' (enabled)."""
+    items = []
+    if "vertigo" in config.get("vehicles", []):
+        for v, path in chain_owners(key):
+            items.append({"variant": v, "output": path, "inputs": {"linear": variant_artifact(v, "linear")},
+                          "params": _chain.stage_params(variant_config(v), key),
+                          "wildcards": {"vehicle": "vertigo", "vdir": _chain.variant_dir(v)}})
+    others = [v for v in report_vehicles() if v != "vertigo"] + generic_enabled()
+    for veh in others:
+        if key == "lqr" and veh in generic_enabled() and "lqr" not in config["generic_vehicles"][veh]:
+            continue
+        items.append({"variant": "default", "output": f"results/{veh}/{key}.nc",
+                      "inputs": {"linear": f"results/{veh}/linear.nc"},
+                      "params": {"spec": _vehicle_block(veh, key, required=(key == "lqr"))},
+                      "wildcards": {"vehicle": veh, "vdir": ""}})
+    return items
 
 
-def _val_variant(w):
-    return _chain.variant_of(w.valdir[len("vertigo/") :]) if w.valdir else "default"
+def _validate_items():
+    items = [{"variant": "default", "output": "results/validation.csv",
+              "inputs": {"check": "results/data_check.json", "claims": claims_files(), "errata": errata_files(),
+                         "artifacts": report_artifacts(), "uq": uq_targets()},
+              "params": {"vehicles": report_vehicles(), "variant": "default", "aliases": artifact_aliases()},
+              "wildcards": {"valdir": ""}}]
+    if _variants_on():
+        for v in variant_names()[1:]:
+            arts = [variant_artifact(v, s) for s in VARIANT_VALIDATION_STAGES]
+            items.append({"variant": v, "output": f"results/vertigo/variants/{v}/validation.csv",
+                          "inputs": {"check": "results/data_check.json",
+                                     "claims": ["data/published/claims_vertigo.csv"],
+                                     "errata": ["data/published/errata_vertigo.csv"], "artifacts": arts, "uq": []},
+                          "params": {"vehicles": ["vertigo"], "variant": v,
+                                     "aliases": {a: f"vertigo/{s}" for a, s in zip(arts, VARIANT_VALIDATION_STAGES)}},
+                          "wildcards": {"valdir": f"vertigo/variants/{v}/"}})
+        # the ablation table (was rule variants_ablation), last: it reads the tables above
+        items.append({"variant": "ablation", "output": "results/vertigo/variants/ablation.nc",
+                      "inputs": {"default": "results/validation.csv",
+                                 "variants": [f"results/vertigo/variants/{v}/validation.csv" for v in variant_names()[1:]]},
+                      "params": {"variants": variant_names(), "overrides": {v: variant_overrides(v) for v in variant_names()}},
+                      "wildcards": {}})
+    return items
 
 
-def validate_vehicles(w):
-    """Vehicles of a validation table: every enabled one (results/validation.csv), Vertigo for a variant's."""
-    return report_vehicles() if not w.valdir else ["vertigo"]
+_BATCH_CACHE = {}
 
 
-def validate_claims(w):
-    return [f"data/published/claims_{v}.csv" for v in validate_vehicles(w)]
+def chain_batch(rule):
+    """The items of the batched job of ``rule`` (cached: the rule's params, inputs and outputs)."""
+    if rule not in _BATCH_CACHE:
+        if rule in ("modes", "lqr"):
+            items = _vehicle_items(rule)
+        elif rule == "validate":
+            items = _validate_items()
+        else:
+            items = [_chain_item(rule, v, p) for v, p in chain_owners(CHAIN_RULES[rule][0])]
+        _BATCH_CACHE[rule] = items
+    return _BATCH_CACHE[rule]
 
 
-def validate_errata(w):
-    return [f"data/published/errata_{v}.csv" for v in validate_vehicles(w)]
+def _flat(value):
+    return [x for v in value for x in _flat(v)] if isinstance(value, (list, tuple)) else [value]
 
 
-def validate_artifacts(w):
-    """The artifacts the extractors read: every report artifact, or a variant's chain."""
-    if not w.valdir:
-        return report_artifacts()
-    return [variant_artifact(_val_variant(w), s) for s in VARIANT_VALIDATION_STAGES]
+def chain_inputs(rule):
+    """input: every file any item of the job reads (unique, in order), but the job's own outputs (the
+    ablation item reads the validation tables of the same job)."""
+    own = {it["output"] for it in chain_batch(rule)}
+    paths = (p for it in chain_batch(rule) for v in it["inputs"].values() for p in _flat(v))
+    return [p for p in dict.fromkeys(paths) if p not in own]
 
 
-def validate_uq(w):
-    return uq_targets() if not w.valdir else []
+def chain_outputs(rule):
+    """output: every item's artifact and its sidecar."""
+    return [p for it in chain_batch(rule) for p in (it["output"], f"{it['output']}.sha256")]
 
 
-def validate_aliases(w):
-    """{path: artifact name} of the artifacts that are not results/<vehicle>/<name>.nc."""
-    if not w.valdir:
-        return artifact_aliases()
-    return {variant_artifact(_val_variant(w), s): f"vertigo/{s}" for s in VARIANT_VALIDATION_STAGES}
+def validate_outputs():
+    """output of validate: every validation table (flagged for `snakemake --report`) and its sidecar."""
+    flag = lambda path: report(path, caption="../report/validation.rst", category="Verdicts")
+    return [x for it in chain_batch("validate") for x in (flag(it["output"]), f"{it['output']}.sha256")]
+
+
+def chain_params(rule):
+    """params.batch of the job (a lambda: Snakemake evaluates it per job)."""
+    return lambda w: chain_batch(rule)
+
+
+def provenance_artifact_params(rule, path, params):
+    """The params an artifact's sidecar is compared with (provenance.smk): for a batched job the item
+    that writes ``path`` (None, not compared, when no item does); else the rule's params as given."""
+    items = params.get("batch") if isinstance(params, dict) else None
+    if not isinstance(items, list):
+        return params
+    for it in items:
+        if it.get("output") == path:
+            return it["params"]
+    return None
 
 
 # ---- moved from ducted.smk (helpers of its rules)

@@ -32,6 +32,5 @@ localrules:
     verify,
     uq_gather,
     validate,
-    variants_ablation,
     snapshot,
     report_figure_files,

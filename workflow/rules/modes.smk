@@ -1,22 +1,20 @@
-# Generic modal analysis and LQR design for every vehicle that has a linear model
-# results/{vehicle}/linear.nc (A (sweep, state, state_in), B (sweep, state, input)), and for every
-# Vertigo model variant (results/vertigo/variants/<name>/linear.nc: {vdir} as in vertigo.smk).
+# Modal analysis and LQR design (issue 27: one job each for every vehicle and every Vertigo model
+# variant): results/{vehicle}/linear.nc (A (sweep, state, state_in), B (sweep, state, input)) ->
+# results/{vehicle}/modes.nc, lqr.nc, and for a Vertigo variant whose linear model differs from the
+# default's (or whose lqr block does) results/vertigo/variants/<name>/modes.nc, lqr.nc.
 # Config slices: config[vehicle]["modes"] (optional) and config[vehicle]["lqr"]; a Vertigo variant's
-# merged config (vtolstudy.configcheck.chain.stage_params).
+# merged config (vtolstudy.configcheck.chain.stage_params). Items: common.smk chain_batch.
 
 
 rule modes:
     input:
-        vehicle_linear,
+        chain_inputs("modes"),
     output:
-        multiext("results/{vehicle}/{vdir}modes", ".nc", ".nc.sha256"),
+        chain_outputs("modes"),
     log:
-        "logs/{vehicle}/{vdir}modes.log",
+        "logs/modes.log",
     benchmark:
-        "benchmarks/out/{vehicle}/{vdir}modes.tsv"
-    wildcard_constraints:
-        vehicle="[A-Za-z0-9_]+",
-        vdir=VDIR_PATTERN,
+        "benchmarks/out/modes.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -24,23 +22,20 @@ rule modes:
         mem_mb=1000,
         runtime=10,
     params:
-        spec=lambda w: vehicle_spec(w, "modes"),
+        batch=chain_params("modes"),
     script:
         "../scripts/modes.py"
 
 
 rule lqr:
     input:
-        vehicle_linear,
+        chain_inputs("lqr"),
     output:
-        multiext("results/{vehicle}/{vdir}lqr", ".nc", ".nc.sha256"),
+        chain_outputs("lqr"),
     log:
-        "logs/{vehicle}/{vdir}lqr.log",
+        "logs/lqr.log",
     benchmark:
-        "benchmarks/out/{vehicle}/{vdir}lqr.tsv"
-    wildcard_constraints:
-        vehicle="[A-Za-z0-9_]+",
-        vdir=VDIR_PATTERN,
+        "benchmarks/out/lqr.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -48,6 +43,6 @@ rule lqr:
         mem_mb=1000,
         runtime=10,
     params:
-        spec=lambda w: vehicle_spec(w, "lqr"),
+        batch=chain_params("lqr"),
     script:
         "../scripts/lqr.py"

@@ -139,6 +139,8 @@ def provenance_stale(resources=None):
         rdef, wc = cands[0]
         try:
             params = _prov_params(rdef, wc)
+            # a batched job (issue 27, common.smk): the params of the item that writes f
+            params = provenance_artifact_params(rdef.name, f, params)
         except Exception:  # noqa: BLE001 - an output the current config does not ask for (a removed variant)
             continue
         inputs = {}

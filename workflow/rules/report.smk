@@ -6,26 +6,18 @@
 
 
 # (the helpers of these rules are in common.smk)
+# validate: one job writes the study's table (results/validation.csv) and every model variant's
+# (results/vertigo/variants/<name>/validation.csv), each item with its own inputs, params and sidecar
+# (issue 27; common.smk chain_batch("validate"))
 rule validate:
     input:
-        check="results/data_check.json",
-        claims=validate_claims,
-        errata=validate_errata,
-        artifacts=validate_artifacts,
-        uq=validate_uq,
+        chain_inputs("validate"),
     output:
-        report(
-            "results/{valdir}validation.csv",
-            caption="../report/validation.rst",
-            category="Verdicts",
-        ),
-        "results/{valdir}validation.csv.sha256",
+        validate_outputs(),
     log:
-        "logs/{valdir}validate.log",
+        "logs/validate.log",
     benchmark:
-        "benchmarks/out/{valdir}validate.tsv"
-    wildcard_constraints:
-        valdir=VALDIR_PATTERN,
+        "benchmarks/out/validate.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -33,9 +25,7 @@ rule validate:
         mem_mb=1000,
         runtime=10,
     params:
-        vehicles=validate_vehicles,
-        variant=_val_variant,
-        aliases=validate_aliases,
+        batch=chain_params("validate"),
     script:
         "../scripts/validate.py"
 

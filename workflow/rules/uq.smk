@@ -1,4 +1,6 @@
 # Uncertainty propagation (scatter-gather over chunks of samples) and Sobol indices (Vertigo).
+# With vertigo.uncertainty.chunks = 1 (the default, issue 27) there is no scatter: uq_gather and
+# uq_sobol compute the one chunk in their own job (two jobs, not six; the numbers are the same).
 # Config: vertigo.uncertainty (config/README.md). Outputs under results/vertigo/uq/.
 # Calibration-consistent (issue 18): each sample draws the calibration targets (claims table) and
 # re-solves the calibrated parameters with the calibration rules' own bounds (aero.chord,
@@ -45,6 +47,8 @@ rule uq_gather:
     input:
         check="results/data_check.json",
         chunks=uq_chunk_files(),
+        aero="results/vertigo/aero.nc",
+        propulsion="results/vertigo/propulsion.nc",
         identified="results/vertigo/identified.nc",
         claims=VERTIGO_CLAIMS,
     output:
@@ -61,8 +65,18 @@ rule uq_gather:
         runtime=10,
     params:
         # the samples it gathers, recorded in its provenance: an edit reruns it even when the chunk
-        # files are gone (killed or cleaned), issue 22
+        # files are gone (killed or cleaned), issue 22; with chunks = 1 it computes the one chunk
+        # itself (issue 27), hence the chunk's slices
         uncertainty=lambda w: uq_slice("n_samples", "seed", "method", "chunks", "inputs"),
+        params=lambda w: slice_of("vertigo", "params"),
+        lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
+        coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
+        model=lambda w: vertigo_model(config["vertigo"]),
+        trim=lambda w: slice_of("vertigo", "trim"),
+        lqr=lambda w: slice_of("vertigo", "lqr"),
+        chord=lambda w: slice_of("vertigo", "aero", "chord"),
+        propulsion=lambda w: slice_of("vertigo", "propulsion"),
+        dynamics=lambda w: slice_of("vertigo", "dynamics"),
     script:
         "../scripts/uq_gather.py"
 
@@ -124,12 +138,16 @@ rule uq_sobol:
         mem_mb=2000,
         runtime=10,
     params:
-        uncertainty=lambda w: uq_slice("seed", "sobol", "inputs"),
+        # with chunks = 1 it runs the design itself (issue 27), hence the chunk's slices
+        uncertainty=lambda w: uq_slice("seed", "chunks", "sobol", "inputs"),
         params=lambda w: slice_of("vertigo", "params"),
         lift_law=lambda w: slice_of("vertigo", "aero", "lift_law"),
         coefficient_set=lambda w: slice_of("vertigo", "aero", "coefficient_set"),
         model=lambda w: vertigo_model(config["vertigo"]),
         trim=lambda w: slice_of("vertigo", "trim"),
         lqr=lambda w: slice_of("vertigo", "lqr"),
+        chord=lambda w: slice_of("vertigo", "aero", "chord"),
+        propulsion=lambda w: slice_of("vertigo", "propulsion"),
+        dynamics=lambda w: slice_of("vertigo", "dynamics"),
     script:
         "../scripts/uq_sobol.py"

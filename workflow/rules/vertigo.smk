@@ -1,30 +1,27 @@
-# The Vertigo tail-sitter chain (paper 001), written once for the default and every model variant:
-#   calibrate -> identify_propulsion -> trim, tunnel -> identify -> linearize -> (modes, lqr: modes.smk)
-#   -> simulate, schedule_check.
-# The wildcard {vdir} is '' for the default (results/vertigo/<stage>.nc) and 'variants/<name>/' for a
-# variant of vertigo.variants (results/vertigo/variants/<name>/<stage>.nc). Each rule's params are its
-# stage's slice of the variant's merged config (vtolstudy.configcheck.chain.stage_params), and its
-# inputs are the upstream artifacts of that variant: the default's wherever the variant's overrides
-# leave a stage and everything upstream of it untouched (chain.artifact), so nothing is computed twice.
+# The Vertigo tail-sitter chain (paper 001), one job per stage for the default and every model variant
+# (issue 27): calibrate -> identify_propulsion -> trim, tunnel -> identify -> linearize -> (modes, lqr:
+# modes.smk) -> simulate, schedule_check.
+# Each rule writes every variant's artifact of its stage at the path it always had:
+# results/vertigo/<stage>.nc for the default and results/vertigo/variants/<name>/<stage>.nc for a
+# variant of vertigo.variants whose overrides change the stage or anything upstream of it (today's
+# reuse rule, vtolstudy.configcheck.chain.artifact: nothing is computed twice, an untouched variant
+# reads the default's). The rule's one param `batch` (common.smk chain_batch) lists, per artifact, the
+# variant's stage slice (chain.stage_params) and the files it reads; workflow/scripts/_batch.py runs
+# the stage's body once per item and writes each artifact's sidecar with ITS params and input hashes.
+# Adding a variant adds outputs to these jobs, never a job.
 
 VERTIGO_CLAIMS = "data/published/claims_vertigo.csv"
 
 
-wildcard_constraints:
-    vdir=VDIR_PATTERN,
-
-
 rule calibrate:
     input:
-        check="results/data_check.json",
-        wings="data/external/low_ar_wings/inverse_zimmerman_tidy.csv",
-        claims=VERTIGO_CLAIMS,
+        chain_inputs("calibrate"),
     output:
-        multiext("results/vertigo/{vdir}aero", ".nc", ".nc.sha256"),
+        chain_outputs("calibrate"),
     log:
-        "logs/vertigo/{vdir}calibrate.log",
+        "logs/vertigo/calibrate.log",
     benchmark:
-        "benchmarks/out/vertigo/{vdir}calibrate.tsv"
+        "benchmarks/out/vertigo/calibrate.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -32,26 +29,20 @@ rule calibrate:
         mem_mb=1000,
         runtime=10,
     params:
-        params=chain_param("aero", "params"),
-        paper=chain_param("aero", "paper"),
-        chord=chain_param("aero", "chord"),
-        external=chain_param("aero", "external"),
-        selected=chain_param("aero", "selected"),
+        batch=chain_params("calibrate"),
     script:
         "../scripts/calibrate.py"
 
 
 rule identify_propulsion:
     input:
-        check="results/data_check.json",
-        aero=chain_input("aero"),
-        claims=VERTIGO_CLAIMS,
+        chain_inputs("identify_propulsion"),
     output:
-        multiext("results/vertigo/{vdir}propulsion", ".nc", ".nc.sha256"),
+        chain_outputs("identify_propulsion"),
     log:
-        "logs/vertigo/{vdir}identify_propulsion.log",
+        "logs/vertigo/identify_propulsion.log",
     benchmark:
-        "benchmarks/out/vertigo/{vdir}identify_propulsion.tsv"
+        "benchmarks/out/vertigo/identify_propulsion.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -59,26 +50,20 @@ rule identify_propulsion:
         mem_mb=1000,
         runtime=15,
     params:
-        params=chain_param("propulsion", "params"),
-        propulsion=chain_param("propulsion", "propulsion"),
-        lift_law=chain_param("propulsion", "lift_law"),
-        coefficient_set=chain_param("propulsion", "coefficient_set"),
-        model=chain_param("propulsion", "model"),
-        trim=chain_param("propulsion", "trim"),
+        batch=chain_params("identify_propulsion"),
     script:
         "../scripts/identify_propulsion.py"
 
 
 rule trim:
     input:
-        aero=chain_input("aero"),
-        propulsion=chain_input("propulsion"),
+        chain_inputs("trim"),
     output:
-        multiext("results/vertigo/{vdir}trim", ".nc", ".nc.sha256"),
+        chain_outputs("trim"),
     log:
-        "logs/vertigo/{vdir}trim.log",
+        "logs/vertigo/trim.log",
     benchmark:
-        "benchmarks/out/vertigo/{vdir}trim.tsv"
+        "benchmarks/out/vertigo/trim.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -86,25 +71,20 @@ rule trim:
         mem_mb=1000,
         runtime=10,
     params:
-        params=chain_param("trim", "params"),
-        lift_law=chain_param("trim", "lift_law"),
-        coefficient_set=chain_param("trim", "coefficient_set"),
-        model=chain_param("trim", "model"),
-        trim=chain_param("trim", "trim"),
+        batch=chain_params("trim"),
     script:
         "../scripts/trim.py"
 
 
 rule tunnel:
     input:
-        aero=chain_input("aero"),
-        propulsion=chain_input("propulsion"),
+        chain_inputs("tunnel"),
     output:
-        multiext("results/vertigo/{vdir}tunnel", ".nc", ".nc.sha256"),
+        chain_outputs("tunnel"),
     log:
-        "logs/vertigo/{vdir}tunnel.log",
+        "logs/vertigo/tunnel.log",
     benchmark:
-        "benchmarks/out/vertigo/{vdir}tunnel.tsv"
+        "benchmarks/out/vertigo/tunnel.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -112,29 +92,20 @@ rule tunnel:
         mem_mb=1000,
         runtime=10,
     params:
-        params=chain_param("tunnel", "params"),
-        lift_law=chain_param("tunnel", "lift_law"),
-        coefficient_set=chain_param("tunnel", "coefficient_set"),
-        model=chain_param("tunnel", "model"),
-        trim=chain_param("tunnel", "trim"),
-        tunnel=chain_param("tunnel", "tunnel"),
+        batch=chain_params("tunnel"),
     script:
         "../scripts/tunnel.py"
 
 
 rule identify:
     input:
-        check="results/data_check.json",
-        trim=chain_input("trim"),
-        aero=chain_input("aero"),
-        propulsion=chain_input("propulsion"),
-        claims=VERTIGO_CLAIMS,
+        chain_inputs("identify"),
     output:
-        multiext("results/vertigo/{vdir}identified", ".nc", ".nc.sha256"),
+        chain_outputs("identify"),
     log:
-        "logs/vertigo/{vdir}identify.log",
+        "logs/vertigo/identify.log",
     benchmark:
-        "benchmarks/out/vertigo/{vdir}identify.tsv"
+        "benchmarks/out/vertigo/identify.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -142,27 +113,20 @@ rule identify:
         mem_mb=1000,
         runtime=10,
     params:
-        params=chain_param("identified", "params"),
-        lift_law=chain_param("identified", "lift_law"),
-        coefficient_set=chain_param("identified", "coefficient_set"),
-        model=chain_param("identified", "model"),
-        dynamics=chain_param("identified", "dynamics"),
+        batch=chain_params("identify"),
     script:
         "../scripts/identify.py"
 
 
 rule linearize:
     input:
-        trim=chain_input("trim"),
-        aero=chain_input("aero"),
-        propulsion=chain_input("propulsion"),
-        identified=chain_input("identified"),
+        chain_inputs("linearize"),
     output:
-        multiext("results/vertigo/{vdir}linear", ".nc", ".nc.sha256"),
+        chain_outputs("linearize"),
     log:
-        "logs/vertigo/{vdir}linearize.log",
+        "logs/vertigo/linearize.log",
     benchmark:
-        "benchmarks/out/vertigo/{vdir}linearize.tsv"
+        "benchmarks/out/vertigo/linearize.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -170,27 +134,20 @@ rule linearize:
         mem_mb=1000,
         runtime=10,
     params:
-        params=chain_param("linear", "params"),
-        lift_law=chain_param("linear", "lift_law"),
-        coefficient_set=chain_param("linear", "coefficient_set"),
-        model=chain_param("linear", "model"),
+        batch=chain_params("linearize"),
     script:
         "../scripts/linearize.py"
 
 
 rule simulate:
     input:
-        aero=chain_input("aero"),
-        propulsion=chain_input("propulsion"),
-        identified=chain_input("identified"),
-        linear=chain_input("linear"),
-        lqr=chain_input("lqr"),
+        chain_inputs("simulate"),
     output:
-        multiext("results/vertigo/{vdir}sim_transition", ".nc", ".nc.sha256"),
+        chain_outputs("simulate"),
     log:
-        "logs/vertigo/{vdir}simulate.log",
+        "logs/vertigo/simulate.log",
     benchmark:
-        "benchmarks/out/vertigo/{vdir}simulate.tsv"
+        "benchmarks/out/vertigo/simulate.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -198,28 +155,20 @@ rule simulate:
         mem_mb=1000,
         runtime=20,
     params:
-        params=chain_param("sim_transition", "params"),
-        lift_law=chain_param("sim_transition", "lift_law"),
-        coefficient_set=chain_param("sim_transition", "coefficient_set"),
-        model=chain_param("sim_transition", "model"),
-        simulate=chain_param("sim_transition", "simulate"),
+        batch=chain_params("simulate"),
     script:
         "../scripts/simulate.py"
 
 
 rule schedule_check:
     input:
-        aero=chain_input("aero"),
-        propulsion=chain_input("propulsion"),
-        identified=chain_input("identified"),
-        linear=chain_input("linear"),
-        lqr=chain_input("lqr"),
+        chain_inputs("schedule_check"),
     output:
-        multiext("results/vertigo/{vdir}schedule_check", ".nc", ".nc.sha256"),
+        chain_outputs("schedule_check"),
     log:
-        "logs/vertigo/{vdir}schedule_check.log",
+        "logs/vertigo/schedule_check.log",
     benchmark:
-        "benchmarks/out/vertigo/{vdir}schedule_check.tsv"
+        "benchmarks/out/vertigo/schedule_check.tsv"
     conda:
         "../envs/vtolstudy.yaml"
     threads: 1
@@ -227,11 +176,6 @@ rule schedule_check:
         mem_mb=1000,
         runtime=15,
     params:
-        params=chain_param("schedule_check", "params"),
-        lift_law=chain_param("schedule_check", "lift_law"),
-        coefficient_set=chain_param("schedule_check", "coefficient_set"),
-        model=chain_param("schedule_check", "model"),
-        refine=chain_param("schedule_check", "refine"),
-        tol=chain_param("schedule_check", "tol"),
+        batch=chain_params("schedule_check"),
     script:
         "../scripts/schedule_check.py"

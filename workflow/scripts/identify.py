@@ -4,6 +4,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
+import _batch  # noqa: E402
 import _vertigo  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
@@ -16,7 +17,14 @@ from vtolstudy.vertigo.identify import EIG13_TARGETS, fit_dynamics  # noqa: E402
 
 
 def main(snakemake):
+    """One job, every artifact of the stage (issue 27): the body below once per item of params.batch."""
     log = _common.setup_log(snakemake)
+    for job in _batch.jobs(snakemake, log):
+        one(job, log)
+
+
+def one(snakemake, log):
+    """One artifact: ``snakemake`` is the item's stand-in (workflow/scripts/_batch.py)."""
     P = snakemake.params
     dcfg = P.dynamics
     try:

@@ -7,6 +7,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
+import _batch  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from vtolstudy.linear.lqr import lqr_sweep, weights_from_spec  # noqa: E402
@@ -15,7 +16,14 @@ from vtolstudy.linear.schedule import GainSchedule, frozen_point_check  # noqa: 
 
 
 def main(snakemake):
+    """One job, every artifact of the stage (issue 27): the body below once per item of params.batch."""
     log = _common.setup_log(snakemake)
+    for job in _batch.jobs(snakemake, log):
+        one(job, log)
+
+
+def one(snakemake, log):
+    """One artifact: ``snakemake`` is the item's stand-in (workflow/scripts/_batch.py)."""
     vehicle = snakemake.wildcards.vehicle
     spec = snakemake.params.spec
     path = snakemake.input[0]

@@ -4,6 +4,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
+import _batch  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from vtolstudy.linear.mode_names import hover_points  # noqa: E402
@@ -13,7 +14,14 @@ MODES_KEYS = ("state_scale", "source", "ref", "note")
 
 
 def main(snakemake):
+    """One job, every artifact of the stage (issue 27): the body below once per item of params.batch."""
     log = _common.setup_log(snakemake)
+    for job in _batch.jobs(snakemake, log):
+        one(job, log)
+
+
+def one(snakemake, log):
+    """One artifact: ``snakemake`` is the item's stand-in (workflow/scripts/_batch.py)."""
     vehicle = snakemake.wildcards.vehicle
     spec = dict(snakemake.params.spec or {})
     where = f"config {vehicle}.modes"

@@ -4,6 +4,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
+import _batch  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from vtolstudy.vertigo.trim import speed_grid, sweep, sweep_dataset  # noqa: E402
@@ -11,7 +12,14 @@ from vtolstudy.vertigo.params import coefficients_from_aero, vertigo_params_from
 
 
 def main(snakemake):
+    """One job, every artifact of the stage (issue 27): the body below once per item of params.batch."""
     log = _common.setup_log(snakemake)
+    for job in _batch.jobs(snakemake, log):
+        one(job, log)
+
+
+def one(snakemake, log):
+    """One artifact: ``snakemake`` is the item's stand-in (workflow/scripts/_batch.py)."""
     P = snakemake.params
     trim = P.trim
     try:

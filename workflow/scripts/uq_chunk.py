@@ -23,11 +23,18 @@ CALIBRATION = ("V001-CM-ZERO", "V001-DM-MAX", "V001-P-HOVER", "V001-EIG13-1", "V
 
 def main(snakemake):
     log = _common.setup_log(snakemake)
-    P = snakemake.params
-    U = P.uncertainty
     i = int(snakemake.wildcards.i)
+    ds, cfg = compute(snakemake.input, snakemake.params, i, log)
+    _common.write_nc(ds, snakemake.output[0], _common.provenance(
+        snakemake, f"Vertigo uncertainty propagation, chunk {i}", "vertigo", cfg))
+
+
+def compute(inp, P, i, log):
+    """(chunk dataset, its config slice) of chunk ``i``: also called in-process by uq_gather when
+    vertigo.uncertainty.chunks is 1 (issue 27: one job, no scatter)."""
+    U = P.uncertainty
     try:
-        groups, nominal, grid, Q, R, opts = _uq.load(snakemake.input, P)
+        groups, nominal, grid, Q, R, opts = _uq.load(inp, P)
         sl = chunk_slices(U["n_samples"], U["chunks"])
         if i >= len(sl):
             raise ValueError(f"chunk {i} does not exist: vertigo.uncertainty.chunks = {U['chunks']}")
@@ -35,7 +42,7 @@ def main(snakemake):
     except ValueError as exc:
         _common.fail(str(exc))
     try:
-        params, rec, sweep = _uq.recalibrated(snakemake.input, P, values, nominal, grid, opts)
+        params, rec, sweep = _uq.recalibrated(inp, P, values, nominal, grid, opts)
     except ValueError as exc:
         _common.fail(str(exc))
     ds = propagate(params, nominal, grid, Q, R, P.lift_law, P.trim["tol"], sweep=sweep, **opts)
@@ -56,8 +63,8 @@ def main(snakemake):
                      "method": U["method"], "factors": ",".join(g.label for g in groups)})
     cfg = {"uncertainty": U, "params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set,
            "trim": P.trim, "lqr": P.lqr, "model": getattr(P, "model", None)}
-    _common.write_nc(ds, snakemake.output[0], _common.provenance(
-        snakemake, f"Vertigo uncertainty propagation, chunk {i}", "vertigo", cfg))
+    return ds, cfg
 
 
-main(snakemake)  # noqa: F821
+if "snakemake" in globals():
+    main(snakemake)  # noqa: F821

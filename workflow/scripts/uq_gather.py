@@ -20,12 +20,30 @@ from vtolstudy.vertigo.recalibrate import calibration_check, check_failures  # n
 QUANTILES = (0.025, 0.5, 0.975)
 
 
+def in_process(snakemake, log):
+    """The single chunk, computed in this job and read back from a scratch netCDF file written as the
+    chunk job writes it (so the gathered artifact is the one the scatter gives, to the bit)."""
+    import tempfile
+
+    import uq_chunk
+
+    ds, cfg = uq_chunk.compute(snakemake.input, snakemake.params, 0, log)
+    with tempfile.TemporaryDirectory(prefix="vtolstudy_uq_") as d:
+        path = Path(d) / "chunk_0.nc"
+        _common.write_nc(ds, path, _common.provenance(snakemake, "Vertigo uncertainty propagation, chunk 0",
+                                                      "vertigo", cfg))
+        with xr.open_dataset(path, engine="netcdf4") as part:
+            return part.load()
+
+
 def main(snakemake):
     log = _common.setup_log(snakemake)
     parts = []
     for p in snakemake.input.chunks:
         with xr.open_dataset(p, engine="netcdf4") as ds:
             parts.append(ds.load())
+    if not parts:  # vertigo.uncertainty.chunks = 1: the one chunk computed here, no scatter job (issue 27)
+        parts.append(in_process(snakemake, log))
     ds = xr.concat(parts, dim="sample", data_vars="minimal", coords="minimal", compat="override",
                    combine_attrs="drop_conflicts").sortby("sample")
     n = int(parts[0].attrs["n_samples"])

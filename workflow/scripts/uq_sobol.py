@@ -16,6 +16,21 @@ UNITS = {"trim:alpha@13": "degree", "V001-AW-MAX": "degree", "V001-AW-MAX-ALPHA"
          "V001-DM-MAX": "degree", "trim:power_min": "W", "trim:power_min_V": "m s-1", "cl_worst_real": "rad s-1"}
 
 
+def in_process(snakemake, log):
+    """The design runs of the single chunk, computed in this job and read back from a scratch netCDF
+    file written as the chunk job writes it (the indices are those the scatter gives, to the bit)."""
+    import tempfile
+
+    import uq_sobol_chunk
+
+    ds, cfg = uq_sobol_chunk.compute(snakemake.input, snakemake.params, 0, log)
+    with tempfile.TemporaryDirectory(prefix="vtolstudy_sobol_") as d:
+        path = Path(d) / "sobol_runs_0.nc"
+        _common.write_nc(ds, path, _common.provenance(snakemake, "Vertigo Sobol design runs, chunk 0", "vertigo", cfg))
+        with xr.open_dataset(path, engine="netcdf4") as part:
+            return part.load()
+
+
 def main(snakemake):
     log = _common.setup_log(snakemake)
     P = snakemake.params
@@ -28,6 +43,8 @@ def main(snakemake):
     for p in snakemake.input.runs:
         with xr.open_dataset(p, engine="netcdf4") as ds:
             parts.append(ds.load())
+    if not parts:  # vertigo.uncertainty.chunks = 1: the design runs computed here, no scatter job (issue 27)
+        parts.append(in_process(snakemake, log))
     runs = xr.concat(parts, dim="run").sortby("run")
     n = int(parts[0].attrs["runs"])
     if not np.array_equal(runs["run"].values, np.arange(n)) or list(runs["output"].values) != list(HEADLINE):

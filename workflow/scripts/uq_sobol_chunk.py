@@ -20,11 +20,17 @@ BATCH = 1024  # model runs per propagation call (memory bound)
 
 def main(snakemake):
     log = _common.setup_log(snakemake)
-    P = snakemake.params
-    U = P.uncertainty
     i = int(snakemake.wildcards.i)
+    out, cfg = compute(snakemake.input, snakemake.params, i, log)
+    _common.write_nc(out, snakemake.output[0], _common.provenance(snakemake, f"Vertigo Sobol design runs, chunk {i}", "vertigo", cfg))
+
+
+def compute(inp, P, i, log):
+    """(runs dataset, its config slice) of Sobol chunk ``i``: also called in-process by uq_sobol when
+    vertigo.uncertainty.chunks is 1 (issue 27: one job, no scatter)."""
+    U = P.uncertainty
     try:
-        groups, nominal, grid, Q, R, opts = _uq.load(snakemake.input, P)
+        groups, nominal, grid, Q, R, opts = _uq.load(inp, P)
         _, values = design(groups, U["sobol"]["base_samples"], U["seed"])
         runs = next(iter(values.values())).size
         sl = chunk_slices(runs, min(U["chunks"], runs))
@@ -38,7 +44,7 @@ def main(snakemake):
     for a in range(0, idx.size, BATCH):
         part = {k: v[idx[a:a + BATCH]] for k, v in values.items()}
         try:  # the calibration-consistent design: the calibrated parameters re-solved per run
-            params, rec, sweep = _uq.recalibrated(snakemake.input, P, part, nominal, grid, opts)
+            params, rec, sweep = _uq.recalibrated(inp, P, part, nominal, grid, opts)
         except ValueError as exc:
             _common.fail(str(exc))
         ds = propagate(params, nominal, grid, Q, R, P.lift_law, P.trim["tol"], sweep=sweep, **opts)
@@ -53,7 +59,8 @@ def main(snakemake):
     out.attrs.update({"runs": runs, "chunk": i})
     cfg = {"uncertainty": U, "params": P.params, "lift_law": P.lift_law, "coefficient_set": P.coefficient_set,
            "trim": P.trim, "lqr": P.lqr, "model": getattr(P, "model", None)}
-    _common.write_nc(out, snakemake.output[0], _common.provenance(snakemake, f"Vertigo Sobol design runs, chunk {i}", "vertigo", cfg))
+    return out, cfg
 
 
-main(snakemake)  # noqa: F821
+if "snakemake" in globals():
+    main(snakemake)  # noqa: F821

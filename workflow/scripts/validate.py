@@ -13,6 +13,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
+import _batch  # noqa: E402
 
 import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
@@ -32,8 +33,23 @@ def read_table(path, columns, what):
     return df
 
 
+_LOADED = {}
+
+
 def main(snakemake):
+    """One job, every artifact of the stage (issue 27): the body below once per item of params.batch."""
     log = _common.setup_log(snakemake)
+    for job in _batch.jobs(snakemake, log):
+        if job.variant == "ablation":  # the last item: the ablation table of the tables just written
+            import variants_ablation
+
+            variants_ablation.one(job, log)
+        else:
+            one(job, log)
+
+
+def one(snakemake, log):
+    """One artifact: ``snakemake`` is the item's stand-in (workflow/scripts/_batch.py)."""
     vehicles = list(snakemake.params.vehicles)
     claims_files = list(snakemake.input.claims)
     errata_files = list(snakemake.input.errata)
@@ -46,8 +62,10 @@ def main(snakemake):
     for p in sorted(snakemake.input.artifacts):
         name = aliases.get(p, f"{Path(p).parent.name}/{Path(p).stem}")
         if Path(p).is_file():
-            with xr.open_dataset(p, engine="netcdf4") as ds:
-                artifacts[name] = ds.load()
+            if p not in _LOADED:   # the variants share the default's upstream artifacts: read once per job
+                with xr.open_dataset(p, engine="netcdf4") as ds:
+                    _LOADED[p] = ds.load()
+            artifacts[name] = _LOADED[p]
         else:
             log.warning("artifact %s (%s) is absent; claims that need it will be 'not reproducible'", name, p)
             artifacts[name] = None

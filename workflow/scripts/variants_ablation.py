@@ -1,4 +1,5 @@
-"""variants_ablation: every variant's verdicts side by side -> results/vertigo/variants/ablation.nc.
+"""The ablation table: every variant's verdicts side by side -> results/vertigo/variants/ablation.nc.
+Written by the validate job (issue 27: the last item of its batch, after the validation tables it reads).
 
 Inputs (named): default (results/validation.csv; its Vertigo rows are the default variant),
 variants (results/vertigo/variants/<name>/validation.csv, in the order of params.variants[1:]).
@@ -19,8 +20,8 @@ def read(path):
     return pd.read_csv(path, dtype={"claim_id": str}, keep_default_na=False, na_values=[""])
 
 
-def main(snakemake):
-    log = _common.setup_log(snakemake)
+def one(snakemake, log):
+    """The ablation item of the validate job (``snakemake``: its stand-in, workflow/scripts/_batch.py)."""
     names = list(snakemake.params.variants)
     default = read(snakemake.input.default)
     tables = {"default": default[default["vehicle"] == "vertigo"]}
@@ -39,5 +40,3 @@ def main(snakemake):
     _common.write_nc(ds, snakemake.output[0], _common.provenance(snakemake, "Vertigo model variants: ablation table",
                                                                  "vertigo", dict(snakemake.params.overrides)))
 
-
-main(snakemake)  # noqa: F821
