@@ -56,24 +56,37 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-SCENARIOS = ("cold", "noop", "dry", "lqr_edit", "variant_edit", "report_edit")
+SCENARIOS = ("cold", "noop", "dry", "lqr_edit", "variant_edit", "report_edit", "cold_variant")
 #: the goals of issue 20 (on 2 cores): (label, kind, key, limit in s). kind "wall"/"cpu"/"html": a
 #: scenario's median wall / CPU / time to report.html; "stage": the largest process CPU of one job
 #: of the rules named; "stage_sum": the sum over the jobs of the rules named (median over repeats)
 GOALS = (
     ("cold study wall", "wall", "cold", 60.0),
     ("cold study CPU", "cpu", "cold", 90.0),
+    ("cold study jobs (count)", "jobs", "cold", 30),
     ("LQR weight edit -> report.html", "html", "lqr_edit", 20.0),
     ("variant override edit -> report.html", "html", "variant_edit", 10.0),
-    ("report-only edit -> report.html", "html", "report_edit", 20.0),
+    ("report-only edit -> report.html", "html", "report_edit", 5.0),
     ("no-op", "wall", "noop", 1.5),
     ("dry run -n", "wall", "dry", 1.5),
-    ("one transition simulation (CPU, largest job)", "stage", ("simulate", "variant_simulate"), 1.0),
+    ("one more variant: cold CPU added", "cpu_delta", "cold_variant", 3.0),
+    ("one more variant: jobs added (count)", "jobs_delta", "cold_variant", 0),
+    ("simulation of any variant (CPU, largest)", "item", ("simulate", "variant_simulate"), 1.0),
     ("Sobol design (CPU, all jobs)", "stage_sum", ("uq_sobol_chunk", "uq_sobol"), 8.0),
     ("uncertainty propagation (CPU, all jobs)", "stage_sum", ("uq_chunk", "uq_gather"), 5.0),
+    ("robustness (CPU)", "stage_sum", ("robustness",), 3.0),
+    ("optimisation (CPU)", "stage_sum", ("optimise_transition",), 5.0),
     ("report_pdf (CPU)", "stage_sum", ("report_pdf",), 3.0),
     ("figures + HTML (CPU)", "stage_sum", ("report_figures", "report_html"), 5.0),
+    ("README test command (wall)", "tests", "full", 300.0),
+    ("fast test subset (wall)", "tests", "fast", 60.0),
 )
+#: the variant the cold_variant scenario declares on top of the config (a copy of np_cg's override:
+#: its own identify ... simulate artifacts)
+EXTRA_VARIANT = ("    bench_extra_variant:\n      note: \"benchmark only: one more variant (np_cg's override)\"\n"
+                 "      propulsion: {hub_pitch_rate: false}\n")
+#: the README's test command and the marked fast subset (timed with --tests)
+TEST_COMMANDS = {"full": ["-m", "pytest", "-q"], "fast": ["-m", "pytest", "-q", "-m", "not workflow and not browser"]}
 #: packages whose presence in a job's imports is reported (the heavy ones)
 HEAVY = ("control", "weasyprint", "matplotlib", "pandas", "xarray", "netCDF4", "scipy.optimize",
          "scipy.integrate", "scipy.linalg", "scipy.interpolate", "frictionless", "jinja2", "jsonschema")
@@ -209,13 +222,30 @@ def goal_figures(result: dict) -> list[dict]:
         val = None
         if kind in ("wall", "cpu", "html") and key in sc:
             val = sc[key][{"wall": "wall_s", "cpu": "cpu_s", "html": "html_s"}[kind]]["median"]
+        elif kind == "jobs" and key in sc:
+            val = sc[key].get("jobs")
+        elif kind in ("cpu_delta", "jobs_delta") and key in sc and "cold" in sc:
+            a, b = (sc[key]["cpu_s"]["median"], sc["cold"]["cpu_s"]["median"]) if kind == "cpu_delta" else \
+                (sc[key].get("jobs"), sc["cold"].get("jobs"))
+            val = None if a is None or b is None else a - b
+        elif kind == "tests":
+            val = (result.get("tests") or {}).get(key)
+        elif kind == "item":
+            items = [x["cpu_s"] for r in key for x in (result.get("batch_items") or {}).get(r, [])]
+            if items:   # the batched tree: each variant's CPU inside the stage job (its BATCH_ITEM log lines)
+                val = max(items)
+            else:       # one job per variant: the largest job's process CPU
+                cpu = [(v["process_cpu_s"]["median"] if v["process_cpu_s"]["median"] is not None
+                        else v["cpu_s"]["median"]) for v in rules.values() if v["rule"] in key]
+                cpu = [c for c in cpu if c is not None]
+                val = max(cpu) if cpu else None
         elif kind in ("stage", "stage_sum"):
             cpu = [(v["process_cpu_s"]["median"] if v["process_cpu_s"]["median"] is not None else v["cpu_s"]["median"])
                    for v in rules.values() if v["rule"] in key]
             cpu = [c for c in cpu if c is not None]
             if cpu:
                 val = max(cpu) if kind == "stage" else sum(cpu)
-        out.append({"goal": label, "limit_s": limit, "measured_s": val,
+        out.append({"goal": label, "limit_s": limit, "measured_s": val, "unit": "jobs" if "jobs" in kind else "s",
                     "met": None if val is None else bool(val <= limit)})
     return out
 
@@ -279,6 +309,17 @@ def read_job_records(jobs_dir: Path, rules: dict) -> list[dict]:
         bench = rules.get(rec["rule"], {}).get("benchmark_path")
         label = _bench_label(bench.format(**rec["wildcards"])) if bench else rec["rule"]
         out.append({**rec, "job": label})
+    return out
+
+
+def read_batch_items(copy: Path) -> dict[str, list[dict]]:
+    """{rule: [{variant, output, cpu_s}]} from the BATCH_ITEM lines of the batched jobs' logs
+    (workflow/scripts/_batch.py: each item's process CPU inside its stage job); {} for the old tree."""
+    out: dict[str, list[dict]] = {}
+    for log in sorted((copy / "logs").rglob("*.log")) if (copy / "logs").is_dir() else ():
+        for m in re.finditer(r"BATCH_ITEM rule=(\S+) variant=(\S+) output=(\S+) cpu_s=([0-9.]+)", log.read_text()):
+            out.setdefault(m.group(1), []).append({"variant": m.group(2), "output": m.group(3),
+                                                   "cpu_s": float(m.group(4))})
     return out
 
 
@@ -348,6 +389,8 @@ def main(argv=None):
     ap.add_argument("--imports-only", action="store_true", help="only the import time of each script")
     ap.add_argument("--keep", action="store_true", help="keep the temporary copies (their paths are printed; "
                     "results_cold/ in each: the artifacts of the cold study, for tools/compare_artifacts.py)")
+    ap.add_argument("--tests", action="store_true", help="also time the README test command and the fast subset "
+                    "(pytest, in the work tree; the full suite takes minutes)")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "out" / "pipeline.json"))
     args = ap.parse_args(argv)
     scenarios = [s for s in args.scenarios.split(",") if s]
@@ -363,6 +406,7 @@ def main(argv=None):
     n_job = {}
     edit_labels = {}
     tmp_root = Path(tempfile.mkdtemp(prefix="vtolbench-"))
+    items = {}
     try:
         for i in range(args.repeat if scenarios else 0):
             copy = tmp_root / f"run{i}"
@@ -382,8 +426,25 @@ def main(argv=None):
                     per_rule.setdefault(job, []).append(row)
                 if args.keep:          # the cold study's artifacts, before any edit scenario changes them
                     shutil.copytree(copy / "results", copy / "results_cold", symlinks=True)
+            if i == 0:
+                items = read_batch_items(copy)
             for s in scenarios:
                 if s == "cold":
+                    continue
+                if s == "cold_variant":   # a fresh copy, one more variant declared, built from scratch
+                    vcopy = tmp_root / f"variant{i}"
+                    vcopy.mkdir()
+                    make_copy(vcopy, args.rev)
+                    cfg = vcopy / "config" / "config.yaml"
+                    text = cfg.read_text()
+                    anchor = "    abrupt_handover:\n"
+                    if anchor not in text:
+                        raise SystemExit("cold_variant: config/config.yaml has no variant abrupt_handover to insert before")
+                    cfg.write_text(text.replace(anchor, EXTRA_VARIANT + anchor, 1))
+                    edit_labels[s] = "vertigo.variants.bench_extra_variant declared (np_cg's override), cold study"
+                    r = timed(snake, vcopy)
+                    n_job[s] = n_jobs(r["output"])
+                    runs[s].append(r)
                     continue
                 if s in EDITS:
                     edit_labels[s] = EDITS[s](copy / "config" / "config.yaml")
@@ -428,8 +489,15 @@ def main(argv=None):
                           "cpu_s": stats([r["cpu_s"] for r in runs[s]]),
                           "html_s": stats([r.get("html_s", float("nan")) for r in runs[s]]), "jobs": n_job.get(s)}
                       for s in scenarios},
-        "rules": {}, "imports": {}, "rules_without_benchmark": missing,
+        "rules": {}, "imports": {}, "rules_without_benchmark": missing, "batch_items": items,
     }
+    if args.tests:
+        result["tests"] = {}
+        for k, cmd in TEST_COMMANDS.items():
+            t0 = time.time()
+            subprocess.run([sys.executable, *cmd], cwd=ROOT, capture_output=True, text=True)
+            result["tests"][k] = time.time() - t0
+            result["machine"][f"loadavg_after_tests_{k}"] = os.getloadavg()[0]
     for job, rows in sorted(per_rule.items()):
         recs = per_job.get(job, [])
         result["rules"][job] = {
@@ -504,12 +572,16 @@ def main(argv=None):
         print(f"{rule:<20} {v['import_s']:>15.2f} {share:>6} {v['import_cpu_s']:>14.2f} {share_cpu:>6}  "
               f"{', '.join(v['heavy'])}")
     result["goals"] = goal_figures(result)
-    print("\ngoals of issue 20 (2 cores; median over repeats; stage figures: the jobs' process CPU):")
-    print(f"{'goal':<46} {'goal (s)':>8} {'measured (s)':>12}  met")
+    print(f"\ngoals of issue 27 (2 cores; median over repeats; stage figures: the jobs' process CPU; "
+          f"load {result['machine']['loadavg_1min']:.1f}):")
+    print(f"{'goal':<46} {'goal':>8} {'measured':>10}  met")
     for g in result["goals"]:
         met = "-" if g["met"] is None else ("yes" if g["met"] else "NO")
-        print(f"{g['goal']:<46} {g['limit_s']:>8.1f} {fmt(g['measured_s']):>12}  {met}")
-    print("(the test-suite goals, <= 5 min and a fast subset <= 60 s, are not measured here)")
+        unit = " jobs" if g["unit"] == "jobs" else " s"
+        m = "-" if g["measured_s"] is None else (f"{g['measured_s']:.0f}" if g["unit"] == "jobs" else fmt(g["measured_s"]))
+        print(f"{g['goal']:<46} {g['limit_s']:>8g}{unit:<5} {m:>8}  {met}")
+    if not args.tests:
+        print("(the test-suite goals are measured with --tests)")
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(result, indent=1, sort_keys=True) + "\n")

@@ -38,11 +38,12 @@ def test_every_scripted_rule_has_a_benchmark_file_pattern():
     for rule, e in scripted.items():
         assert (REPO / e["script"]).is_file(), rule
     import re
-    assert re.fullmatch(rules["lqr"]["benchmark"], "benchmarks/out/ducted/lqr.tsv")
-    assert re.fullmatch(rules["lqr"]["benchmark"], "benchmarks/out/vertigo/variants/np_cg/lqr.tsv")
-    assert not re.fullmatch(rules["lqr"]["benchmark"], "benchmarks/out/ducted/modes.tsv")
+    # one job per stage for every vehicle and variant (issue 27): one benchmark file per rule
+    assert re.fullmatch(rules["lqr"]["benchmark"], "benchmarks/out/lqr.tsv")
+    assert not re.fullmatch(rules["lqr"]["benchmark"], "benchmarks/out/vertigo/variants/np_cg/lqr.tsv")
+    assert not re.fullmatch(rules["lqr"]["benchmark"], "benchmarks/out/modes.tsv")
     assert re.fullmatch(rules["validate"]["benchmark"], "benchmarks/out/validate.tsv")
-    assert re.fullmatch(rules["validate"]["benchmark"], "benchmarks/out/vertigo/variants/np_cg/validate.tsv")
+    assert re.fullmatch(rules["simulate"]["benchmark"], "benchmarks/out/vertigo/simulate.tsv")
 
 
 def test_import_probe_imports_what_the_script_imports(tmp_path):
@@ -83,7 +84,35 @@ def test_goal_figures_pick_the_measured_value_and_say_whether_it_is_met():
     assert goals["cold study wall"]["measured_s"] == 70.0 and goals["cold study wall"]["met"] is False
     assert goals["cold study CPU"]["met"] is True
     assert goals["variant override edit -> report.html"]["measured_s"] == 7.5
-    sim = goals["one transition simulation (CPU, largest job)"]
+    sim = goals["simulation of any variant (CPU, largest)"]
     assert sim["measured_s"] == 1.4 and sim["met"] is False                  # the largest job, not the sum
     assert goals["report_pdf (CPU)"]["measured_s"] == 2.0                    # falls back to Snakemake's figure
     assert goals["no-op"]["measured_s"] is None and goals["no-op"]["met"] is None
+
+
+def test_goal_figures_of_the_batched_chain_jobs_and_variants():
+    """Issue 27: the job count, the cost of one more variant and each variant's simulation inside the
+    batched simulate job (its BATCH_ITEM log lines)."""
+    stats = lambda v: {"min": v, "median": v, "max": v}
+    result = {"scenarios": {"cold": {"wall_s": stats(50.0), "cpu_s": stats(80.0), "html_s": stats(None), "jobs": 30},
+                            "cold_variant": {"wall_s": stats(52.0), "cpu_s": stats(82.5), "html_s": stats(None),
+                                             "jobs": 30}},
+              "rules": {"simulate": {"rule": "simulate", "process_cpu_s": stats(9.0), "cpu_s": stats(9.0)}},
+              "batch_items": {"simulate": [{"variant": "default", "cpu_s": 0.6}, {"variant": "np_cg", "cpu_s": 0.9}]},
+              "tests": {"fast": 42.0}}
+    goals = {g["goal"]: g for g in bench.goal_figures(result)}
+    assert goals["cold study jobs (count)"]["measured_s"] == 30 and goals["cold study jobs (count)"]["met"] is True
+    assert goals["one more variant: cold CPU added"]["measured_s"] == 2.5
+    assert goals["one more variant: jobs added (count)"]["measured_s"] == 0
+    assert goals["simulation of any variant (CPU, largest)"]["measured_s"] == 0.9   # the item, not the job
+    assert goals["fast test subset (wall)"]["met"] is True and goals["README test command (wall)"]["met"] is None
+
+
+def test_batch_items_are_read_from_the_jobs_logs(tmp_path):
+    log = tmp_path / "logs" / "vertigo" / "simulate.log"
+    log.parent.mkdir(parents=True)
+    log.write_text("INFO simulate: BATCH_ITEM rule=simulate variant=default output=results/vertigo/sim_transition.nc "
+                   "cpu_s=0.512 computed\nINFO simulate: BATCH_ITEM rule=simulate variant=np_cg "
+                   "output=results/vertigo/variants/np_cg/sim_transition.nc cpu_s=0.004 kept\n")
+    items = bench.read_batch_items(tmp_path)
+    assert [(x["variant"], x["cpu_s"]) for x in items["simulate"]] == [("default", 0.512), ("np_cg", 0.004)]

@@ -310,14 +310,16 @@ def chain_inputs(rule):
 
 
 def chain_outputs(rule):
-    """output: every item's artifact and its sidecar."""
-    return [p for it in chain_batch(rule) for p in (it["output"], f"{it['output']}.sha256")]
+    """output: every item's artifact and its sidecar, flagged update(): Snakemake leaves them in place and
+    the job keeps an item's files when that item made them from the same params, inputs and code
+    (workflow/scripts/_batch.py unchanged()), so a job rerun for one variant recomputes that one."""
+    return [update(p) for it in chain_batch(rule) for p in (it["output"], f"{it['output']}.sha256")]
 
 
 def validate_outputs():
     """output of validate: every validation table (flagged for `snakemake --report`) and its sidecar."""
-    flag = lambda path: report(path, caption="../report/validation.rst", category="Verdicts")
-    return [x for it in chain_batch("validate") for x in (flag(it["output"]), f"{it['output']}.sha256")]
+    flag = lambda path: update(report(path, caption="../report/validation.rst", category="Verdicts"))
+    return [x for it in chain_batch("validate") for x in (flag(it["output"]), update(f"{it['output']}.sha256"))]
 
 
 def chain_params(rule):
