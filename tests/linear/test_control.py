@@ -372,8 +372,9 @@ def test_modes_and_lqr_rules_on_a_hand_made_linear_nc(tmp_path):
         np.testing.assert_array_equal(q["V"].values, [1.0, 5.0, 9.0])
         assert q.sizes["V_fine"] == 21
         assert json.loads(q.attrs["config_slice"])["R_diag"] == [1.0, 1.0]
-    assert (tmp_path / "logs" / "toy" / "lqr.log").exists()
-    assert (tmp_path / "benchmarks" / "out" / "toy" / "modes.tsv").exists()
+    # one modes job and one lqr job for every vehicle (issue 27): one log and one benchmark file each
+    assert (tmp_path / "logs" / "lqr.log").exists() and "results/toy/lqr.nc" in (tmp_path / "logs" / "lqr.log").read_text()
+    assert (tmp_path / "benchmarks" / "out" / "modes.tsv").exists()
     # a bad config key fails with a one-line message naming it
     cfg = (tmp_path / "config.yaml").read_text().replace("z: 0.1", "h: 0.1")
     (tmp_path / "config.yaml").write_text(cfg)

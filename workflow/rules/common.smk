@@ -238,16 +238,19 @@ def _chain_item(rule, v, path):
 
 
 def _vehicle_items(key):
-    """modes / lqr items: every Vertigo variant's, then the ducted and generic vehicles' (enabled)."""
+    """modes / lqr items: every Vertigo variant's, then every other enabled vehicle's (ducted, generic
+    vehicles, any vehicle with a block of its own and results/<vehicle>/linear.nc)."""
     items = []
     if "vertigo" in config.get("vehicles", []):
         for v, path in chain_owners(key):
             items.append({"variant": v, "output": path, "inputs": {"linear": variant_artifact(v, "linear")},
                           "params": _chain.stage_params(variant_config(v), key),
                           "wildcards": {"vehicle": "vertigo", "vdir": _chain.variant_dir(v)}})
-    others = [v for v in report_vehicles() if v != "vertigo"] + generic_enabled()
-    for veh in others:
-        if key == "lqr" and veh in generic_enabled() and "lqr" not in config["generic_vehicles"][veh]:
+    generic = config.get("generic_vehicles") or {}
+    for veh in dict.fromkeys(v for v in config.get("vehicles", []) if v != "vertigo"):
+        if not isinstance(config.get(veh), dict) and veh not in generic:
+            continue  # named in vehicles without a block: the strict config layer says so
+        if key == "lqr" and veh in generic and not isinstance(config.get(veh), dict) and "lqr" not in generic[veh]:
             continue
         items.append({"variant": "default", "output": f"results/{veh}/{key}.nc",
                       "inputs": {"linear": f"results/{veh}/linear.nc"},
