@@ -193,17 +193,32 @@ def check_variants():
 # lists an item per artifact {variant, output, inputs, params, wildcards}, the params and inputs being
 # exactly those of the per-variant rule before (workflow/scripts/_batch.py gives each item its own
 # sidecar record; provenance_artifact_params gives the parse-time check that item's params).
-#: rule -> (stage, fixed inputs {name: path} before the chain's, the chain inputs (stages), fixed after)
+#: stage job -> (stage, fixed inputs {name = path} before the chain's, the chain inputs (stages), fixed after)
 CHAIN_RULES = {
-    "calibrate": ("aero", {"check": "results/data_check.json",
-                           "wings": "data/external/low_ar_wings/inverse_zimmerman_tidy.csv",
-                           "claims": "data/published/claims_vertigo.csv"}, (), {}),
-    "identify_propulsion": ("propulsion", {"check": "results/data_check.json"}, ("aero",),
-                            {"claims": "data/published/claims_vertigo.csv"}),
+    "calibrate": (
+        "aero",
+        {
+            "check": "results/data_check.json",
+            "wings": "data/external/low_ar_wings/inverse_zimmerman_tidy.csv",
+            "claims": "data/published/claims_vertigo.csv",
+        },
+        (),
+        {},
+    ),
+    "identify_propulsion": (
+        "propulsion",
+        {"check": "results/data_check.json"},
+        ("aero",),
+        {"claims": "data/published/claims_vertigo.csv"},
+    ),
     "trim": ("trim", {}, ("aero", "propulsion"), {}),
     "tunnel": ("tunnel", {}, ("aero", "propulsion"), {}),
-    "identify": ("identified", {"check": "results/data_check.json"}, ("trim", "aero", "propulsion"),
-                 {"claims": "data/published/claims_vertigo.csv"}),
+    "identify": (
+        "identified",
+        {"check": "results/data_check.json"},
+        ("trim", "aero", "propulsion"),
+        {"claims": "data/published/claims_vertigo.csv"},
+    ),
     "linearize": ("linear", {}, ("trim", "aero", "propulsion", "identified"), {}),
     "simulate": ("sim_transition", {}, ("aero", "propulsion", "identified", "linear", "lqr"), {}),
     "schedule_check": ("schedule_check", {}, ("aero", "propulsion", "identified", "linear", "lqr"), {}),
@@ -229,12 +244,16 @@ def chain_owners(stage):
     return [(v, p) for p, v in seen.items()]
 
 
-def _chain_item(rule, v, path):
-    stage, before, ups, after = CHAIN_RULES[rule]
+def _chain_item(rname, v, path):
+    stage, before, ups, after = CHAIN_RULES[rname]
     inputs = {**before, **{s: variant_artifact(v, s) for s in ups}, **after}
-    return {"variant": v, "output": path, "inputs": inputs,
-            "params": _chain.stage_params(variant_config(v), stage),
-            "wildcards": {"vdir": _chain.variant_dir(v)}}
+    return {
+        "variant": v,
+        "output": path,
+        "inputs": inputs,
+        "params": _chain.stage_params(variant_config(v), stage),
+        "wildcards": {"vdir": _chain.variant_dir(v)},
+    }
 
 
 def _vehicle_items(key):
@@ -243,80 +262,123 @@ def _vehicle_items(key):
     items = []
     if "vertigo" in config.get("vehicles", []):
         for v, path in chain_owners(key):
-            items.append({"variant": v, "output": path, "inputs": {"linear": variant_artifact(v, "linear")},
-                          "params": _chain.stage_params(variant_config(v), key),
-                          "wildcards": {"vehicle": "vertigo", "vdir": _chain.variant_dir(v)}})
+            items.append(
+                {
+                    "variant": v,
+                    "output": path,
+                    "inputs": {"linear": variant_artifact(v, "linear")},
+                    "params": _chain.stage_params(variant_config(v), key),
+                    "wildcards": {"vehicle": "vertigo", "vdir": _chain.variant_dir(v)},
+                }
+            )
     generic = config.get("generic_vehicles") or {}
     for veh in dict.fromkeys(v for v in config.get("vehicles", []) if v != "vertigo"):
         if not isinstance(config.get(veh), dict) and veh not in generic:
             continue  # named in vehicles without a block: the strict config layer says so
         if key == "lqr" and veh in generic and not isinstance(config.get(veh), dict) and "lqr" not in generic[veh]:
             continue
-        items.append({"variant": "default", "output": f"results/{veh}/{key}.nc",
-                      "inputs": {"linear": f"results/{veh}/linear.nc"},
-                      "params": {"spec": _vehicle_block(veh, key, required=(key == "lqr"))},
-                      "wildcards": {"vehicle": veh, "vdir": ""}})
+        items.append(
+            {
+                "variant": "default",
+                "output": f"results/{veh}/{key}.nc",
+                "inputs": {"linear": f"results/{veh}/linear.nc"},
+                "params": {"spec": _vehicle_block(veh, key, required=(key == "lqr"))},
+                "wildcards": {"vehicle": veh, "vdir": ""},
+            }
+        )
     return items
 
 
 def _validate_items():
-    items = [{"variant": "default", "output": "results/validation.csv",
-              "inputs": {"check": "results/data_check.json", "claims": claims_files(), "errata": errata_files(),
-                         "artifacts": report_artifacts(), "uq": uq_targets()},
-              "params": {"vehicles": report_vehicles(), "variant": "default", "aliases": artifact_aliases()},
-              "wildcards": {"valdir": ""}}]
+    items = [
+        {
+            "variant": "default",
+            "output": "results/validation.csv",
+            "inputs": {
+                "check": "results/data_check.json",
+                "claims": claims_files(),
+                "errata": errata_files(),
+                "artifacts": report_artifacts(),
+                "uq": uq_targets(),
+            },
+            "params": {"vehicles": report_vehicles(), "variant": "default", "aliases": artifact_aliases()},
+            "wildcards": {"valdir": ""},
+        }
+    ]
     if _variants_on():
         for v in variant_names()[1:]:
             arts = [variant_artifact(v, s) for s in VARIANT_VALIDATION_STAGES]
-            items.append({"variant": v, "output": f"results/vertigo/variants/{v}/validation.csv",
-                          "inputs": {"check": "results/data_check.json",
-                                     "claims": ["data/published/claims_vertigo.csv"],
-                                     "errata": ["data/published/errata_vertigo.csv"], "artifacts": arts, "uq": []},
-                          "params": {"vehicles": ["vertigo"], "variant": v,
-                                     "aliases": {a: f"vertigo/{s}" for a, s in zip(arts, VARIANT_VALIDATION_STAGES)}},
-                          "wildcards": {"valdir": f"vertigo/variants/{v}/"}})
-        # the ablation table (was rule variants_ablation), last: it reads the tables above
-        items.append({"variant": "ablation", "output": "results/vertigo/variants/ablation.nc",
-                      "inputs": {"default": "results/validation.csv",
-                                 "variants": [f"results/vertigo/variants/{v}/validation.csv" for v in variant_names()[1:]]},
-                      "params": {"variants": variant_names(), "overrides": {v: variant_overrides(v) for v in variant_names()}},
-                      "wildcards": {}})
+            items.append(
+                {
+                    "variant": v,
+                    "output": f"results/vertigo/variants/{v}/validation.csv",
+                    "inputs": {
+                        "check": "results/data_check.json",
+                        "claims": ["data/published/claims_vertigo.csv"],
+                        "errata": ["data/published/errata_vertigo.csv"],
+                        "artifacts": arts,
+                        "uq": [],
+                    },
+                    "params": {
+                        "vehicles": ["vertigo"],
+                        "variant": v,
+                        "aliases": {a: f"vertigo/{s}" for a, s in zip(arts, VARIANT_VALIDATION_STAGES)},
+                    },
+                    "wildcards": {"valdir": f"vertigo/variants/{v}/"},
+                }
+            )
+        # the ablation table (was the rule variants_ablation) comes last, after the tables it reads
+        items.append(
+            {
+                "variant": "ablation",
+                "output": "results/vertigo/variants/ablation.nc",
+                "inputs": {
+                    "default": "results/validation.csv",
+                    "variants": [f"results/vertigo/variants/{v}/validation.csv" for v in variant_names()[1:]],
+                },
+                "params": {
+                    "variants": variant_names(),
+                    "overrides": {v: variant_overrides(v) for v in variant_names()},
+                },
+                "wildcards": {},
+            }
+        )
     return items
 
 
 _BATCH_CACHE = {}
 
 
-def chain_batch(rule):
-    """The items of the batched job of ``rule`` (cached: the rule's params, inputs and outputs)."""
-    if rule not in _BATCH_CACHE:
-        if rule in ("modes", "lqr"):
-            items = _vehicle_items(rule)
-        elif rule == "validate":
+def chain_batch(rname):
+    """The items of the batched job of ``rname`` (cached: the rule's params, inputs and outputs)."""
+    if rname not in _BATCH_CACHE:
+        if rname in ("modes", "lqr"):
+            items = _vehicle_items(rname)
+        elif rname == "validate":
             items = _validate_items()
         else:
-            items = [_chain_item(rule, v, p) for v, p in chain_owners(CHAIN_RULES[rule][0])]
-        _BATCH_CACHE[rule] = items
-    return _BATCH_CACHE[rule]
+            items = [_chain_item(rname, v, p) for v, p in chain_owners(CHAIN_RULES[rname][0])]
+        _BATCH_CACHE[rname] = items
+    return _BATCH_CACHE[rname]
 
 
 def _flat(value):
     return [x for v in value for x in _flat(v)] if isinstance(value, (list, tuple)) else [value]
 
 
-def chain_inputs(rule):
+def chain_inputs(rname):
     """input: every file any item of the job reads (unique, in order), but the job's own outputs (the
     ablation item reads the validation tables of the same job)."""
-    own = {it["output"] for it in chain_batch(rule)}
-    paths = (p for it in chain_batch(rule) for v in it["inputs"].values() for p in _flat(v))
+    own = {it["output"] for it in chain_batch(rname)}
+    paths = (p for it in chain_batch(rname) for v in it["inputs"].values() for p in _flat(v))
     return [p for p in dict.fromkeys(paths) if p not in own]
 
 
-def chain_outputs(rule):
+def chain_outputs(rname):
     """output: every item's artifact and its sidecar, flagged update(): Snakemake leaves them in place and
     the job keeps an item's files when that item made them from the same params, inputs and code
     (workflow/scripts/_batch.py unchanged()), so a job rerun for one variant recomputes that one."""
-    return [update(p) for it in chain_batch(rule) for p in (it["output"], f"{it['output']}.sha256")]
+    return [update(p) for it in chain_batch(rname) for p in (it["output"], f"{it['output']}.sha256")]
 
 
 def validate_outputs():
@@ -325,9 +387,9 @@ def validate_outputs():
     return [x for it in chain_batch("validate") for x in (flag(it["output"]), update(f"{it['output']}.sha256"))]
 
 
-def chain_params(rule):
+def chain_params(rname):
     """params.batch of the job (a lambda: Snakemake evaluates it per job)."""
-    return lambda w: chain_batch(rule)
+    return lambda w: chain_batch(rname)
 
 
 def provenance_artifact_params(rule, path, params):
