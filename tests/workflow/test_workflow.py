@@ -180,10 +180,12 @@ def test_lqr_weight_edit_reruns_only_downstream_of_lqr(built):
     # the uncertainty stage designs the same LQR for every sample, so it reruns too
     # (issue 24: the tracking of the optimised transitions and the robustness of the schedule read lqr.nc;
     # the optimisation itself does not)
-    # (issue 27: the ablation table is written by the validate job)
+    # (issue 27: the ablation table is written by the validate job; the lqr job designs every vehicle's
+    # schedule, so the ducted pitch pulse, which reads results/ducted/lqr.nc, reruns too: its lqr.nc is
+    # kept byte-identical by the job, but Snakemake marks every output of a job it ran as new)
     assert jobs == {"lqr", "schedule_check", "simulate", "validate", "snapshot", "report_figures", "report_html",
                     "report_pdf", "uq_chunk", "uq_gather", "uq_sobol_chunk", "uq_sobol",
-                    "track_optimum", "robustness", "report_figure_files"}
+                    "track_optimum", "robustness", "report_figure_files", "sim_pitch_pulse"}
     # ... one job per stage (issue 27): the variants' own lqr, simulate and validation tables are outputs
     # of those jobs, none of them a job of its own
     assert {r for r, v in variant_jobs if v} == set()
