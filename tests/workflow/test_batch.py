@@ -10,7 +10,8 @@ from types import SimpleNamespace
 import pytest
 
 SCRIPTS = Path(__file__).resolve().parents[2] / "workflow" / "scripts"
-sys.path.insert(0, str(SCRIPTS))
+if str(SCRIPTS) not in sys.path:  # appended, never first: "report" must stay the package (as _common does)
+    sys.path.append(str(SCRIPTS))
 import _batch  # noqa: E402
 import _common  # noqa: E402
 
