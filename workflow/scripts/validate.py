@@ -40,7 +40,7 @@ def main(snakemake):
     """One job, every artifact of the stage (issue 27): the body below once per item of params.batch."""
     log = _common.setup_log(snakemake)
     for job in _batch.jobs(snakemake, log):
-        if job.variant == "ablation":  # the last item: the ablation table of the tables just written
+        if getattr(job, "variant", None) == "ablation":  # the last item: the ablation table of the tables just written
             import variants_ablation
 
             variants_ablation.one(job, log)
