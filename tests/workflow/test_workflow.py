@@ -202,7 +202,7 @@ def planned_outputs(folder: Path, rule: str) -> list:
     for block in re.split(r"\n(?=(?:local)?rule \w+:)", out):
         if re.match(rf"(?:local)?rule {rule}:", block.strip()):
             m = re.search(r"^\s+output: (.*)$", block, re.M)
-            return [p.strip() for p in m.group(1).split(",")] if m else []
+            return [p.strip().split(" ")[0] for p in m.group(1).split(",")] if m else []   # "path (update)"
     return []
 
 
@@ -230,10 +230,13 @@ def test_variant_override_reruns_that_variant_only(built):
         sim_outputs = planned_outputs(built, "simulate")
     finally:
         _edit(built, lambda c: c["vertigo"]["variants"]["np_cg"].pop("simulate"))
-    # the figures do not depend on the variants: only the HTML (the variants section) and the PDF rerun;
     # one job per stage (issue 27): the simulate job (every variant's transition, the edited one's among
-    # them), the validate job (every table and the ablation); no variant job, nothing upstream of it
-    assert jobs == {("simulate", ""), ("validate", ""), ("snapshot", ""), ("report_html", ""), ("report_pdf", "")}
+    # them: the others are kept byte-identical, next test), the validate job (every table and the
+    # ablation); no variant job, nothing upstream of the simulation. Snakemake marks every output of a
+    # job it ran as new, so the consumers of the default's kept transition (the figures, the tracking of
+    # the optimised transitions) rerun too and write the same bytes
+    assert jobs == {("simulate", ""), ("validate", ""), ("snapshot", ""), ("report_html", ""), ("report_pdf", ""),
+                    ("track_optimum", ""), ("report_figures", ""), ("report_figure_files", "")}
     assert "results/vertigo/variants/np_cg/sim_transition.nc" in sim_outputs
     assert planned_jobs(built) == set()
 
