@@ -242,8 +242,9 @@ def test_variant_override_reruns_that_variant_only(built):
 
 
 def _files(folder: Path) -> dict:
+    """The artifacts and tables (not the report, not the history) by path, as bytes."""
     return {str(p.relative_to(folder)): p.read_bytes() for p in sorted((folder / "results").rglob("*"))
-            if p.is_file() and "history" not in p.parts and p.suffix in (".nc", ".csv", ".sha256")}
+            if p.is_file() and not {"history", "report"} & set(p.parts) and p.suffix in (".nc", ".csv", ".sha256")}
 
 
 def test_variant_override_leaves_the_untouched_variants_byte_identical(built):
