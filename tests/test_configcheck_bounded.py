@@ -27,7 +27,7 @@ def _check(text):
 CASES = [
     ("seed-2**70", "seed: 20111", f"seed: {2**70}", "vertigo.uncertainty.seed: 1180591620717411303424 is out of range"),
     ("noise-seed-negative", "noise_seed: 20081", "noise_seed: -1", "vertigo.simulate.noise_seed"),
-    ("chunks>samples", "chunks: 2 ", "chunks: 2000 ", "chunks (2000) must be <= vertigo.uncertainty.n_samples (1000)"),
+    ("chunks>samples", "chunks: 1 ", "chunks: 2000 ", "chunks (2000) must be <= vertigo.uncertainty.n_samples (1000)"),
     ("sobol-base-not-pow2", "base_samples: 256", "base_samples: 250", "250 is not a power of two"),
     ("trailing-space-key", "    V_step: 0.2", "    'V_step ': 0.2", "the key 'V_step ' has trailing white space"),
     ("leading-space-key", "    V_step: 0.2", "    ' V_step': 0.2", "did you mean 'V_step'"),
