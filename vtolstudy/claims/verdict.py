@@ -33,7 +33,10 @@ import pandas as pd
 
 CLAIM_COLUMNS = ("claim_id", "paper", "location", "quantity", "condition", "value", "unit", "kind",
                  "role", "tolerance", "tolerance_reason", "figure", "figure_panel", "figure_x", "note")
-ERRATA_COLUMNS = ("erratum_id", "paper", "location", "printed", "corrected", "evidence")
+#: ``disputes`` (issue 28): the claim ids (space-separated, possibly none) whose printed value the erratum
+#: proves wrong; the ONLY source of "disputed by an erratum" (an erratum that names a claim elsewhere
+#: only bears on it)
+ERRATA_COLUMNS = ("erratum_id", "paper", "location", "printed", "corrected", "evidence", "disputes")
 ROLES = ("calibration", "validation", "audit", "setting", "cross-check")
 #: the fixed vocabulary of the ``status`` column (report/validation.schema.json); the numbers of a verdict
 #: are in ``status_detail`` (issue 23). :func:`status_class` still maps an older cell
@@ -53,7 +56,7 @@ COUNTED_ROLE = "validation"
 VALIDATION_COLUMNS = ("claim_id", "paper", "location", "quantity", "condition", "unit",
                       "published", "reproduced", "abs_error", "rel_error", "tolerance",
                       "status", "role", "note", "vehicle", "stage", "kind", "figure", "figure_panel",
-                      "figure_x", "status_detail")
+                      "figure_x", "status_detail", "disputed_by")
 
 #: pipeline order of the artifacts; a claim's stage is the most downstream one it reads
 STAGE_ORDER = ("aero", "propulsion", "bemt", "trim", "tunnel", "trim_alt", "trim_hover", "identified", "linear",
@@ -230,23 +233,41 @@ def _mentions(text: str, ident: str) -> bool:
     return re.search(rf"(?<![\w-]){re.escape(ident)}(?![\w-])", text) is not None
 
 
+def disputed_ids(errata: pd.DataFrame | None) -> dict[str, list[str]]:
+    """{claim_id: [erratum ids]} from the errata table's ``disputes`` column (space- or comma-separated
+    claim ids), sorted; {} for no table."""
+    out: dict[str, list[str]] = {}
+    if errata is None or errata.empty:
+        return out
+    for _, e in errata.sort_values("erratum_id").iterrows():
+        for cid in re.split(r"[\s,;]+", _text(e.get("disputes", ""))):
+            if cid:
+                out.setdefault(cid, []).append(_text(e["erratum_id"]))
+    return out
+
+
 def _errata_notes(errata: pd.DataFrame | None, claims: pd.DataFrame) -> dict[str, list[str]]:
     """{claim_id: ["erratum E1 (sec. 2) bears on this claim", ...]} for every erratum that
     names the claim (in printed/corrected/evidence) or that the claim's note names; "disputes this
-    claim" when the erratum's corrected reading names the claim (its printed value is proven wrong)."""
+    claim" when the erratum's ``disputes`` column names the claim (issue 28: the table's data, never
+    its wording). A disputed id that is no claim of the table is an error."""
     notes: dict[str, list[str]] = {}
     if errata is None or errata.empty:
         return notes
     missing = [c for c in ERRATA_COLUMNS if c not in errata.columns]
     if missing:
         raise ValueError(f"errata: missing column(s) {missing}; required columns are {list(ERRATA_COLUMNS)}")
+    ids = set(claims["claim_id"].astype(str))
+    disputed = disputed_ids(errata)
+    unknown = sorted(set(disputed) - ids)
+    if unknown:
+        raise ValueError(f"errata: column 'disputes' names {unknown}, which are not claims of this paper's table")
     for _, e in errata.sort_values("erratum_id").iterrows():
         eid = _text(e["erratum_id"])
         text = " ".join(_text(e[c]) for c in ("printed", "corrected", "evidence"))
         for _, c in claims.iterrows():
             cid = str(c["claim_id"])
-            if _mentions(_text(e["corrected"]), cid):
-                # the erratum's corrected reading names the claim: the printed value is disputed (issue 18)
+            if eid in disputed.get(cid, []):
                 notes.setdefault(cid, []).append(f"erratum {eid} ({_text(e['location'])}) disputes this claim")
             elif _mentions(text, cid) or _mentions(_text(c["note"]), eid):
                 notes.setdefault(cid, []).append(f"erratum {eid} ({_text(e['location'])}) bears on this claim")
@@ -288,6 +309,7 @@ def join(claims: pd.DataFrame, extracted: Mapping[str, Extracted | tuple],
     """
     df = check_claims(claims)
     ext_notes = _errata_notes(errata, df)
+    disputed = disputed_ids(errata)
     rows = []
     for _, c in df.iterrows():
         cid = str(c["claim_id"])
@@ -364,7 +386,7 @@ def join(claims: pd.DataFrame, extracted: Mapping[str, Extracted | tuple],
             "vehicle": (vehicle_of or {}).get(cid, ""), "stage": stage, "kind": kind,
             "figure": _text(c["figure"]), "figure_panel": _text(c["figure_panel"]),
             "figure_x": float(c["figure_x"]) if _text(c["figure_x"]) else math.nan,
-            "status_detail": detail,
+            "status_detail": detail, "disputed_by": " ".join(disputed.get(cid, [])),
         })
     return pd.DataFrame(rows, columns=list(VALIDATION_COLUMNS))
 
@@ -433,36 +455,158 @@ def summary(validation: pd.DataFrame, fits: Iterable[Mapping] | None = None) -> 
             f"{n_struct} structural claim{'s' if n_struct != 1 else ''} (true by construction) set aside. "
             f"Of the {dec['n']} decidable held-out claims (computed by the pipeline, the published value not "
             f"proven wrong by an erratum), {dec['pass']} pass; set aside: {len(dec['no_data'])} without data, "
-            f"{len(dec['erratum'])} bound to an erratum.")
+            f"{len(dec['erratum'])} disputed by an erratum.")
+    why = [f"{len(dec['causes'][k])} {CAUSE_LABELS[k]}" for k in ("model form", "input", "no band", "controller")
+           if dec["causes"][k]]
+    if dec["fail"] and why:
+        text += f" The {dec['fail']} decidable fail{'s' if dec['fail'] != 1 else ''}: " + ", ".join(why) + "."
+    heads = [str(f["headline"]) for f in fits if f.get("headline")]
+    if heads:   # issue 28 item 7: a failed identification is named beside the counts
+        text += " " + " ".join(heads)
     return {"headline": head, "decidable": dec, "structural_set_aside": n_struct, "structural": int(len(structural)),
             "roles": roles, "missed_calibrations": missed, "fits": fits, "flagged_fits": flags, "text": text}
 
 
-_ERRATUM_NOTE = re.compile(r"erratum (E\d{3}-[A-Z0-9-]+) \([^)]*\) disputes this claim")
+#: the causes of a counted claim that does not pass, in the order one is assigned (issue 28: the one
+#: place a label is computed; the headline, the verdict table, the uncertainty section, the claims
+#: table and the ablation all read :func:`label`): (key, label, what it means)
+CAUSES = (
+    ("no data", "no data to compare",
+     "not reproducible: the paper or the pipeline gives no value to compare (the note says which)"),
+    ("erratum", "disputed by an erratum",
+     "an erratum of the paper proves the printed value wrong (the errata table's 'disputes' column)"),
+    ("controller", "unknown controller or setting",
+     "depends on a controller, switching method or setting that the paper does not publish"),
+    ("input", "within the input uncertainty",
+     "a miss whose published value lies inside the 95 % band of the declared input uncertainty"),
+    ("model form", "model form",
+     "a miss whose 95 % band of the input uncertainty excludes the published value: a limit of the model"),
+    ("no band", "a miss that cannot be banded",
+     "the propagation gives this claim no band, so input uncertainty and model form cannot be told apart"),
+)
+CAUSE_LABELS = {k: lab for k, lab, _ in CAUSES}
+_CONTROLLER = re.compile(r"controller|switching method|commutation|not published", re.I)
+_COUNTED_ONCE = re.compile(r"counted once, by (V\d{3}-[A-Z0-9-]+|D\d{3}-[A-Z0-9-]+)")
+
+
+@dataclass(frozen=True)
+class Label:
+    """The one verdict of a claim row (issue 28).
+
+    status: the status class (:data:`STATUSES`); counted: the headline counts the row
+    (:func:`counted`); decidable: counted, computed (pass or fail) and disputed by no erratum;
+    cause: for a counted row that does not pass, one key of :data:`CAUSES` ('' otherwise);
+    errata: the erratum ids that dispute the claim (the errata table's data); text: the label
+    the report prints."""
+    status: str
+    counted: bool
+    decidable: bool
+    cause: str
+    errata: tuple
+    text: str
+
+
+def cause_text(note) -> str:
+    """The analysed cause of a note (its ``cause:`` part), '' when none."""
+    note = _text(note)
+    return note.split("cause: ", 1)[1].strip() if "cause: " in note else ""
+
+
+def in_band(x):
+    """True / False / None (no band) from an ``in_band95`` cell."""
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return None
+    if isinstance(x, (bool, np.bool_)):
+        return bool(x)
+    t = str(x).strip().lower()
+    return True if t == "true" else False if t == "false" else None
+
+
+def _get(row, key, default=""):
+    try:
+        v = row.get(key, default)
+    except AttributeError:
+        v = row[key] if key in row else default
+    return default if v is None or (isinstance(v, float) and math.isnan(v)) else v
+
+
+def label(row) -> Label:
+    """The label of one validation row (a mapping or a pandas row with the validation columns;
+    ``disputed_by``, ``in_band95`` and ``variant`` optional).
+
+    A counted row (role validation, kind quantitative or qualitative, default variant) that does not
+    pass gets exactly one cause, the first that applies: ``no data`` (not reproducible), ``erratum``
+    (``disputed_by`` names an erratum), ``controller`` (the analysed cause is a controller, switching
+    method or setting the paper does not publish), ``input`` (the published value inside the 95 %
+    band), ``model form`` (outside it), ``no band`` (no band computed). Every other row is shown
+    with its status and the reason it is not counted."""
+    status = status_class(_text(_get(row, "status")))
+    role, kind = _text(_get(row, "role")), _text(_get(row, "kind"))
+    variant = _text(_get(row, "variant", "default")) or "default"
+    errs = tuple(sorted({e for e in re.split(r"[\s,;]+", _text(_get(row, "disputed_by"))) if e}))
+    is_counted = role == COUNTED_ROLE and kind in COUNTED_KINDS and variant == "default"
+    if not is_counted:
+        once = _COUNTED_ONCE.search(_text(_get(row, "note")))
+        if kind == "structural" and once:
+            text = f"location counted once, by its -V row ({once.group(1)})"
+        elif kind == "structural":
+            text = "structural: shown, not counted"
+        elif role == COUNTED_ROLE:
+            text = status
+        else:
+            text = f"{status} ({role}, not counted)"
+        return Label(status, False, False, "", errs, text)
+    if status == "pass" and not errs:
+        return Label(status, True, True, "", errs, "pass")
+    if status == "not reproducible":
+        cause = "no data"
+    elif errs:
+        cause = "erratum"
+    elif _CONTROLLER.search(cause_text(_get(row, "note"))):
+        cause = "controller"
+    else:
+        b = in_band(_get(row, "in_band95", None))
+        cause = "input" if b is True else "model form" if b is False else "no band"
+    decid = status in ("pass", "fail") and not errs
+    text = f"{status}: {CAUSE_LABELS[cause]}" + (f" ({', '.join(errs)})" if errs else "")
+    return Label(status, True, decid, cause, errs, text)
+
+
+def labels(validation: pd.DataFrame) -> pd.DataFrame:
+    """:func:`label` of every row: columns claim_id, status, counted, decidable, cause, errata (ids
+    joined by a space), label; same index as ``validation``."""
+    rows = [label(r) for _, r in validation.iterrows()]
+    return pd.DataFrame({"claim_id": validation["claim_id"].astype(str).values,
+                         "status": [r.status for r in rows], "counted": [r.counted for r in rows],
+                         "decidable": [r.decidable for r in rows], "cause": [r.cause for r in rows],
+                         "errata": [" ".join(r.errata) for r in rows], "label": [r.text for r in rows]},
+                        index=validation.index)
 
 
 def decidable(validation: pd.DataFrame) -> dict:
-    """The decidable part of the headline (issue 18): of the :func:`counted` rows, those the pipeline
-    computes (status pass or fail, not ``not reproducible``) and whose published value no erratum proves
-    wrong (no "erratum E... (...) disputes this claim" in the row's note, which :func:`join` writes when an
-    erratum's corrected reading names the claim; an erratum that only bears on the claim, e.g. the
-    sweep grid's, leaves it decidable).
+    """The decidable part of the headline (issue 18, from :func:`label` since issue 28): of the
+    :func:`counted` rows, those the pipeline computes (status pass or fail, not ``not reproducible``)
+    and whose published value no erratum disputes (the errata table's ``disputes`` column, carried in
+    the row's ``disputed_by``; an erratum that only bears on the claim, e.g. the sweep grid's, leaves
+    it decidable).
 
     Returns {"n", "pass", "fail", "no_data": [claim ids not reproducible], "erratum": [(claim id,
-    erratum ids)]}; n + len(no_data) + len(erratum) = the counted rows.
+    erratum ids)], "causes": {cause key: [claim ids]} (every counted row that does not pass)};
+    n + len(no_data) + len(erratum) = the counted rows.
     """
     cnt = counted(validation)
-    out = {"n": 0, "pass": 0, "fail": 0, "no_data": [], "erratum": []}
+    out = {"n": 0, "pass": 0, "fail": 0, "no_data": [], "erratum": [], "causes": {k: [] for k, _, _ in CAUSES}}
     for _, r in cnt.sort_values("claim_id").iterrows():
-        cls = status_class(r["status"])
-        errs = sorted(set(_ERRATUM_NOTE.findall(_text(r.get("note", "")))))
-        if cls == "not reproducible":
+        lab = label(r)
+        if lab.cause:
+            out["causes"][lab.cause].append(str(r["claim_id"]))
+        if lab.status == "not reproducible":
             out["no_data"].append(str(r["claim_id"]))
-        elif errs:
-            out["erratum"].append((str(r["claim_id"]), errs))
+        elif lab.errata:
+            out["erratum"].append((str(r["claim_id"]), list(lab.errata)))
         else:
             out["n"] += 1
-            out[cls] += 1
+            out[lab.status] += 1
     return out
 
 

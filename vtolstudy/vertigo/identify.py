@@ -185,7 +185,107 @@ def fit_dynamics(system_of, targets, starts, bounds):
         "cost": float(best.cost), "residuals": res, "jac_rank": rank, "jac_singular_values": sv,
         "n_params": 2, "n_residuals": int(res.size), "dof": int(dof), "chi2": chi2, "matched": matched, "eigenvalues": eigs,
         "success": bool(best.success), "at_bound": bool(np.any(np.isclose(best.x, lb) | np.isclose(best.x, ub))),
+        "Iy_at_bound": bool(np.isclose(best.x[0], lb[0]) or np.isclose(best.x[0], ub[0])),
+        "Cm_q_at_bound": bool(np.isclose(best.x[1], lb[1]) or np.isclose(best.x[1], ub[1])),
+        "p_value": p_value(chi2, dof),
+        "Iy_stderr_scaled": Iy * se_log[0] * birge_factor(chi2_red),
+        "Cm_q_stderr_scaled": (-Cmq + eps) * se_log[1] * birge_factor(chi2_red),
     }
+
+
+# ---------------------------------------------------------------------------
+# What the 13 m/s identification does not know (issue 28)
+# ---------------------------------------------------------------------------
+
+def p_value(chi2: float, dof: int) -> float:
+    """P(X >= chi2) for X ~ chi-square(dof): the probability of a misfit this large if the model were
+    right and the tolerances were standard deviations; NaN for dof = 0 (exactly determined)."""
+    from scipy.stats import chi2 as _chi2
+    return float(_chi2.sf(chi2, dof)) if dof > 0 and np.isfinite(chi2) else float("nan")
+
+
+def birge_factor(chi2_red: float) -> float:
+    """Birge ratio sqrt(chi2_red) (>= 1): the factor that scales a standard error of a fit the data reject
+    to the scatter of its residuals (the tolerances as given are too small for this model by that factor);
+    1 when chi2_red <= 1 or undefined."""
+    return float(np.sqrt(chi2_red)) if np.isfinite(chi2_red) and chi2_red > 1 else 1.0
+
+
+def fit_dynamics_free(system_of, targets, starts, Iy_bounds):
+    """The (Iy, Cm_q) optimum with Cm_q FREE of its physical bound (any sign; Iy inside Iy_bounds):
+    where a fit that stops at Cm_q = 0 would go. Parameters (log Iy, Cm_q). Returns dict Iy, Cm_q,
+    chi2, success."""
+    from scipy.optimize import least_squares
+
+    lo, hi = (float(b) for b in Iy_bounds)
+
+    def A(Iy, c):
+        if c <= 0:
+            return system_of(Iy, c)
+        # A is affine in Cm_q (M_q = rho A l^2 V_R Cm_q / 4 on the pitch row only; vtolstudy.vertigo.recalibrate
+        # state_matrix): extend past the model's own Cm_q <= 0 check
+        A0 = system_of(Iy, 0.0)
+        return A0 - c * (system_of(Iy, -1.0) - A0)
+
+    def fun(z):
+        return eigen_residuals(np.linalg.eigvals(A(float(np.exp(z[0])), float(z[1]))), targets)[0]
+
+    best = None
+    for Iy0, C0 in starts:
+        z0 = [float(np.clip(np.log(Iy0), np.log(lo) + 1e-9, np.log(hi) - 1e-9)), float(C0)]
+        sol = least_squares(fun, z0, bounds=([np.log(lo), -np.inf], [np.log(hi), np.inf]), diff_step=1e-7,
+                            xtol=1e-13, ftol=1e-13, gtol=1e-13)
+        if best is None or sol.cost < best.cost - 1e-12:
+            best = sol
+    return {"Iy": float(np.exp(best.x[0])), "Cm_q": float(best.x[1]), "chi2": 2 * float(best.cost),
+            "success": bool(best.success)}
+
+
+def target_subsets(targets, n_params: int = 2):
+    """Every non-empty subset of ``targets`` (in their order) with at least ``n_params`` informative
+    residuals (one per real target, two per complex pair), the full set last: the subsets that can
+    determine the parameters. Returns a list of index tuples."""
+    from itertools import combinations
+
+    out = []
+    for k in range(1, len(targets) + 1):
+        for idx in combinations(range(len(targets)), k):
+            if sum(1 if targets[i]["kind"] == "real" else 2 for i in idx) >= n_params:
+                out.append(idx)
+    return out
+
+
+def subset_fits(system_of, targets, starts, bounds, names=None):
+    """Refits of (Iy, Cm_q) to every subset of the targets that can determine them (issue 28): the
+    model-form spread of an identification whose full fit the data reject (chi2_red >> 1).
+
+    names : a label per target (default its claim id(s)). Returns a list of dicts, one per subset of
+    :func:`target_subsets`: subset (label, '+'-joined), Iy (kg m2), Cm_q (rad-1), chi2, dof, at_bound
+    (Cm_q or Iy on its search bound), determined: the subset fixes both parameters, i.e. the residual
+    Jacobian has rank 2 at the optimum AND the optimum is not on an assumed search limit (Iy's bounds,
+    Cm_q's lower bound: config, so a refit that runs into one is set by the config, not by the targets);
+    the physical bound Cm_q = 0 (no damping) is a constraint of the model and counts as determined.
+    """
+    names = names or [t.get("claims", f"target{i}") for i, t in enumerate(targets)]
+    rows = []
+    for idx in target_subsets(targets):
+        f = fit_dynamics(system_of, [targets[i] for i in idx], starts, bounds)
+        physical = f["Cm_q_at_bound"] and abs(f["Cm_q"]) < 1e-9 and bounds[1][1] == 0
+        on_limit = f["Iy_at_bound"] or (f["Cm_q_at_bound"] and not physical)
+        rows.append({"subset": " + ".join(str(names[i]) for i in idx), "Iy": f["Iy"], "Cm_q": f["Cm_q"],
+                     "chi2": f["chi2"], "dof": f["dof"], "at_bound": f["at_bound"],
+                     "determined": f["jac_rank"] == 2 and not on_limit})
+    return rows
+
+
+def model_form_range(rows) -> dict:
+    """{"Iy": (low, high), "Cm_q": (low, high)} over the subset fits that determine the parameters
+    (``determined``; every row when none does): the parameter range the identification supports when
+    which published eigenvalues to trust is the open question. Raises ValueError on no row."""
+    use = [r for r in rows if r["determined"]] or list(rows)
+    if not use:
+        raise ValueError("no subset fit: the model-form range needs at least one refit")
+    return {k: (float(min(r[k] for r in use)), float(max(r[k] for r in use))) for k in ("Iy", "Cm_q")}
 
 
 def fit_motor_kv(target_W, sigma_W, hover_point_z, V, p: VertigoParams, bounds):
@@ -231,3 +331,121 @@ def fit_motor_kv(target_W, sigma_W, hover_point_z, V, p: VertigoParams, bounds):
             "cost": 0.5 * float(f(k) / sigma_W) ** 2, "sensitivity": float(slope), "throttle": thr,
             "rpm": float(np.real(st["omega"])) / RPM, "shaft_power": float(np.real(st["P_shaft"])),
             "motor_efficiency": float(np.real(st["P_shaft"])) / P}
+
+
+#: the published hover roots (sec. 7.0, lambda_0.1): claim id -> (kind, target, part)
+HOVER_CLAIMS = (("V001-EIG01-1", "real", complex(-5.38, 0), "real"),
+                ("V001-EIG01-2RE", "complex", complex(1.2, 2.03), "real"),
+                ("V001-EIG01-2IM", "complex", complex(1.2, 2.03), "imag"),
+                ("V001-EIG01-3", "real", complex(-1.46, 0), "real"))
+
+
+def matched_value(eigs, kind: str, target: complex, part: str) -> float:
+    """The model's number for one published root, matched as the claim extractors match it
+    (vtolstudy.vertigo.extract.modes): the real eigenvalue (|Im| < 1e-8) nearest a real target, or
+    the real/imaginary part of the eigenvalue with Im > 0 nearest a complex target; NaN when the
+    model has no eigenvalue of that class."""
+    lam = np.asarray(eigs, dtype=complex)
+    real = np.abs(lam.imag) < 1e-8
+    if kind == "real":
+        r = lam[real].real
+        return float(r[np.argmin(np.abs(r - target.real))]) if r.size else float("nan")
+    c = lam[~real & (lam.imag > 0)]
+    if not c.size:
+        return float("nan")
+    z = c[np.argmin(np.abs(c - target))]
+    return float(z.real if part == "real" else z.imag)
+
+
+def root_reach(system_of, Iy_range, Cm_q_range, claims=HOVER_CLAIMS, n: int = 25):
+    """Which published roots the model reaches with (Iy, Cm_q) anywhere in the given range (issue 28).
+
+    system_of : callable(Iy, Cm_q) -> A at the root's speed (the hover point for :data:`HOVER_CLAIMS`).
+    Iy_range, Cm_q_range : (low, high); the box is sampled on an n x n grid (endpoints included).
+    claims : (claim id, kind, target, part) as :func:`matched_value` takes them.
+    Returns {claim id: {"low", "high" (the range of the matched value over the box, rad s-1), "best"
+    (the value nearest the target), "best_Iy", "best_Cm_q" (where), "n_matched"}}; a claim with no
+    matched value anywhere has NaN bounds.
+    """
+    Iys = np.linspace(float(Iy_range[0]), float(Iy_range[1]), n)
+    Cms = np.linspace(float(Cm_q_range[0]), float(Cm_q_range[1]), n)
+    vals = {c[0]: [] for c in claims}
+    for Iy in Iys:
+        for Cm in Cms:
+            eigs = np.linalg.eigvals(system_of(float(Iy), float(Cm)))
+            for cid, kind, target, part in claims:
+                vals[cid].append((matched_value(eigs, kind, target, part), float(Iy), float(Cm)))
+    out = {}
+    for cid, kind, target, part in claims:
+        t = target.real if part == "real" else target.imag
+        v = [x for x in vals[cid] if np.isfinite(x[0])]
+        if not v:
+            out[cid] = {"low": float("nan"), "high": float("nan"), "best": float("nan"), "best_Iy": float("nan"),
+                        "best_Cm_q": float("nan"), "n_matched": 0}
+            continue
+        b = min(v, key=lambda x: abs(x[0] - t))
+        out[cid] = {"low": min(x[0] for x in v), "high": max(x[0] for x in v), "best": b[0], "best_Iy": b[1],
+                    "best_Cm_q": b[2], "n_matched": len(v)}
+    return out
+
+
+def identification_record(system_of, targets, starts, bounds, fit, hover_system_of=None, n_grid: int = 25):
+    """The part of identified.nc that says what the identification does not know (issue 28), as an
+    xarray Dataset to merge into the artifact:
+
+    - ``p_value`` of the full fit; ``Iy_stderr_scaled``, ``Cm_q_stderr_scaled`` (Birge: stderr x
+      sqrt(chi2_red)); ``Iy_unbounded``, ``Cm_q_unbounded`` and ``chi2_unbounded``: the optimum with
+      Cm_q free of its bound (where a fit that stops at Cm_q = 0 would go); ``Iy_at_bound``,
+      ``Cm_q_at_bound`` (1/0);
+    - the subset table over ``subset`` (:func:`subset_fits`): ``subset_name``, ``subset_Iy``,
+      ``subset_Cm_q``, ``subset_chi2``, ``subset_dof``, ``subset_at_bound``, ``subset_determined``;
+    - ``Iy_range``, ``Cm_q_range`` over ``bound`` = [low, high] (:func:`model_form_range`, same
+      units as Iy, Cm_q): the interface the uncertainty stage and the robustness LFT read;
+    - with ``hover_system_of``: ``root_reach`` (hover_claim, bound), ``root_best``, ``root_best_Iy``,
+      ``root_best_Cm_q`` over ``hover_claim`` (:func:`root_reach` over that range).
+    """
+    import xarray as xr
+
+    rows = subset_fits(system_of, targets, starts, bounds)
+    rng = model_form_range(rows)
+    free = fit_dynamics_free(system_of, targets, starts, bounds[0])
+    S = "subset"
+    ds = xr.Dataset({
+        "p_value": ((), fit["p_value"], {"units": "1", "long_name": "p-value of the full fit: P(chi2_dof >= chi2), "
+                                          "the tolerances read as standard deviations"}),
+        "Iy_stderr_scaled": ((), fit["Iy_stderr_scaled"], {"units": "kg m2", "long_name": "Birge-scaled standard "
+                                                            "error of Iy: stderr x sqrt(chi2_reduced)"}),
+        "Cm_q_stderr_scaled": ((), fit["Cm_q_stderr_scaled"], {"units": "rad-1", "long_name": "Birge-scaled standard "
+                                                                "error of Cm_q (meaningless on its bound: see Cm_q_unbounded)"}),
+        "Iy_at_bound": ((), int(fit["Iy_at_bound"]), {"units": "1", "long_name": "Iy ended on a bound of its search"}),
+        "Cm_q_at_bound": ((), int(fit["Cm_q_at_bound"]), {"units": "1", "long_name": "Cm_q ended on a bound of its "
+                                                          "search (0: no pitch damping)"}),
+        "Iy_unbounded": ((), free["Iy"], {"units": "kg m2", "long_name": "Iy of the optimum with Cm_q free of its bound"}),
+        "Cm_q_unbounded": ((), free["Cm_q"], {"units": "rad-1", "long_name": "where the fit would put Cm_q without "
+                                              "its physical bound Cm_q <= 0"}),
+        "chi2_unbounded": ((), free["chi2"], {"units": "1", "long_name": "chi2 of the optimum with Cm_q free"}),
+        "subset_name": (S, np.array([r["subset"] for r in rows]), {"units": "1", "long_name": "the targets refitted"}),
+        "subset_Iy": (S, np.array([r["Iy"] for r in rows]), {"units": "kg m2", "long_name": "Iy fitted to the subset"}),
+        "subset_Cm_q": (S, np.array([r["Cm_q"] for r in rows]), {"units": "rad-1", "long_name": "Cm_q fitted to the subset"}),
+        "subset_chi2": (S, np.array([r["chi2"] for r in rows]), {"units": "1", "long_name": "chi2 of the subset fit"}),
+        "subset_dof": (S, np.array([r["dof"] for r in rows]), {"units": "1", "long_name": "residuals - 2 of the subset"}),
+        "subset_at_bound": (S, np.array([int(r["at_bound"]) for r in rows]), {"units": "1", "long_name": "the subset fit ends on a bound"}),
+        "subset_determined": (S, np.array([int(r["determined"]) for r in rows]), {
+            "units": "1", "long_name": "the subset fixes both parameters (Jacobian rank 2)"}),
+        "Iy_range": ("bound", np.array(rng["Iy"]), {"units": "kg m2", "long_name": "model-form range of Iy: min and max "
+                                                    "over the subset refits that determine the parameters"}),
+        "Cm_q_range": ("bound", np.array(rng["Cm_q"]), {"units": "rad-1", "long_name": "model-form range of Cm_q: min "
+                                                        "and max over the subset refits that determine the parameters"}),
+    }, coords={"bound": ("bound", ["low", "high"]), S: (S, np.arange(len(rows)))})
+    if hover_system_of is not None:
+        reach = root_reach(hover_system_of, rng["Iy"], rng["Cm_q"], n=n_grid)
+        ids = [c[0] for c in HOVER_CLAIMS]
+        H = "hover_claim"
+        ds = ds.assign_coords({H: (H, ids)})
+        ds["root_reach"] = ((H, "bound"), np.array([[reach[c]["low"], reach[c]["high"]] for c in ids]), {
+            "units": "rad s-1", "long_name": "range of the model's matched hover root over the (Iy, Cm_q) range"})
+        for k, u, ln in (("best", "rad s-1", "matched value nearest the published root over the range"),
+                         ("best_Iy", "kg m2", "Iy where the matched value is nearest"),
+                         ("best_Cm_q", "rad-1", "Cm_q where the matched value is nearest")):
+            ds[f"root_{k}"] = (H, np.array([reach[c][k] for c in ids]), {"units": u, "long_name": ln})
+    return ds

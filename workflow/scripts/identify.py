@@ -11,7 +11,7 @@ import xarray as xr  # noqa: E402
 
 from vtolstudy.claims.table import eigen_targets  # noqa: E402
 from vtolstudy.vertigo.dynamics import DynamicParams, linearize, trim_state  # noqa: E402
-from vtolstudy.vertigo.identify import EIG13_TARGETS, fit_dynamics  # noqa: E402
+from vtolstudy.vertigo.identify import EIG13_TARGETS, fit_dynamics, identification_record  # noqa: E402
 
 
 
@@ -38,6 +38,13 @@ def main(snakemake):
         system_of = lambda Iy, Cmq: linearize(x0, u0, p, coef, DynamicParams(Iy, Cmq, mode))[0]
         bounds = (tuple(dcfg["Iy"]["bounds"]), tuple(dcfg["Cm_q"]["bounds"]))
         fit = fit_dynamics(system_of, targets, [tuple(s) for s in dcfg["starts"]], bounds)
+        # issue 28: scaled errors, the subset refits, the model-form range and the hover roots' reach over it
+        h = int(np.argmin(np.abs(trim["V"].values - float(trim["V"].min()))))
+        xh, uh = trim_state(float(trim["V"][h]), np.radians(float(trim["alpha"][h])), float(trim["thrust"][h]),
+                            np.radians(float(trim["delta_m"][h])), p, DynamicParams(1.0, 0.0, mode))
+        hover_of = lambda Iy, Cmq: linearize(xh, uh, p, coef, DynamicParams(Iy, Cmq, mode))[0]
+        record = identification_record(system_of, targets, [tuple(s) for s in dcfg["starts"]], bounds, fit,
+                                       hover_of if bool(trim["converged"][h]) else None)
     except ValueError as exc:
         _common.fail(str(exc))
     log.info("Iy = %.5f +- %.5f kg m2, Cm_q = %.4f +- %.4f, cost %.4g, chi2 %.4g on %d informative residuals - 2 "
@@ -74,6 +81,10 @@ def main(snakemake):
                "dyn_parameter": ("dyn_parameter", ["Iy", "Cm_q"]), "dyn_parameter_in": ("dyn_parameter_in", ["Iy", "Cm_q"])})
     ds.attrs.update({"fit_speed": V, "thrust_input": mode, "success": int(fit["success"]), "at_bound": int(fit["at_bound"]),
                      "well_posed": int(fit["jac_rank"] == 2 and not fit["at_bound"])})
+    ds = ds.merge(record)
+    log.info("issue 28: chi2 %.4g, p %.3g; Birge-scaled Iy +- %.4g, Cm_q +- %.4g; Cm_q unbounded %.4g; model-form "
+             "range Iy %s, Cm_q %s", fit["chi2"], fit["p_value"], fit["Iy_stderr_scaled"], fit["Cm_q_stderr_scaled"],
+             float(record["Cm_q_unbounded"]), record["Iy_range"].values, record["Cm_q_range"].values)
     cfg = {"params": P.params, "lift_law": P.lift_law, "model": getattr(P, "model", None), "coefficient_set": P.coefficient_set, "dynamics": dcfg}
     _common.write_nc(ds, snakemake.output[0], _common.provenance(snakemake, "Vertigo identified dynamic parameters", "vertigo", cfg))
 

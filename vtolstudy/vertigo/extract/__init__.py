@@ -244,15 +244,22 @@ def fit_quality(artifacts) -> list[dict]:
     out = []
     ds = get("vertigo/identified")
     if ds is not None:
+        if "Cm_q_at_bound" in ds:       # issue 28: which parameter sits on its bound, from the artifact
+            bound = [k for k in ("Iy", "Cm_q") if int(sc(ds, f"{k}_at_bound") or 0)]
+        else:  # Cm_q's search range ends at 0 (no damping; Cm_q <= 0 is physical): name it when it sits there
+            bound = ["Cm_q"] if (int(ds.attrs.get("at_bound", 0)) and abs(sc(ds, "Cm_q")) < 1e-9) else []
+        rng = {k: tuple(float(x) for x in ds[f"{k}_range"].values) for k in ("Iy", "Cm_q") if f"{k}_range" in ds}
         out.append(fit_record(
             "identify: Iy, Cm_q from the 13 m/s eigenvalues (V001-EIG13-*)",
             {"Iy": (sc(ds, "Iy"), sc(ds, "Iy_stderr")), "Cm_q": (sc(ds, "Cm_q"), sc(ds, "Cm_q_stderr"))},
-            cost=sc(ds, "cost"), chi2_reduced=sc(ds, "chi2_reduced"),
-            # Cm_q's search range ends at 0 (no damping; Cm_q <= 0 is physical): name it when it sits there
-            at_bound=["Cm_q"] if (int(ds.attrs.get("at_bound", 0)) and abs(sc(ds, "Cm_q")) < 1e-9) else [],
+            cost=sc(ds, "cost"), chi2_reduced=sc(ds, "chi2_reduced"), at_bound=bound,
             fit_at_bound=bool(int(ds.attrs.get("at_bound", 0))),
             n_targets=int(ds["residuals"].size) if "residuals" in ds else None, method="scipy.optimize.least_squares",
-            units={"Iy": "kg m2", "Cm_q": "rad-1"}))
+            units={"Iy": "kg m2", "Cm_q": "rad-1"},
+            scaled={k: sc(ds, f"{k}_stderr_scaled") for k in ("Iy", "Cm_q") if f"{k}_stderr_scaled" in ds},
+            unbounded={k: sc(ds, f"{k}_unbounded") for k in ("Iy", "Cm_q") if f"{k}_unbounded" in ds},
+            chi2=sc(ds, "chi2"), dof=int(sc(ds, "dof")) if "dof" in ds else None, p_value=sc(ds, "p_value"),
+            model_form=rng, headline=identification_headline(ds)))
     ds = get("vertigo/propulsion")
     if ds is not None:
         out.append(fit_record(
@@ -270,3 +277,24 @@ def fit_quality(artifacts) -> list[dict]:
             cost=ds.attrs.get(f"chord_fit_cost_{sel}"), n_targets=1, units={"chord": "m"},
             method="one target, one parameter"))
     return out
+
+
+def identification_headline(ds) -> str:
+    """One sentence for page 1 (issue 28 item 7) when the 13 m/s identification fails (chi2_red > 1 or a
+    parameter on its bound); '' otherwise or without the issue-28 variables."""
+    import math
+
+    def sc(name):
+        return float(ds[name].values) if name in ds.variables and ds[name].size == 1 else float("nan")
+
+    chi2r, at = sc("chi2_reduced"), int(sc("Cm_q_at_bound") or 0) if "Cm_q_at_bound" in ds else 0
+    if "Iy_range" not in ds or not ((math.isfinite(chi2r) and chi2r > 1) or at):
+        return ""
+    lo, hi = (float(x) for x in ds["Iy_range"].values)
+    clo, chi = (float(x) for x in ds["Cm_q_range"].values)
+    p = sc("p_value")
+    ptxt = f"p = {p:.2g}" if p > 0 else "p < 1e-300"
+    bound = (f", C_mq at its bound 0 (the fit would go to {sc('Cm_q_unbounded'):+.3g})" if at else "")
+    return (f"The 13 m/s identification of I_y and C_mq fails: chi2_red {chi2r:.4g} ({ptxt}){bound}; refits to "
+            f"the subsets of its targets put I_y between {lo:.3g} and {hi:.3g} kg m2 and C_mq between {clo:.3g} "
+            f"and {chi:.3g} rad-1, the range the uncertainty stage and the robustness analysis take.")
