@@ -35,7 +35,7 @@ resources:
     tabular: true
     sources:
       - title: "derived from seed file 001_bd6a073d72f04a84.txt (dimensions, arithmetic with the paper's own numbers, cross-references)"
-    description: "Columns erratum_id, paper, location, printed, corrected, evidence. Format in data/published/README.md."
+    description: "Columns erratum_id, paper, location, printed, corrected, evidence, disputes (the claim ids whose printed value the erratum proves wrong). Format in data/published/README.md."
   - path: ducted/table1_parameters.csv
     title: Ducted-fan VTOL paper, Table 1 (lift fan and thrust duct parameters), transcribed
     tabular: true
@@ -77,7 +77,7 @@ resources:
     tabular: true
     sources:
       - title: "derived from seed file 000_27c1057f1b7fbc65.txt (dimensions, signs, arithmetic with the paper's own numbers); evidence computed in results/ducted/audit.nc"
-    description: "Columns erratum_id, paper, location, printed, corrected, evidence. Format in data/published/README.md."
+    description: "Columns erratum_id, paper, location, printed, corrected, evidence, disputes (the claim ids whose printed value the erratum proves wrong). Format in data/published/README.md."
   - path: generic/demo_derivatives.csv
     title: Example generic vehicle (derivatives form, SI) of docs/generic_vehicles.md
     tabular: true
