@@ -136,10 +136,12 @@ vertigo:
       V001-CM-ZERO:   {law: target}
       V001-DM-MAX:    {law: target}
       V001-P-HOVER:   {law: target}
-      V001-EIG13-1:   {law: target, group: EIG13}
-      V001-EIG13-2:   {law: target, group: EIG13}
-      V001-EIG13-3RE: {law: target, group: EIG13}
-      V001-EIG13-3IM: {law: target, group: EIG13}
+      # Iy, Cm_q (issue 28): the 13 m/s fit is rejected (chi2_red ~2500, Cm_q on its bound), so they are
+      # drawn uniformly over the identification's model-form range (refits to every subset of the
+      # V001-EIG13-* targets that determines them: identified.nc Iy_range, Cm_q_range), not re-solved
+      # from targets drawn within their tolerances (that spread measured the tolerances only)
+      Iy:     {law: model_form}
+      Cm_q:   {law: model_form}
       mass:   {law: printed, dist: uniform}
       x_cg:   {law: printed, dist: uniform}
       x_prop: {law: range, low: 0.15, high: 0.25, source: assumed, note: "the arm of N_p is not printed (Fig. 2 is not in the text); +-5 cm around the assumed 0.20 m"}

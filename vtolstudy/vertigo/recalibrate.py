@@ -19,7 +19,10 @@ calibrated parameters are solved again for that sample, batched over the samples
   target, two per complex pair), vectorised over the samples. C_mq <= 0 is a bound of the fit: a
   sample whose optimum lies at C_mq = 0 is re-solved WITH the bound active (its C_mq is exactly 0),
   never drawn from a Gaussian around the bound. The misfit of the 13 m/s targets (chi2_red >> 1) is
-  a model-form error, reported by identify, and never folded into the spread.
+  a model-form error, reported by identify, and never folded into the spread. Since issue 28 the
+  default study does NOT re-solve I_y, C_mq: config declares them with law ``model_form`` (uniform
+  over the identification's subset-refit range, identified.nc Iy_range/Cm_q_range), so they arrive
+  in ``values`` as drawn; the re-solve stays for a study that draws the V001-EIG13-* targets instead.
 
 Written by hand (and why): scipy.optimize.least_squares and brentq solve one problem per call; the
 samples are thousands of independent 1- and 2-parameter problems, solved here as array operations

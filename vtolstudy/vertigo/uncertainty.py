@@ -16,7 +16,13 @@ An input is a named model parameter with a law:
   ``group`` form one factor of the Sobol analysis. The calibrated parameters are then re-solved
   per sample from the drawn targets (vtolstudy.vertigo.recalibrate), never drawn themselves;
   declaring a calibrated parameter with law ``fit`` draws it independently instead, which undoes
-  its calibration (kept to show that the calibration check fails then).
+  its calibration (kept to show that the calibration check fails then);
+- ``model_form`` (issue 28; Iy and Cm_q): uniform on the identification's model-form range, the min and
+  max of (Iy, Cm_q) over the refits to every subset of the 13 m/s targets that determines them
+  (identified.nc ``Iy_range``, ``Cm_q_range``). The full fit is rejected (chi2_red >> 1), so its
+  covariance or a re-solve from targets drawn within their tolerances measures only the tolerances,
+  not what the identification does not know: which of the published eigenvalues the model can be
+  asked to meet. A parameter with this law is drawn, not re-solved.
 
 Samples are drawn in the unit hypercube (one dimension per scalar input) by Latin
 hypercube or a scrambled Sobol sequence (scipy.stats.qmc) and mapped by the inverse
@@ -30,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import norm, qmc
 
-LAWS = ("fit", "printed", "range", "target")
+LAWS = ("fit", "printed", "range", "target", "model_form")
 METHODS = ("lhs", "sobol")
 
 
@@ -59,14 +65,29 @@ class Group:
         return self.note if self.law == "target" and self.note else "+".join(self.names)
 
 
-def build_groups(spec: dict, nominal: dict, printed: dict, fit_blocks: list, targets: dict | None = None) -> list[Group]:
+def model_form_ranges(identified) -> dict:
+    """{"Iy": (low, high), "Cm_q": (low, high)} from identified.nc's ``Iy_range``, ``Cm_q_range`` (dim
+    ``bound`` = low, high; issue 28); {} when the artifact predates them."""
+    out = {}
+    for k in ("Iy", "Cm_q"):
+        v = f"{k}_range"
+        if v in identified:
+            r = identified[v]
+            out[k] = (float(r.sel(bound="low")), float(r.sel(bound="high"))) if "bound" in r.coords else \
+                tuple(float(x) for x in r.values)
+    return out
+
+
+def build_groups(spec: dict, nominal: dict, printed: dict, fit_blocks: list, targets: dict | None = None,
+                 model_form: dict | None = None) -> list[Group]:
     """Groups of the declared inputs, in the order of ``spec``.
 
     spec: {name: {law: fit|printed|range, dist: uniform|normal (printed), low, high (range)}}.
     nominal: {name: value} the model's nominal values; printed: {name: h} the half-widths of
     the printed precision; fit_blocks: list of (names tuple, mean (k,), cov (k, k)) from the
     calibration artifacts (a name appears in at most one block); targets: {claim id: (value,
-    tolerance)} of the calibration claims (law ``target``).
+    tolerance)} of the calibration claims (law ``target``); model_form: {name: (low, high)} the
+    identification's model-form ranges (law ``model_form``, :func:`model_form_ranges`).
     Raises ValueError naming the input and what is allowed.
     """
     targets = targets or {}
@@ -99,6 +120,19 @@ def build_groups(spec: dict, nominal: dict, printed: dict, fit_blocks: list, tar
             continue
         if name not in nominal:
             raise ValueError(f"{where}.{name}: no such model parameter; allowed: {', '.join(sorted(nominal))}")
+        if law == "model_form":
+            rng = (model_form or {}).get(name)
+            if rng is None:
+                raise ValueError(f"{where}.{name}: law 'model_form' needs the identification's model-form range "
+                                 f"({name}_range in identified.nc, rerun the identify rule); ranges given for: "
+                                 f"{', '.join(sorted(model_form or {})) or 'none'}")
+            lo, hi = (float(x) for x in rng)
+            if not lo < hi:
+                raise ValueError(f"{where}.{name}: the model-form range [{lo}, {hi}] is empty")
+            groups.append(Group((name,), "uniform", low=np.array([lo]), high=np.array([hi]), law="model_form",
+                                note="model-form range of the identification (subset refits)"))
+            done.add(name)
+            continue
         if law == "fit":
             if name not in block_of:
                 raise ValueError(f"{where}.{name}: law 'fit' needs a fit covariance, but no calibration artifact "

@@ -7,7 +7,7 @@ from vtolstudy.linear.lqr import weights_from_spec
 from vtolstudy.vertigo.dynamics import INPUTS, STATES
 from vtolstudy.vertigo.recalibrate import SOLVES, FitSettings
 from vtolstudy.vertigo.trim import speed_grid
-from vtolstudy.vertigo.uncertainty import build_groups, model_inputs
+from vtolstudy.vertigo.uncertainty import build_groups, model_form_ranges, model_inputs
 
 
 def load(inp, P):
@@ -19,7 +19,8 @@ def load(inp, P):
             xr.open_dataset(inp.identified, engine="netcdf4") as idf:
         thrust_input = idf.attrs.get("thrust_input", "thrust")
         nominal, printed, blocks = model_inputs(P.params, aero.load(), prop.load(), idf.load(), P.coefficient_set)
-    groups = build_groups(P.uncertainty["inputs"], nominal, printed, blocks, targets(inp))
+        ranges = model_form_ranges(idf)  # issue 28: Iy, Cm_q over the identification's model-form range
+    groups = build_groups(P.uncertainty["inputs"], nominal, printed, blocks, targets(inp), model_form=ranges)
     grid = speed_grid(P.trim["V_start"], P.trim["V_stop"], P.trim["V_step"])
     Q, R = weights_from_spec(P.lqr, STATES, INPUTS, where="vertigo.lqr")
     return groups, nominal, grid, Q, R, {"model": getattr(P, "model", None), "thrust_input": thrust_input}
