@@ -89,8 +89,8 @@ def headline_findings(summ: Mapping, rows: pd.DataFrame, n_largest: int = 6) -> 
     cnt = V.counted(rows)
     fails = cnt[cnt["status"] == "fail"]
     if len(fails):
-        cause = fails["note"].astype(str).map(lambda n: n.split("cause: ", 1)[1] if "cause: " in n else "")
-        paper = cause.str.contains("erratum ", regex=False)
+        cause = fails["note"].astype(str).map(V.cause_text)
+        paper = pd.Series([V.label(r).cause == "erratum" for _, r in fails.iterrows()], index=fails.index)
         worst = fails.assign(r=fails["rel_error"].fillna(np.inf), paper=paper, cause=cause).sort_values(
             ["paper", "r"], ascending=[True, False], kind="stable")
         items = []
@@ -348,6 +348,7 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
             "vehicle": v, "title": VEHICLE_TITLES.get(v, v), "counts": counts, "number": len(sections) + 1,
             "paper_short": paper_short(rows["paper"].iloc[0]) if len(rows) else v,
             "verdicts": verdict_table.table(rows, counts),
+            "identification": verdict_table.identification(a.get("identified")),   # issue 28
             "findings": findings(v, a, rows, headline=False),
             "errata": _errata_rows((errata or {}).get(v)),
             "groups": groups, "audit": audit, "locations": locations, "figures": figs,
@@ -378,7 +379,9 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
         "extra_sections": extra,
         "n_claims": int(len(validation)),
         "assumptions": config_assumptions(config),
-        "identified": [{**r, "value_s": fmt(r["value"], 5), "stderr_s": fmt(r["stderr"], 3)}
+        "identified": [{**r, "value_s": fmt(r["value"], 5),
+                        "stderr_s": verdict_table.identified_stderr(r["artifact"], r["name"], fmt(r["stderr"], 3),
+                                                                    artifacts)}
                        for r in identified_values(artifacts)],
         "missing_optional": missing_optional,
         "variants": variants_ctx,

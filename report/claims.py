@@ -20,6 +20,7 @@ def _claim_row(r) -> dict:
     d = {k: ("" if (isinstance(v, float) and math.isnan(v)) else v) for k, v in r.items()}
     d["status_key"] = V.status_class(r["status"])
     d["status_class"] = STATUS_CLASS.get(d["status_key"], "nr")
+    d["label"] = V.label(r).text      # the one label of the claim (issue 28)
     d["published_s"] = fmt(r["published"])
     d["reproduced_s"] = fmt(r["reproduced"])
     d["abs_error_s"] = fmt(r["abs_error"], 3)

@@ -14,6 +14,7 @@ import pandas as pd
 import xarray as xr
 
 from report import style
+from vtolstudy.claims import verdict as V
 
 PROP, SOBOL = "vertigo/uq/propagation", "vertigo/uq/sobol"
 TRIM_PANELS = (("alpha", "alpha (deg)"), ("alpha_w", "alpha_w (deg)"), ("delta_m", "delta_m (deg)"),
@@ -199,6 +200,20 @@ def _verdict_class(status: str, in_band) -> str:
     return "fitted, inside the band" if inside else "fitted, outside the band"
 
 
+def _dynamics_law(prop: xr.Dataset) -> str:
+    """How the propagation treats Iy and Cm_q (issue 28), read from its factors and inputs."""
+    factors = str(prop.attrs.get("factors", ""))
+    if "input_Iy" in prop and "Iy" in factors.split(","):
+        lo, hi = float(prop["input_Iy"].min()), float(prop["input_Iy"].max())
+        clo, chi = float(prop["input_Cm_q"].min()), float(prop["input_Cm_q"].max())
+        return (f"I_y and C_mq are drawn uniformly over the identification's model-form range (the refits to "
+                f"every subset of the 13 m/s eigenvalues that determines them, identified.nc Iy_range, "
+                f"Cm_q_range): I_y {lo:.3g} to {hi:.3g} kg m2, C_mq {clo:.3g} to {chi:.3g} rad-1 in the "
+                f"samples, not re-solved from targets drawn within their tolerances (the 13 m/s fit is rejected, "
+                f"so its tolerances do not measure what it does not know).")
+    return ""
+
+
 def calibration_rows(prop: xr.Dataset) -> list[dict]:
     """The calibration check of propagation.nc (issue 18): each target's 95 % band against its tolerance,
     with the re-solve's convergence; [] for an artifact without it."""
@@ -222,14 +237,19 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
         return None
     rows = []
     for _, r in validation[validation["q50"].notna()].iterrows():
-        cls = _verdict_class(str(r["status"]), r["in_band95"])
+        lab = V.label(r)   # issue 28: the one label, as the headline and the verdict table give it
+        cls = lab.text if lab.counted else _verdict_class(str(r["status"]), r["in_band95"])
         rows.append({"claim_id": r["claim_id"], "quantity": r["quantity"], "unit": r["unit"], "role": r["role"],
                      "published": r["published"], "reproduced": r["reproduced"], "status": r["status"],
                      "q025": float(r["q025"]), "q50": float(r["q50"]), "q975": float(r["q975"]),
-                     "in_band95": r["in_band95"], "class": cls})
+                     "in_band95": r["in_band95"], "class": cls, "cause": lab.cause})
     val = [r for r in rows if r["role"] == "validation"]
-    explained = [r["claim_id"] for r in val if r["class"].startswith("miss explained")]
-    model_form = [r["claim_id"] for r in val if r["class"].startswith("model-form")]
+    explained = [r["claim_id"] for r in val if r["cause"] == "input"]
+    model_form = [r["claim_id"] for r in val if r["cause"] == "model form"]
+    disputed = [r["claim_id"] for r in val if r["cause"] == "erratum"]
+    controller = [r["claim_id"] for r in val if r["cause"] == "controller"]
+    labelled = {r["claim_id"] for r in val if r["cause"]}
+    unbanded = sorted(str(c) for c in V.decidable(validation)["causes"]["no band"] if str(c) not in labelled)
     conv = prop["converged"].values
     figs = [{"id": "fig-vertigo-uq-trim", "title": "Trim sweep: 95 % bands from the input uncertainty "
              "(crosses: published values at a stated speed)",
@@ -250,6 +270,8 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
         "converged": int(conv.sum()), "points": int(conv.size),
         "lqr_ok": int(prop["lqr_ok"].values.sum()),
         "rows": rows, "explained": explained, "model_form": model_form, "figures": figs,
+        "disputed": disputed, "controller": controller, "unbanded": unbanded,
+        "dynamics_law": _dynamics_law(prop),
         "sobol_runs": int(sob.attrs.get("runs", 0)) if sob is not None else 0,
         "sobol_base": int(sob.attrs.get("base_samples", 0)) if sob is not None else 0,
     }

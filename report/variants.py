@@ -220,7 +220,11 @@ def context(artifacts, validation, notes: dict | None = None):
     val = ds["role"].values == "validation"
     for j, v in enumerate(names):
         s = ds["status"].values[val, j]
-        counts.append({"variant": v, "pass": int((s == "pass").sum()), "n": int(val.sum())})
+        if "decidable" in ds:   # issue 28: the library's label, as the headline counts
+            dec = ds["decidable"].values[val, j].astype(bool)
+            counts.append({"variant": v, "pass": int((dec & (s == "pass")).sum()), "n": int(dec.sum())})
+        else:
+            counts.append({"variant": v, "pass": int((s == "pass").sum()), "n": int(val.sum())})
     trims = {v: artifacts.get(f"vertigo/variants/{v}/trim") for v in names}
     sims = {v: artifacts.get(f"vertigo/variants/{v}/sim_transition") for v in names}
     transition = []

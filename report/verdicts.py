@@ -5,20 +5,16 @@ Built from the columns of results/validation.csv alone (``status``, ``role``, ``
 with its ``cause:`` part, and the uncertainty columns ``in_band95``/``q025``/``q975`` when the
 uncertainty stage ran), so that it follows whatever role or band a claim has in the table.
 
-A counted claim (role validation, kind quantitative or qualitative, see
-:func:`vtolstudy.claims.verdict.counted`) that does not pass gets exactly one cause, the first
-that applies of :data:`CAUSES`:
-
-1. ``no data``: not reproducible (the pipeline or the paper gives no value to compare);
-2. ``erratum``: the analysed cause names an erratum of the paper;
-3. ``controller``: the cause is a controller, switching method or setting the paper does not publish;
-4. ``input``: a miss whose published value lies inside the 95 % band of the input uncertainty;
-5. ``model form``: every other miss (outside the band, or no band computed), a limit of the model.
+Each counted claim that does not pass sits under the ONE cause that
+:func:`vtolstudy.claims.verdict.label` gives it (issue 28: the single place a label is computed, read
+by the headline, this table, the uncertainty section, the claims table and the ablation alike); the
+causes and their order are :data:`vtolstudy.claims.verdict.CAUSES`: no data, disputed by an erratum
+(the errata table's ``disputes`` column), controller, within the input uncertainty (band covers the
+published value), model form (band excludes it), a miss that cannot be banded (no band).
 """
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Mapping
 
 import pandas as pd
@@ -26,50 +22,22 @@ import pandas as pd
 from report.text import fmt, pct
 from vtolstudy.claims import verdict as V
 
-#: (key, label, what it means), in the order a claim is assigned
-CAUSES = (
-    ("no data", "no data to compare",
-     "not reproducible: the paper or the pipeline gives no value to compare (the note says which)"),
-    ("erratum", "paper erratum",
-     "the published value does not follow from the paper's own equations or numbers (errata section)"),
-    ("controller", "unknown controller or setting",
-     "depends on a controller, switching method or setting that the paper does not publish"),
-    ("input", "within the input uncertainty",
-     "the published value lies inside the 95 % band of the declared input uncertainty"),
-    ("model form", "model form",
-     "outside the 95 % band of the input uncertainty (or no band): a limit of the model itself"),
-)
-_CONTROLLER = re.compile(r"controller|switching method|commutation|not published", re.I)
-_ERRATUM = re.compile(r"\berratum\b|\berrata\b", re.I)
+#: (key, label, what it means), in the order a claim is assigned (the library's, issue 28)
+CAUSES = V.CAUSES
 
 
 def cause_text(note: str) -> str:
     """The analysed cause of a note (its ``cause:`` part), '' when none."""
-    note = "" if note is None or (isinstance(note, float) and math.isnan(note)) else str(note)
-    return note.split("cause: ", 1)[1].strip() if "cause: " in note else ""
+    return V.cause_text(note)
 
 
 def _in_band(x):
-    """True / False / None (no band) from an ``in_band95`` cell."""
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return None
-    s = str(x).strip().lower()
-    return True if s == "true" else False if s == "false" else None
+    return V.in_band(x)
 
 
 def classify(row: Mapping) -> str:
-    """The cause key (:data:`CAUSES`) of one counted claim that does not pass."""
-    status = V.status_class(str(row.get("status", "")))
-    if status == "not reproducible":
-        return "no data"
-    cause = cause_text(row.get("note", ""))
-    if _ERRATUM.search(cause):
-        return "erratum"
-    if _CONTROLLER.search(cause):
-        return "controller"
-    if _in_band(row.get("in_band95")) is True:
-        return "input"
-    return "model form"
+    """The cause key (:data:`CAUSES`) of one counted claim that does not pass: :func:`V.label`'s."""
+    return V.label(row).cause
 
 
 def _finite(x) -> bool:
@@ -110,11 +78,12 @@ def table(rows: pd.DataFrame, summ: Mapping) -> dict:
     missed calibration.
     """
     cnt = V.counted(rows)
-    miss = cnt[cnt["status"].map(V.status_class) != "pass"]
     groups = {k: [] for k, _, _ in CAUSES}
-    for _, r in miss.iterrows():
+    for _, r in cnt.iterrows():
         d = r.to_dict()
-        groups[classify(d)].append(d)
+        lab = V.label(d)
+        if lab.cause:       # a counted claim that does not pass (or that an erratum disputes)
+            groups[lab.cause].append(d)
     causes = []
     for key, label, meaning in CAUSES:
         items = sorted(groups[key], key=lambda d: (not _finite(d.get("rel_error")),
@@ -133,11 +102,10 @@ def table(rows: pd.DataFrame, summ: Mapping) -> dict:
     caveats = []
     for f in summ.get("fits", []):
         for p in f.get("params", []):
-            if p.get("at_bound"):
+            if p.get("at_bound"):    # one-sided, never a symmetric +- (issue 28)
                 caveats.append({"kind": "parameter at a bound",
-                                "text": f"{p['name']} = {fmt(p['value'], 3)} ± {fmt(p['stderr'], 2)} {p['unit']} "
-                                        f"sits on a bound of its search range ({f['name']}): the fit wants it "
-                                        "beyond the physical range".strip()})
+                                "text": f"{p.get('text') or p['name'] + ' at a bound'} ({f['name']}): the fit "
+                                        "wants it beyond the physical range"})
         for flag in f.get("flags", []):
             if "at a bound" in flag:
                 continue
@@ -146,4 +114,48 @@ def table(rows: pd.DataFrame, summ: Mapping) -> dict:
         caveats.append({"kind": "missed calibration",
                         "text": f"{m['claim_id']}: fitted model gives {fmt(m['reproduced'], 4)} for "
                                 f"{fmt(m['published'], 4)} {m['unit']} (tolerance {fmt(m['tolerance'], 3)})"})
-    return {"causes": causes, "n_miss": int(len(miss)), "caveats": caveats}
+    for f in summ.get("fits", []):
+        if f.get("headline"):
+            caveats.insert(0, {"kind": "failed identification", "text": f["headline"]})
+    n = sum(g["n"] for g in causes)
+    return {"causes": causes, "n_miss": int(n), "caveats": caveats}
+
+
+def identification(ds) -> dict | None:
+    """The 13 m/s identification as it is (issue 28), from identified.nc: the compromise, chi2, chi2_red,
+    p-value, each parameter's printed text (Birge-scaled, or one-sided at a bound), the subset refits
+    (subset, Iy, Cm_q, chi2, dof, determined) and the model-form range passed downstream; None without
+    the artifact or its issue-28 variables."""
+    if ds is None or "subset_name" not in ds:
+        return None
+    from vtolstudy.claims.fits import param_text
+
+    def sc(n):
+        return float(ds[n].values) if n in ds.variables and ds[n].size == 1 else float("nan")
+
+    params = []
+    for k, unit in (("Iy", "kg m2"), ("Cm_q", "rad-1")):
+        at = bool(int(sc(f"{k}_at_bound") or 0)) if f"{k}_at_bound" in ds else False
+        rng = tuple(float(x) for x in ds[f"{k}_range"].values) if f"{k}_range" in ds else ()
+        params.append({"name": k, "text": param_text({
+            "name": k, "value": sc(k), "stderr": sc(f"{k}_stderr"), "scaled": sc(f"{k}_stderr_scaled"),
+            "unit": unit, "at_bound": at, "bound": 0.0 if k == "Cm_q" else sc(k), "unbounded": sc(f"{k}_unbounded"),
+            "range": rng}), "range": rng, "unit": unit})
+    subsets = [{"subset": str(ds["subset_name"].values[i]).replace(",", ", "),
+                "Iy": fmt(float(ds["subset_Iy"].values[i]), 4), "Cm_q": fmt(float(ds["subset_Cm_q"].values[i]), 3),
+                "chi2": fmt(float(ds["subset_chi2"].values[i]), 4), "dof": int(ds["subset_dof"].values[i]),
+                "determined": bool(int(ds["subset_determined"].values[i])),
+                "at_bound": bool(int(ds["subset_at_bound"].values[i]))} for i in range(ds.sizes["subset"])]
+    p = sc("p_value")
+    return {"chi2": fmt(sc("chi2"), 4), "dof": int(sc("dof")), "chi2_reduced": fmt(sc("chi2_reduced"), 4),
+            "p_value": (f"{p:.2g}" if p > 0 else "< 1e-300") if p == p else "n/a",
+            "params": params, "subsets": subsets}
+
+
+def identified_stderr(artifact: str, name: str, stderr_s: str, artifacts) -> str:
+    """The std.-error cell of the assumptions section's identified-values table: one-sided for a
+    parameter at its bound (issue 28: never a symmetric +-)."""
+    ds = artifacts.get(artifact) if hasattr(artifacts, "get") else None
+    if ds is not None and f"{name}_at_bound" in ds and int(ds[f"{name}_at_bound"].values):
+        return "at its bound (one-sided)"
+    return stderr_s

@@ -106,6 +106,7 @@ def test_findings_lead_with_model_misses_and_give_causes():
     causes = {"M-SMALL": "thrust law", "M-PAPER": "erratum E1: printed roots impossible", "M-XC": "other wing",
               "M-BIG": "no power limit"}
     out = V.join(c, {"M-SMALL": (11.0, ""), "M-PAPER": (5.0, ""), "M-XC": (9.0, ""), "M-BIG": (20.0, "")}, causes=causes)
+    out.loc[out["claim_id"] == "M-PAPER", "disputed_by"] = "E1"   # issue 28: the errata table's data, not the wording
     lines = headline_findings(V.summary(out), out)
     assert lines[0] == V.summary(out)["text"]
     miss = lines[1]

@@ -29,9 +29,9 @@ def claims_table():
 
 
 def errata_table():
-    return pd.DataFrame([("E1", "000_y.txt", "eq. 4", "T l = T sin", "T l = T l sin", "moment balance; claim T-ERR"),
-                         ("E2", "000_y.txt", "Table 3", "x", "y", "unrelated to T-ERR-2"),
-                         ("E3", "001_x.txt", "Fig. 26", "x", "y", "text")],
+    return pd.DataFrame([("E1", "000_y.txt", "eq. 4", "T l = T sin", "T l = T l sin", "moment balance; claim T-ERR", ""),
+                         ("E2", "000_y.txt", "Table 3", "x", "y", "unrelated to T-ERR-2", ""),
+                         ("E3", "001_x.txt", "Fig. 26", "x", "y", "text", "")],
                         columns=list(V.ERRATA_COLUMNS))
 
 

@@ -310,7 +310,7 @@ def test_claims_table_and_extractors_cover_each_other():
     assert claims["tolerance_reason"].str.match(r"^[PAZBG]: ").all()
     assert ((claims["tolerance"] == 0) == claims["tolerance_reason"].str.startswith("B:")).all()
     errata = pd.read_csv(REPO / "data" / "published" / "errata_ducted.csv")
-    assert list(errata.columns) == ["erratum_id", "paper", "location", "printed", "corrected", "evidence"]
+    assert list(errata.columns) == ["erratum_id", "paper", "location", "printed", "corrected", "evidence", "disputes"]
     assert errata["erratum_id"].is_unique and errata["erratum_id"].str.startswith("E000-").all()
 
 

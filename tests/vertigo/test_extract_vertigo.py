@@ -255,7 +255,7 @@ def test_every_extractor_returns_value_and_note_on_full_artifacts():
 
 def test_errata_table():
     er = pd.read_csv(ERRATA, dtype=str, keep_default_na=False)
-    assert list(er.columns) == ["erratum_id", "paper", "location", "printed", "corrected", "evidence"]
+    assert list(er.columns) == ["erratum_id", "paper", "location", "printed", "corrected", "evidence", "disputes"]
     assert er["erratum_id"].is_unique and (er["paper"] == PAPER).all()
     assert er["erratum_id"].str.fullmatch(r"E001-[A-Z0-9-]+").all()
     for col in ("location", "printed", "corrected", "evidence"):
@@ -550,9 +550,40 @@ def test_osc_damped_can_fail_for_a_run_that_settles():
         assert value == want, (tau, note)
         q = np.abs(ds["q"].values)[t >= TS]
         assert q[-1] < 0.1 * q.max() or tau == 2.0  # every case settles by the end (7.3 s after the switch)
-    short = sim_ds().sel(time=slice(0.0, TS + 1.0))
-    value, note = run("V001-SIM-OSC-DAMPED", {"vertigo/sim_transition": short})
-    assert value is None and "before the 2 s" in note
+
+
+def test_osc_damped_judges_the_whole_response_whatever_the_window():
+    """Issue 28: the damping measure reads the whole post-switch response, not a window after the switch.
+    An undamped oscillation fails and a damped one (zeta 0.3) passes whether its peak comes at the switch
+    or 1, 2 or 3.5 s later (as a longer hand-over window delays it); a growing one fails; an overdamped
+    decay passes. Mutants killed: a fixed search window (the late peak of an undamped response would be
+    missed), 'return 1.0'."""
+    from vtolstudy.vertigo.extract.sim import damping_measure
+    t = T_SIM
+    w, zeta = 3.0, 0.3
+    wd = w * math.sqrt(1 - zeta ** 2)
+    for delay in (0.0, 1.0, 2.0, 3.5):
+        t0 = TS + delay
+        for kind, want in (("undamped", 0.0), ("damped", 1.0), ("growing", 0.0)):
+            x = np.clip(t - t0, 0, None)
+            env = {"undamped": np.ones_like(x), "damped": np.exp(-zeta * w * x), "growing": np.exp(0.05 * x)}[kind]
+            q = np.where(t >= t0, 20.0 * env * np.cos(wd * x), 0.0)
+            q = np.where((t >= TS) & (t < t0), 2.0 * np.sin(np.pi * (t - TS) / max(delay, 1e-9)), q)
+            ds = sim_ds()
+            ds["q"] = ("time", q)
+            value, note = run("V001-SIM-OSC-DAMPED", {"vertigo/sim_transition": ds})
+            assert value == want, (delay, kind, note)
+    # by hand: a damped cosine's measure is its envelope two cycles after the peak
+    tt = np.linspace(0, 20, 20001)
+    q = np.exp(-zeta * w * tt) * np.cos(wd * tt)
+    D, P, tp, t4, n = damping_measure(tt, q)
+    assert P == pytest.approx(1.0) and tp == 0.0 and n >= 4
+    # fourth zero crossing at t = (2*4 - 1) pi / (2 wd); the largest |q| after it is the next peak
+    assert t4 == pytest.approx(7 * np.pi / (2 * wd), abs=2e-3)
+    assert D == pytest.approx(np.exp(-zeta * w * 4 * np.pi / wd), rel=0.05)
+    # overdamped: no crossing, read at the end
+    D, *_ = damping_measure(tt, np.exp(-tt))
+    assert D == pytest.approx(np.exp(-20.0))
 
 
 def test_start_of_the_transition_is_judged_on_the_trim_at_13():

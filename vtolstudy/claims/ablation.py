@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .verdict import STAGE_LABELS
+from .verdict import STAGE_LABELS, label
 
 #: the stages a model variant changes (an aero claim is the same in every variant but the coefficient set's)
 ABLATION_STAGES = ("propulsion", "trim", "tunnel", "identified", "linear", "modes", "lqr", "sim_transition")
@@ -49,6 +49,8 @@ def ablation_table(tables: dict[str, pd.DataFrame], order: list[str], overrides:
     value = np.full((len(claims), len(order)), np.nan)
     status = np.full((len(claims), len(order)), "not reproducible", dtype=object)
     note = np.full((len(claims), len(order)), "", dtype=object)
+    lab = np.full((len(claims), len(order)), "not reproducible", dtype=object)
+    dec = np.zeros((len(claims), len(order)), dtype="int8")
     for j, v in enumerate(order):
         t = tables[v].set_index("claim_id")
         for i, c in enumerate(claims):
@@ -57,6 +59,10 @@ def ablation_table(tables: dict[str, pd.DataFrame], order: list[str], overrides:
                 value[i, j] = float(row["reproduced"]) if pd.notna(row["reproduced"]) else np.nan
                 status[i, j] = str(row["status"])
                 note[i, j] = "" if pd.isna(row["note"]) else str(row["note"])
+                # the one label (issue 28), each variant's row judged as its own study's default
+                d = {**row.to_dict(), "claim_id": c, "variant": "default"}
+                L = label(d)
+                lab[i, j], dec[i, j] = L.text, int(L.decidable)
 
     def col(name, default=""):
         return [default if pd.isna(first.loc[c, name]) else first.loc[c, name] for c in claims]
@@ -66,6 +72,10 @@ def ablation_table(tables: dict[str, pd.DataFrame], order: list[str], overrides:
             "reproduced": (("claim", "variant"), value, {"units_variable": "unit", "long_name": "value the variant reproduces (in the claim's unit)"}),
             "status": (("claim", "variant"), status.astype(str), {"units": "1", "long_name": "verdict of the variant"}),
             "note": (("claim", "variant"), note.astype(str), {"units": "1", "long_name": "verdict note"}),
+            "label": (("claim", "variant"), lab.astype(str), {"units": "1", "long_name": "the claim's one label "
+                      "(vtolstudy.claims.verdict.label: status and cause)"}),
+            "decidable": (("claim", "variant"), dec, {"units": "1", "long_name": "counted, computed and disputed by no "
+                          "erratum (vtolstudy.claims.verdict.label)"}),
             "published": ("claim", np.array(col("published", np.nan), dtype=float), {"units_variable": "unit", "long_name": "published value (in the claim's unit)"}),
             "tolerance": ("claim", np.array(col("tolerance", np.nan), dtype=float), {"units_variable": "unit", "long_name": "tolerance (in the claim's unit)"}),
             "unit": ("claim", np.array([str(u) for u in col("unit")]), {"units": "1", "long_name": "unit of the claim"}),

@@ -57,7 +57,8 @@ from vtolstudy.vertigo.extract.tunnel import (
     tunnel_regime_boundary, tunnel_vmax
 )
 from vtolstudy.vertigo.extract.trim import (
-    aw_max, aw_max_alpha, aw_nostall, dm_max, dm_slope_inversion, dm_within_30, power_hover, propx_max_alpha,
+    aw_max, aw_max_alpha, aw_nostall, dm_max, dm_slope_inversion, dm_within_30, fig20_agreement, power_hover,
+    propx_max_alpha,
     propz_increasing, trim_aw_minus_theta_13, trim_converged, trim_relerr, trim_theta_13, vr_min_V, vr_min_alpha
 )
 
@@ -113,6 +114,7 @@ EXTRACTORS: dict = {
     "V001-VR-MIN-ALPHA": vr_min_alpha,
     "V001-PROPX-MAX-ALPHA": propx_max_alpha,
     "V001-PROPZ-INCREASING": propz_increasing,
+    "V001-FIG20-AGREE": fig20_agreement,
     # open-loop modes
     "V001-EIG01-1": _eig_real(0.1, -5.38),
     "V001-EIG01-2RE": _eig_complex(0.1, 1.2 + 2.03j, "real"),
@@ -144,6 +146,29 @@ EXTRACTORS: dict = {
     "V001-SIM-OSC-DAMPED": sim_osc_damped,
     "V001-SIM-ALT-VAR": sim_alt_var,
 }
+
+
+def _with_reach(fn, cid):
+    """The hover-root extractor ``fn`` with, in its note, the range of the same root over the
+    identification's model-form range of (Iy, Cm_q) (identified.nc root_reach, issue 28) when present."""
+    def wrapped(artifacts):
+        value, note = fn(artifacts)
+        ds = artifacts.get("vertigo/identified") if hasattr(artifacts, "get") else None
+        if ds is not None and "root_reach" in ds and cid in [str(c) for c in ds["hover_claim"].values]:
+            r = ds.sel(hover_claim=cid)
+            lo, hi = (float(x) for x in r["root_reach"].values)
+            Iy, Cm = (tuple(float(x) for x in ds[k].values) for k in ("Iy_range", "Cm_q_range"))
+            note = (f"{note}; over the identification's model-form range (Iy {Iy[0]:.3g} to {Iy[1]:.3g} kg m2, "
+                    f"Cm_q {Cm[0]:.3g} to {Cm[1]:.3g} rad-1) this root runs from {lo:.3g} to {hi:.3g} rad s-1, "
+                    f"nearest the published value {float(r['root_best']):.4g} at Iy {float(r['root_best_Iy']):.3g}, "
+                    f"Cm_q {float(r['root_best_Cm_q']):.3g}")
+        return value, note
+    wrapped.__name__ = getattr(fn, "__name__", cid)
+    return wrapped
+
+
+for _cid in ("V001-EIG01-1", "V001-EIG01-2RE", "V001-EIG01-2IM", "V001-EIG01-3"):
+    EXTRACTORS[_cid] = _with_reach(EXTRACTORS[_cid], _cid)
 EXTRACTORS.update({cid: not_reproducible(reason) for cid, reason in NOT_REPRODUCIBLE.items() if cid not in EXTRACTORS})
 EXTRACTORS = dict(sorted(EXTRACTORS.items()))
 
@@ -167,6 +192,10 @@ _HOVER_EIG = ("erratum E001-EIG01-HOVER: the printed set -5.38, 1.2 +- 2.03i, -1
               "for 4 numbers: cost and reduced chi-square in identified.nc) and nothing else of the hover "
               "dynamics is given by the paper; the unstable oscillatory pair at hover is reproduced "
               "qualitatively")
+_HOVER_REACH = ("some (Iy, Cm_q) in the identification's model-form range reaches the printed root (the note's "
+                "reach), so the paper's value is not disproved for this root; the 13 m/s compromise (chi2_red "
+                "~2500, Cm_q on its bound) puts Iy, Cm_q elsewhere: which 13 m/s eigenvalues the model can be "
+                "asked to meet is the open question of the identification (identified.nc subset refits)")
 _TUNNEL_ALPHA = ("at the tunnel condition (flaps 0, moment unbalanced) the elevon lift of the trim is gone and the "
                  "attitude rises by 3-6 deg, but it stays below the measured one; what remains are the "
                  "wing-in-slipstream lift (the linear lift law with the printed K_p on the disk reference and the "
@@ -194,8 +223,10 @@ CAUSES = {
     "V001-KI": "different wing and Reynolds number (external data), see V001-KP",
     "V001-LDMAX-ALPHA": "the polar CD0 + Ki CL^2 with the printed coefficients peaks where CL^2 = CD0/Ki (CL = 0.43, "
                         "alpha = 9.1 deg); the printed 8 deg is read off the measured curve",
-    "V001-CM-SLOPE-NEG": "with the printed x_p, x_e and any chord, Lamar's eq. 3 moved to the CG peaks near 7.5 deg; "
-                         "the measured slope change at 15 deg is separation, which eq. 3 does not model",
+    "V001-CM-SLOPE-NEG": "a limit of the model: Lamar's eq. 3 moved to the CG peaks at half its zero angle for any "
+                         "coefficients and chord (the algebra of E001-CM-SLOPE-HALF), so with the zero calibrated "
+                         "to 15 deg it peaks near 7.5 deg; the measured slope change at 15 deg is separation, which "
+                         "eq. 3 does not model",
     "V001-REG-ALPHA13": _TUNNEL_ALPHA,
     "V001-REG-ALPHA9": _TUNNEL_ALPHA,
     "V001-REG-ALPHA4": "the attitude below 4 m/s is lower than the paper's 50 deg boundary: " + _TUNNEL_ALPHA,
@@ -207,10 +238,15 @@ CAUSES = {
     "V001-P-13": _POWER,
     "V001-P-MIN-V": _POWER,
     "V001-P-MIN-ALPHA": _POWER + "; and the lower tunnel attitude (see V001-REG-ALPHA13)",
-    "V001-EIG01-1": _HOVER_EIG,
-    "V001-EIG01-2RE": _HOVER_EIG,
-    "V001-EIG01-2IM": _HOVER_EIG,
-    "V001-EIG01-3": _HOVER_EIG + "; this real root is the heave mode (vertical speed, i.e. body u at hover): its "
+    # issue 28: one verdict per hover root, decided over the identification's (Iy, Cm_q) range (the note
+    # gives the reach): the erratum covers the root no parameter in range reaches AND its algebra proves
+    # wrong (the pair's real part: Re <= 0.398 given the other printed roots); a root some parameter in
+    # range reaches is a miss of the 13 m/s compromise; the heave root does not depend on Iy, Cm_q
+    "V001-EIG01-1": _HOVER_REACH,
+    "V001-EIG01-2RE": _HOVER_EIG + "; no (Iy, Cm_q) in the identification's range brings the pair's real part "
+                      "to 1.2 (see the note's reach)",
+    "V001-EIG01-2IM": _HOVER_REACH,
+    "V001-EIG01-3": "Iy and Cm_q do not move it (the note's reach); this real root is the heave mode (vertical speed, i.e. body u at hover): its "
                     "damping comes from how thrust falls with climb speed, which depends on the thrust command "
                     "(vertigo.dynamics.thrust_input: a thrust command gives almost none, the constant-voltage power "
                     "command the momentum-theory value)",

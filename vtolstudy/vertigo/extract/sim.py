@@ -104,34 +104,61 @@ def sim_t_switch(artifacts):
 
 @extractor
 def sim_osc_damped(artifacts):
-    """'this oscillation was quickly damped' (sec. 9.0, Fig. 32, the oscillation of the pitch rate at the
-    commutation), issue 18: a criterion that can fail. P = the peak of |q| (deg/s) within 2 s of the
-    switch, at t_p;
-    damped quickly when max |q| over t >= t_p + DAMP_WINDOW_S is <= DAMP_FRACTION P: the oscillation
-    falls to a tenth within 2 s, the paper's own interval from the switch (13 s) to hover ('in second
-    15'). An undamped or slowly damped oscillation fails; a run shorter than t_p + 2 s is unavailable."""
+    """'after two important oscillations due to the commutation between control laws ... this oscillation
+    was quickly damped by control low' (sec. 9.0, Fig. 32: the pitch rate q). Issue 28: a damping
+    measure over the WHOLE post-switch response, no search window (the former 2-s window measured
+    the window's length: under a 4-s hand-over the real peak came later and the claim failed).
+
+    Criterion, fixed from the sentence before it was run: P = max |q| over t >= switch (wherever it
+    is); the paper allows "two important oscillations", so the decay is read two full cycles later:
+    D = max |q| after the fourth zero crossing of q following the peak (after the last crossing when
+    the response crosses zero fewer than four times) divided by P. Quickly damped when D <= 0.1 (the
+    oscillation has fallen by an order of magnitude after its two cycles; for a second-order response
+    that is a damping ratio above about 0.18). An undamped or growing oscillation has D >= 1 and fails,
+    wherever its peak and whatever the hand-over window. The value is 1/0; the note gives D."""
     ds, t = _sim(artifacts, "q")
     ts = _switch_time(ds, t)
     m = t >= ts
-    q, tt = np.abs(ds["q"].values.astype(float))[m], t[m]
+    q, tt = ds["q"].values.astype(float)[m], t[m]
     if q.size < 8:
         raise Unavailable(f"artifact {SIM} has fewer than 8 samples after the switch")
-    k = int(np.nanargmax(np.where(tt <= ts + DAMP_WINDOW_S, q, -np.inf)))  # the peak AT the commutation
-    peak, tp = float(q[k]), float(tt[k])
-    late = tt >= tp + DAMP_WINDOW_S
-    if not late.any():
-        raise Unavailable(f"artifact {SIM} ends {tt[-1] - tp:.3g} s after the post-switch peak of |q|, "
-                          f"before the {DAMP_WINDOW_S:g} s the criterion needs")
-    rest = float(np.nanmax(q[late]))
-    ok = rest <= DAMP_FRACTION * peak
-    return float(ok), (f"post-switch peak |q| {peak:.3g} deg/s at t = {tp:.3g} s; max |q| from {DAMP_WINDOW_S:g} s "
-                       f"later on {rest:.3g} deg/s ({rest / peak if peak else 0:.2g} of the peak; damped quickly "
-                       f"when <= {DAMP_FRACTION:g})")
+    D, peak, tp, t4, n = damping_measure(tt, q)
+    ok = D <= DAMP_FRACTION
+    return float(ok), (f"post-switch peak |q| {peak:.3g} deg/s at t = {tp:.3g} s; max |q| after the "
+                       f"{'fourth' if n >= DAMP_CROSSINGS else f'last ({n})'} zero crossing of q after the peak "
+                       f"(t = {t4:.3g} s) is {D:.3g} of the peak (quickly damped when <= {DAMP_FRACTION:g})")
 
 
-#: 'quickly damped': within the paper's switch-to-hover interval (sec. 9.0: switch at 13 s, hover in second 15)
-DAMP_WINDOW_S = 2.0
-#: ... the oscillation falls to a tenth of its peak
+def damping_measure(t, q, crossings: int = None):
+    """(D, P, t_P, t_c, n) of a post-switch response q(t) (any unit): P = max |q| at t_P; t_c the time
+    of the ``crossings``-th (default :data:`DAMP_CROSSINGS`) sign change of q after t_P (the last one
+    when there are fewer, t_P when none), n the number of crossings found; D = max |q| over t > t_c
+    divided by P (0 when nothing follows). Pure numpy; NaN samples are ignored."""
+    crossings = DAMP_CROSSINGS if crossings is None else int(crossings)
+    t, q = np.asarray(t, dtype=float), np.asarray(q, dtype=float)
+    ok = np.isfinite(q)
+    t, q = t[ok], q[ok]
+    a = np.abs(q)
+    k = int(np.argmax(a))
+    P, tp = float(a[k]), float(t[k])
+    if P == 0:
+        return 0.0, 0.0, tp, tp, 0
+    s = np.sign(q[k:])
+    nz = np.nonzero(s)[0]
+    flips = nz[1:][s[nz[1:]] != s[nz[:-1]]] + k      # indices where q has changed sign
+    n = int(min(len(flips), crossings))
+    j = int(flips[n - 1]) if n else k
+    if n:
+        rest = a[j:]
+        D = float(rest.max() / P) if rest.size else 0.0
+    else:        # no crossing: a decay without oscillation, read at the end of the response
+        D = float(a[-1] / P)
+    return D, P, tp, float(t[j]), len(flips)
+
+
+#: 'two important oscillations' (sec. 9.0): the decay is read after two full cycles (4 zero crossings)
+DAMP_CROSSINGS = 4
+#: ... where the oscillation must have fallen to a tenth of its peak
 DAMP_FRACTION = 0.1
 
 

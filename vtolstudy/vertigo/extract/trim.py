@@ -184,3 +184,25 @@ def trim_aw_minus_theta_13(artifacts):
     aw, where = _trim_at(artifacts, 13.0, "alpha_w")
     a, _ = _trim_at(artifacts, 13.0, "alpha")
     return aw - a, f"trim alpha_w - theta at {where} = {aw:.4g} - {a:.4g} deg (theta = alpha in level flight)"
+
+
+#: sec. 5.0 / Fig. 20 'good agreement' (issue 28): the wind-tunnel points the text prints (sec. 3.1, Fig. 11:
+#: alpha 13 deg at 13 m/s, 20 deg at 9 m/s, 50 deg at 4 m/s), and the A rule's +-2 deg for an approximate
+#: agreement of angles ("good agreement" is a hedge, data/published/README.md rule A)
+FIG20_POINTS = ((13.0, 13.0), (9.0, 20.0), (4.0, 50.0))
+FIG20_MARGIN = 2.0
+
+
+@extractor
+def fig20_agreement(artifacts):
+    """'The computational results are in good agreement with the wind-tunnel measurements (Fig. 11 and
+    discrete points in Fig. 20)' (sec. 5.0): the computed equilibrium (the Fig. 19 system, our trim.nc)
+    against the tunnel points the text prints. 1 when the trimmed alpha is within FIG20_MARGIN of every
+    point of FIG20_POINTS, else 0; the note gives each difference."""
+    parts, ok = [], True
+    for V, a_pub in FIG20_POINTS:
+        a, where = _trim_at(artifacts, V, "alpha")
+        d = a - a_pub
+        ok &= abs(d) <= FIG20_MARGIN
+        parts.append(f"{a:.3g} deg at {where} vs {a_pub:g} ({d:+.3g})")
+    return float(ok), "trimmed alpha " + "; ".join(parts) + f" (agreement: every |difference| <= {FIG20_MARGIN:g} deg)"
