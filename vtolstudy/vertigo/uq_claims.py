@@ -122,6 +122,9 @@ def _fast(ds: xr.Dataset) -> dict:
         "V001-AW-MAX": AW[1], "V001-AW-MAX-ALPHA": AW[2], "V001-DM-MAX": DM[1],
         "V001-VR-MIN-V": VR[0], "V001-VR-MIN-ALPHA": VR[2],
         "cl_worst_real": np.nanmax(g("cl_eig_real").reshape(a.shape[0], -1), axis=1),
+        # issue 28: the propeller's horizontal force T cos a - N_p sin a, at its maximum (V001-PROPX-MAX-ALPHA)
+        "V001-PROPX-MAX-ALPHA": _argext(V, g("thrust") * np.cos(np.radians(a)) - g("N_p") * np.sin(np.radians(a)),
+                                        a, "max")[2],
     }
     h, f = _eigs(ds, 0.1), _eigs(ds, 13.0)
     out.update({
@@ -142,14 +145,15 @@ HEADLINE = ("trim:alpha@13", "V001-AW-MAX", "V001-AW-MAX-ALPHA", "V001-DM-MAX", 
 CLAIMS = ("trim:alpha@13", "trim:alpha@9", "trim:alpha@4", "trim:power_min", "trim:power_min_V", "trim:power_min_alpha",
           "V001-P-HOVER", "trim:power@13", "V001-AW-MAX", "V001-AW-MAX-ALPHA", "V001-DM-MAX", "V001-VR-MIN-V",
           "V001-VR-MIN-ALPHA", "V001-EIG01-1", "V001-EIG01-2RE", "V001-EIG01-2IM", "V001-EIG01-3",
-          "V001-EIG13-1", "V001-EIG13-2", "V001-EIG13-3RE", "V001-EIG13-3IM", "cl_worst_real")
+          "V001-EIG13-1", "V001-EIG13-2", "V001-EIG13-3RE", "V001-EIG13-3IM", "cl_worst_real",
+          "V001-PROPX-MAX-ALPHA")
 
 #: UDUNITS unit of each of CLAIMS (the claims table's `unit` for the V001-* ids; tests/vertigo/test_uq_claims.py)
 CLAIM_UNITS = {
     "trim:alpha@13": "degree", "trim:alpha@9": "degree", "trim:alpha@4": "degree", "trim:power_min": "W",
     "trim:power_min_V": "m s-1", "trim:power_min_alpha": "degree", "V001-P-HOVER": "W", "trim:power@13": "W",
     "V001-AW-MAX": "degree", "V001-AW-MAX-ALPHA": "degree", "V001-DM-MAX": "degree", "V001-VR-MIN-V": "m s-1",
-    "V001-VR-MIN-ALPHA": "degree", "cl_worst_real": "rad s-1",
+    "V001-VR-MIN-ALPHA": "degree", "cl_worst_real": "rad s-1", "V001-PROPX-MAX-ALPHA": "degree",
     **{c: "rad s-1" for c in CLAIMS if c.startswith(("V001-EIG01", "V001-EIG13"))},
 }
 
