@@ -181,7 +181,7 @@ CONFIG = {
     "ducted": {"wing": {"CLa": {"value": 4.0, "unit": "rad-1", "source": "external", "note": "thin airfoil"}}},
     "report": {"title": "synthetic report"},
 }
-ERRATA = {"ducted": pd.DataFrame([("E-D1", "000_27c1057f1b7fbc65.txt", "Balance and Stability Analysis", "T l", "T l sin", "units")],
+ERRATA = {"ducted": pd.DataFrame([("E-D1", "000_27c1057f1b7fbc65.txt", "Balance and Stability Analysis", "T l", "T l sin", "units", "")],
                                  columns=list(V.ERRATA_COLUMNS))}
 PROV = {"git_commit": "abc123", "built_utc": "2025-01-01 00:00:00",
         "data_check": {"resources": [{"path": "data/x.csv", "expected_sha256": "e" * 64, "actual_sha256": "e" * 64,

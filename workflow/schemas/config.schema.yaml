@@ -346,7 +346,7 @@ properties:
               type: object
               required: [law]
               properties:
-                law: {type: string, enum: [fit, printed, range, target]}
+                law: {type: string, enum: [fit, printed, range, target, model_form]}
                 group: {type: string}
                 dist: {type: string, enum: [uniform, normal]}
                 low: {type: number}
