@@ -25,7 +25,7 @@ def _validation():
         "unit": ["deg"] * 4, "role": ["validation"] * 4, "published": [1.0, 5.0, 2.0, -5.38],
         "reproduced": [1.2, 9.0, 2.1, -4.0], "status": ["fail", "fail", "pass", "fail"],
         "q025": [0.5, 8.0, 1.9, -4.5], "q50": [1.1, 9.0, 2.0, -4.0], "q975": [1.5, 10.0, 2.2, -3.5],
-        "in_band95": [True, False, True, False]})
+        "in_band95": [True, False, True, False], "kind": ["quantitative"] * 4})
 
 
 def test_section_absent_without_the_stage():
