@@ -15,7 +15,8 @@ def _val(values, statuses):
         "quantity": ["dm max", "P at 13", "aw < 20"], "condition": "", "unit": ["degree", "W", "1"],
         "published": [14.0, 130.0, 1.0], "reproduced": values, "abs_error": np.nan, "rel_error": np.nan,
         "tolerance": [2.0, 0.5, 0.0], "status": statuses, "role": ["calibration", "validation", "validation"],
-        "note": "", "vehicle": "vertigo", "stage": ["trim (equilibrium)", "trim (equilibrium)", "simulate (transition)"]})
+        "note": "", "vehicle": "vertigo", "stage": ["trim (equilibrium)", "trim (equilibrium)", "simulate (transition)"],
+        "kind": ["quantitative", "quantitative", "qualitative"]})
 
 
 def _trim(shift):

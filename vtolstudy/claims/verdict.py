@@ -20,6 +20,10 @@ with its reproduced value and gives it a status:
   agreement is by construction and never counts as a reproduction.
 
 Tolerances are absolute, in the claim's unit.
+
+This module is longer than 500 lines because it holds the whole verdict vocabulary in one place (issue 28:
+one label per claim): the checks of the claims and errata tables, the join, the counted/decidable rows,
+:func:`label` with its causes, and the uncertainty columns; splitting it would split that vocabulary.
 """
 from __future__ import annotations
 
