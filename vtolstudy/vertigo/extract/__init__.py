@@ -57,7 +57,8 @@ from vtolstudy.vertigo.extract.tunnel import (
     tunnel_regime_boundary, tunnel_vmax
 )
 from vtolstudy.vertigo.extract.trim import (
-    aw_max, aw_max_alpha, aw_nostall, dm_max, dm_slope_inversion, dm_within_30, power_hover, propx_max_alpha,
+    aw_max, aw_max_alpha, aw_nostall, dm_max, dm_slope_inversion, dm_within_30, fig20_agreement, power_hover,
+    propx_max_alpha,
     propz_increasing, trim_aw_minus_theta_13, trim_converged, trim_relerr, trim_theta_13, vr_min_V, vr_min_alpha
 )
 
@@ -113,6 +114,7 @@ EXTRACTORS: dict = {
     "V001-VR-MIN-ALPHA": vr_min_alpha,
     "V001-PROPX-MAX-ALPHA": propx_max_alpha,
     "V001-PROPZ-INCREASING": propz_increasing,
+    "V001-FIG20-AGREE": fig20_agreement,
     # open-loop modes
     "V001-EIG01-1": _eig_real(0.1, -5.38),
     "V001-EIG01-2RE": _eig_complex(0.1, 1.2 + 2.03j, "real"),
@@ -144,6 +146,29 @@ EXTRACTORS: dict = {
     "V001-SIM-OSC-DAMPED": sim_osc_damped,
     "V001-SIM-ALT-VAR": sim_alt_var,
 }
+
+
+def _with_reach(fn, cid):
+    """The hover-root extractor ``fn`` with, in its note, the range of the same root over the
+    identification's model-form range of (Iy, Cm_q) (identified.nc root_reach, issue 28) when present."""
+    def wrapped(artifacts):
+        value, note = fn(artifacts)
+        ds = artifacts.get("vertigo/identified") if hasattr(artifacts, "get") else None
+        if ds is not None and "root_reach" in ds and cid in [str(c) for c in ds["hover_claim"].values]:
+            r = ds.sel(hover_claim=cid)
+            lo, hi = (float(x) for x in r["root_reach"].values)
+            Iy, Cm = (tuple(float(x) for x in ds[k].values) for k in ("Iy_range", "Cm_q_range"))
+            note = (f"{note}; over the identification's model-form range (Iy {Iy[0]:.3g} to {Iy[1]:.3g} kg m2, "
+                    f"Cm_q {Cm[0]:.3g} to {Cm[1]:.3g} rad-1) this root runs from {lo:.3g} to {hi:.3g} rad s-1, "
+                    f"nearest the published value {float(r['root_best']):.4g} at Iy {float(r['root_best_Iy']):.3g}, "
+                    f"Cm_q {float(r['root_best_Cm_q']):.3g}")
+        return value, note
+    wrapped.__name__ = getattr(fn, "__name__", cid)
+    return wrapped
+
+
+for _cid in ("V001-EIG01-1", "V001-EIG01-2RE", "V001-EIG01-2IM", "V001-EIG01-3"):
+    EXTRACTORS[_cid] = _with_reach(EXTRACTORS[_cid], _cid)
 EXTRACTORS.update({cid: not_reproducible(reason) for cid, reason in NOT_REPRODUCIBLE.items() if cid not in EXTRACTORS})
 EXTRACTORS = dict(sorted(EXTRACTORS.items()))
 
@@ -167,6 +192,10 @@ _HOVER_EIG = ("erratum E001-EIG01-HOVER: the printed set -5.38, 1.2 +- 2.03i, -1
               "for 4 numbers: cost and reduced chi-square in identified.nc) and nothing else of the hover "
               "dynamics is given by the paper; the unstable oscillatory pair at hover is reproduced "
               "qualitatively")
+_HOVER_REACH = ("some (Iy, Cm_q) in the identification's model-form range reaches the printed root (the note's "
+                "reach), so the paper's value is not disproved for this root; the 13 m/s compromise (chi2_red "
+                "~2500, Cm_q on its bound) puts Iy, Cm_q elsewhere: which 13 m/s eigenvalues the model can be "
+                "asked to meet is the open question of the identification (identified.nc subset refits)")
 _TUNNEL_ALPHA = ("at the tunnel condition (flaps 0, moment unbalanced) the elevon lift of the trim is gone and the "
                  "attitude rises by 3-6 deg, but it stays below the measured one; what remains are the "
                  "wing-in-slipstream lift (the linear lift law with the printed K_p on the disk reference and the "
@@ -194,8 +223,10 @@ CAUSES = {
     "V001-KI": "different wing and Reynolds number (external data), see V001-KP",
     "V001-LDMAX-ALPHA": "the polar CD0 + Ki CL^2 with the printed coefficients peaks where CL^2 = CD0/Ki (CL = 0.43, "
                         "alpha = 9.1 deg); the printed 8 deg is read off the measured curve",
-    "V001-CM-SLOPE-NEG": "with the printed x_p, x_e and any chord, Lamar's eq. 3 moved to the CG peaks near 7.5 deg; "
-                         "the measured slope change at 15 deg is separation, which eq. 3 does not model",
+    "V001-CM-SLOPE-NEG": "a limit of the model: Lamar's eq. 3 moved to the CG peaks at half its zero angle for any "
+                         "coefficients and chord (the algebra of E001-CM-SLOPE-HALF), so with the zero calibrated "
+                         "to 15 deg it peaks near 7.5 deg; the measured slope change at 15 deg is separation, which "
+                         "eq. 3 does not model",
     "V001-REG-ALPHA13": _TUNNEL_ALPHA,
     "V001-REG-ALPHA9": _TUNNEL_ALPHA,
     "V001-REG-ALPHA4": "the attitude below 4 m/s is lower than the paper's 50 deg boundary: " + _TUNNEL_ALPHA,
@@ -207,10 +238,15 @@ CAUSES = {
     "V001-P-13": _POWER,
     "V001-P-MIN-V": _POWER,
     "V001-P-MIN-ALPHA": _POWER + "; and the lower tunnel attitude (see V001-REG-ALPHA13)",
-    "V001-EIG01-1": _HOVER_EIG,
-    "V001-EIG01-2RE": _HOVER_EIG,
-    "V001-EIG01-2IM": _HOVER_EIG,
-    "V001-EIG01-3": _HOVER_EIG + "; this real root is the heave mode (vertical speed, i.e. body u at hover): its "
+    # issue 28: one verdict per hover root, decided over the identification's (Iy, Cm_q) range (the note
+    # gives the reach): the erratum covers the root no parameter in range reaches AND its algebra proves
+    # wrong (the pair's real part: Re <= 0.398 given the other printed roots); a root some parameter in
+    # range reaches is a miss of the 13 m/s compromise; the heave root does not depend on Iy, Cm_q
+    "V001-EIG01-1": _HOVER_REACH,
+    "V001-EIG01-2RE": _HOVER_EIG + "; no (Iy, Cm_q) in the identification's range brings the pair's real part "
+                      "to 1.2 (see the note's reach)",
+    "V001-EIG01-2IM": _HOVER_REACH,
+    "V001-EIG01-3": "Iy and Cm_q do not move it (the note's reach); this real root is the heave mode (vertical speed, i.e. body u at hover): its "
                     "damping comes from how thrust falls with climb speed, which depends on the thrust command "
                     "(vertigo.dynamics.thrust_input: a thrust command gives almost none, the constant-voltage power "
                     "command the momentum-theory value)",
@@ -244,15 +280,22 @@ def fit_quality(artifacts) -> list[dict]:
     out = []
     ds = get("vertigo/identified")
     if ds is not None:
+        if "Cm_q_at_bound" in ds:       # issue 28: which parameter sits on its bound, from the artifact
+            bound = [k for k in ("Iy", "Cm_q") if int(sc(ds, f"{k}_at_bound") or 0)]
+        else:  # Cm_q's search range ends at 0 (no damping; Cm_q <= 0 is physical): name it when it sits there
+            bound = ["Cm_q"] if (int(ds.attrs.get("at_bound", 0)) and abs(sc(ds, "Cm_q")) < 1e-9) else []
+        rng = {k: tuple(float(x) for x in ds[f"{k}_range"].values) for k in ("Iy", "Cm_q") if f"{k}_range" in ds}
         out.append(fit_record(
             "identify: Iy, Cm_q from the 13 m/s eigenvalues (V001-EIG13-*)",
             {"Iy": (sc(ds, "Iy"), sc(ds, "Iy_stderr")), "Cm_q": (sc(ds, "Cm_q"), sc(ds, "Cm_q_stderr"))},
-            cost=sc(ds, "cost"), chi2_reduced=sc(ds, "chi2_reduced"),
-            # Cm_q's search range ends at 0 (no damping; Cm_q <= 0 is physical): name it when it sits there
-            at_bound=["Cm_q"] if (int(ds.attrs.get("at_bound", 0)) and abs(sc(ds, "Cm_q")) < 1e-9) else [],
+            cost=sc(ds, "cost"), chi2_reduced=sc(ds, "chi2_reduced"), at_bound=bound,
             fit_at_bound=bool(int(ds.attrs.get("at_bound", 0))),
             n_targets=int(ds["residuals"].size) if "residuals" in ds else None, method="scipy.optimize.least_squares",
-            units={"Iy": "kg m2", "Cm_q": "rad-1"}))
+            units={"Iy": "kg m2", "Cm_q": "rad-1"},
+            scaled={k: sc(ds, f"{k}_stderr_scaled") for k in ("Iy", "Cm_q") if f"{k}_stderr_scaled" in ds},
+            unbounded={k: sc(ds, f"{k}_unbounded") for k in ("Iy", "Cm_q") if f"{k}_unbounded" in ds},
+            chi2=sc(ds, "chi2"), dof=int(sc(ds, "dof")) if "dof" in ds else None, p_value=sc(ds, "p_value"),
+            model_form=rng, headline=identification_headline(ds)))
     ds = get("vertigo/propulsion")
     if ds is not None:
         out.append(fit_record(
@@ -270,3 +313,24 @@ def fit_quality(artifacts) -> list[dict]:
             cost=ds.attrs.get(f"chord_fit_cost_{sel}"), n_targets=1, units={"chord": "m"},
             method="one target, one parameter"))
     return out
+
+
+def identification_headline(ds) -> str:
+    """One sentence for page 1 (issue 28 item 7) when the 13 m/s identification fails (chi2_red > 1 or a
+    parameter on its bound); '' otherwise or without the issue-28 variables."""
+    import math
+
+    def sc(name):
+        return float(ds[name].values) if name in ds.variables and ds[name].size == 1 else float("nan")
+
+    chi2r, at = sc("chi2_reduced"), int(sc("Cm_q_at_bound") or 0) if "Cm_q_at_bound" in ds else 0
+    if "Iy_range" not in ds or not ((math.isfinite(chi2r) and chi2r > 1) or at):
+        return ""
+    lo, hi = (float(x) for x in ds["Iy_range"].values)
+    clo, chi = (float(x) for x in ds["Cm_q_range"].values)
+    p = sc("p_value")
+    ptxt = f"p = {p:.2g}" if p > 0 else "p < 1e-300"
+    bound = (f", C_mq at its bound 0 (the fit would go to {sc('Cm_q_unbounded'):+.3g})" if at else "")
+    return (f"The 13 m/s identification of I_y and C_mq fails: chi2_red {chi2r:.4g} ({ptxt}){bound}; refits to "
+            f"the subsets of its targets put I_y between {lo:.3g} and {hi:.3g} kg m2 and C_mq between {clo:.3g} "
+            f"and {chi:.3g} rad-1, the range the uncertainty stage and the robustness analysis take.")
