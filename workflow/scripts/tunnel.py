@@ -10,7 +10,7 @@ import xarray as xr  # noqa: E402
 from vtolstudy.vertigo.params import coefficients_from_aero, vertigo_params_from_artifact  # noqa: E402
 from vtolstudy.vertigo.trim import speed_grid  # noqa: E402
 from vtolstudy.vertigo.tunnel import solve_tunnel_point, tunnel_dataset, tunnel_sweep  # noqa: E402
-from vtolstudy.vertigo.powerlimit import continue_to_limit, limit_variables  # noqa: E402
+from vtolstudy.vertigo.powerlimit import find_power_limit, limit_variables  # noqa: E402
 
 
 #: highest airspeed (m s-1) the continuation towards the power limit tries (a search bound, not a result)
@@ -47,12 +47,12 @@ def main(snakemake):
     if bad:
         log.warning("unconverged tunnel points (kept, flagged): %s", bad)
     if p.power_model == "blade_element":   # issue 19: where the powered steady states end
-        ok = [pt for pt in points if pt.converged]
-        if not ok:
-            _common.fail("tunnel: no converged tunnel point to continue towards the power limit from")
+        if not any(pt.converged for pt in points):
+            _common.fail("tunnel: no converged tunnel point to search for the power limit from")
         dmr = np.radians(dm["value"])
-        res = continue_to_limit(lambda V, g: solve_tunnel_point(V, np.delete(g, 8), p, coef, dmr, trim["tol"], trim["max_iter"]),
-                                ok[-1].V, ok[-1].z, p, trim["V_step"], V_MAX_SEARCH)
+        # issue 29: the first throttle-1 crossing anywhere on the grid, else beyond it
+        res = find_power_limit(points, lambda V, g: solve_tunnel_point(V, np.delete(g, 8), p, coef, dmr, trim["tol"], trim["max_iter"]),
+                               p, trim["V_step"], V_MAX_SEARCH)
         log.info("power limit: %s", res["reason"])
         ds = ds.assign_coords(V_continued=("V_continued", res["V"], {"units": "m s-1", "long_name": "airspeed of the continuation beyond the grid"}))
         for name, (dims, values, attrs) in limit_variables(res, trim["V_step"]).items():
