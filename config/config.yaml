@@ -189,9 +189,9 @@ vertigo:
   # rule track_optimum -> results/vertigo/sim_optimal.nc): trapezoidal collocation (CasADi + IPOPT) from the
   # vertigo.simulate.V_start trim to the hover trim; thrust_min and max_power are vertigo.simulate's
   optimise:
-    mesh_intervals: 20         # uniform mesh intervals (coarse by default: the stage stays cheap)
-    mesh_tol: 1.0e-2           # relative mesh error wanted; above it a round doubles the mesh (max_rounds)
-    max_rounds: 1              # refinement rounds (1: no refinement; the error is reported)
+    mesh_intervals: 20         # intervals of the first, coarse uniform mesh (refined where the error needs it)
+    mesh_tol: 1.0e-2           # relative mesh error wanted; above it a round refines the mesh (max_rounds)
+    max_rounds: 5              # solves per case at most: adaptive refinement (issue 29) while the mesh error exceeds mesh_tol
     max_iter: 200              # IPOPT iterations per solve
     stall_angle:  {value: 23.0, unit: degree, source: paper, ref: "001 sec. 2.1.1 (sharp stall at 23 deg)"}
     stall_margin: {value: 3.0, unit: degree, source: assumed, note: "alpha_w <= 20 deg: the closed-loop simulation's own bound in sec. 9 ('always inferior to 20 deg')"}

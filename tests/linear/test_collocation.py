@@ -129,3 +129,62 @@ def test_exact_hessian_converges_fast_on_a_nonlinear_problem():
     assert exact.success and lbfgs.success
     assert exact.objective == pytest.approx(lbfgs.objective, rel=1e-6)
     assert exact.iterations < 30
+
+
+def _pendulum_problem():
+    """A nonlinear (pendulum) transfer 0 -> 1 rad in 1 s at minimum control energy."""
+    def objective(tf, X, U, F, Y, h):   # h a scalar (uniform mesh) or the (1, N) row (non-uniform)
+        u2 = U[0, :] ** 2
+        return ca.sum2(h / 2 * (u2[:-1] + u2[1:]))
+
+    return Problem(model=lambda X, U: (np.vstack([X[1], U[0] - 4.0 * np.sin(X[0])]), np.cos(X[0])[None]),
+                   n_x=2, n_u=1, n_y=1, objective=objective, x0=np.array([0.0, 0.0]), xf=np.array([1.0, 0.0]), tf=1.0)
+
+
+def test_adaptive_refinement_meets_the_tolerance_the_coarse_mesh_misses():
+    """Issue 29: the coarse mesh's error exceeds the tolerance; the adaptive refinement (splitting only
+    the intervals above it, warm-started) ends with every interval within it, on a non-uniform mesh
+    with fewer intervals than uniform doubling to the same error would need."""
+    tol = 2e-4
+    coarse = solve(_pendulum_problem(), 4, _guess(), tol=tol, max_rounds=1)
+    assert coarse.success and coarse.max_mesh_error > tol
+    fine = solve(_pendulum_problem(), 4, _guess(), tol=tol, max_rounds=6, refinement="adaptive")
+    assert fine.success, fine.status
+    assert fine.max_mesh_error <= tol
+    assert len(fine.rounds) > 1 and fine.rounds[0][2] > tol and fine.rounds[-1][2] <= tol
+    assert [r[0] for r in fine.rounds] == sorted(r[0] for r in fine.rounds)
+    # the refined mesh is a true mesh (increasing from 0 to 1) and the solution meets its defects there
+    assert fine.tau[0] == 0 and fine.tau[-1] == 1 and np.all(np.diff(fine.tau) > 0)
+    assert fine.constraint_violation < 1e-7
+    # the refined solution is more accurate: its per-interval integration error is smaller
+    from vtolstudy.linear.collocation import interval_integration_error
+    e_c = np.abs(interval_integration_error(_pendulum_problem().model, coarse.t, coarse.X, coarse.U, 1)).max()
+    e_f = np.abs(interval_integration_error(_pendulum_problem().model, fine.t, fine.X, fine.U, 1)).max()
+    assert e_f < e_c / 5
+
+
+def test_refine_mesh_splits_only_the_intervals_above_the_tolerance():
+    from vtolstudy.linear.collocation import refine_mesh
+    tau = np.linspace(0, 1, 5)
+    new = refine_mesh(tau, np.array([1e-5, 5e-3, 1e-4, 1.0]), 1e-3)
+    # interval 1: (5e-3 / 5e-4)^(1/3) = 2.15 -> 3 parts; interval 3: capped at 4 parts; others kept
+    np.testing.assert_allclose(new, [0, 0.25, 0.25 + 0.25 / 3, 0.25 + 0.5 / 3, 0.5, 0.75, 0.8125, 0.875, 0.9375, 1.0])
+
+
+def test_integration_error_and_fine_grid_of_an_exact_solution():
+    """x = t^2/2 with u = 1 is exact for the trapezoid's quadratic interpolant: the interval integration
+    error vanishes and the fine grid follows t^2/2 between the nodes."""
+    from vtolstudy.linear.collocation import fine_grid, interval_integration_error
+    t = np.linspace(0, 2, 5)
+    X = np.vstack([t**2 / 2, t])
+    U = np.ones((1, 5))
+    F, Y = double_integrator(X, U)
+    assert np.max(np.abs(interval_integration_error(double_integrator, t, X, U, 0))) < 1e-10
+    fg = fine_grid(double_integrator, t, X, U, F, 0, per_interval=4)
+    assert fg["t"].size == 4 * 4 + 1
+    np.testing.assert_allclose(fg["X"][0], fg["t"] ** 2 / 2, atol=1e-14)
+    # a wrong node state shows up in the error of the interval that ends there
+    X2 = X.copy()
+    X2[0, 2] += 0.01
+    e = interval_integration_error(double_integrator, t, X2, U, 0)
+    assert abs(e[0, 1] - 0.01) < 1e-9 and abs(e[0, 0]) < 1e-10

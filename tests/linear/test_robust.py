@@ -98,3 +98,56 @@ def test_search_never_beats_the_mu_bound():
         L, R, _ = lft(E)
         mu, _ = mu_upper_bound(A0, L, R, np.concatenate([[0.0], np.logspace(-2, 2, 60)]))
         assert 1.0 / mu <= t * (1 + 1e-6)
+
+
+def _window_system():
+    """A 2x2 closed loop A0 + t E with trace -2 and det(t) = 1 - s t (2c - t): unstable only for t in a
+    window of width ~0.15 around c = 3.288, between the search's scan points 2.98 and 3.63."""
+    c = 3.288
+    s = 1.0005 / (c * c)
+    A0 = np.array([[-1.0, 0.0], [2 * c * s, -1.0]])
+    E = np.array([[[0.0, 1.0], [-s, 0.0]]])
+    return A0, E, s
+
+
+def test_a_crossing_between_scan_points_is_found():
+    """Issue 29: the instability window (3.21, 3.36) lies between two scan points, both stable; the
+    search finds its start (the old search, testing only the sign at the scan points, missed it)."""
+    from vtolstudy.linear.robust import first_crossing
+    A0, E, s = _window_system()
+    lo = 3.288 - np.sqrt(3.288**2 - 1 / s)
+    scan = np.geomspace(1e-3, 100.0, 60)
+    g = [np.max(np.linalg.eigvals(A0 + t * E[0]).real) for t in scan]
+    assert max(g) < 0   # no scan point is unstable: a sign test alone sees nothing
+    t, d = destabilising_search(A0, E, n_random=0)
+    assert t == pytest.approx(lo, rel=1e-6) and d is not None
+    assert np.max(np.linalg.eigvals(A0 + np.tensordot(d, E, 1)).real) >= -1e-9
+    assert first_crossing(A0, E, np.array([1.0]), scan) == pytest.approx(lo, rel=1e-6)
+
+
+def test_a_destabilising_point_outside_the_physical_box_is_not_a_margin():
+    """One parameter destabilising at delta = 2; physical delta in [-1, 1.5]: none inside the box
+    (inf), while the whole LFT gives 2."""
+    A0 = -np.eye(2)
+    E = np.array([np.diag([0.5, 0.0])])
+    t_all, _ = destabilising_search(A0, E, n_random=3)
+    t_phys, d_phys = destabilising_search(A0, E, n_random=3, bounds=[[-1.0, 1.5]])
+    assert t_all == pytest.approx(2.0, rel=1e-8)
+    assert t_phys == np.inf and d_phys is None
+    t_wide, _ = destabilising_search(A0, E, n_random=3, bounds=[[-1.0, 2.5]])
+    assert t_wide == pytest.approx(2.0, rel=1e-8)
+
+
+def test_mu_grid_refined_around_its_peak():
+    """A lightly damped mode: the coarse grid misses the resonance peak of mu; the refined grid finds a
+    higher value close to the analytic peak, and the bound never falls by refining."""
+    from vtolstudy.linear.robust import mu_upper_bound, mu_upper_bound_refined
+    wn, z = 2.0, 0.01
+    A0 = np.array([[0.0, 1.0], [-wn**2, -2 * z * wn]])
+    L = np.array([[0.0, 0.0], [1.0, 1.0]])
+    R = np.array([[1.0, 0.0], [0.0, 1.0]])
+    coarse = np.logspace(-2, 2, 9)
+    mu_c, _ = mu_upper_bound(A0, L, R, coarse)
+    mu_r, w_r, grid, vals = mu_upper_bound_refined(A0, L, R, coarse, rounds=4)
+    assert mu_r >= mu_c and mu_r > 3 * mu_c
+    assert abs(w_r - wn) < 0.1 and grid.size > coarse.size

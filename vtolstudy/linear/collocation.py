@@ -11,16 +11,30 @@ The model is a plain numpy function ``model(X, U) -> (F, Y)`` evaluated on all n
 angle of attack or a power) and *complex-safe*: CasADi sees it as one ``casadi.Callback`` whose
 Jacobian is block diagonal over the nodes and computed by complex steps (exact to rounding), so
 a vehicle model written for numpy (with implicit sub-solves, e.g. a propeller's induced velocity)
-is reused as it is, never rewritten symbolically. IPOPT then runs with a limited-memory
-(L-BFGS) Hessian, since the callback gives no second derivatives. Objective and constraints are
-CasADi expressions of (t_f, X, U, F, Y) built by the caller's functions.
+is reused as it is, never rewritten symbolically. The callback also gives second derivatives
+(central differences of the complex-step Jacobian, :func:`complex_step_hessian`), so IPOPT runs with
+``hessian_approximation = exact`` on that difference Hessian (not L-BFGS; a caller may ask for
+``limited-memory``). Objective and constraints are CasADi expressions of (t_f, X, U, F, Y) built by
+the caller's functions.
+
+The mesh may be non-uniform: nodes t_k = tau_k t_f with 0 = tau_0 < ... < tau_N = 1, h_k = t_f
+(tau_{k+1} - tau_k); the objective then receives h as a (1, N) row (a scalar on a uniform mesh).
 
 Mesh error (Betts sec. 4.7.1): the trapezoidal state interpolant is the quadratic with slopes f_k,
 f_{k+1} at the ends; its defect against the dynamics vanishes at the nodes, and the interval's error
 is estimated by Simpson's rule on the defect at the midpoint,
 eps_k = (2 h / 3) max_i |xdot_i(t_mid) - f_i(x(t_mid), u(t_mid))| / (1 + max_k |x_i|) (relative).
-:func:`solve` refines the mesh (doubling N, warm-started by interpolation) until max eps_k <= tol
-or ``max_rounds`` is reached; every round's status is returned.
+:func:`solve` refines the mesh until max eps_k <= tol or ``max_rounds`` is reached, warm-started by
+interpolation of the previous round's solution; every round's status is returned. Refinement
+``double`` halves every interval; ``adaptive`` (issue 29) splits only the intervals above the
+tolerance, each into m = ceil((eps_k / (tol/2))^(1/3)) parts (2 <= m <= 4: the trapezoid's local error
+falls as h^3, Betts sec. 4.7.4), so the mesh grows where the solution needs it.
+
+Checks beyond the estimate (issue 29): :func:`interval_integration_error` integrates the model over
+every interval from the node state with the collocation's own (linear) control, by
+``scipy.integrate.solve_ivp`` on all intervals at once, and returns the state error at the interval's
+end; :func:`fine_grid` evaluates the states and path outputs on the collocation's state interpolant
+between the nodes, where the NLP does not look, for the path constraints.
 """
 from __future__ import annotations
 
@@ -89,6 +103,7 @@ class Solution:
     iterations: int
     extra: dict
     rounds: list = field(default_factory=list)
+    tau: np.ndarray | None = None
 
     @property
     def max_mesh_error(self) -> float:
@@ -218,12 +233,26 @@ def _finite_or(a, n, fill):
     return np.full(n, fill) if a is None else np.asarray(a, dtype=float)
 
 
-def solve_once(prob: Problem, N: int, guess: dict, ipopt: dict | None = None) -> Solution:
-    """Solve on a uniform mesh of N intervals from ``guess`` {"t": (K,), "X": (n_x, K), "U": (n_u, K),
-    "tf": float} (interpolated onto the mesh). Returns a :class:`Solution` whatever IPOPT's outcome."""
+def _mesh(mesh):
+    """(tau (N+1,), uniform): an int N is the uniform mesh; an array is a non-uniform one in [0, 1]."""
+    if np.ndim(mesh) == 0:
+        N = int(mesh)
+        return np.linspace(0.0, 1.0, N + 1), True
+    tau = np.asarray(mesh, dtype=float)
+    if tau.ndim != 1 or tau.size < 3 or tau[0] != 0.0 or tau[-1] != 1.0 or np.any(np.diff(tau) <= 0):
+        raise ValueError("a collocation mesh must be an increasing array from 0 to 1 with at least 2 intervals")
+    return tau, False
+
+
+def solve_once(prob: Problem, N, guess: dict, ipopt: dict | None = None) -> Solution:
+    """Solve on a mesh (``N``: an int, the uniform mesh of N intervals, or the normalised nodes tau
+    (N+1,) from 0 to 1) from ``guess`` {"t": (K,), "X": (n_x, K), "U": (n_u, K), "tf": float}
+    (interpolated onto the mesh). Returns a :class:`Solution` whatever IPOPT's outcome."""
     import casadi as ca
 
     nx, nu, ny = prob.n_x, prob.n_u, prob.n_y
+    tau, uniform = _mesh(N)
+    N = tau.size - 1
     M = N + 1
     opti = ca.Opti()
     X = opti.variable(nx, M)
@@ -235,8 +264,12 @@ def solve_once(prob: Problem, N: int, guess: dict, ipopt: dict | None = None) ->
     fun = _callback(prob.model, nx, nu, ny, M, keep)
     out = ca.reshape(fun(ca.reshape(ca.vertcat(X, U), (nx + nu) * M, 1)), nx + ny, M)
     F, Y = out[:nx, :], out[nx:, :]
-    h = tf / N
-    opti.subject_to(X[:, 1:] - X[:, :-1] - h / 2 * (F[:, :-1] + F[:, 1:]) == 0)
+    if uniform:
+        h = tf / N
+        opti.subject_to(X[:, 1:] - X[:, :-1] - h / 2 * (F[:, :-1] + F[:, 1:]) == 0)
+    else:
+        h = tf * ca.DM(np.diff(tau)).T   # (1, N)
+        opti.subject_to(X[:, 1:] - X[:, :-1] - ca.repmat(h / 2, nx, 1) * (F[:, :-1] + F[:, 1:]) == 0)
     for lb, ub, V in ((prob.x_lb, prob.x_ub, X), (prob.u_lb, prob.u_ub, U)):
         n = V.shape[0]
         lb, ub = _finite_or(lb, n, -np.inf), _finite_or(ub, n, np.inf)
@@ -257,7 +290,6 @@ def solve_once(prob: Problem, N: int, guess: dict, ipopt: dict | None = None) ->
     opti.minimize(prob.objective(tf, X, U, F, Y, h))
     # warm start
     tg = float(guess["tf"]) if prob.tf is None else float(prob.tf)
-    tau = np.linspace(0.0, 1.0, M)
     gt = np.asarray(guess["t"], dtype=float)
     gtau = gt / gt[-1]
     opti.set_initial(X, np.vstack([np.interp(tau, gtau, row) for row in np.atleast_2d(guess["X"])]))
@@ -289,25 +321,89 @@ def solve_once(prob: Problem, N: int, guess: dict, ipopt: dict | None = None) ->
     return Solution(t=t, X=Xv, U=Uv, F=Fv, Y=Yv, tf=tfv, objective=float(val(opti.f)),
                     status=str(stats.get("return_status", "unknown")), success=bool(stats.get("success", False)),
                     constraint_violation=viol, mesh_error=mesh_error(prob.model, t, Xv, Uv, Fv, ny),
-                    iterations=int(stats.get("iter_count", -1)), extra={k: float(val(v)) for k, v in extra.items()})
+                    iterations=int(stats.get("iter_count", -1)), extra={k: float(val(v)) for k, v in extra.items()},
+                    tau=tau)
+
+
+def refine_mesh(tau, errors, tol: float, max_split: int = 4):
+    """The adaptive refinement of a mesh (tau (N+1,), errors (N,)): every interval whose error exceeds
+    ``tol`` is split into m = ceil((eps / (tol / 2))^(1/3)) equal parts, 2 <= m <= max_split (the
+    trapezoid's local error falls as h^3; the factor 2 is a margin). Returns the new tau."""
+    tau = np.asarray(tau, dtype=float)
+    errors = np.asarray(errors, dtype=float)
+    out = [tau[:1]]
+    for k in range(errors.size):
+        e = errors[k]
+        m = 1
+        if not np.isfinite(e) or e > tol:
+            m = max_split if not np.isfinite(e) else int(min(max_split, max(2, np.ceil((e / (0.5 * tol)) ** (1 / 3)))))
+        out.append(np.linspace(tau[k], tau[k + 1], m + 1)[1:])
+    return np.concatenate(out)
 
 
 def solve(prob: Problem, N: int, guess: dict, tol: float = 1e-3, max_rounds: int = 1,
-          ipopt: dict | None = None) -> Solution:
+          ipopt: dict | None = None, refinement: str = "double", max_split: int = 4) -> Solution:
     """:func:`solve_once` on N intervals, then while the mesh error exceeds ``tol`` and rounds remain,
-    again on 2N warm-started from the previous solution. ``rounds`` lists (N, status, max error)."""
+    again on a refined mesh warm-started from the previous solution: ``refinement`` "double" (2N
+    uniform) or "adaptive" (:func:`refine_mesh`: only the intervals above tol are split; the objective
+    then receives h as a (1, N) row). ``rounds`` lists (N, status, max error)."""
     if N < 2:
         raise ValueError(f"the collocation mesh needs at least 2 intervals, got {N}")
     if max_rounds < 1:
         raise ValueError(f"max_rounds must be >= 1, got {max_rounds}")
+    if refinement not in ("double", "adaptive"):
+        raise ValueError(f"mesh refinement '{refinement}' is not known; allowed: double, adaptive")
     rounds = []
+    mesh = N
     for r in range(max_rounds):
-        s = solve_once(prob, N, guess, ipopt)
-        rounds.append((N, s.status, s.max_mesh_error))
+        s = solve_once(prob, mesh, guess, ipopt)
+        rounds.append((s.t.size - 1, s.status, s.max_mesh_error))
         if s.max_mesh_error <= tol or r == max_rounds - 1:
             break
         guess = {"t": s.t, "X": s.X, "U": s.U, "tf": s.tf}
         prob.extra_guess = dict(s.extra)
-        N *= 2
+        mesh = 2 * (s.t.size - 1) if refinement == "double" else refine_mesh(s.tau, s.mesh_error, tol, max_split)
     s.rounds = rounds
     return s
+
+
+def interval_integration_error(model, t, X, U, n_y: int, rtol: float = 1e-10, atol: float = 1e-12):
+    """The state error at the end of every interval (n_x, N): X_{k+1} minus the model integrated over
+    [t_k, t_{k+1}] from X_k with the collocation's control (linear between the nodes). All intervals
+    integrated at once as one system in the normalised time s in [0, 1] (dx/ds = h_k f), by
+    scipy.integrate.solve_ivp (DOP853, rtol/atol given): an independent check of the mesh, in the
+    states' own units. NaN where the integration fails."""
+    from scipy.integrate import solve_ivp
+
+    t, X, U = (np.asarray(a, dtype=float) for a in (t, X, U))
+    nx, N = X.shape[0], t.size - 1
+    h = np.diff(t)
+    U0, dU = U[:, :-1], np.diff(U, axis=1)
+
+    def rhs(s, z):
+        Z = z.reshape(nx, N)
+        F, _ = _evaluate(model, Z, U0 + s * dU, n_y)
+        return (F * h).ravel()
+
+    sol = solve_ivp(rhs, (0.0, 1.0), X[:, :-1].ravel(), method="DOP853", rtol=rtol, atol=atol)
+    if not sol.success:
+        return np.full((nx, N), np.nan)
+    return X[:, 1:] - sol.y[:, -1].reshape(nx, N)
+
+
+def fine_grid(model, t, X, U, F, n_y: int, per_interval: int = 8):
+    """States, controls and path outputs on ``per_interval`` points of every interval of the
+    collocation's own interpolant (the trapezoid's quadratic state x_k + f_k s h + (f_{k+1} - f_k) s^2 h / 2,
+    the linear control): dict t (K,), X (n_x, K), U (n_u, K), Y (n_y, K), the nodes included."""
+    t, X, U, F = (np.asarray(a, dtype=float) for a in (t, X, U, F))
+    h = np.diff(t)
+    s = np.linspace(0.0, 1.0, per_interval + 1)[:-1]
+    Ss, K = np.meshgrid(s, np.arange(h.size), indexing="xy")   # (N, m)
+    Ss, K = Ss.ravel(), K.ravel()
+    hk = h[K]
+    Xf = X[:, K] + F[:, K] * Ss * hk + (F[:, K + 1] - F[:, K]) * Ss**2 * hk / 2
+    Uf = U[:, K] + Ss * (U[:, K + 1] - U[:, K])
+    tf = t[K] + Ss * hk
+    Xf, Uf, tf = np.hstack([Xf, X[:, -1:]]), np.hstack([Uf, U[:, -1:]]), np.append(tf, t[-1])
+    _, Yf = _evaluate(model, Xf, Uf, n_y)
+    return {"t": tf, "X": Xf, "U": Uf, "Y": Yf}

@@ -121,13 +121,68 @@ def lft(E, rank_tol: float = 1e-9):
     return np.hstack(Ls), np.vstack(Rs), np.array(owner)
 
 
-def destabilising_search(A0, E, n_random: int = 40, seed: int = 0, t_max: float = 100.0, iters: int = 40):
+def _rightmost(A0, E, t, d):
+    """max Re eig(A0 + t sum d_i E_i) for a scalar t or an array of t (vectorised)."""
+    D = np.tensordot(np.asarray(d, dtype=float), E, 1)
+    t = np.asarray(t, dtype=float)
+    return np.max(np.linalg.eigvals(A0 + t[..., None, None] * D).real, axis=-1)
+
+
+def first_crossing(A0, E, d, scan, t_hi: float | None = None, iters: int = 60):
+    """Smallest t in (0, scan[-1]] with max Re eig(A0 + t sum d_i E_i) >= 0 along the direction d, or
+    None. Every point of ``scan`` is tested (issue 29: not only those below a best found so far), the
+    first sign change is bisected, and before it every local maximum of the sampled rightmost real
+    part is maximised between its neighbours (scipy's bounded minimize_scalar): a crossing and a
+    return to stability between two scan points is found too. ``t_hi``: only crossings below it are
+    wanted (a bound, e.g. the physical range along d); the scan is cut there, with t_hi its last point."""
+    from scipy.optimize import minimize_scalar
+
+    scan = np.asarray(scan, dtype=float)
+    if t_hi is not None:
+        if not t_hi > 0:
+            return None
+        scan = np.append(scan[scan < t_hi], t_hi)
+    g = _rightmost(A0, E, scan, d)
+    hit = np.flatnonzero(g >= 0)
+    end = int(hit[0]) if hit.size else scan.size
+    lo_hi = None
+    # local maxima of g before the first sign change (end points included as neighbours)
+    gg = np.concatenate([[-np.inf], g[:end], [-np.inf]])
+    for k in range(1, end + 1):
+        if gg[k] >= gg[k - 1] and gg[k] >= gg[k + 1]:
+            a = scan[k - 2] if k >= 2 else 0.0
+            b = scan[k] if k < scan.size else scan[-1]
+            if b <= a:
+                continue
+            r = minimize_scalar(lambda t: -float(_rightmost(A0, E, t, d)), bounds=(a, b), method="bounded",
+                                options={"xatol": 1e-7 * max(b, 1.0)})
+            if -r.fun >= 0:
+                lo_hi = (a, float(r.x))
+                break
+    if lo_hi is None:
+        if not hit.size:
+            return None
+        lo_hi = (scan[end - 1] if end else 0.0, scan[end])
+    lo, hi = lo_hi
+    for _ in range(iters):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if _rightmost(A0, E, mid, d) >= 0 else (mid, hi)
+    return float(hi)
+
+
+def destabilising_search(A0, E, n_random: int = 40, seed: int = 0, t_max: float = 100.0, iters: int = 60,
+                         bounds=None):
     """Smallest ||delta||_inf found that makes A0 + sum delta_i E_i not strictly stable.
 
     Directions: the 2^p vertices of the unit box (p <= 8), the 2p signed axes and ``n_random`` seeded
-    uniform directions scaled to ||d||_inf = 1; along each, the first t on a geometric scan up to
-    t_max where max Re eig >= 0, refined by bisection. Returns (t, delta) or (inf, None) if none
-    destabilises up to t_max; t is an upper bound on the stability margin k_m (1/t a lower bound on mu)."""
+    uniform directions scaled to ||d||_inf = 1; along each, :func:`first_crossing` on a geometric
+    scan (60 points from 1e-3 to t_max): every scan point tested, every sign change and every local
+    peak of the rightmost real part between scan points examined, the crossing bisected.
+    ``bounds`` (p, 2): optional box lo_i <= delta_i <= hi_i (lo_i <= 0 <= hi_i) of the physically
+    possible perturbations (issue 29): along a direction only t with t d inside it counts, so a
+    perturbation outside the box is never returned. Returns (t, delta) or (inf, None) if none
+    destabilises (within the box) up to t_max; t is an upper bound on the stability margin k_m over
+    the box (1/t a lower bound on mu)."""
     A0 = np.asarray(A0, dtype=float)
     E = np.asarray(E, dtype=float)
     p = E.shape[0]
@@ -141,22 +196,22 @@ def destabilising_search(A0, E, n_random: int = 40, seed: int = 0, t_max: float 
     rng = np.random.default_rng(seed)
     R = rng.uniform(-1, 1, (n_random, p))
     dirs += list(R / np.max(np.abs(R), axis=1, keepdims=True))
-
-    def unstable(t, d):
-        return np.max(np.linalg.eigvals(A0 + t * np.tensordot(d, E, 1)).real) >= 0
+    if bounds is not None:
+        bounds = np.asarray(bounds, dtype=float)
+        if bounds.shape != (p, 2) or np.any(bounds[:, 0] > 0) or np.any(bounds[:, 1] < 0):
+            raise ValueError("bounds must be (p, 2) with lo <= 0 <= hi for every parameter")
 
     best, best_d = np.inf, None
     scan = np.geomspace(1e-3, t_max, 60)
     for d in dirs:
-        hit = next((k for k, t in enumerate(scan) if t < best and unstable(t, d)), None)
-        if hit is None:
-            continue
-        lo, hi = (scan[hit - 1] if hit else 0.0), scan[hit]
-        for _ in range(iters):
-            mid = 0.5 * (lo + hi)
-            lo, hi = (lo, mid) if unstable(mid, d) else (mid, hi)
-        if hi < best:
-            best, best_d = hi, hi * d
+        t_hi = None
+        if bounds is not None:   # the largest t with t d inside the box
+            with np.errstate(divide="ignore", invalid="ignore"):
+                lim = np.where(d > 0, bounds[:, 1] / d, np.where(d < 0, bounds[:, 0] / d, np.inf))
+            t_hi = float(min(np.min(lim), t_max))
+        t = first_crossing(A0, E, d, scan, t_hi, iters)
+        if t is not None and t < best:
+            best, best_d = t, t * d
     return float(best), best_d
 
 
@@ -168,6 +223,35 @@ def crossing_frequency(A0, E, delta) -> float:
     lam = np.linalg.eigvals(np.asarray(A0, dtype=float) + np.tensordot(np.asarray(delta, dtype=float),
                                                                        np.asarray(E, dtype=float), 1))
     return float(abs(lam[np.argmax(lam.real)].imag))
+
+
+def mu_upper_bound_refined(A0, L, R, omega, rounds: int = 2, peaks: int = 2, points: int = 6):
+    """:func:`mu_upper_bound` on ``omega``, then ``rounds`` times on a dense grid (``points`` per side)
+    between the neighbours of the ``peaks`` highest local maxima of the bound found so far (issue 29:
+    the bound holds only at the frequencies evaluated; between grid points it may be higher).
+    Returns (peak, its frequency, the sorted grid evaluated (K,), the bound on it (K,))."""
+    grid = np.unique(np.asarray(omega, dtype=float))
+    vals = np.array([mu_upper_bound(A0, L, R, [w])[0] for w in grid])
+    for _ in range(rounds):
+        order = np.argsort(vals)[::-1]
+        loc = [k for k in order if (k == 0 or vals[k] >= vals[k - 1]) and (k == grid.size - 1 or vals[k] >= vals[k + 1])]
+        new = []
+        for k in loc[:peaks]:
+            a = grid[k - 1] if k > 0 else grid[k]
+            b = grid[k + 1] if k < grid.size - 1 else grid[k]
+            if b > a:
+                new.append(np.linspace(a, b, 2 * points + 1)[1:-1])
+        if not new:
+            break
+        add = np.setdiff1d(np.concatenate(new), grid)
+        if not add.size:
+            break
+        grid = np.concatenate([grid, add])
+        vals = np.concatenate([vals, [mu_upper_bound(A0, L, R, [w])[0] for w in add]])
+        o = np.argsort(grid)
+        grid, vals = grid[o], vals[o]
+    k = int(np.argmax(vals))
+    return float(vals[k]), float(grid[k]), grid, vals
 
 
 def mu_upper_bound(A0, L, R, omega) -> tuple[float, float]:

@@ -10,7 +10,18 @@ collocation (:mod:`vtolstudy.linear.collocation`, CasADi + IPOPT).
 Why the model is not CasADi-symbolic: the right-hand side contains the positive root of McCormick's
 quartic (eq. 8, a Newton solve), sign branches (|sin a| of the vortex lift) and, for the power
 command, an implicit thrust; all are complex-safe numpy code. The collocation helper wraps the model
-as one CasADi callback with its complex-step (exact) Jacobian; IPOPT uses an L-BFGS Hessian.
+as one CasADi callback with its complex-step (exact) Jacobian; IPOPT uses the callback's second
+derivatives (central differences of the complex-step Jacobian: a difference Hessian, not L-BFGS).
+
+The mesh (issue 29): adaptive refinement (:func:`vtolstudy.linear.collocation.refine_mesh`) from the
+coarse mesh, each round warm-started from the previous one's solution, until the relative mesh
+error meets ``mesh_tol`` or ``max_rounds`` is spent (said so). Every solve is then checked where the
+NLP does not look: the model integrated over every interval from the node state with the
+collocation's control (:func:`~vtolstudy.linear.collocation.interval_integration_error`: the error
+per interval in pitch, pitch rate, altitude...) and the path constraints on a fine grid of the
+collocation's interpolant between the nodes (:func:`~vtolstudy.linear.collocation.fine_grid`). The
+altitude variation has a resolution, the sum over the intervals of the integration error in
+altitude: a variation below it is not resolved by the mesh and is reported as such.
 
 Problem (SI, angles rad). State x = (u, w, q, theta, z), control c = (T, delta_m): the thrust itself
 (N) is the control even when the study's command is the power (``thrust_input: power``); the power
@@ -33,7 +44,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import xarray as xr
 
-from vtolstudy.linear.collocation import Problem, solve
+from vtolstudy.linear.collocation import Problem, fine_grid, interval_integration_error, solve
 
 from .dynamics import DynamicParams, forces, state_derivative, trim_state
 from .trim import electrical_power
@@ -45,7 +56,8 @@ Y_NAMES = ("alpha_w", "power", "a_x", "a_z")
 class OptimiseConfig:
     """Settings of the optimisation (SI; angles rad).
 
-    N : mesh intervals; mesh_tol : target relative mesh error; max_rounds : refinement rounds
+    N : mesh intervals of the first (coarse) round; mesh_tol : target relative mesh error;
+    max_rounds : solves per case at most (1: no refinement); refinement : "adaptive" | "double"
     alpha_w_max : |alpha_w| bound (stall less margin); elevon_limit; thrust_min (N), max_power (W)
     theta_min, theta_max, q_max : state bounds; tf_min, tf_max, tf_guess : s
     t_ref (s), h_ref (m), a_ref (m s-2) : objective scales; reg : control-rate regularisation weight
@@ -57,6 +69,7 @@ class OptimiseConfig:
     N: int = 20
     mesh_tol: float = 1e-2
     max_rounds: int = 1
+    refinement: str = "adaptive"
     alpha_w_max: float = np.radians(20.0)
     elevon_limit: float = np.radians(30.0)
     thrust_min: float = 0.5
@@ -90,6 +103,8 @@ class OptimiseConfig:
         if bad or not self.pareto_weights:
             raise ValueError(f"vertigo.optimise.pareto_weights must be a non-empty list of numbers in (0, 1), got "
                              f"{list(self.pareto_weights)}")
+        if self.refinement not in ("adaptive", "double"):
+            raise ValueError(f"vertigo.optimise.refinement '{self.refinement}' is not known; allowed: adaptive, double")
         if self.theta_min >= self.theta_max or self.q_max <= 0:
             raise ValueError("vertigo.optimise needs theta_min < theta_max and q_max > 0")
 
@@ -153,9 +168,10 @@ def problem(model, trim: xr.Dataset, cfg: OptimiseConfig, w_time: float, w_alt: 
             J = J + w_alt * (e["z_hi"] - e["z_lo"]) / cfg.h_ref
         if w_acc:
             a2 = Y[2, :] ** 2 + Y[3, :] ** 2
-            J = J + w_acc * (h / 2 * ca.sum2(a2[:-1] + a2[1:])) / (cfg.a_ref**2 * cfg.t_ref)
+            J = J + w_acc * ca.sum2(h / 2 * (a2[:-1] + a2[1:])) / (cfg.a_ref**2 * cfg.t_ref)
         dU = (U[:, 1:] - U[:, :-1]) / ca.DM(ctrl_scale)
-        return J + cfg.reg * cfg.t_ref * ca.sumsqr(dU) / h  # ~ reg t_ref * integral of the scaled control rate^2
+        # ~ reg t_ref * integral of the scaled control rate^2 (h a scalar or the (1, N) row of a non-uniform mesh)
+        return J + cfg.reg * cfg.t_ref * ca.sum2(ca.sum1(dU**2) / h)
 
     def constraints(tf, Xs, U, F, Y):
         e = prob.extra_vars
@@ -199,15 +215,38 @@ def optimise(p, coef, dyn: DynamicParams, trim: xr.Dataset, cfg: OptimiseConfig,
             guess = {"t": previous.t, "X": previous.X, "U": previous.U, "tf": previous.tf}
             prob.extra_guess = dict(previous.extra)
         s = solve(prob, cfg.N, guess, tol=cfg.mesh_tol, max_rounds=cfg.max_rounds,
-                  ipopt={"max_iter": cfg.max_iter, **cfg.ipopt})
+                  ipopt={"max_iter": cfg.max_iter, **cfg.ipopt}, refinement=cfg.refinement)
+        s.checks = checks(model, s, cfg)
         previous = s if name.startswith("pareto") else previous
         sols.append((name, wt, wh, wa, s))
         if progress is not None:
             progress(name, s)
-    return _dataset(sols, p)
+    return _dataset(sols, p, cfg)
 
 
-def _dataset(sols, p) -> xr.Dataset:
+#: path constraints checked between the nodes: name -> (row of X or Y, 'X'|'Y', bound attribute of cfg, unit scale)
+PATH = {"alpha_w": ("Y", 0, "alpha_w_max", np.degrees), "q": ("X", 2, "q_max", np.degrees),
+        "power": ("Y", 1, "max_power", lambda v: v), "theta_hi": ("X", 3, "theta_max", np.degrees)}
+
+
+def checks(model, s, cfg: OptimiseConfig, per_interval: int = 8) -> dict:
+    """The checks of one solve where the NLP does not look: ``integration_error`` (5, N) the state
+    error per interval (SI: m s-1, m s-1, rad s-1, rad, m) of the model integrated over the interval
+    from the node state with the collocation's control; ``fine_peak`` {name: peak on a fine grid of
+    ``per_interval`` points per interval (deg, deg s-1, W)} and ``bound`` {name: its bound, same unit};
+    ``altitude_resolution`` (m): the sum over the intervals of |integration error in altitude|."""
+    ie = interval_integration_error(model, s.t, s.X, s.U, len(Y_NAMES))
+    fg = fine_grid(model, s.t, s.X, s.U, s.F, len(Y_NAMES), per_interval)
+    peak, bound = {}, {}
+    for name, (where, row, attr, unit) in PATH.items():
+        v = (fg["X"] if where == "X" else fg["Y"])[row]
+        peak[name] = float(unit(np.max(v) if name in ("power", "theta_hi") else np.max(np.abs(v))))
+        bound[name] = float(unit(getattr(cfg, attr)))
+    return {"integration_error": ie, "fine_peak": peak, "bound": bound,
+            "altitude_resolution": float(np.nansum(np.abs(ie[4]))) if np.isfinite(ie).any() else float("nan")}
+
+
+def _dataset(sols, p, cfg: OptimiseConfig | None = None) -> xr.Dataset:
     M = max(s.t.size for *_, s in sols)
     ns = len(sols)
 
@@ -218,10 +257,15 @@ def _dataset(sols, p) -> xr.Dataset:
     node = {k: np.full((ns, M), np.nan) for k in ("time", "u", "w", "q", "theta", "altitude", "airspeed", "alpha",
                                                   "alpha_w", "thrust", "power", "delta_m", "a_x", "a_z")}
     merr = np.full((ns, M - 1), np.nan)
+    ierr = np.full((ns, 5, M - 1), np.nan)
+    peaks = {k: np.full(ns, np.nan) for k in PATH}
+    bounds = {k: np.nan for k in PATH}
     scal = {k: np.full(ns, np.nan) for k in ("tf", "objective", "constraint_violation", "max_mesh_error", "iterations",
                                              "altitude_variation", "acceleration_integral", "energy", "alpha_w_max",
                                              "elevon_max", "t_hover", "weight_time", "weight_altitude",
-                                             "weight_acceleration", "mesh_intervals")}
+                                             "weight_acceleration", "mesh_intervals", "altitude_resolution",
+                                             "max_integration_error_theta", "max_integration_error_q",
+                                             "max_integration_error_altitude", "mesh_tol")}
     status, success, rounds = [], np.zeros(ns, bool), []
     from .extract.base import HOVER_SPEED
     for i, (name, wt, wh, wa, s) in enumerate(sols):
@@ -234,6 +278,18 @@ def _dataset(sols, p) -> xr.Dataset:
         for k, v in vals.items():
             node[k][i] = pad(v)
         merr[i, :s.mesh_error.size] = s.mesh_error
+        ck = getattr(s, "checks", None)
+        if ck is not None:
+            ierr[i, :, :s.mesh_error.size] = ck["integration_error"]
+            for k in PATH:
+                peaks[k][i] = ck["fine_peak"][k]
+                bounds[k] = ck["bound"][k]
+            ie = np.abs(ck["integration_error"])
+            scal["altitude_resolution"][i] = ck["altitude_resolution"]
+            scal["max_integration_error_theta"][i] = float(np.degrees(np.nanmax(ie[3])))
+            scal["max_integration_error_q"][i] = float(np.degrees(np.nanmax(ie[2])))
+            scal["max_integration_error_altitude"][i] = float(np.nanmax(ie[4]))
+        scal["mesh_tol"][i] = cfg.mesh_tol if cfg is not None else np.nan
         above = np.flatnonzero(V >= HOVER_SPEED)
         a2 = Y[2] ** 2 + Y[3] ** 2
         scal_i = {"tf": s.tf, "objective": s.objective, "constraint_violation": s.constraint_violation,
@@ -257,12 +313,26 @@ def _dataset(sols, p) -> xr.Dataset:
     sunits = {"tf": "s", "objective": "1", "constraint_violation": "SI (largest violation of any NLP constraint)",
               "max_mesh_error": "1", "iterations": "1", "altitude_variation": "m", "acceleration_integral": "m2 s-3",
               "energy": "J", "alpha_w_max": "degree", "elevon_max": "degree", "t_hover": "s", "weight_time": "1",
-              "weight_altitude": "1", "weight_acceleration": "1", "mesh_intervals": "1"}
+              "weight_altitude": "1", "weight_acceleration": "1", "mesh_intervals": "1", "altitude_resolution": "m",
+              "max_integration_error_theta": "degree", "max_integration_error_q": "degree s-1",
+              "max_integration_error_altitude": "m", "mesh_tol": "1"}
+    slong = {"altitude_resolution": "resolution of the altitude variation: sum over the intervals of the integration error in altitude",
+             "max_integration_error_theta": "largest per-interval integration error in pitch",
+             "max_integration_error_q": "largest per-interval integration error in pitch rate",
+             "max_integration_error_altitude": "largest per-interval integration error in altitude",
+             "mesh_tol": "relative mesh error wanted (vertigo.optimise.mesh_tol)",
+             "mesh_intervals": "mesh intervals of the final round"}
     names = [s[0] for s in sols]
     ds = xr.Dataset(
         {**{k: (("solution", "node"), v, {"units": units[k], "long_name": longs.get(k, k)}) for k, v in node.items()},
          "mesh_error": (("solution", "interval"), merr, {"units": "1", "long_name": "relative mesh error per interval"}),
-         **{k: ("solution", v, {"units": sunits[k], "long_name": k.replace("_", " ")}) for k, v in scal.items()},
+         **{k: ("solution", v, {"units": sunits[k], "long_name": slong.get(k, k.replace("_", " "))}) for k, v in scal.items()},
+         "integration_error": (("solution", "state", "interval"), ierr,
+                               {"units": "SI (u, w m s-1; q rad s-1; theta rad; z m)",
+                                "long_name": "state error at the end of each interval: the node minus the model integrated over the interval from the previous node with the collocation's control (solve_ivp DOP853)"}),
+         **{f"fine_peak_{k}": ("solution", v, {"units": {"power": "W"}.get(k, "degree s-1" if k == "q" else "degree"),
+                                               "long_name": f"peak of {k} on a fine grid (8 points per interval) of the collocation interpolant",
+                                               "bound": bounds[k]}) for k, v in peaks.items()},
          "status": ("solution", np.array(status, dtype=str), {"units": "1", "long_name": "IPOPT return status"}),
          "success": ("solution", success, {"units": "1", "long_name": "IPOPT reported success"}),
          "rounds": ("solution", np.array(rounds, dtype=str), {"units": "1", "long_name": "mesh refinement rounds"}),
@@ -270,9 +340,11 @@ def _dataset(sols, p) -> xr.Dataset:
                     {"units": "1", "long_name": "point of the time / altitude-variation Pareto front"})},
         coords={"solution": ("solution", names, {"long_name": "optimisation case"}),
                 "node": ("node", np.arange(M), {"units": "1", "long_name": "collocation node index"}),
-                "interval": ("interval", np.arange(M - 1), {"units": "1", "long_name": "mesh interval index"})},
+                "interval": ("interval", np.arange(M - 1), {"units": "1", "long_name": "mesh interval index"}),
+                "state": ("state", ["u", "w", "q", "theta", "z"], {"long_name": "state of the collocation"})},
     )
-    ds.attrs.update({"method": "trapezoidal direct collocation, CasADi + IPOPT (L-BFGS Hessian), complex-step Jacobian",
+    ds.attrs.update({"method": "trapezoidal direct collocation on an adaptively refined mesh, CasADi + IPOPT; complex-step Jacobian, "
+                               "Hessian by central differences of the complex-step Jacobian (IPOPT hessian_approximation exact)",
                      "control": "thrust (N) and elevon; power is a path output", "eta": float(p.eta),
                      "all_success": int(success.all())})
     return ds

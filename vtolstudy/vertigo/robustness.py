@@ -13,6 +13,24 @@ At every evaluated speed V (the design points and the midpoints between neighbou
     not move, for k_N and x_prop this neglects its shift, a first-order LFT of the frozen point); the
     airspeed by differences of linear.nc's A, B along V with the gain held at K(V) (the plant drifts in
     speed, the schedule does not follow).
+
+What the margin means (issue 29):
+  * the destabilising search examines every scan point, every sign change and every peak between
+    scan points of each direction (:func:`vtolstudy.linear.robust.first_crossing`);
+  * it is run twice: on the whole LFT (``k_search``, the first-order model's margin, which may need
+    values no airframe has) and inside the physical box (``k_search_physical``): every parameter
+    within its physical range (``physical``: k_N >= 0 and within the propagation's re-solved range,
+    x_prop in its declared range, V in its declared band and the trim grid, I_y and C_mq within the
+    identification's model-form range ``Iy_range``/``Cm_q_range`` of identified.nc when present, else
+    the propagation's); only a perturbation inside the box is a margin;
+  * every destabilising perturbation found (both searches) is re-checked on the nonlinear model:
+    re-trimmed with the perturbed parameters at the perturbed speed, re-linearised there, the loop
+    closed with the nominal gain K(V) (``nl_max_real``), and the closed-loop mode that crosses in the
+    LFT named by its dominant state and frequency (``crossing_mode``, ``crossing_frequency``);
+  * the mu upper bound is evaluated on the grid and then on dense grids around its peaks
+    (:func:`vtolstudy.linear.robust.mu_upper_bound_refined`); ``k_lower`` = 1/mu_upper guarantees
+    stability of the first-order LFT at the frozen point for every real ||delta||_inf < k_lower, at the
+    frequencies evaluated (``mu_grid_points`` of them), nothing more (not the nonlinear model).
 """
 from __future__ import annotations
 
@@ -21,12 +39,114 @@ from dataclasses import replace
 import numpy as np
 import xarray as xr
 
-from vtolstudy.linear.robust import (crossing_frequency, destabilising_search, lft, loop_margins, mu_upper_bound,
-                                     stability_fraction)
+from vtolstudy.linear.robust import (crossing_frequency, destabilising_search, lft, loop_margins,
+                                     mu_upper_bound_refined, stability_fraction)
 
-from .dynamics import DynamicParams, linearize
+from .dynamics import DynamicParams, linearize, thrust_of, trim_state
 
 PARAMETERS = ("Iy", "Cm_q", "k_N", "x_prop", "airspeed")
+STATE_NAMES = {"u": "speed (u)", "w": "heave (w)", "q": "pitch rate (q)", "theta": "pitch (theta)", "z": "altitude (z)"}
+STATES = ("u", "w", "q", "theta", "z")
+
+
+def delta_box(nominal: dict, ranges: dict, physical: dict) -> np.ndarray:
+    """(5, 2) bounds on the scaled perturbation delta_i of every PARAMETER: the physical range
+    [lo, hi] (SI) of each (``physical``: {name: (lo, hi)}, the airspeed's as an offset from V) mapped
+    through p = nominal + delta range; a parameter without a physical range is unbounded. A range
+    that does not hold the nominal is widened to it (the nominal is the model's own point)."""
+    out = np.full((len(PARAMETERS), 2), [-np.inf, np.inf])
+    for i, k in enumerate(PARAMETERS):
+        if k not in physical:
+            continue
+        lo, hi = (float(v) for v in physical[k])
+        p0 = 0.0 if k == "airspeed" else float(nominal[k])
+        lo, hi = min(lo, p0), max(hi, p0)
+        out[i] = [(lo - p0) / ranges[k], (hi - p0) / ranges[k]]
+    return out
+
+
+def physical_ranges(propagation, identified, airspeed_range: float, nominal: dict) -> tuple[dict, dict]:
+    """The physical range (SI) of every LFT parameter and where it comes from: ({name: (lo, hi)},
+    {name: source text}). k_N: the propagation's re-solved (or drawn) values, never below 0; x_prop:
+    its drawn values (the declared range law); I_y, C_mq: the identification's model-form range
+    ``Iy_range`` / ``Cm_q_range`` (dim bound = low, high) of identified.nc when present, joined with the
+    propagation's re-solved values; C_mq <= 0 and I_y > 0 always; the airspeed: +-airspeed_range
+    (the trim grid's ends are applied per speed by :func:`robustness`). propagation / identified:
+    xarray Datasets or None."""
+    rng, src = {}, {}
+
+    def of_samples(name):
+        v = None if propagation is None or f"input_{name}" not in propagation else np.asarray(propagation[f"input_{name}"].values, float)
+        if v is None or not np.isfinite(v).any():
+            return None
+        return float(np.nanmin(v)), float(np.nanmax(v))
+
+    for k in ("Iy", "Cm_q"):   # the union of the two when both are there
+        var = f"{k}_range"
+        parts, where = [], []
+        if identified is not None and var in identified:
+            b = identified[var]
+            lo, hi = (float(b.sel(bound="low")), float(b.sel(bound="high"))) if "bound" in b.dims else tuple(float(x) for x in b.values)
+            parts.append((min(lo, hi), max(lo, hi)))
+            where.append(f"identified.nc {var} (model-form range)")
+        if (r := of_samples(k)) is not None:
+            parts.append(r)
+            where.append("uncertainty propagation (re-solved per sample)")
+        if parts:
+            rng[k] = (min(a for a, _ in parts), max(b for _, b in parts))
+            src[k] = " and ".join(where)
+    if "Iy" in rng:
+        rng["Iy"] = (max(rng["Iy"][0], 1e-9), rng["Iy"][1])
+    if "Cm_q" in rng:
+        rng["Cm_q"] = (rng["Cm_q"][0], min(rng["Cm_q"][1], 0.0))
+    r = of_samples("k_N")
+    rng["k_N"] = (max(r[0], 0.0), r[1]) if r is not None else (0.0, np.inf)
+    src["k_N"] = "uncertainty propagation, k_N >= 0" if r is not None else "k_N >= 0"
+    r = of_samples("x_prop")
+    if r is not None:
+        rng["x_prop"], src["x_prop"] = r, "uncertainty propagation (declared range law)"
+    rng["airspeed"], src["airspeed"] = (-airspeed_range, airspeed_range), "vertigo.robustness.airspeed_range, within the trim grid"
+    return rng, src
+
+
+def crossing_mode(A0, E, delta) -> tuple[str, float, float]:
+    """(name, |Im| rad s-1, Re) of the rightmost eigenvalue of A0 + sum delta_i E_i: the closed-loop
+    mode that a destabilising perturbation puts on the imaginary axis, named by the dominant state of
+    its eigenvector (states scaled by the largest of the eigenvector's components)."""
+    lam, vec = np.linalg.eig(np.asarray(A0, float) + np.tensordot(np.asarray(delta, float), np.asarray(E, float), 1))
+    j = int(np.argmax(lam.real))
+    s = STATES[int(np.argmax(np.abs(vec[:, j])))]
+    kind = "oscillatory" if abs(lam[j].imag) > 1e-9 else "real"
+    return f"closed-loop {STATE_NAMES[s]} mode ({kind})", float(abs(lam[j].imag)), float(lam[j].real)
+
+
+def nonlinear_check(p, coef, dyn, V, xt, ut, K, delta, ranges: dict, tol=1e-10) -> tuple[float, str]:
+    """max Re eig of the nonlinear model re-trimmed and re-linearised at the perturbation ``delta``
+    (scaled, PARAMETERS order): I_y, C_mq, k_N, x_prop set to nominal + delta range, the speed V +
+    delta_V range, the trim re-solved there (vtolstudy.vertigo.trim.solve_point, from the nominal
+    trim at V), the loop closed with the nominal gain K (5,) x (2, 5). Returns (max real part, note);
+    nan and the reason when the trim fails."""
+    from .trim import complete_state, solve_point
+
+    d = dict(zip(PARAMETERS, np.asarray(delta, dtype=float)))
+    pp, dp = p, dyn
+    try:
+        for k in ("Iy", "Cm_q", "k_N", "x_prop"):
+            base = getattr(dyn if k in ("Iy", "Cm_q") else p, k)
+            pp, dp = _perturbed(pp, dp, k, base + d[k] * ranges[k])
+    except ValueError as exc:   # e.g. C_mq > 0 or k_N < 0: no such airframe, no nonlinear model
+        return float("nan"), f"outside the model's domain: {exc}"
+    V2 = float(V + d["airspeed"] * ranges["airspeed"])
+    if V2 <= 0:
+        return float("nan"), f"the perturbed airspeed {V2:.3g} m/s is not positive"
+    T0 = float(np.real(thrust_of(np.asarray(xt, float), np.asarray(ut, float), p, dyn)))
+    pt = solve_point(V2, complete_state(T0, float(xt[3]), float(ut[1]), V2, pp, coef), pp, coef, tol)
+    if not pt.converged:
+        return float("nan"), f"the nonlinear trim at {V2:.3g} m/s with the perturbed parameters did not converge"
+    x2, u2 = trim_state(V2, pt.z[1], pt.z[0], pt.z[8], pp, dp)
+    A2, B2 = linearize(x2, u2, pp, coef, dp)
+    lam = np.linalg.eigvals(A2 - B2 @ K)
+    return float(np.max(lam.real)), f"re-trimmed at {V2:.4g} m/s (alpha {np.degrees(pt.z[1]):.3g} deg)"
 
 
 def _perturbed(p, dyn, name, value):
@@ -70,11 +190,15 @@ def evaluation_grid(V_design: np.ndarray, every: int) -> tuple[np.ndarray, np.nd
 
 
 def robustness(p, coef, dyn, linear: xr.Dataset, schedule, ranges: dict, omega, every: int = 5,
-               samples: dict | None = None, n_random: int = 40, seed: int = 0, omega_mu=None) -> xr.Dataset:
+               samples: dict | None = None, n_random: int = 40, seed: int = 0, omega_mu=None,
+               physical: dict | None = None, mu_refine_rounds: int = 2) -> xr.Dataset:
     """The robustness dataset over ``V`` (m s-1): margins per input, multi-loop disk margin, sample
     stability fraction (when ``samples`` = {"V": (n_V,), "A": (n_V, S, 5, 5), "B": ...} is given),
     the parametric margin bounds and the destabilising perturbation found. omega: rad s-1 grid of the
-    disk margins; omega_mu: the (coarser) grid of the mu upper bound (default omega), w = 0 added."""
+    disk margins; omega_mu: the (coarser) grid of the mu upper bound (default omega), w = 0 added,
+    refined around its peaks ``mu_refine_rounds`` times. physical: {name: (lo, hi)} the physical
+    range of each parameter (SI; the airspeed's as an offset (lo, hi) from V, intersected here with
+    the trim grid), see the module docstring; None: no physical search."""
     omega_mu = omega if omega_mu is None else omega_mu
     Vg = linear["V"].values.astype(float)
     ok = linear["valid"].values.astype(bool)
@@ -88,9 +212,16 @@ def robustness(p, coef, dyn, linear: xr.Dataset, schedule, ranges: dict, omega, 
     keys = ("gm_up", "gm_down", "pm", "wc", "disk", "disk_gm", "disk_pm")
     per_input = {k: np.full((nV, m), np.nan) for k in keys}
     scal = {k: np.full(nV, np.nan) for k in ("disk_mimo", "k_search", "mu_lower", "mu_upper", "k_lower", "w_mu_upper",
-                                             "stable_fraction", "n_samples")}
+                                             "stable_fraction", "n_samples", "k_search_physical",
+                                             "nl_max_real", "nl_max_real_physical", "crossing_frequency",
+                                             "crossing_frequency_physical", "lft_crossing_real", "mu_grid_points")}
     cl_stable = np.zeros(nV, bool)
     delta = np.full((nV, len(PARAMETERS)), np.nan)
+    delta_phys = np.full((nV, len(PARAMETERS)), np.nan)
+    box_lo = np.full((nV, len(PARAMETERS)), np.nan)
+    box_hi = np.full((nV, len(PARAMETERS)), np.nan)
+    mode_name, mode_name_phys, nl_note, nl_note_phys = ([""] * nV for _ in range(4))
+    nominal = {"Iy": dyn.Iy, "Cm_q": dyn.Cm_q, "k_N": p.k_N, "x_prop": p.x_prop}
     for j, V in enumerate(V_eval):
         A = np.stack([np.interp(V, Vv, Av[:, r, c]) for r in range(5) for c in range(5)]).reshape(5, 5)
         B = np.stack([np.interp(V, Vv, Bv[:, r, c]) for r in range(5) for c in range(m)]).reshape(5, m)
@@ -110,12 +241,28 @@ def robustness(p, coef, dyn, linear: xr.Dataset, schedule, ranges: dict, omega, 
         scal["mu_lower"][j] = 1.0 / t if t > 0 else np.inf
         if d is not None:
             delta[j] = d
+            mode_name[j], scal["crossing_frequency"][j], scal["lft_crossing_real"][j] = crossing_mode(A0, E, d)
+            scal["nl_max_real"][j], nl_note[j] = nonlinear_check(p, coef, dyn, V, xt, ut, K, d, ranges)
+        if physical is not None:
+            phys = dict(physical)
+            a_lo, a_hi = phys.get("airspeed", (-ranges["airspeed"], ranges["airspeed"]))
+            phys["airspeed"] = (max(a_lo, Vv[0] - V), min(a_hi, Vv[-1] - V))
+            box = delta_box(nominal, ranges, phys)
+            box_lo[j], box_hi[j] = box[:, 0], box[:, 1]
+            tp, dph = destabilising_search(A0, E, n_random=n_random, seed=seed, bounds=box)
+            scal["k_search_physical"][j] = tp
+            if dph is not None:
+                delta_phys[j] = dph
+                mode_name_phys[j], scal["crossing_frequency_physical"][j], _ = crossing_mode(A0, E, dph)
+                scal["nl_max_real_physical"][j], nl_note_phys[j] = nonlinear_check(p, coef, dyn, V, xt, ut, K, dph, ranges)
         L, R, _ = lft(E)
         # the grid: w = 0, the crossing frequency of the destabilising perturbation found (so that the
-        # two bounds stay ordered however coarse the grid), and omega_mu
+        # two bounds stay ordered however coarse the grid), and omega_mu; then refined around its peaks
         w_cross = [crossing_frequency(A0, E, d)] if d is not None else []
-        mu, wmu = mu_upper_bound(A0, L, R, np.concatenate([[0.0], w_cross, omega_mu]))
+        mu, wmu, wgrid, _ = mu_upper_bound_refined(A0, L, R, np.concatenate([[0.0], w_cross, omega_mu]),
+                                                   rounds=mu_refine_rounds)
         scal["mu_upper"][j], scal["w_mu_upper"][j] = mu, wmu
+        scal["mu_grid_points"][j] = wgrid.size
         scal["k_lower"][j] = 1.0 / mu if mu > 0 else np.inf
         if samples is not None:
             i = int(np.argmin(np.abs(samples["V"] - V)))
@@ -141,7 +288,21 @@ def robustness(p, coef, dyn, linear: xr.Dataset, schedule, ranges: dict, omega, 
             "mu_upper": sv("mu_upper", "1", "upper bound on the real mu on the frequency grid (slycot AB13MD)"),
             "k_lower": sv("k_lower", "1", "lower bound on the margin k_m (1 / mu_upper)"),
             "w_mu_upper": sv("w_mu_upper", "rad s-1", "frequency of the mu upper bound's peak"),
-            "delta_found": (("V", "parameter"), delta, {"units": "1", "long_name": "destabilising scaled perturbation found"}),
+            "delta_found": (("V", "parameter"), delta, {"units": "1", "long_name": "destabilising scaled perturbation found (whole LFT, physical or not)"}),
+            "k_search_physical": sv("k_search_physical", "1", "smallest scaled perturbation found to destabilise inside the physical box (inf: none there)"),
+            "delta_found_physical": (("V", "parameter"), delta_phys, {"units": "1", "long_name": "destabilising scaled perturbation found inside the physical box"}),
+            "delta_box_low": (("V", "parameter"), box_lo, {"units": "1", "long_name": "lower bound of the physical box on delta"}),
+            "delta_box_high": (("V", "parameter"), box_hi, {"units": "1", "long_name": "upper bound of the physical box on delta"}),
+            "crossing_mode": ("V", np.array(mode_name, dtype=str), {"units": "1", "long_name": "closed-loop mode that crosses at delta_found (LFT)"}),
+            "crossing_frequency": sv("crossing_frequency", "rad s-1", "|Im| of the crossing eigenvalue at delta_found (LFT)"),
+            "lft_crossing_real": sv("lft_crossing_real", "rad s-1", "real part of the rightmost LFT eigenvalue at delta_found (0 up to the bisection)"),
+            "nl_max_real": sv("nl_max_real", "rad s-1", "max real part of the closed loop of the nonlinear model re-trimmed and re-linearised at delta_found (nominal gain)"),
+            "nl_note": ("V", np.array(nl_note, dtype=str), {"units": "1", "long_name": "the nonlinear re-check at delta_found"}),
+            "crossing_mode_physical": ("V", np.array(mode_name_phys, dtype=str), {"units": "1", "long_name": "closed-loop mode that crosses at delta_found_physical (LFT)"}),
+            "crossing_frequency_physical": sv("crossing_frequency_physical", "rad s-1", "|Im| of the crossing eigenvalue at delta_found_physical (LFT)"),
+            "nl_max_real_physical": sv("nl_max_real_physical", "rad s-1", "max real part of the nonlinear closed loop re-trimmed and re-linearised at delta_found_physical"),
+            "nl_note_physical": ("V", np.array(nl_note_phys, dtype=str), {"units": "1", "long_name": "the nonlinear re-check at delta_found_physical"}),
+            "mu_grid_points": sv("mu_grid_points", "1", "frequencies at which the mu upper bound was evaluated (grid refined around its peaks)"),
             "stable_fraction": sv("stable_fraction", "1", "fraction of uncertainty samples with a stable closed loop (nominal gains)"),
             "n_samples": sv("n_samples", "1", "uncertainty samples counted (converged trim, finite linearisation)"),
             "range": ("parameter", np.array([ranges[k] for k in PARAMETERS], dtype=float),
@@ -152,8 +313,11 @@ def robustness(p, coef, dyn, linear: xr.Dataset, schedule, ranges: dict, omega, 
                 "parameter": ("parameter", list(PARAMETERS), {"long_name": "uncertain parameter of the LFT"})},
     )
     ds.attrs.update({"lft": "affine (first-order) in the scaled parameters; E_i = range_i d(A - B K)/dp_i",
+                     "mu_lower_method_detail": "every scan point, sign change and peak between scan points of each direction examined (issue 29)",
                      "mu_lower_method": f"search over box vertices, axes and {n_random} random directions (seed {seed})",
-                     "mu_upper_method": "slycot.ab13md (Fan, Tits & Doyle), each rank-one part its own real scalar; on w = 0, the crossing frequency of the destabilising perturbation found and the frequency grid",
+                     "mu_upper_method": "slycot.ab13md (Fan, Tits & Doyle), each rank-one part its own real scalar; on w = 0, the crossing frequency of the destabilising perturbation found and the frequency grid, refined around its peaks",
+                     "guarantee": "k_lower = 1/mu_upper: the affine first-order LFT at the frozen trim point is stable for every real delta with ||delta||_inf < k_lower, at the frequencies evaluated (mu_grid_points); it says nothing of the nonlinear model or of delta outside the LFT's linear range",
+                     "physical_box": "" if physical is None else "; ".join(f"{k} [{lo:g}, {hi:g}]" for k, (lo, hi) in physical.items()),
                      "omega_points": int(np.size(omega)), "omega_mu_points": int(np.size(omega_mu)) + 1})
     return ds
 

@@ -12,7 +12,7 @@ from types import SimpleNamespace  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from vtolstudy.vertigo.robustness import evaluation_grid, robustness, sample_matrices  # noqa: E402
+from vtolstudy.vertigo.robustness import evaluation_grid, physical_ranges, robustness, sample_matrices  # noqa: E402
 
 
 def main(snakemake):
@@ -41,6 +41,11 @@ def main(snakemake):
     with xr.open_dataset(snakemake.input.linear, engine="netcdf4") as lin, \
             xr.open_dataset(snakemake.input.propagation, engine="netcdf4") as pg:
         lin, pg = lin.load(), pg.load()
+    # issue 29: the physical range of every parameter (propagation; identification's model-form range)
+    with xr.open_dataset(snakemake.input.identified, engine="netcdf4") as idf:
+        physical, phys_src = physical_ranges(pg, idf.load(), ranges["airspeed"],
+                                             {"Iy": dyn.Iy, "Cm_q": dyn.Cm_q, "k_N": p.k_N, "x_prop": p.x_prop})
+    log.info("physical ranges: %s (%s)", physical, phys_src)
     V_eval, design = evaluation_grid(schedule.grid, int(r["every"]))
     try:
         samples = sample_matrices(pg, nominal, P.lift_law, opts["model"], opts["thrust_input"], V_eval[design],
@@ -49,10 +54,14 @@ def main(snakemake):
         _common.fail(str(exc))
     ds = robustness(p, coef, dyn, lin, schedule, ranges, omega, every=int(r["every"]), samples=samples,
                     n_random=int(r["search_directions"]), seed=int(r["seed"]),
-                    omega_mu=np.logspace(np.log10(r["omega"]["min"]), np.log10(r["omega"]["max"]), int(r["mu_points"])))
+                    omega_mu=np.logspace(np.log10(r["omega"]["min"]), np.log10(r["omega"]["max"]), int(r["mu_points"])),
+                    physical=physical)
+    ds.attrs["physical_sources"] = "; ".join(f"{k}: {v}" for k, v in phys_src.items())
     i = int(np.nanargmin(ds["k_search"].values))
-    log.info("smallest destabilising perturbation found ||delta||_inf = %.3g at V = %.3g m/s (mu in [%.3g, %.3g])",
-             ds["k_search"].values[i], ds["V"].values[i], ds["mu_lower"].values[i], ds["mu_upper"].values[i])
+    log.info("smallest destabilising perturbation found ||delta||_inf = %.3g at V = %.3g m/s (mu in [%.3g, %.3g]); "
+             "nonlinear re-check max Re %.3g (%s); inside the physical box: %.3g",
+             ds["k_search"].values[i], ds["V"].values[i], ds["mu_lower"].values[i], ds["mu_upper"].values[i],
+             ds["nl_max_real"].values[i], ds["crossing_mode"].values[i], np.nanmin(ds["k_search_physical"].values))
     cfgs = {"params": P.params, "lift_law": P.lift_law, "model": P.model, "coefficient_set": P.coefficient_set,
             "robustness": r}
     _common.write_nc(ds, snakemake.output[0], _common.provenance(snakemake, "Vertigo gain-schedule robustness", "vertigo", cfgs))
