@@ -3,9 +3,11 @@ the linear ramp, and the robustness of the gain schedule.
 
 context(inputs, validation, config) reads results/vertigo/optimal.nc, sim_optimal.nc, robustness.nc
 and sim_transition.nc (paths in ``inputs``, registered by workflow/rules/beyond.smk). The figures are
-small inline SVG line charts drawn here (report_html imports no matplotlib): the optimised
-trajectories' airspeed, pitch and alpha_w, pitch rate and altitude over time (the quantities of the
-paper's Figs. 30-33) and the margins over airspeed. The paper states two things these results can be
+drawn here with matplotlib in the report's style (report/style.py, as report/variants.py does; issue
+29, embedded as PNG) and numbered within the section: the Pareto front with each point's altitude
+resolution, the optimised trajectories' airspeed, pitch, alpha_w, pitch rate, altitude and elevon over
+time (the quantities of the paper's Figs. 30-33), the tracked ones beside the linear ramp, the mesh
+and integration errors per interval against the tolerance, and the margins over airspeed. The paper states two things these results can be
 held against: the 6 m "natural" altitude change of its simulated transition (sec. 9, Fig. 33) and
 hover "in second 15" (Fig. 31); the rest are findings.
 """
@@ -17,7 +19,6 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf")
 PAPER = {"altitude_variation": (6.0, "m", "sec. 9.0 / Fig. 33: 'six meters' ('natural' trajectory)"),
          "t_hover": (15.0, "s", "sec. 9.0 / Fig. 31: hover 'in second 15'")}
 
@@ -35,68 +36,212 @@ def _fmt(x, digits=3):
     return f"{x:.{digits}g}"
 
 
-def svg_chart(series, xlabel, ylabel, width=420, height=220, title=""):
-    """A line chart as SVG text: series = [(label, x (K,), y (K,))]; NaN breaks a line."""
-    xs = np.concatenate([np.asarray(s[1], float) for s in series])
-    ys = np.concatenate([np.asarray(s[2], float) for s in series])
-    ok = np.isfinite(xs) & np.isfinite(ys)
-    if not ok.any():
-        return ""
-    x0, x1, y0, y1 = xs[ok].min(), xs[ok].max(), ys[ok].min(), ys[ok].max()
-    if x1 == x0:
-        x1 = x0 + 1
-    if y1 == y0:
-        y0, y1 = y0 - 1, y1 + 1
-    pad = 0.05 * (y1 - y0)
-    y0, y1 = y0 - pad, y1 + pad
-    L, R, T, B = 48, 10, 18, 34
-    X = lambda v: L + (v - x0) / (x1 - x0) * (width - L - R)  # noqa: E731
-    Y = lambda v: height - B - (v - y0) / (y1 - y0) * (height - T - B)  # noqa: E731
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" class="beyond-chart" role="img">',
-           f'<title>{title}</title>',
-           f'<rect x="{L}" y="{T}" width="{width - L - R}" height="{height - T - B}" fill="none" stroke="#999"/>']
-    for v in np.linspace(x0, x1, 5):
-        out.append(f'<text x="{X(v):.1f}" y="{height - B + 14}" font-size="10" text-anchor="middle">{v:.3g}</text>')
-    for v in np.linspace(y0, y1, 5):
-        out.append(f'<text x="{L - 4}" y="{Y(v) + 3:.1f}" font-size="10" text-anchor="end">{v:.3g}</text>')
-    out.append(f'<text x="{(L + width - R) / 2}" y="{height - 4}" font-size="11" text-anchor="middle">{xlabel}</text>')
-    out.append(f'<text x="12" y="{(T + height - B) / 2}" font-size="11" text-anchor="middle" '
-               f'transform="rotate(-90 12 {(T + height - B) / 2})">{ylabel}</text>')
-    for k, (label, x, y) in enumerate(series):
-        c = COLOURS[k % len(COLOURS)]
-        step = max(1, int(np.size(x)) // 300)  # at most ~300 points a line: the report stays light
-        x, y = np.asarray(x, float)[::step], np.asarray(y, float)[::step]
-        pts, segs = [], []
-        for a, b in zip(np.asarray(x, float), np.asarray(y, float)):
-            if math.isfinite(a) and math.isfinite(b):
-                pts.append(f"{X(a):.1f},{Y(b):.1f}")
-            elif pts:
-                segs.append(pts)
-                pts = []
-        if pts:
-            segs.append(pts)
-        for sg in segs:
-            out.append(f'<polyline fill="none" stroke="{c}" stroke-width="1.4" points="{" ".join(sg)}"/>')
-        out.append(f'<text x="{L + 6}" y="{T + 12 + 11 * k}" font-size="10" fill="{c}">{label}</text>')
-    out.append("</svg>")
-    return "\n".join(out)
+def _png(fig):
+    import base64
+
+    from report import style
+    return "data:image/png;base64," + base64.b64encode(style.png_bytes(fig)).decode("ascii")
 
 
-def _trajectory_charts(opt, tracked, ramp):
-    charts = []
-    sols = [str(s) for s in opt["solution"].values]
-    for var, ylabel, fig in (("airspeed", "airspeed (m/s)", "Fig. 30"), ("theta", "pitch (deg)", "Fig. 31"),
-                             ("alpha_w", "alpha_w (deg)", "Fig. 31"), ("q", "pitch rate (deg/s)", "Fig. 32"),
-                             ("altitude", "altitude change (m)", "Fig. 33"), ("delta_m", "elevon (deg)", "")):
-        series = [(s, opt["time"].sel(solution=s).values, opt[var].sel(solution=s).values) for s in sols]
-        charts.append({"title": f"optimised {var} ({fig} quantity)" if fig else f"optimised {var}",
-                       "svg": svg_chart(series, "time (s)", ylabel, title=var)})
+def _var(ds, name, default=np.nan):
+    return ds[name].values if name in ds else np.full(ds.sizes.get("solution", 1), default)
+
+
+def _below_resolution(o):
+    """(below, resolution m) of one solution: its altitude variation below the mesh's resolution."""
+    res = float(o["altitude_resolution"]) if "altitude_resolution" in o else math.nan
+    return bool(math.isfinite(res) and float(o["altitude_variation"]) < res), res
+
+
+TRAJ = (("airspeed", "airspeed [m/s]", None), ("theta", r"pitch $\theta$ [deg]", None),
+        ("alpha_w", r"$\alpha_w$ [deg]", "fine_peak_alpha_w"), ("q", "pitch rate $q$ [deg/s]", "fine_peak_q"),
+        ("altitude", "altitude change [m]", None), ("delta_m", r"elevon $\delta_m$ [deg]", None))
+
+
+def _trajectory_figure(series, bounds):
+    """2 x 3 panels over time: series = [(label, t, {var: y}, style kw)]; bounds {var: bound} (dashed)."""
+    from report import style
+
+    @style.styled
+    def draw():
+        fig, axes = style.figure(2, 3, height=4.6)
+        for ax, (var, ylabel, _) in zip(axes.ravel(), TRAJ):
+            for k, (label, t, ys, kw) in enumerate(series):
+                if var in ys:
+                    ax.plot(t, ys[var], label=label, **{"color": style.COLORS[k % len(style.COLORS)], **kw})
+            b = bounds.get(var)
+            if b is not None and math.isfinite(b):
+                for sgn in ((1, -1) if var == "q" else (1,)):
+                    ax.axhline(sgn * b, color="0.4", linestyle="--", linewidth=0.8,
+                               label="bound" if sgn == 1 else None)
+            ax.set_xlabel("time [s]")
+            ax.set_ylabel(ylabel)
+        axes.ravel()[0].legend(loc="best")
+        return fig
+    return draw()
+
+
+def _pareto_figure(par):
+    from report import style
+
+    @style.styled
+    def draw():
+        fig, ax = style.figure(1, 1, height=2.8, width=4.6)
+        tf, dh = par["tf"].values, par["altitude_variation"].values
+        res = _var(par, "altitude_resolution")
+        ax.plot(tf, dh, color=style.COLORS[0], linewidth=1.0)
+        below = np.isfinite(res) & (dh < res)
+        ax.errorbar(tf[~below], dh[~below], yerr=np.where(np.isfinite(res[~below]), res[~below], 0), fmt="o",
+                    color=style.COLORS[0], capsize=2, markersize=4, label="solution, resolution as error bar")
+        if below.any():
+            ax.errorbar(tf[below], res[below], yerr=0, fmt="v", color=style.COLORS[1], markerfacecolor="none",
+                        markersize=5, label="below the mesh's resolution (plotted at it)")
+        ax.set_xlabel("transition time $t_f$ [s]")
+        ax.set_ylabel("altitude variation [m]")
+        ax.legend(loc="best")
+        return fig
+    return draw()
+
+
+def _mesh_figure(opt):
+    from report import style
+
+    @style.styled
+    def draw():
+        fig, axes = style.figure(1, 2, height=2.8)
+        sols = [str(s) for s in opt["solution"].values]
+        for k, sname in enumerate(sols):
+            o = opt.sel(solution=sname)
+            t = o["time"].values
+            ok = np.isfinite(t)
+            tm = 0.5 * (t[ok][:-1] + t[ok][1:])
+            n = tm.size
+            c = style.COLORS[k % len(style.COLORS)]
+            axes[0].semilogy(tm, o["mesh_error"].values[:n], ".", color=c, markersize=3, label=sname)
+            if "integration_error" in o:
+                axes[1].semilogy(tm, np.degrees(np.abs(o["integration_error"].sel(state="theta").values[:n])), ".",
+                                 color=c, markersize=3, label=sname)
+        if "mesh_tol" in opt and np.isfinite(opt["mesh_tol"].values).any():
+            axes[0].axhline(float(np.nanmax(opt["mesh_tol"].values)), color="0.3", linestyle="--", linewidth=0.9,
+                            label="tolerance (mesh_tol)")
+        axes[0].set_ylabel("relative mesh error per interval")
+        axes[1].set_ylabel("integration error in pitch per interval [deg]")
+        for ax in axes:
+            ax.set_xlabel("time [s]")
+        axes[0].legend(loc="best")
+        return fig
+    return draw()
+
+
+def _robust_figure(rob):
+    from report import style
+
+    @style.styled
+    def draw():
+        fig, axes = style.figure(1, 4, height=2.8)
+        V = rob["V"].values
+        inputs_ = [str(i) for i in rob["input"].values]
+        for ax, (var, ylabel) in zip(axes[:3], (("pm", "phase margin [deg]"), ("disk", r"disk margin $\alpha$"),
+                                                ("gm_down", "downward gain margin factor"))):
+            for k, i in enumerate(inputs_):
+                ax.plot(V, rob[var].sel(input=i).values, "o-", markersize=3, color=style.COLORS[k], label=f"input {i}")
+            ax.set_ylabel(ylabel)
+            ax.set_xlabel("airspeed [m/s]")
+        axes[0].legend(loc="best")
+        ax = axes[3]
+        for k, (var, label) in enumerate((("k_search", "destabilising, whole LFT ($k_m \\leq$)"),
+                                          ("k_search_physical", "destabilising, physical box ($k_m \\leq$)"),
+                                          ("k_lower", "$1/\\mu_{upper}$ ($k_m \\geq$, LFT)"),
+                                          ("disk_mimo", "multi-loop disk margin"))):
+            if var in rob:
+                y = rob[var].values.astype(float)
+                ax.plot(V, np.where(np.isfinite(y), y, np.nan), "o-", markersize=3, color=style.COLORS[k], label=label)
+        ax.set_xlabel("airspeed [m/s]")
+        ax.set_ylabel(r"scaled size $\|\delta\|_\infty$")
+        ax.legend(loc="best", fontsize=6.5)
+        return fig
+    return draw()
+
+
+def _figures(opt, tracked, ramp, rob):
+    """[{src, caption}] of the section, in order (numbered by the template)."""
+    out = []
+    if opt is not None:
+        par = opt.where(opt["pareto"], drop=True)
+        if par.sizes.get("solution", 0):
+            out.append({"src": _png(_pareto_figure(par)), "caption": "Pareto front of the weighted sums: transition "
+                        "time against altitude variation; error bars: the altitude resolution of each solve's mesh "
+                        "(sum of the per-interval integration errors in altitude); open triangles: a variation below it."})
+        sols = [str(s) for s in opt["solution"].values]
+        bounds = {}
+        for var, _, peak in TRAJ:
+            if peak and peak in opt:
+                bounds[var] = float(opt[peak].attrs.get("bound", np.nan))
+        series = [(s, opt["time"].sel(solution=s).values, {v: opt[v].sel(solution=s).values for v, _, _ in TRAJ if v in opt}, {})
+                  for s in sols]
+        out.append({"src": _png(_trajectory_figure(series, bounds)), "caption": "Optimised transitions (open loop, "
+                    "collocation nodes): airspeed, pitch, alpha_w, pitch rate, altitude and elevon (the quantities of the "
+                    "paper's Figs. 30-33); dashed: the path bounds."})
         if tracked is not None and ramp is not None:
-            ser = [(f"tracked {s}", tracked["time"].values, tracked[var].sel(solution=s).values) for s in sols]
-            ser.append(("linear ramp (sim_transition)", ramp["time"].values, ramp[var].values))
-            charts.append({"title": f"closed loop {var}: tracked optima and the linear ramp",
-                           "svg": svg_chart(ser, "time (s)", ylabel, title=var)})
-    return charts
+            ser = [(f"tracked {s}", tracked["time"].values, {v: tracked[v].sel(solution=s).values for v, _, _ in TRAJ if v in tracked}, {})
+                   for s in sols]
+            ser.append(("linear ramp (sim_transition)", ramp["time"].values, {v: ramp[v].values for v, _, _ in TRAJ if v in ramp},
+                        {"color": "0.2", "linestyle": ":"}))
+            out.append({"src": _png(_trajectory_figure(ser, bounds)), "caption": "The optima tracked by the "
+                        "gain-scheduled LQR (closed loop), beside the paper's linear speed ramp."})
+        if "mesh_error" in opt:
+            out.append({"src": _png(_mesh_figure(opt)), "caption": "Mesh of every solve (final round): the relative mesh "
+                    "error per interval against its tolerance, and the error in pitch of the model integrated over each "
+                        "interval from the node state with the collocation's control."})
+    if rob is not None:
+        out.append({"src": _png(_robust_figure(rob)), "caption": "Margins of the gain schedule over airspeed: loop at "
+                    "a time (phase, disk, downward gain margin) and the parametric margin's bounds (the smallest "
+                    "destabilising perturbation found, on the whole first-order LFT and inside the physical box; "
+                    "1/mu_upper, the LFT's guaranteed margin on the frequencies evaluated)."})
+    return out
+
+
+def _alt_text(o) -> str:
+    """The altitude variation of one solution, or "< resolution" when the mesh does not resolve it."""
+    below, res = _below_resolution(o)
+    v = float(o["altitude_variation"])
+    if below:
+        return f"< {_fmt(res)} (below the mesh's resolution {_fmt(res)} m; computed {_fmt(v)})"
+    return _fmt(v) if not math.isfinite(res) else f"{_fmt(v)} (resolution {_fmt(res)} m)"
+
+
+def _mesh_row(o) -> dict:
+    """The convergence columns of a solve: mesh intervals, mesh error against tolerance, the largest
+    per-interval integration error in pitch and pitch rate, the fine-grid peaks against their bounds."""
+    tol = float(o["mesh_tol"]) if "mesh_tol" in o else math.nan
+    err = float(o["max_mesh_error"])
+    row = {"mesh_intervals": _fmt(float(o["mesh_intervals"])) if "mesh_intervals" in o else "n/a",
+           "mesh_tol": _fmt(tol), "mesh_met": (err <= tol) if math.isfinite(tol) else None,
+           "altitude_text": _alt_text(o)}
+    for k, unit in (("theta", "deg"), ("q", "deg/s"), ("altitude", "m")):
+        v = f"max_integration_error_{k}"
+        row[f"ie_{k}"] = _fmt(float(o[v])) if v in o else "n/a"
+    peaks = []
+    for k in ("alpha_w", "q", "power", "theta_hi"):
+        v = f"fine_peak_{k}"
+        if v in o:
+            pk, b = float(o[v]), float(o[v].attrs.get("bound", math.nan))
+            peaks.append({"name": k, "peak": _fmt(pk, 4), "bound": _fmt(b, 4), "over": bool(math.isfinite(b) and pk > b)})
+    row["fine_peaks"] = peaks
+    return row
+
+
+def _physical_values(rob, j, d):
+    """The parameters' values (SI) at the scaled perturbation d at speed index j."""
+    nominal = {}
+    for k in ("Iy", "Cm_q", "k_N", "x_prop"):
+        key = f"nominal_{k}"
+        nominal[k] = float(rob.attrs[key]) if key in rob.attrs else math.nan
+    out = []
+    for p, r, x in zip(rob["parameter"].values, rob["range"].values, d):
+        base = float(rob["V"].values[j]) if str(p) == "airspeed" else nominal.get(str(p), math.nan)
+        out.append(base + float(x) * float(r))
+    return out
 
 
 def context(inputs, validation, config):
@@ -118,22 +263,18 @@ def context(inputs, validation, config):
                          **{k: _fmt(float(o[k])) for k in ("tf", "altitude_variation", "t_hover", "alpha_w_max",
                                                            "elevon_max", "energy", "acceleration_integral",
                                                            "constraint_violation", "max_mesh_error", "iterations")},
-                         "rounds": str(o["rounds"].values)})
+                         "rounds": str(o["rounds"].values), **_mesh_row(o)})
         par = opt.where(opt["pareto"], drop=True)
         ends = []
         if par.sizes.get("solution", 0):
             for i in (int(np.nanargmin(par["tf"].values)), int(np.nanargmin(par["altitude_variation"].values))):
                 ends.append({"solution": str(par["solution"].values[i]), "tf": _fmt(float(par["tf"].values[i])),
-                             "altitude_variation": _fmt(float(par["altitude_variation"].values[i]))})
-        pareto_svg = svg_chart([("Pareto front", par["tf"].values, par["altitude_variation"].values)],
-                               "transition time t_f (s)", "altitude variation (m)", title="Pareto front") \
-            if par.sizes.get("solution", 0) else ""
-        ctx.update(solutions=rows, pareto_ends=ends, pareto_svg=pareto_svg, method=opt.attrs.get("method", ""),
-                   charts=_trajectory_charts(opt, tracked, ramp))
+                             "altitude_variation": _alt_text(par.isel(solution=i))})
+        ctx.update(solutions=rows, pareto_ends=ends, method=opt.attrs.get("method", ""))
     if tracked is not None:
         cases = [str(c) for c in tracked["case"].values]
         keys = ("altitude_variation", "t_hover", "alpha_w_max", "elevon_max", "energy", "energy_to_hover")
-        ctx["figures"] = [{"case": c, **{k: _fmt(float(tracked[f"fig_{k}"].sel(case=c))) for k in keys}} for c in cases]
+        ctx["tracked_rows"] = [{"case": c, **{k: _fmt(float(tracked[f"fig_{k}"].sel(case=c))) for k in keys}} for c in cases]
         comp = []
         for k, (pub, unit, where) in PAPER.items():
             for c in cases:
@@ -145,15 +286,6 @@ def context(inputs, validation, config):
     if rob is not None:
         V = rob["V"].values
         inputs_ = [str(i) for i in rob["input"].values]
-        charts = []
-        for var, ylabel in (("pm", "phase margin (deg)"), ("disk", "disk margin alpha"), ("gm_down", "downward GM factor")):
-            ser = [(f"{var} {i}", V, rob[var].sel(input=i).values) for i in inputs_]
-            charts.append({"title": f"{ylabel} over airspeed, loop at a time", "svg": svg_chart(ser, "airspeed (m/s)", ylabel, title=var)})
-        charts.append({"title": "parametric margin k_m bounds over airspeed",
-                       "svg": svg_chart([("k_search (upper bound on k_m)", V, rob["k_search"].values),
-                                         ("1/mu_upper (lower bound on k_m)", V, rob["k_lower"].values),
-                                         ("multi-loop disk margin", V, rob["disk_mimo"].values)],
-                                        "airspeed (m/s)", "scaled size", title="k_m")})
         smallest = []
         for var, label, unit in (("pm", "phase margin", "deg"), ("disk", "disk margin alpha", "1"),
                                  ("disk_gm", "disk-based gain margin", "factor")):
@@ -162,13 +294,44 @@ def context(inputs, validation, config):
                 if np.isfinite(vals).any():
                     j = int(np.nanargmin(vals))
                     smallest.append({"what": f"{label}, input {i}", "value": _fmt(vals[j]), "unit": unit, "V": _fmt(V[j])})
-        for var, label in (("disk_mimo", "multi-loop disk margin"), ("k_search", "destabilising perturbation found (k_m <=)"),
-                           ("k_lower", "guaranteed margin from mu upper bound (k_m >=)"), ("stable_fraction", "stable fraction of the samples")):
+        for var, label in (("disk_mimo", "multi-loop disk margin"),
+                           ("k_search", "destabilising perturbation found, whole first-order LFT (k_m <=)"),
+                           ("k_search_physical", "destabilising perturbation found inside the physical box (k_m <=)"),
+                           ("k_lower", "1/mu_upper: the LFT's guaranteed margin on the frequencies evaluated (k_m >=)"),
+                           ("stable_fraction", "stable fraction of the samples")):
+            if var not in rob:
+                continue
             vals = rob[var].values.astype(float)
             if np.isfinite(vals).any():
                 j = int(np.nanargmin(vals))
                 smallest.append({"what": label, "value": _fmt(vals[j]), "unit": "1", "V": _fmt(V[j])})
+            elif var == "k_search_physical":
+                smallest.append({"what": label, "value": "none found", "unit": "", "V": "any"})
         ranges = {str(p): _fmt(float(r)) for p, r in zip(rob["parameter"].values, rob["range"].values)}
-        ctx.update(robust_charts=charts, smallest=smallest, ranges=ranges, lft=rob.attrs.get("lft", ""),
-                   mu_lower_method=rob.attrs.get("mu_lower_method", ""), mu_upper_method=rob.attrs.get("mu_upper_method", ""))
+        checks = []
+        for suffix, what in (("", "whole LFT"), ("_physical", "physical box")):
+            kv = f"k_search{suffix}"
+            if kv not in rob or f"nl_max_real{suffix}" not in rob:
+                continue
+            for j, v in enumerate(V):
+                k = float(rob[kv].values[j])
+                if not math.isfinite(k):
+                    continue
+                d = rob[f"delta_found{suffix}"].values[j]
+                nl = float(rob[f"nl_max_real{suffix}"].values[j])
+                checks.append({"search": what, "V": _fmt(v), "k": _fmt(k),
+                               "delta": ", ".join(f"{p} {x:+.3g}" for p, x in zip(rob["parameter"].values, d)),
+                               "phys": ", ".join(f"{p} {_fmt(float(x))}" for p, x in zip(rob["parameter"].values, _physical_values(rob, j, d))),
+                               "mode": str(rob[f"crossing_mode{suffix}"].values[j]),
+                               "w": _fmt(float(rob[f"crossing_frequency{suffix}"].values[j])),
+                               "nl": _fmt(nl), "nl_stable": "stable" if nl < 0 else ("unstable" if nl >= 0 else "n/a"),
+                               "note": str(rob[f"nl_note{suffix}"].values[j])})
+        ctx.update(smallest=smallest, ranges=ranges, lft=rob.attrs.get("lft", ""), robust_checks=checks,
+                   guarantee=rob.attrs.get("guarantee", ""), physical_box=rob.attrs.get("physical_box", ""),
+                   physical_sources=rob.attrs.get("physical_sources", ""),
+                   mu_points=_fmt(float(np.nanmin(rob["mu_grid_points"].values))) if "mu_grid_points" in rob else "n/a",
+                   mu_lower_method=rob.attrs.get("mu_lower_method", "") + (
+                       "; " + rob.attrs["mu_lower_method_detail"] if "mu_lower_method_detail" in rob.attrs else ""),
+                   mu_upper_method=rob.attrs.get("mu_upper_method", ""))
+    ctx["figures"] = _figures(opt, tracked, ramp, rob)
     return ctx

@@ -9,9 +9,12 @@ def test_absent_artifacts_give_no_section(tmp_path):
     assert beyond.context({"optimal": str(tmp_path / "none.nc")}, None, {}) is None
 
 
-def test_svg_chart_draws_every_series_and_breaks_at_nan():
-    svg = beyond.svg_chart([("a", [0, 1, 2, 3], [0, 1, np.nan, 3]), ("b", [0, 3], [1, 2])], "t", "y")
-    assert svg.startswith("<svg") and svg.count("<polyline") == 3
+def test_trajectory_figure_is_matplotlib_in_the_house_style():
+    """Issue 29 item 7: the section's charts are matplotlib figures (report/style.py), PNG-embedded."""
+    from matplotlib.figure import Figure
+    fig = beyond._trajectory_figure([("a", [0, 1, 2, 3], {"q": [0, 1, np.nan, 3]}, {})], {"q": 2.0})
+    assert isinstance(fig, Figure) and len(fig.axes) == 6
+    assert beyond._png(fig).startswith("data:image/png;base64,")
 
 
 def test_pareto_end_points_and_paper_rows(tmp_path):
@@ -30,4 +33,12 @@ def test_pareto_end_points_and_paper_rows(tmp_path):
     opt.to_netcdf(tmp_path / "optimal.nc")
     ctx = beyond.context({"optimal": str(tmp_path / "optimal.nc")}, None, {})
     assert [e["solution"] for e in ctx["pareto_ends"]] == ["pareto_w0.90", "pareto_w0.10"]
-    assert len(ctx["solutions"]) == 3 and ctx["pareto_svg"].startswith("<svg")
+    assert len(ctx["solutions"]) == 3
+    assert ctx["figures"] and all(f["src"].startswith("data:image/png;base64,") for f in ctx["figures"])
+
+
+def test_an_altitude_variation_below_the_resolution_is_printed_as_such():
+    o = xr.Dataset({"altitude_variation": ((), 0.004), "altitude_resolution": ((), 0.03)})
+    assert beyond._alt_text(o).startswith("< 0.03")
+    o2 = xr.Dataset({"altitude_variation": ((), 0.5), "altitude_resolution": ((), 0.03)})
+    assert beyond._alt_text(o2).startswith("0.5 (resolution 0.03")

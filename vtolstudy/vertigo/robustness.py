@@ -318,7 +318,8 @@ def robustness(p, coef, dyn, linear: xr.Dataset, schedule, ranges: dict, omega, 
                      "mu_upper_method": "slycot.ab13md (Fan, Tits & Doyle), each rank-one part its own real scalar; on w = 0, the crossing frequency of the destabilising perturbation found and the frequency grid, refined around its peaks",
                      "guarantee": "k_lower = 1/mu_upper: the affine first-order LFT at the frozen trim point is stable for every real delta with ||delta||_inf < k_lower, at the frequencies evaluated (mu_grid_points); it says nothing of the nonlinear model or of delta outside the LFT's linear range",
                      "physical_box": "" if physical is None else "; ".join(f"{k} [{lo:g}, {hi:g}]" for k, (lo, hi) in physical.items()),
-                     "omega_points": int(np.size(omega)), "omega_mu_points": int(np.size(omega_mu)) + 1})
+                     "omega_points": int(np.size(omega)), "omega_mu_points": int(np.size(omega_mu)) + 1,
+                     **{f"nominal_{k}": float(v) for k, v in nominal.items()}})
     return ds
 
 
