@@ -243,3 +243,18 @@ def test_propulsion_artifact_round_trip(params):
     f = propulsion_fields_from_artifact(ds)
     assert f["power_model"] == "blade_element" and f["propeller"] == pr and f["motor"] == MOTOR
     assert propulsion_fields_from_artifact(xr.Dataset({"k_N": ((), 0.4)}))["propeller"] is None
+
+
+def test_thrust_at_power_inverts_the_power_model():
+    """Issue 29 item 4: the thrust a given electrical power buys is the inverse of the power model at
+    the same V, alpha (the trim's inflow of that thrust), monotone in the power."""
+    from vtolstudy.vertigo.bladeelement import thrust_at_power
+    pr, V, a = prop(), 13.0, math.radians(18.0)
+    T0 = 3.8
+    w0 = float(induced_velocity(T0, V, a, RHO, pr.disk_area))
+    P0 = float(electrical_power_be(pr, MOTOR, T0, V, a, w0, RHO)["P_el"])
+    r = thrust_at_power(pr, MOTOR, P0, V, a, RHO)
+    assert r["T"] == pytest.approx(T0, rel=1e-8)
+    assert thrust_at_power(pr, MOTOR, 1.2 * P0, V, a, RHO)["T"] > T0
+    with pytest.raises(ValueError, match="not reached"):
+        thrust_at_power(pr, MOTOR, 1e5, V, a, RHO)

@@ -377,3 +377,27 @@ def thrust_of_throttle(prop: BladeElementPropeller, motor: DCMotor, throttle, u_
     f = _throttle_residual(prop, motor, x[0], x[1], throttle, u_axial, v_plane, None, None, rho, induced)
     dx = np.linalg.solve(J, -f)
     return x[0] + dx[0], x[1] + dx[1]
+
+
+def thrust_at_power(prop: BladeElementPropeller, motor: DCMotor, P_el: float, V: float, alpha: float, rho: float,
+                    T_bracket=(0.05, 60.0)) -> dict:
+    """The thrust (N) that an electrical power P_el (W) buys at airspeed V (m s-1) and incidence alpha
+    (rad) with this propeller and these motors (issue 29, item 4): the root of
+    P_el(T) = electrical_power_be(T, V, alpha, w(T)) with w McCormick's induced velocity of T (eq. 8),
+    by brentq on ``T_bracket``. A diagnostic that inverts the model at a given power (e.g. a printed
+    one), never a fit. Returns dict T (N), w (m s-1), throttle (1), omega (rad s-1); ValueError when
+    the bracket does not hold the power."""
+    from scipy.optimize import brentq
+
+    def P_of(T):
+        w = float(induced_velocity(T, V, alpha, rho, prop.disk_area))
+        return float(np.real(electrical_power_be(prop, motor, T, V, alpha, w, rho)["P_el"]))
+
+    lo, hi = T_bracket
+    f_lo, f_hi = P_of(lo) - P_el, P_of(hi) - P_el
+    if not f_lo * f_hi < 0:
+        raise ValueError(f"the power {P_el:g} W is not reached between {lo:g} and {hi:g} N of thrust at {V:g} m/s")
+    T = float(brentq(lambda T: P_of(T) - P_el, lo, hi, xtol=1e-10))
+    w = float(induced_velocity(T, V, alpha, rho, prop.disk_area))
+    st = electrical_power_be(prop, motor, T, V, alpha, w, rho)
+    return {"T": T, "w": w, "throttle": float(np.real(st["throttle"])), "omega": float(np.real(st["omega"]))}
