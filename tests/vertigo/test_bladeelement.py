@@ -258,3 +258,32 @@ def test_thrust_at_power_inverts_the_power_model():
     assert thrust_at_power(pr, MOTOR, 1.2 * P0, V, a, RHO)["T"] > T0
     with pytest.raises(ValueError, match="not reached"):
         thrust_at_power(pr, MOTOR, 1e5, V, a, RHO)
+
+
+def test_batched_throttle_linearization_and_power_equal_the_scalar_model(params, coef):
+    """Issue 29 item 1: the batched propagation carries the blade-element propeller: its A, B with the
+    throttle command (implicit thrust of the motor-propeller pair, complex steps on arrays) and its
+    electrical power equal the scalar dynamics' and power model's at every trim point."""
+    from vtolstudy.vertigo.batch import BatchParams
+    from vtolstudy.vertigo.dynamics import DynamicParams, linearize, trim_state
+    from vtolstudy.vertigo.propagate import BatchDynamics, _power, linearize_batch
+
+    p = be_params(params)
+    pts = sweep(np.array([0.1, 4.0, 9.0, 13.0]), p, coef)
+    dyn = DynamicParams(0.05, -0.5, "throttle")
+    n = len(pts)
+    pb = BatchParams.from_scalar(p, n)
+    assert pb.power_model == "blade_element" and pb.propeller is p.propeller
+    V = np.array([pt.V for pt in pts])
+    a, T, dm = (np.array([pt.z[k] for pt in pts]) for k in (1, 0, 8))
+    x0 = np.stack([V * np.cos(a), V * np.sin(a), 0 * a, a, 0 * a])
+    A, B = linearize_batch(x0, np.stack([T, dm]), pb, coef, BatchDynamics(np.full(n, 0.05), np.full(n, -0.5), "throttle"))
+    for k, pt in enumerate(pts):
+        xs, us = trim_state(pt.V, pt.z[1], pt.z[0], pt.z[8], p, dyn)
+        As, Bs = linearize(xs, us, p, coef, dyn)
+        np.testing.assert_allclose(A[k], As, rtol=1e-6, atol=1e-8)
+        np.testing.assert_allclose(B[k], Bs, rtol=1e-6, atol=1e-8)
+    w = np.array([pt.z[4] for pt in pts])
+    P_scalar, _ = power_outputs(T, w, V, a, p)
+    np.testing.assert_allclose(_power(T[:, None], w[:, None], V[:, None], a[:, None], BatchParams.from_scalar(p, 1))[:, 0],
+                               P_scalar, rtol=1e-10)

@@ -29,8 +29,9 @@ from .trim import (NP_LAWS, UNKNOWNS, VertigoParams, balance_residuals, elevon_l
                    residuals)
 
 PHYSICAL = ("mass", "g", "rho", "prop_diameter", "ref_length", "x_cg", "x_prop", "k_N", "eta")
-#: model options of VertigoParams (one value for all samples)
-OPTIONS = ("lift_law", "np_law", "np_hub", "elevon_lift")
+#: model options of VertigoParams (one value for all samples); the propeller model (issue 29): power_model
+#: "actuator_disk" | "blade_element" with its BladeElementPropeller and DCMotor (shared by the samples)
+OPTIONS = ("lift_law", "np_law", "np_hub", "elevon_lift", "power_model", "propeller", "motor")
 
 
 @dataclass(frozen=True)
@@ -50,6 +51,9 @@ class BatchParams:
     np_law: str = "kN_momentum"
     np_hub: bool = False
     elevon_lift: bool = True
+    power_model: str = "actuator_disk"
+    propeller: object = None
+    motor: object = None
 
     def __post_init__(self):
         for name in ("mass", "g", "rho", "prop_diameter", "ref_length"):
@@ -63,6 +67,10 @@ class BatchParams:
             raise ValueError("vertigo.propulsion.eta must lie in (0, 1] in every sample")
         if self.lift_law not in ("linear", "polhamus"):
             raise ValueError(f"vertigo.aero.lift_law '{self.lift_law}' is not known; allowed: linear, polhamus")
+        if self.power_model not in ("actuator_disk", "blade_element"):
+            raise ValueError(f"vertigo.propulsion.propeller_model '{self.power_model}' is not known; allowed: actuator_disk, blade_element")
+        if self.power_model == "blade_element" and (self.propeller is None or self.motor is None):
+            raise ValueError("propeller_model blade_element needs the propeller and the motor in the batched parameters")
         if self.np_law not in NP_LAWS:
             raise ValueError(f"vertigo.propulsion.normal_force_law '{self.np_law}' is not known; allowed: {', '.join(NP_LAWS)}")
 

@@ -131,6 +131,7 @@ def element_loads(prop: BladeElementPropeller, omega, u_axial, v_plane, w, rho):
     in-plane component of the flow (positive: opposes the vehicle's in-plane velocity)."""
     r, dr, psi, beta = prop._stations()
     omega, u_axial, v_plane, w = (np.asarray(t)[..., None, None] for t in (omega, u_axial, v_plane, w))
+    rho = np.asarray(rho)[..., None, None] if np.ndim(rho) else rho   # per-sample densities (batched trim)
     s = np.sin(psi)[:, None]
     UT = omega * r + v_plane * s
     UP = u_axial + w + 0.0 * UT

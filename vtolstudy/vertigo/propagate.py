@@ -22,7 +22,7 @@ import xarray as xr
 from vtolstudy.linear.batch import lqr_batch, sorted_eigvals
 
 from .aero import WingCoefficients
-from .batch import PHYSICAL, BatchParams, sweep_batch
+from .batch import OPTIONS, PHYSICAL, BatchParams, sweep_batch
 from .dynamics import _atan2_cs, _power_residual, state_derivative
 from .trim import electrical_power, normal_force_of
 
@@ -45,10 +45,13 @@ class BatchDynamics:
     thrust_input: str = "thrust"
 
 
-def models(values: dict, nominal: dict, n: int, lift_law: str, model: dict | None = None, thrust_input="thrust"):
+def models(values: dict, nominal: dict, n: int, lift_law: str, model: dict | None = None, thrust_input="thrust",
+           propulsion: dict | None = None):
     """(BatchParams, WingCoefficients, BatchDynamics) of n samples: ``values`` {name: (n,)} over
     the ``nominal`` {name: float} of every name in PARAMETERS; ``model``: the model options
-    {normal_force_law, hub_pitch_rate, elevon_lift} (vtolstudy.vertigo.params.MODEL_OPTIONS)."""
+    {normal_force_law, hub_pitch_rate, elevon_lift} (vtolstudy.vertigo.params.MODEL_OPTIONS);
+    ``propulsion``: the propeller model {power_model, propeller, motor} (vtolstudy.vertigo.params
+    .propulsion_fields_from_artifact; None: the actuator disk)."""
     from .params import MODEL_OPTIONS
     model = dict(model or {})
     unknown = sorted(set(model) - set(MODEL_OPTIONS))
@@ -59,13 +62,15 @@ def models(values: dict, nominal: dict, n: int, lift_law: str, model: dict | Non
     if missing:
         raise ValueError(f"nominal values missing for {missing}")
     full = {k: np.broadcast_to(np.asarray(values.get(k, nominal[k]), dtype=float), (n,)).copy() for k in PARAMETERS}
-    p = BatchParams(**{k: full[k] for k in PHYSICAL}, lift_law=lift_law, **opts)
+    p = BatchParams(**{k: full[k] for k in PHYSICAL}, lift_law=lift_law, **opts, **dict(propulsion or {}))
     c = WingCoefficients(**{k: full[k] for k in COEFFS})
     if np.any(full["Iy"] <= 0):
         raise ValueError("pitch inertia Iy must be > 0 kg m2 in every sample; the law of "
                          "vertigo.uncertainty.inputs.Iy gives a value <= 0")
-    if thrust_input not in ("thrust", "power"):
-        raise ValueError(f"vertigo.dynamics.thrust_input '{thrust_input}' is not known; allowed: thrust, power")
+    if thrust_input not in ("thrust", "power", "throttle"):
+        raise ValueError(f"vertigo.dynamics.thrust_input '{thrust_input}' is not known; allowed: thrust, power, throttle")
+    if thrust_input == "throttle" and p.power_model != "blade_element":
+        raise ValueError("thrust_input throttle needs vertigo.propulsion.propeller_model: blade_element")
     return p, c, BatchDynamics(full["Iy"], full["Cm_q"], thrust_input)
 
 
@@ -77,6 +82,8 @@ def linearize_batch(x0, u0, p, c, dyn, h=1e-30):
     A, B = _linearize_thrust(x0, u0, p, c, BatchDynamics(dyn.Iy, dyn.Cm_q, "thrust"), h)
     if dyn.thrust_input == "thrust":
         return A, B
+    if dyn.thrust_input == "throttle":
+        return _throttle_chain(A, B, x0, u0, p, h)
     T = u0[0]
     u, w = x0[0], x0[1]
 
@@ -97,6 +104,58 @@ def linearize_batch(x0, u0, p, c, dyn, h=1e-30):
     return A, B
 
 
+def _throttle_residual_batch(T, om, u, w, thr, p):
+    """(2, N): thrust balance and motor-propeller torque balance of the blade-element propeller and DC
+    motors (vtolstudy.vertigo.bladeelement._throttle_residual) on arrays, complex-safe in every argument;
+    the axial and in-plane freestream components are the body u, w, the inflow McCormick's of T."""
+    from .bladeelement import element_loads
+    from .dynamics import _induced_ratio_cs
+
+    V = np.sqrt(u**2 + w**2)
+    alpha = _atan2_cs(w, u) if np.iscomplexobj(V) else np.arctan2(w, u)
+    w0 = np.sqrt(T / (2 * p.rho * p.disk_area))
+    wi = w0 * _induced_ratio_cs(V / w0, alpha)
+    Tb, Q, _ = element_loads(p.propeller, om, u, w, wi, p.rho)
+    m = p.motor
+    I = (thr * m.voltage - om / m.kv) / m.resistance
+    return np.stack([Tb - T, Q / m.n_motors - (I - m.no_load_current) / m.kv])
+
+
+def _throttle_chain(A, B, x0, u0, p, h):
+    """A, B of the throttle command from those of the thrust command: the thrust T(u, w, throttle) of
+    the steady motor-propeller pair is implicit in G(T, Omega; u, w, throttle) = 0
+    (:func:`_throttle_residual_batch`); dT/d(u, w, throttle) = -[G_y^-1 G_p]_T with y = (T, Omega),
+    every partial by a complex step on arrays (issue 29: the batched trim carries the propeller)."""
+    from .bladeelement import electrical_power_be
+
+    T, u, w = (np.asarray(a, dtype=float) for a in (u0[0], x0[0], x0[1]))
+    V = np.sqrt(u**2 + w**2)
+    alpha = np.arctan2(w, u)
+    from .dynamics import _induced_ratio_cs
+    w0 = np.sqrt(T / (2 * p.rho * p.disk_area))
+    wi = w0 * _induced_ratio_cs(V / w0, alpha)
+    st = electrical_power_be(p.propeller, p.motor, T, V, alpha, wi, p.rho)
+    om, thr = np.real(st["omega"]), np.real(st["throttle"])
+    args = [T, om, u, w, thr]
+    cols = []
+    for j in range(5):
+        a = [x.astype(complex) for x in args]
+        step = h * np.maximum(np.abs(args[j]), 1.0)
+        a[j] = a[j] + 1j * step
+        cols.append(np.imag(_throttle_residual_batch(*a, p)) / step)   # (2, N)
+    Gy = np.stack([cols[0], cols[1]], axis=-1).transpose(1, 0, 2)   # (N, 2, 2)
+    Gp = np.stack([cols[2], cols[3], cols[4]], axis=-1).transpose(1, 0, 2)   # (N, 2, 3)
+    dy = -np.linalg.solve(Gy, Gp)   # (N, 2, 3): d(T, Omega)/d(u, w, throttle)
+    dT = dy[:, 0, :]
+    bT = B[:, :, 0].copy()
+    A = A.copy()
+    A[:, :, 0] += bT * dT[:, 0:1]
+    A[:, :, 1] += bT * dT[:, 1:2]
+    B = B.copy()
+    B[:, :, 0] = bT * dT[:, 2:3]
+    return A, B
+
+
 def _linearize_thrust(x0, u0, p, c, dyn, h):
     N = x0.shape[1]
     A = np.empty((N, 5, 5))
@@ -114,12 +173,13 @@ def _linearize_thrust(x0, u0, p, c, dyn, h):
 
 
 def _tile(obj, cls, names, nV):
-    opts = {k: getattr(obj, k) for k in ("lift_law", "np_law", "np_hub", "elevon_lift")} if cls is BatchParams else {}
+    opts = {k: getattr(obj, k) for k in OPTIONS} if cls is BatchParams else {}
     return cls(**{k: np.tile(np.asarray(getattr(obj, k)), nV) for k in names}, **opts)
 
 
 def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=1e-10, max_iter=50,
-              model: dict | None = None, thrust_input: str = "thrust", sweep: dict | None = None) -> xr.Dataset:
+              model: dict | None = None, thrust_input: str = "thrust", sweep: dict | None = None,
+              propulsion: dict | None = None) -> xr.Dataset:
     """Trim, linearization, modes and LQR closed loops of every sample.
 
     values: {input name: (n,)} drawn inputs; nominal: {parameter: float} for the rest.
@@ -133,7 +193,7 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
     """
     V_grid = np.asarray(V_grid, dtype=float)
     n = int(np.size(next(iter(values.values())))) if values else 1
-    p, c, dyn = models(values, nominal, n, lift_law, model, thrust_input)
+    p, c, dyn = models(values, nominal, n, lift_law, model, thrust_input, propulsion)
     sw = sweep if sweep is not None else sweep_batch(V_grid, p, c, n, tol, max_iter)
     nV = V_grid.size
     Z = sw["Z"]  # (nV, 10, n)
@@ -177,7 +237,7 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
             "alpha_w": var(deg(aw), "degree", "trim effective wing angle of attack"),
             "delta_m": var(deg(dm), "degree", "trim elevon deflection"),
             "thrust": var(T, "N", "trim thrust"),
-            "power": var(electrical_power(T, w, Vm, a, p.eta[None, :]), "W", "trim electrical power"),
+            "power": var(_power(T, w, Vm, a, p), "W", "trim electrical power"),
             "V_R": var(VR, "m s-1", "slipstream velocity"),
             "N_p": var(normal_force_of(T, w, Vm, a, _row(p)), "N", "propeller normal force"),
             "residual": var(sw["residual"], "1", "2-norm of the Fig. 19 residual vector"),
@@ -204,10 +264,24 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
     return ds
 
 
+def _power(T, w, Vm, a, p: BatchParams):
+    """Electrical power (W) of the trim points (n_V, n): the actuator disk's T (V cos a + w)/eta, or the
+    blade-element propeller and DC motors (vtolstudy.vertigo.bladeelement.electrical_power_be on the
+    arrays; issue 29); NaN where the trim failed."""
+    if p.power_model != "blade_element":
+        return electrical_power(T, w, Vm, a, np.asarray(p.eta)[None, :])
+    from .bladeelement import electrical_power_be
+    ok = np.isfinite(T) & np.isfinite(w) & (T > 0) & (w > 0)
+    with np.errstate(all="ignore"):
+        P = np.real(electrical_power_be(p.propeller, p.motor, np.where(ok, T, 1.0), Vm, np.where(ok, a, 1.0),
+                                        np.where(ok, w, 1.0), np.asarray(p.rho)[None, :])["P_el"])
+    return np.where(ok, P, np.nan)
+
+
 def _row(p: BatchParams) -> BatchParams:
     """The parameters as rows (1, n), to broadcast against (n_V, n) arrays."""
     return BatchParams(**{k: np.asarray(getattr(p, k))[None, :] for k in PHYSICAL},
-                       **{k: getattr(p, k) for k in ("lift_law", "np_law", "np_hub", "elevon_lift")})
+                       **{k: getattr(p, k) for k in OPTIONS})
 
 
 def _take(c: WingCoefficients, idx):
