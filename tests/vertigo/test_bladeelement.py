@@ -287,3 +287,28 @@ def test_batched_throttle_linearization_and_power_equal_the_scalar_model(params,
     P_scalar, _ = power_outputs(T, w, V, a, p)
     np.testing.assert_allclose(_power(T[:, None], w[:, None], V[:, None], a[:, None], BatchParams.from_scalar(p, 1))[:, 0],
                                P_scalar, rtol=1e-10)
+
+
+def test_batched_kv_re_solve_equals_the_identification(params):
+    """Issue 29 item 3: K_v re-solved per sample to a drawn hover power (closed-form cubic on arrays, with
+    per-sample R and I_0) equals the identification's root (fit_motor_kv, brentq on the rising branch)."""
+    from vtolstudy.vertigo.bladeelement import loads_at_thrust
+    from vtolstudy.vertigo.recalibrate import solve_kv
+
+    T, a, V = 16.5, math.radians(88.0), 0.1
+    pr = prop()
+    w = float(induced_velocity(T, V, a, RHO, pr.disk_area))
+    z = np.array([T, a, 0, 0, w, 0, 0, 0, 0, 0], dtype=float)
+    ld = loads_at_thrust(pr, T, V * math.cos(a), V * math.sin(a), w, RHO)
+    P = np.array([160.0, 170.0, 190.0, 170.0])
+    R = np.array([0.12, 0.12, 0.05, 0.2])
+    I0 = np.array([0.6, 0.6, 1.2, 0.4])
+    kv, ok = solve_kv(P, float(ld["omega"]), float(ld["Q"]), R, I0, 2)
+    assert ok.all()
+    for k in range(P.size):
+        p = replace(be_params(params), motor=replace(MOTOR, resistance=R[k], no_load_current=I0[k]))
+        ref = fit_motor_kv(P[k], 0.5, z, V, p, (10.0, 200.0))["value"]
+        assert kv[k] == pytest.approx(ref, rel=1e-8)
+    # a power below the least this thrust can cost (the cubic has no positive root) is flagged, not solved
+    kv, ok = solve_kv(np.array([100.0]), float(ld["omega"]), float(ld["Q"]), 0.12, 0.6, 2)
+    assert not ok[0] and not np.isfinite(kv[0])

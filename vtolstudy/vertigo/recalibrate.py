@@ -137,6 +137,39 @@ def solve_k_N(target_deg, V_grid, p: BatchParams, c: WingCoefficients, n, s: Fit
     return k, sw, res, ok
 
 
+# ----------------------------------------------------------------------------- K_v (issue 29)
+def solve_kv(target_W, omega, Q, resistance, no_load_current, n_motors, bounds=(10.0, 200.0)):
+    """Motor speed constant K_v (rad s-1 V-1, (n,)) with the blade-element hover power equal to target_W
+    for every sample: the propeller's rotor speed omega (rad s-1) and total torque Q (N m) at the hover
+    trim do not depend on K_v, so P_el(K_v) = n (omega/K_v + I R) I, I = Q K_v / n + I_0, and
+    P_el K_v / n = P K_v / n is the cubic R a^2 k^3 + 2 R a b k^2 + (omega a + R b^2 - P/n) k + omega b = 0
+    (a = Q / n, b = I_0). Its largest real root is the rising branch, the one the identification takes
+    (vtolstudy.vertigo.identify.fit_motor_kv); roots by the companion matrices' eigenvalues, on
+    arrays. R, I_0 may be per-sample arrays (the motor constants drawn over their ranges). Returns
+    (kv (n,), ok (n,): a real root inside ``bounds``)."""
+    P, om, Q, R, I0 = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in
+                                             (target_W, omega, Q, resistance, no_load_current)))
+    a = Q / n_motors
+    b = I0
+    c3, c2, c1, c0 = R * a * a, 2 * R * a * b, om * a + R * b * b - P / n_motors, om * b
+    n = P.size
+    C = np.zeros((n, 3, 3))
+    with np.errstate(all="ignore"):
+        C[:, 0, :] = -np.stack([c2 / c3, c1 / c3, c0 / c3], axis=-1).reshape(n, 3)
+    C[:, 1, 0] = 1.0
+    C[:, 2, 1] = 1.0
+    ok = np.isfinite(C).all(axis=(1, 2)) & (c3.ravel() > 0)
+    roots = np.full((n, 3), np.nan + 0j)
+    if ok.any():
+        roots[ok] = np.linalg.eigvals(C[ok])
+    real = np.where(np.abs(roots.imag) <= 1e-9 * np.maximum(np.abs(roots.real), 1.0), roots.real, np.nan)
+    pos = np.where(real > 0, real, -np.inf)
+    kv = np.max(pos, axis=1) if n else np.zeros(0)   # -inf: no positive real root (the power is unreachable)
+    kv = np.where(np.isfinite(kv), kv, np.nan).reshape(P.shape)
+    lo, hi = bounds
+    return kv, np.isfinite(kv) & (kv >= lo) & (kv <= hi)
+
+
 # ----------------------------------------------------------------------------- eta
 def solve_eta(target_W, Z_hover, V_hover):
     """eta (n,) with the electrical power at the hover point equal to target_W: eta = P_ideal / P."""
