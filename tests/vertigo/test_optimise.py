@@ -96,3 +96,24 @@ def test_robustness_over_a_coarse_grid(model):
     # the bounds are ordered: 1/mu_upper <= the destabilising perturbation found
     ok = np.isfinite(ds["k_search"].values)
     assert np.all(ds["k_lower"].values[ok] <= ds["k_search"].values[ok] * (1 + 1e-6))
+
+
+def test_the_refined_mesh_meets_the_tolerance_the_coarse_one_misses(model, optimum):
+    """Issue 29 item 5 on the study's model: the coarse mesh (one round) misses mesh_tol; adaptive
+    refinement, warm-started from it, ends within it; every solve carries its per-interval integration
+    error and the fine-grid peaks of its path constraints, and the refined one integrates better."""
+    from dataclasses import replace
+    p, c, trim, _, _ = model
+    coarse, cfg = optimum
+    o = coarse.isel(solution=0)
+    assert float(o["max_mesh_error"]) > cfg.mesh_tol
+    fine = optimise(p, c, DYN, trim, replace(cfg, max_rounds=5)).isel(solution=0)
+    assert bool(fine["success"]) and float(fine["max_mesh_error"]) <= cfg.mesh_tol
+    assert int(fine["mesh_intervals"]) > int(o["mesh_intervals"])
+    assert str(fine["rounds"].values).count("N=") >= 2
+    for ds in (o, fine):
+        assert np.isfinite(ds["integration_error"].values[:, : int(ds["mesh_intervals"])]).all()
+        assert float(ds["fine_peak_alpha_w"]) >= float(np.nanmax(np.abs(ds["alpha_w"].values))) - 1e-9
+        assert ds["fine_peak_q"].attrs["bound"] == pytest.approx(np.degrees(cfg.q_max))
+    assert float(fine["max_integration_error_theta"]) < float(o["max_integration_error_theta"])
+    assert "difference" in coarse.attrs["method"] and "L-BFGS" not in coarse.attrs["method"]
