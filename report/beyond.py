@@ -125,7 +125,7 @@ def _mesh_figure(opt):
             axes[0].axhline(float(np.nanmax(opt["mesh_tol"].values)), color="0.3", linestyle="--", linewidth=0.9,
                             label="tolerance (mesh_tol)")
         axes[0].set_ylabel("relative mesh error per interval")
-        axes[1].set_ylabel("integration error in pitch per interval [deg]")
+        axes[1].set_ylabel("pitch error per interval [deg]")
         for ax in axes:
             ax.set_xlabel("time [s]")
         axes[0].legend(loc="best")
