@@ -96,6 +96,11 @@ def test_robustness_over_a_coarse_grid(model):
     # the bounds are ordered: 1/mu_upper <= the destabilising perturbation found
     ok = np.isfinite(ds["k_search"].values)
     assert np.all(ds["k_lower"].values[ok] <= ds["k_search"].values[ok] * (1 + 1e-6))
+    # issue 29: every destabilising perturbation found is re-checked on the nonlinear model (formally when
+    # it leaves the physical domain, said so) and its crossing mode named
+    assert np.all(np.isfinite(ds["nl_max_real"].values[ok]))
+    assert all(str(m).startswith("closed-loop") for m in ds["crossing_mode"].values[ok])
+    assert np.all(ds["mu_grid_points"].values > 9)   # the 8-point grid, w = 0 and the crossing, refined
 
 
 def test_the_refined_mesh_meets_the_tolerance_the_coarse_one_misses(model, optimum):

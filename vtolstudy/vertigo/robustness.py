@@ -130,12 +130,21 @@ def nonlinear_check(p, coef, dyn, V, xt, ut, K, delta, ranges: dict, tol=1e-10) 
 
     d = dict(zip(PARAMETERS, np.asarray(delta, dtype=float)))
     pp, dp = p, dyn
-    try:
-        for k in ("Iy", "Cm_q", "k_N", "x_prop"):
-            base = getattr(dyn if k in ("Iy", "Cm_q") else p, k)
-            pp, dp = _perturbed(pp, dp, k, base + d[k] * ranges[k])
-    except ValueError as exc:   # e.g. C_mq > 0 or k_N < 0: no such airframe, no nonlinear model
-        return float("nan"), f"outside the model's domain: {exc}"
+    formal = []
+    for k in ("Iy", "Cm_q", "k_N", "x_prop"):
+        base = getattr(dyn if k in ("Iy", "Cm_q") else p, k)
+        value = base + d[k] * ranges[k]
+        try:
+            pp, dp = _perturbed(pp, dp, k, value)
+        except ValueError:
+            formal.append((k, float(value)))
+    # C_mq > 0 or k_N < 0: no such airframe (the model refuses it); the equations are still defined,
+    # so the re-check evaluates them formally (set after every valid change) and says so
+    if formal:
+        pp, dp = replace(pp), DynamicParams(dp.Iy, dp.Cm_q, dp.thrust_input)
+        for k, value in formal:
+            object.__setattr__(dp if k in ("Iy", "Cm_q") else pp, k, value)
+        formal = [f"{k} = {v:.3g}" for k, v in formal]
     V2 = float(V + d["airspeed"] * ranges["airspeed"])
     if V2 <= 0:
         return float("nan"), f"the perturbed airspeed {V2:.3g} m/s is not positive"
@@ -146,7 +155,10 @@ def nonlinear_check(p, coef, dyn, V, xt, ut, K, delta, ranges: dict, tol=1e-10) 
     x2, u2 = trim_state(V2, pt.z[1], pt.z[0], pt.z[8], pp, dp)
     A2, B2 = linearize(x2, u2, pp, coef, dp)
     lam = np.linalg.eigvals(A2 - B2 @ K)
-    return float(np.max(lam.real)), f"re-trimmed at {V2:.4g} m/s (alpha {np.degrees(pt.z[1]):.3g} deg)"
+    note = f"re-trimmed at {V2:.4g} m/s (alpha {np.degrees(pt.z[1]):.3g} deg)"
+    if formal:
+        note += "; evaluated formally outside the model's physical domain (" + ", ".join(formal) + ")"
+    return float(np.max(lam.real)), note
 
 
 def _perturbed(p, dyn, name, value):
