@@ -155,6 +155,8 @@ def _robust_figure(rob):
                                           ("disk_mimo", "multi-loop disk margin"))):
             if var in rob:
                 y = rob[var].values.astype(float)
+                if not np.isfinite(y).any():
+                    label += ": none found at any speed"
                 ax.plot(V, np.where(np.isfinite(y), y, np.nan), "o-", markersize=3, color=style.COLORS[k], label=label)
         ax.set_xlabel("airspeed [m/s]")
         ax.set_ylabel(r"scaled size $\|\delta\|_\infty$")
