@@ -243,3 +243,72 @@ def test_propulsion_artifact_round_trip(params):
     f = propulsion_fields_from_artifact(ds)
     assert f["power_model"] == "blade_element" and f["propeller"] == pr and f["motor"] == MOTOR
     assert propulsion_fields_from_artifact(xr.Dataset({"k_N": ((), 0.4)}))["propeller"] is None
+
+
+def test_thrust_at_power_inverts_the_power_model():
+    """Issue 29 item 4: the thrust a given electrical power buys is the inverse of the power model at
+    the same V, alpha (the trim's inflow of that thrust), monotone in the power."""
+    from vtolstudy.vertigo.bladeelement import thrust_at_power
+    pr, V, a = prop(), 13.0, math.radians(18.0)
+    T0 = 3.8
+    w0 = float(induced_velocity(T0, V, a, RHO, pr.disk_area))
+    P0 = float(electrical_power_be(pr, MOTOR, T0, V, a, w0, RHO)["P_el"])
+    r = thrust_at_power(pr, MOTOR, P0, V, a, RHO)
+    assert r["T"] == pytest.approx(T0, rel=1e-8)
+    assert thrust_at_power(pr, MOTOR, 1.2 * P0, V, a, RHO)["T"] > T0
+    with pytest.raises(ValueError, match="not reached"):
+        thrust_at_power(pr, MOTOR, 1e5, V, a, RHO)
+
+
+def test_batched_throttle_linearization_and_power_equal_the_scalar_model(params, coef):
+    """Issue 29 item 1: the batched propagation carries the blade-element propeller: its A, B with the
+    throttle command (implicit thrust of the motor-propeller pair, complex steps on arrays) and its
+    electrical power equal the scalar dynamics' and power model's at every trim point."""
+    from vtolstudy.vertigo.batch import BatchParams
+    from vtolstudy.vertigo.dynamics import DynamicParams, linearize, trim_state
+    from vtolstudy.vertigo.propagate import BatchDynamics, _power, linearize_batch
+
+    p = be_params(params)
+    pts = sweep(np.array([0.1, 4.0, 9.0, 13.0]), p, coef)
+    dyn = DynamicParams(0.05, -0.5, "throttle")
+    n = len(pts)
+    pb = BatchParams.from_scalar(p, n)
+    assert pb.power_model == "blade_element" and pb.propeller is p.propeller
+    V = np.array([pt.V for pt in pts])
+    a, T, dm = (np.array([pt.z[k] for pt in pts]) for k in (1, 0, 8))
+    x0 = np.stack([V * np.cos(a), V * np.sin(a), 0 * a, a, 0 * a])
+    A, B = linearize_batch(x0, np.stack([T, dm]), pb, coef, BatchDynamics(np.full(n, 0.05), np.full(n, -0.5), "throttle"))
+    for k, pt in enumerate(pts):
+        xs, us = trim_state(pt.V, pt.z[1], pt.z[0], pt.z[8], p, dyn)
+        As, Bs = linearize(xs, us, p, coef, dyn)
+        np.testing.assert_allclose(A[k], As, rtol=1e-6, atol=1e-8)
+        np.testing.assert_allclose(B[k], Bs, rtol=1e-6, atol=1e-8)
+    w = np.array([pt.z[4] for pt in pts])
+    P_scalar, _ = power_outputs(T, w, V, a, p)
+    np.testing.assert_allclose(_power(T[:, None], w[:, None], V[:, None], a[:, None], BatchParams.from_scalar(p, 1))[:, 0],
+                               P_scalar, rtol=1e-10)
+
+
+def test_batched_kv_re_solve_equals_the_identification(params):
+    """Issue 29 item 3: K_v re-solved per sample to a drawn hover power (closed-form cubic on arrays, with
+    per-sample R and I_0) equals the identification's root (fit_motor_kv, brentq on the rising branch)."""
+    from vtolstudy.vertigo.bladeelement import loads_at_thrust
+    from vtolstudy.vertigo.recalibrate import solve_kv
+
+    T, a, V = 16.5, math.radians(88.0), 0.1
+    pr = prop()
+    w = float(induced_velocity(T, V, a, RHO, pr.disk_area))
+    z = np.array([T, a, 0, 0, w, 0, 0, 0, 0, 0], dtype=float)
+    ld = loads_at_thrust(pr, T, V * math.cos(a), V * math.sin(a), w, RHO)
+    P = np.array([160.0, 170.0, 190.0, 170.0])
+    R = np.array([0.12, 0.12, 0.05, 0.2])
+    I0 = np.array([0.6, 0.6, 1.2, 0.4])
+    kv, ok = solve_kv(P, float(ld["omega"]), float(ld["Q"]), R, I0, 2)
+    assert ok.all()
+    for k in range(P.size):
+        p = replace(be_params(params), motor=replace(MOTOR, resistance=R[k], no_load_current=I0[k]))
+        ref = fit_motor_kv(P[k], 0.5, z, V, p, (10.0, 200.0))["value"]
+        assert kv[k] == pytest.approx(ref, rel=1e-8)
+    # a power below the least this thrust can cost (the cubic has no positive root) is flagged, not solved
+    kv, ok = solve_kv(np.array([100.0]), float(ld["omega"]), float(ld["Q"]), 0.12, 0.6, 2)
+    assert not ok[0] and not np.isfinite(kv[0])
