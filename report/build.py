@@ -369,8 +369,11 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
         for g in s["groups"] + [{"rows": s["audit"]}]:
             for r in g["rows"]:
                 r["vehicle_number"] = s["number"]
+    # issue 30: after an edit, one box at the top (page 1 of the PDF) says what changed since the previous run
+    change_box = next((x["ctx"].get("box") for x in extra if x["name"] == "history" and x.get("ctx")), None)
     return {
         "toc": toc, "num": {t["id"]: t["number"] for t in toc}, "verdict_ids": verdict_ids,
+        "change_box": change_box,
         "title": title or "vtolstudy: reproduction of two VTOL flight-dynamics studies",
         "sections": sections,
         "claims": all_claims(validation, sections),
@@ -394,7 +397,9 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
             "config_yaml": cfg_yaml,
             "config_compact": cfg_compact,
             "inputs": data_check_rows(provenance.get("data_check")),
-            "other_inputs": sorted((provenance.get("input_sha256") or {}).items()),
+            # listed once: a file of the data package (claims, errata tables) is in "inputs" already
+            "other_inputs": sorted((k, v) for k, v in (provenance.get("input_sha256") or {}).items()
+                                   if k not in {r["path"] for r in data_check_rows(provenance.get("data_check"))}),
             "versions": sorted((provenance.get("versions") or {}).items()),
             "benchmarks": [{**b, "s_s": fmt(b.get("s"), 4)} for b in provenance.get("benchmarks", [])],
         },

@@ -28,6 +28,8 @@ import pandas as pd
 from vtolstudy.claims import history as H
 
 POINTER = "latest.json"
+#: every stage's outputs as numbers (issue 30; optional: snapshots recorded before have none)
+OUTPUTS = "outputs.json"
 #: rows of the "largest moves" table in the report (the CSV of the compare command has all)
 TOP_MOVES = 12
 #: global attributes that say how and when a file was written, not what it holds
@@ -111,6 +113,22 @@ def artifact_records(paths: Iterable[str | Path], root: str | Path = ".") -> dic
     return out
 
 
+def output_records(records: Mapping[str, Mapping], root: str | Path = ".") -> dict:
+    """``{path: {rule, values}}`` of every netCDF artifact of ``records`` (:func:`artifact_records`):
+    :func:`vtolstudy.claims.history.output_summary` of its content (issue 30: the comparison covers every
+    stage's outputs, the beyond-the-paper stages too, not only the claims)."""
+    import xarray as xr
+
+    out = {}
+    for rel, rec in sorted(records.items()):
+        if not rel.endswith(".nc"):
+            continue
+        full = Path(rel) if Path(rel).is_absolute() else Path(root) / rel
+        with xr.open_dataset(full, engine="netcdf4") as ds:
+            out[rel] = {"rule": rec.get("rule", "?"), "values": H.output_summary(ds)}
+    return out
+
+
 def history_ids(folder: str | Path) -> list[str]:
     """Snapshot ids present in ``folder`` (oldest first); [] when the folder does not exist."""
     folder = Path(folder)
@@ -133,6 +151,7 @@ def read_snapshot(folder: str | Path) -> H.Snapshot:
             validation=read_validation(folder / "validation.csv"),
             summary=json.loads((folder / "summary.json").read_text()),
             artifacts=json.loads((folder / "artifacts.json").read_text()),
+            outputs=json.loads((folder / OUTPUTS).read_text()) if (folder / OUTPUTS).is_file() else {},
             commit=meta.get("commit", "unknown"), config_sha256=meta["config_sha256"])
     except (OSError, KeyError, json.JSONDecodeError) as e:
         raise ValueError(f"snapshot {folder} is unreadable ({type(e).__name__}: {e}); "
@@ -158,9 +177,10 @@ def current_snapshot(results: str | Path, config: Mapping, commit: str = "unknow
         files = sorted(p for p in [*results.rglob("*.nc"), *results.rglob("validation.csv"),
                                    *results.glob("data_check.json")]
                        if "history" not in p.relative_to(results).parts)
+    records = artifact_records(files, root=results.parent)
     return H.Snapshot(id="current", config=dict(config), validation=validation,
-                      summary=H.summaries(validation),
-                      artifacts=artifact_records(files, root=results.parent), commit=commit)
+                      summary=H.summaries(validation), artifacts=records,
+                      outputs=output_records(records, root=results.parent), commit=commit)
 
 
 def load_pair(pointer: str | Path) -> tuple[H.Snapshot | None, H.Snapshot]:
@@ -248,7 +268,43 @@ def section_context(pair: tuple[H.Snapshot | None, H.Snapshot] | None, top: int 
     head = c.headline[c.headline["role"] == "headline"] if (c.headline["role"] == "headline").any() else c.headline
     out["headline"] = [{"vehicle": r.vehicle, "role": r.role, "count": r.count, "old": _fmt(r.old),
                         "new": _fmt(r.new)} for r in head.itertuples()]
+    outs = c.outputs if c.outputs is not None else pd.DataFrame(columns=list(H.OUTPUT_COLUMNS))
+    out["n_outputs"] = int(len(outs))
+    out["n_output_rules"] = int(outs["rule"].nunique()) if len(outs) else 0
+    out["outputs"] = [_output_row(r) for r in H.largest_per_rule(outs).head(top).itertuples()]
+    out["unchanged"] = c.unchanged
+    out["box"] = change_box(c, out)
     return out
+
+
+def _output_row(r) -> dict:
+    return {"rule": r.rule, "artifact": r.artifact, "output": r.output, "unit": r.unit, "old": _fmt(r.old),
+            "new": _fmt(r.new), "change": _fmt(r.change), "rel_change": _pct(r.rel_change)}
+
+
+#: moves named in the page-1 box
+BOX_MOVES = 3
+
+
+def change_box(c: H.Comparison, section: Mapping) -> dict | None:
+    """The box at the top of the report after an edit (issue 30): what was edited, how many claims
+    flipped, the largest moves (claims first, then the stage outputs no claim covers), a link to the
+    section.  None on a first run or when nothing differs from the previous run."""
+    if c.first_run or c.unchanged:
+        return None
+    counted = c.flips[c.flips["role"].astype(str) == "validation"] if len(c.flips) else c.flips
+    claims = [f"{m['claim_id']} {m['old_value']} → {m['new_value']} {m['unit']} ({m['rel_change']})".replace("  ", " ")
+              for m in section.get("moves", [])[:BOX_MOVES]]
+    covered = {"validate", "variant_validate", "variants_ablation"}
+    stages = [f"{o['rule']}: {o['output']} {o['old']} → {o['new']} {o['unit']} ({o['rel_change']})".replace("  ", " ")
+              for o in section.get("outputs", []) if o["rule"] not in covered][:BOX_MOVES]
+    edits = [f"{r['key']} {r['old']} → {r['new']}{(' ' + r['unit']) if r['unit'] else ''}"
+             for r in section.get("config", []) if not r["key"].endswith((".note", ".ref", ".source"))]
+    return {"edits": edits[:4], "n_edits": len(edits), "n_flips": int(len(c.flips)),
+            "n_counted_flips": int(len(counted)), "n_moves": int(len(c.moves)),
+            "n_rules": int(len(c.rules)), "claims": claims, "stages": stages,
+            "n_output_rules": section.get("n_output_rules", 0),
+            "old_id": c.old_id, "new_id": c.new_id, "anchor": "section-history"}
 
 
 # ----------------------------------------------------------------- issue 22: history that heals

@@ -67,16 +67,28 @@ def read_figures(paths: Iterable[str | os.PathLike]) -> dict[str, list[dict]]:
     return out
 
 
-def load_benchmarks(paths: Iterable[str | os.PathLike]) -> list[dict]:
+def _bench_label(p: Path, root) -> str:
+    """A job's label: its benchmark path under ``root`` without ``.tsv`` (``vertigo/variants/x/trim``);
+    the file stem when the file is not under ``root`` (the stems of a variant's jobs collide)."""
+    if root is not None:
+        try:
+            return p.resolve().relative_to(Path(root).resolve()).with_suffix("").as_posix()
+        except ValueError:
+            pass
+    return p.stem
+
+
+def load_benchmarks(paths: Iterable[str | os.PathLike], root: str | os.PathLike | None = None) -> list[dict]:
     """Rows of Snakemake ``benchmark:`` files, in the order the jobs started: rule
-    (file stem), seconds, h:m:s, max RSS (MB), CPU time (s), when the file was
-    written (UTC, = job end) and that minus the wall time (= job start)."""
+    (the file's path under ``root`` without ``.tsv``, else its stem), seconds, h:m:s, max RSS (MB),
+    CPU time (s), when the file was written (UTC, = job end) and that minus the wall time (= job start)."""
     rows = []
     for p in sorted(Path(x) for x in paths):
+        label = _bench_label(p, root)
         try:
             df = pd.read_csv(p, sep="\t")
         except (pd.errors.EmptyDataError, pd.errors.ParserError) as e:
-            rows.append({"rule": p.stem, "file": str(p), "error": f"unreadable: {e}"})
+            rows.append({"rule": label, "file": str(p), "error": f"unreadable: {e}"})
             continue
         if df.empty:
             continue
@@ -85,7 +97,7 @@ def load_benchmarks(paths: Iterable[str | os.PathLike]) -> list[dict]:
         s = float(r.get("s", math.nan))
         start = end - pd.Timedelta(seconds=s) if math.isfinite(s) else None
         rows.append({
-            "rule": p.stem, "file": str(p), "s": s, "hms": str(r.get("h:m:s", "")),
+            "rule": label, "file": str(p), "s": s, "hms": str(r.get("h:m:s", "")),
             "max_rss": r.get("max_rss", ""), "cpu_time": r.get("cpu_time", ""),
             "started_utc": start.strftime("%Y-%m-%d %H:%M:%S") if start is not None else "",
             "finished_utc": end.strftime("%Y-%m-%d %H:%M:%S"),

@@ -31,13 +31,15 @@ from vtolstudy.claims.content import neutral_frame  # noqa: E402  (no cell a spr
 
 TITLES = {"config": "Config keys changed", "rules": "Rules rerun", "headline": "Headline counts changed",
           "flips": "Claims whose status changed", "moves": "Value changes (largest relative change first)",
-          "bands": "Uncertainty bands that moved (95 %)"}
+          "bands": "Uncertainty bands that moved (95 %)",
+          "outputs": "Stage outputs that moved (every artifact, claims or not; largest relative change first)"}
 SHOWN = {"config": ["key", "old", "new", "unit"], "rules": ["rule", "why", "outputs"],
          "headline": ["vehicle", "role", "count", "old", "new"],
          "flips": ["claim_id", "role", "quantity", "unit", "published", "tolerance", "old_value", "new_value",
                    "old_status", "new_status"],
          "moves": ["claim_id", "quantity", "unit", "old_value", "new_value", "change", "rel_change", "new_status"],
-         "bands": ["claim_id", "quantity", "unit", "published", "old_q025", "old_q975", "new_q025", "new_q975"]}
+         "bands": ["claim_id", "quantity", "unit", "published", "old_q025", "old_q975", "new_q025", "new_q975"],
+         "outputs": ["rule", "output", "unit", "old", "new", "change", "rel_change"]}
 
 
 def resolved_config(path: Path, schema: Path) -> dict:
@@ -82,7 +84,7 @@ def render(c: H.Comparison, top: int) -> str:
         if table.empty:
             continue
         shown = table[[k for k in SHOWN[name] if k in table.columns]]
-        if name == "moves" and len(shown) > top:
+        if name in ("moves", "outputs") and len(shown) > top:
             shown = shown.head(top)
             lines.append(f"(the {top} largest; --out writes all {len(table)})")
         shown = shown.apply(lambda col: col.map(_short) if pd.api.types.is_object_dtype(col)
@@ -97,7 +99,7 @@ def main(argv=None) -> int:
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("a", nargs="?", default="previous", help="older run (default: previous)")
     ap.add_argument("b", nargs="?", default="latest", help="newer run (default: latest)")
-    ap.add_argument("--out", type=Path, help="write config.csv, rules.csv, headline.csv, flips.csv, moves.csv here")
+    ap.add_argument("--out", type=Path, help="write one CSV per table here (config, rules, headline, flips, moves, bands, outputs)")
     ap.add_argument("--top", type=int, default=15, help="value changes printed (default 15)")
     ap.add_argument("--history", type=Path, default=Path("results/history"))
     ap.add_argument("--results", type=Path, default=Path("results"))

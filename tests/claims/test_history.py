@@ -200,7 +200,7 @@ def test_compare_first_run_and_identical_runs():
     assert all(t.empty for t in first.tables().values())
     same = H.compare(s, s)
     assert not same.first_run and same.unchanged
-    assert list(same.tables()) == ["config", "rules", "headline", "flips", "moves", "bands"]
+    assert list(same.tables()) == ["config", "rules", "headline", "flips", "moves", "bands", "outputs"]
     assert s.config_sha256 == H.config_hash(CFG)
 
 
@@ -221,3 +221,50 @@ def test_comparison_is_symmetric_in_what_changed(rows):
     assert H.value_changes(old, old).empty and H.status_flips(new, new).empty
     sizes = fwd["rel_change"].abs().tolist()
     assert sizes == sorted(sizes, reverse=True)
+
+
+# ----------------------------------------------------------------- issue 30: every stage's outputs
+def _robustness(k_search, n_v=20, tracked=0.045):
+    import numpy as np
+    import xarray as xr
+    V = np.linspace(0.1, 13, n_v)
+    return xr.Dataset(
+        {"k_search": ("V", np.full(n_v, 4.0) - np.linspace(0, 4.0 - k_search, n_v), {"units": "1"}),
+         "cl_stable": ("V", np.ones(n_v, bool)),
+         "fig_altitude_variation": ("case", np.array([tracked, 0.3]), {"units": "m"}),
+         "label": ("case", np.array(["a", "b"]))},
+        coords={"V": V, "case": ["optimum", "linear_ramp"]},
+        attrs={"airspeed_at_switch": 3.39, "airspeed_at_switch_units": "m s-1", "git_commit": "abc",
+               "config_sha256": "ff"})
+
+
+def test_output_summary_small_variables_by_element_large_by_min_max():
+    out = H.output_summary(_robustness(3.2))
+    assert out["k_search min"] == [pytest.approx(3.2), "1"] and out["k_search max"] == [4.0, "1"]
+    assert out["fig_altitude_variation[case=optimum]"] == [0.045, "m"]
+    assert out["cl_stable fraction true"] == [1.0, "1"]
+    assert out["@airspeed_at_switch"] == [3.39, "m s-1"]
+    assert not any(k.startswith(("@git", "@config", "label")) for k in out)   # provenance and text left out
+
+
+def test_output_changes_cover_stages_no_claim_covers():
+    """A robustness or tracking result that moved is listed even though no claim covers it (issue 30:
+    k_search 3.20 -> 2.92 and the tracked altitude variation 0.045 -> 0.158 m were left out)."""
+    old = {"results/vertigo/robustness.nc": {"rule": "robustness", "values": H.output_summary(_robustness(3.2))},
+           "results/vertigo/sim_optimal.nc": {"rule": "track_optimum",
+                                              "values": H.output_summary(_robustness(3.2, tracked=0.045))}}
+    new = {"results/vertigo/robustness.nc": {"rule": "robustness", "values": H.output_summary(_robustness(2.92))},
+           "results/vertigo/sim_optimal.nc": {"rule": "track_optimum",
+                                              "values": H.output_summary(_robustness(3.2, tracked=0.158))}}
+    ch = H.output_changes(old, new)
+    assert set(ch["rule"]) == {"robustness", "track_optimum"}
+    assert list(ch["rel_change"].abs()) == sorted(ch["rel_change"].abs(), reverse=True)
+    top = H.largest_per_rule(ch)
+    assert list(top["rule"]) == ["track_optimum", "robustness"]
+    assert top.iloc[0]["output"] == "fig_altitude_variation[case=optimum]"
+    assert top.iloc[0]["old"] == 0.045 and top.iloc[0]["new"] == 0.158
+    assert H.output_changes(old, old).empty
+    snap = lambda o: H.Snapshot("x", {"a": 1}, table([]), outputs=o)   # noqa: E731
+    c = H.compare(snap(old), snap(new))
+    assert not c.unchanged and len(c.outputs) == len(ch)
+    assert H.compare(snap(old), snap(old)).unchanged

@@ -11,6 +11,7 @@ import re
 import shutil
 import subprocess
 import sys
+from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
@@ -150,6 +151,51 @@ def open_at(url: str, tmp: Path, width: int = WINDOW) -> dict:
     return {"dom": res.stdout, **body_attrs(res.stdout)}
 
 
+class _Headings(HTMLParser):
+    """The first numbered <h2> inside each <section id=...>, whatever precedes it in the section
+    (a wrapper <div>, a <style> block of an optional section's partial)."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.stack, self.out, self.in_h2, self.text = [], [], False, ""
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "section":
+            self.stack.append([dict(attrs).get("id"), False])
+        elif tag == "h2" and self.stack and not self.stack[-1][1]:
+            self.in_h2, self.text = True, ""
+
+    def handle_endtag(self, tag):
+        if tag == "section" and self.stack:
+            self.stack.pop()
+        elif tag == "h2" and self.in_h2:
+            self.in_h2 = False
+            self.stack[-1][1] = True
+            m = re.match(r"\s*(\d+)\. ", self.text)
+            if m and self.stack[-1][0]:
+                self.out.append((self.stack[-1][0], m.group(1)))
+
+    def handle_data(self, data):
+        if self.in_h2:
+            self.text += data
+
+
+def section_headings(dom: str) -> list[tuple[str, str]]:
+    """``[(section id, number)]`` of every section's numbered heading, in page order."""
+    p = _Headings()
+    p.feed(dom)
+    return p.out
+
+
+def test_section_headings_reads_any_section_layout():
+    """The reading the contents are checked against: a heading after a <style> block or a wrapper
+    counts, a subsection's heading (h3) or a nested section's second h2 does not."""
+    dom = ('<section id="a"><h2>1. A</h2><h2>9. not this</h2></section>'
+           '<section id="b"><div id="x"><style>p {}</style><h2>2. B</h2></div></section>'
+           '<section id="c"><h3>3.1 no</h3></section><section id="d"><h2>Unnumbered</h2></section>')
+    assert section_headings(dom) == [("a", "1"), ("b", "2")]
+
+
 @needs_chromium
 def test_real_report_verdicts_contents_and_widths(tmp_path):
     """The report the study built (report/report.html, written by `snakemake --cores 2`): a verdict
@@ -167,7 +213,7 @@ def test_real_report_verdicts_contents_and_widths(tmp_path):
         assert len(listed) == int(m.group(1)) > 0           # every counted miss under one cause
     toc = re.search(r'<nav class="toc" id="contents">(.*?)</nav>', dom, re.S).group(1)
     entries = re.findall(r'<li><a href="#([^"]+)">(\d+)\. ', toc)
-    h2 = re.findall(r'<section id="([^"]+)"[^>]*>\s*(?:<div[^>]*>\s*)?<h2[^>]*>(\d+)\. ', dom)
+    h2 = section_headings(dom)
     assert [int(n) for _, n in entries] == list(range(1, len(entries) + 1))
     assert [(i, n) for i, n in entries] == [(i, n) for i, n in h2 if i in dict(entries)]
     assert len(entries) >= 8

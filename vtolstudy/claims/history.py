@@ -107,6 +107,7 @@ class Snapshot:
     config : the resolved config (JSON-like).  validation : results/validation.csv.
     summary : ``{vehicle: verdict.summary(rows of that vehicle)}``.
     artifacts : ``{path: {"rule": str, "sha256": str, "config_sha256": str[, "values_sha256": str]}}``.
+    outputs : ``{path: {"rule": str, "values": {name: [value, unit]}}}``, see :func:`output_summary`.
     """
     id: str
     config: Mapping
@@ -115,6 +116,9 @@ class Snapshot:
     artifacts: Mapping = field(default_factory=dict)
     commit: str = "unknown"
     config_sha256: str = ""
+    #: ``{artifact path: {"rule": str, "values": {output: [value, unit]}}}`` (:func:`output_summary`):
+    #: what every stage computed, claims or not (issue 30); empty for a snapshot recorded before
+    outputs: Mapping = field(default_factory=dict)
 
     def __post_init__(self):
         if not self.config_sha256:
@@ -364,6 +368,102 @@ def headline_changes(old: Mapping | None, new: Mapping) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=list(HEADLINE_COLUMNS))
 
 
+# ----------------------------------------------------------------- every stage's outputs (issue 30)
+OUTPUT_COLUMNS = ("rule", "artifact", "output", "unit", "old", "new", "change", "rel_change")
+#: a variable with at most this many elements is recorded element by element, larger ones by min and max
+OUTPUT_ELEMENTS = 12
+#: global attributes that are not results (provenance, settings echoed as text)
+_NOT_RESULTS = ("git_commit", "package_versions", "history", "config_sha256", "input_sha256", "config_slice")
+
+
+def _label(ds, var, index) -> str:
+    """``name[coord=value, ...]`` of one element of a small variable (coordinate labels where present)."""
+    parts = []
+    for dim, i in zip(var.dims, index):
+        lab = ds[dim].values[i] if dim in ds.coords else i
+        if isinstance(lab, bytes):
+            lab = lab.decode()
+        if hasattr(lab, "item"):
+            lab = lab.item()
+        parts.append(f"{dim}={lab:g}" if isinstance(lab, float) else f"{dim}={lab}")
+    return f"{var.name}[{', '.join(parts)}]" if parts else str(var.name)
+
+
+def output_summary(ds) -> dict[str, list]:
+    """What a stage computed, as comparable numbers: ``{output: [value, unit]}`` of an xarray Dataset.
+
+    Every numeric data variable (booleans as the fraction true): element by element when it has at most
+    :data:`OUTPUT_ELEMENTS` elements (``k_search[V=13]``, ``fig_altitude_variation[case=linear_ramp]``),
+    else its finite minimum and maximum (``k_search min``, ``k_search max``); every numeric scalar
+    global attribute that is a result (``@airspeed_at_switch``).  NaN-only variables are left out.
+    """
+    import numpy as np
+
+    out: dict[str, list] = {}
+    for name in sorted(map(str, ds.data_vars)):
+        var = ds[name]
+        kind = var.dtype.kind
+        if kind not in "fiub" or var.size == 0:
+            continue
+        unit = str(var.attrs.get("units", ""))
+        arr = np.asarray(var.values, dtype=float)
+        if kind == "b" and var.size > OUTPUT_ELEMENTS:
+            out[f"{name} fraction true"] = [float(arr.mean()), "1"]
+            continue
+        if var.size <= OUTPUT_ELEMENTS:
+            for index in np.ndindex(arr.shape):
+                x = float(arr[index])
+                if math.isfinite(x):
+                    out[_label(ds, var, index)] = [x, unit]
+            continue
+        fin = arr[np.isfinite(arr)]
+        if fin.size:
+            out[f"{name} min"] = [float(fin.min()), unit]
+            out[f"{name} max"] = [float(fin.max()), unit]
+    for k in sorted(ds.attrs):
+        v = ds.attrs[k]
+        if k in _NOT_RESULTS or k.endswith("_units") or isinstance(v, (bool, np.bool_)):
+            continue
+        if isinstance(v, (int, float, np.integer, np.floating)) and math.isfinite(float(v)):
+            out[f"@{k}"] = [float(v), str(ds.attrs.get(f"{k}_units", ""))]
+    return out
+
+
+def output_changes(old: Mapping | None, new: Mapping, rtol: float = VALUE_RTOL) -> pd.DataFrame:
+    """Stage outputs (:func:`output_summary` of every artifact) that moved between two snapshots,
+    largest relative change first (ties by rule, artifact, output).  An output present in only one
+    snapshot is not listed (:func:`rules_rerun` names new outputs).  Columns ``OUTPUT_COLUMNS``."""
+    rows = []
+    old = old or {}
+    for path in sorted(new):
+        rec, prev = new[path], old.get(path)
+        if not prev:
+            continue
+        a, b = prev.get("values") or {}, rec.get("values") or {}
+        for key in sorted(set(a) & set(b)):
+            va, vb = float(a[key][0]), float(b[key][0])
+            ch = vb - va
+            if not (math.isfinite(va) and math.isfinite(vb)) or abs(ch) <= rtol * max(abs(va), abs(vb)):
+                continue
+            rows.append({"rule": str(rec.get("rule") or "?"), "artifact": path, "output": key,
+                         "unit": str(b[key][1] if len(b[key]) > 1 else ""), "old": va, "new": vb, "change": ch,
+                         "rel_change": ch / abs(va) if va != 0 else math.copysign(math.inf, ch)})
+    df = pd.DataFrame(rows, columns=list(OUTPUT_COLUMNS))
+    if df.empty:
+        return df
+    df["_size"] = df["rel_change"].abs()
+    df = df.sort_values(["_size", "rule", "artifact", "output"], ascending=[False, True, True, True],
+                        kind="stable")
+    return df.drop(columns="_size").reset_index(drop=True)
+
+
+def largest_per_rule(outputs: pd.DataFrame) -> pd.DataFrame:
+    """The largest move of each rule's outputs (one row per rule, largest first): which stages moved."""
+    if outputs is None or outputs.empty:
+        return pd.DataFrame(columns=list(OUTPUT_COLUMNS))
+    return outputs.drop_duplicates("rule", keep="first").reset_index(drop=True)
+
+
 # ----------------------------------------------------------------- comparison
 @dataclass(frozen=True)
 class Comparison:
@@ -382,6 +482,7 @@ class Comparison:
     moves: pd.DataFrame
     headline: pd.DataFrame
     bands: pd.DataFrame | None = None     # uncertainty bands that moved (band_changes)
+    outputs: pd.DataFrame | None = None   # every stage's outputs that moved (output_changes; issue 30)
 
     @property
     def first_run(self) -> bool:
@@ -390,7 +491,8 @@ class Comparison:
     @property
     def unchanged(self) -> bool:
         return not self.first_run and all(t is None or t.empty for t in (self.config, self.rules, self.flips,
-                                                                         self.moves, self.headline, self.bands))
+                                                                         self.moves, self.headline, self.bands,
+                                                                         self.outputs))
 
     def tables(self) -> dict[str, pd.DataFrame]:
         """``{name: table}`` in display order (the CSV file stems of the compare command)."""
@@ -398,6 +500,8 @@ class Comparison:
                "moves": self.moves}
         if self.bands is not None:
             out["bands"] = self.bands
+        if self.outputs is not None:
+            out["outputs"] = self.outputs
         return out
 
 
@@ -408,7 +512,7 @@ def compare(old: Snapshot | None, new: Snapshot) -> Comparison:
         return Comparison(None, new.id, None, new.commit, pd.DataFrame(columns=list(CONFIG_COLUMNS)),
                           pd.DataFrame(columns=list(RULE_COLUMNS)), status_flips(empty, empty),
                           value_changes(empty, empty), pd.DataFrame(columns=list(HEADLINE_COLUMNS)),
-                          pd.DataFrame(columns=list(BAND_COLUMNS)))
+                          pd.DataFrame(columns=list(BAND_COLUMNS)), pd.DataFrame(columns=list(OUTPUT_COLUMNS)))
     return Comparison(old.id, new.id, old.commit, new.commit,
                       config_changes(old.config, new.config),
                       rules_rerun(old.artifacts, new.artifacts) if old.artifacts and new.artifacts
@@ -416,7 +520,8 @@ def compare(old: Snapshot | None, new: Snapshot) -> Comparison:
                       status_flips(old.validation, new.validation),
                       value_changes(old.validation, new.validation),
                       headline_changes(old.summary, new.summary),
-                      band_changes(old.validation, new.validation))
+                      band_changes(old.validation, new.validation),
+                      output_changes(old.outputs, new.outputs))
 
 
 def summaries(validation: pd.DataFrame) -> dict:

@@ -19,6 +19,7 @@ rule snapshot:
         artifacts=report_artifacts(),
         variants=lambda w: history_variant_inputs(),
         uq=lambda w: uq_targets(),  # the uncertainty stage is part of every snapshot (issue 22)
+        sections=lambda w: [f for f in section_inputs() if f.endswith(".nc")],  # beyond the paper (issue 30)
         code="report/history.py",
     output:
         HISTORY_POINTER,

@@ -74,8 +74,10 @@ def main(snakemake):
         "input_sha256": {str(f): _common.sha256_file(f) for f in hashed},
         "versions": versions,
         # every stage's benchmark file except the report's own (written after these jobs)
-        "benchmarks": build.load_benchmarks(sorted(b for b in bench_dir.glob("*.tsv")
-                                                   if b.resolve() not in own) if bench_dir.is_dir() else []),
+        # (sub-folders included: a variant's jobs and the uncertainty chunks write there)
+        "benchmarks": build.load_benchmarks(sorted(b for b in bench_dir.rglob("*.tsv")
+                                                   if b.resolve() not in own) if bench_dir.is_dir() else [],
+                                            root=bench_dir),
     }
     try:
         figures = build.read_figures(snakemake.input.figures)

@@ -36,8 +36,9 @@ def main(snakemake):
         log.warning("history: %s", note)
     validation = RH.read_validation(snakemake.input.validation)
     files = [snakemake.input.validation, snakemake.input.data_check, *snakemake.input.artifacts,
-             *getattr(snakemake.input, "variants", []), *getattr(snakemake.input, "uq", [])]
-    artifacts = RH.artifact_records(files)
+             *getattr(snakemake.input, "variants", []), *getattr(snakemake.input, "uq", []),
+             *getattr(snakemake.input, "sections", [])]   # the optional sections' artifacts (beyond the paper)
+    artifacts = RH.artifact_records(sorted(set(map(str, files))))
     cfg_sha = config_hash(config)
     val_sha = H.validation_digest(validation)
 
@@ -60,6 +61,7 @@ def main(snakemake):
             (tmp / "config.json").write_text(_dump(config))
             (tmp / "summary.json").write_text(_dump(H.summaries(validation)))
             (tmp / "artifacts.json").write_text(_dump(artifacts))
+            (tmp / RH.OUTPUTS).write_text(_dump(RH.output_records(artifacts)))   # every stage's outputs
             shutil.copyfile(snakemake.input.validation, tmp / "validation.csv")
             (tmp / "meta.json").write_text(_dump(meta))    # last: a folder without meta.json is ignored
             tmp.rename(folder / sid)
