@@ -441,6 +441,13 @@ def link_errata(text, ids) -> markupsafe.Markup:
     return markupsafe.Markup(out)
 
 
+def breakable(text) -> markupsafe.Markup:
+    """Escape an identifier and let it break only after its dots, underscores, slashes and commas
+    (``<wbr>``), so a narrow cell wraps ``vertigo.lqr.Q_diag`` at its parts, never inside a word."""
+    out = str(markupsafe.escape(text))
+    return markupsafe.Markup(re.sub(r"([._/,])(?=\S)", r"\1<wbr>", out))
+
+
 def render_html(ctx: Mapping, mode: str = "screen") -> str:
     """The report as HTML: ``mode`` "screen" (interactive claims table, inline JS) or
     "print" (condensed tables, compact config appendix; the input of the PDF)."""
@@ -452,6 +459,7 @@ def render_html(ctx: Mapping, mode: str = "screen") -> str:
     env.filters["link_errata"] = link_errata
     env.filters["slug"] = slug
     env.filters["fold"] = _fold
+    env.filters["breakable"] = breakable
     return env.get_template(TEMPLATE).render(**ctx, mode=mode)
 
 

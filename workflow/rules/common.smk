@@ -444,6 +444,20 @@ def history_variant_inputs():
     return sorted(out - set(report_artifacts()))
 
 
+# ---- issue 30: a quiet terminal (one line per job, the progress count; the complete log in .snakemake/log/,
+# each job's in logs/; VTOLSTUDY_LOG=full, --verbose, --printshellcmds or -n keep Snakemake's own output)
+def _quiet_terminal():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("_quiet", Path(workflow.current_basedir).parent / "scripts/_quiet.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    mod.install()
+
+
+_quiet_terminal()
+
+
 # ---- the run's last line (Snakefile onsuccess)
 def _say_where_the_report_is():
     done = [f for f in ("report/report.html", "report/report.pdf") if os.path.isfile(f)]
