@@ -17,7 +17,7 @@ from tests.test_lock import lock_pins
 ROOT = Path(__file__).resolve().parents[1]
 ENV = ROOT / "workflow/envs/vtolstudy.yaml"
 #: pip name -> conda-forge name, where they differ
-CONDA_NAMES = {"netcdf4": "netcdf4", "control": "python-control", "salib": "salib", "cf-xarray": "cf_xarray"}
+CONDA_NAMES = {"netcdf4": "netcdf4", "control": "control", "salib": "salib", "cf-xarray": "cf_xarray"}
 PY311 = {"python_full_version": "3.11.9", "python_version": "3.11"}
 
 

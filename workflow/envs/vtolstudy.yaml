@@ -18,7 +18,7 @@ dependencies:
   - netcdf4==1.7.6
   - matplotlib==3.11.2
   - jinja2==3.1.6
-  - python-control==0.10.2
+  - control==0.10.2
   - frictionless==5.21.0
   - weasyprint==70.0
   - pyyaml==6.0.5

@@ -1,0 +1,57 @@
+"""Numbers the README states about a run are checked against the run (issue 30, item 7): the CSV files of
+``compare --out``, the page count of the built PDF, no job count or timing copied into the Quickstart (the run
+prints them), the package's license.  The PDF test reads the report the study built (skipped before it is;
+.ci/run builds it first)."""
+import re
+import tomllib
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from vtolstudy.claims import history as H
+
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text(encoding="utf-8")
+PDF = ROOT / "report" / "report.pdf"
+
+
+def section(title: str) -> str:
+    return README.split(f"## {title}", 1)[1].split("\n## ", 1)[0]
+
+
+def test_compare_out_lists_every_csv_it_writes():
+    text = " ".join(section("What did my edit change? (run history)").split())
+    m = re.search(r"`--out DIR` writes (.*?)\(every moved stage output", text)
+    assert m, "the README no longer says what --out writes"
+    named = re.findall(r"`(\w+)\.csv`", m.group(1))
+    val = pd.DataFrame({"claim_id": ["a"], "reproduced": [1.0], "status": ["pass"], "q025": [0.9], "q975": [1.1]})
+    snap = H.Snapshot("0001_" + "a" * 12, {"x": 1}, val)
+    assert named == list(H.compare(snap, snap).tables())
+
+
+def test_quickstart_copies_no_job_count_or_timing():
+    quick = section("Quickstart")
+    assert not re.search(r"\b\d+ jobs\b", quick), "a job count in the Quickstart goes stale: the run prints it"
+    assert not re.search(r"\b\d+(\.\d+)? s of CPU\b", quick)
+
+
+def pdf_pages(path: Path) -> int:
+    data = path.read_bytes()
+    return len(re.findall(rb"/Type\s*/Page(?![s\w])", data))
+
+
+def test_built_pdf_within_the_page_count_the_readme_states():
+    m = re.search(r"at most (\d+) A4 landscape pages", README)
+    assert m, "the README no longer states the PDF's page count"
+    if not PDF.is_file():
+        pytest.skip("report/report.pdf is not built (run the study: the README's first command)")
+    n = pdf_pages(PDF)
+    assert 0 < n <= int(m.group(1)), f"report.pdf has {n} pages; the README says at most {m.group(1)}"
+
+
+def test_pyproject_declares_the_license_of_the_license_file():
+    meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    lic = meta.get("license")
+    text = lic if isinstance(lic, str) else (lic or {}).get("text", "")
+    assert text and text.split()[0] in (ROOT / "LICENSE").read_text().splitlines()[0]
