@@ -441,11 +441,18 @@ def link_errata(text, ids) -> markupsafe.Markup:
     return markupsafe.Markup(out)
 
 
-def breakable(text) -> markupsafe.Markup:
+def breakable_text(text) -> markupsafe.Markup:
     """Escape an identifier and let it break only after its dots, underscores, slashes and commas
     (``<wbr>``), so a narrow cell wraps ``vertigo.lqr.Q_diag`` at its parts, never inside a word."""
     out = str(markupsafe.escape(text))
     return markupsafe.Markup(re.sub(r"([._/,])(?=\S)", r"\1<wbr>", out))
+
+
+@jinja2.pass_context
+def breakable(ctx, text) -> markupsafe.Markup:
+    """:func:`breakable_text` in the print rendering (the PDF's narrow cells); the screen rendering keeps
+    the identifier as one searchable string."""
+    return breakable_text(text) if ctx.get("mode") == "print" else markupsafe.escape(text)
 
 
 def render_html(ctx: Mapping, mode: str = "screen") -> str:
@@ -453,6 +460,11 @@ def render_html(ctx: Mapping, mode: str = "screen") -> str:
     "print" (condensed tables, compact config appendix; the input of the PDF)."""
     if mode not in ("screen", "print"):
         raise ValueError(f"render mode '{mode}' unknown; allowed: screen, print")
+    return environment().get_template(TEMPLATE).render(**ctx, mode=mode)
+
+
+def environment() -> jinja2.Environment:
+    """The report's jinja2 environment with its filters (a partial rendered alone in a test uses it too)."""
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              autoescape=jinja2.select_autoescape(["html", "j2"]),
                              undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
@@ -460,7 +472,7 @@ def render_html(ctx: Mapping, mode: str = "screen") -> str:
     env.filters["slug"] = slug
     env.filters["fold"] = _fold
     env.filters["breakable"] = breakable
-    return env.get_template(TEMPLATE).render(**ctx, mode=mode)
+    return env
 
 
 def _atomic_write(path: Path, data: bytes) -> Path:

@@ -7,7 +7,6 @@ import json
 import runpy
 from pathlib import Path
 
-import jinja2
 import numpy as np
 import pandas as pd
 import pytest
@@ -73,9 +72,7 @@ def _snapshot(folder: Path, config, commit="abc"):
 
 
 def _render(ctx) -> str:
-    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(build.TEMPLATES)), autoescape=True,
-                             undefined=jinja2.StrictUndefined)
-    env.filters["slug"] = build.slug
+    env = build.environment()
     return env.get_template("_history.html.j2").render(section={"name": "history", "ctx": ctx}, number=3)
 
 
