@@ -46,7 +46,10 @@ def _n_converged(ds, dim):
 def _aero_caption(a):
     ds = a["aero"]
     sets = ", ".join(str(s) for s in ds["set"].values) if "set" in ds.dims else "model"
-    amin, amax = float(ds["alpha"].min()), float(ds["alpha"].max())
+    # the range the panels show (the models to 15 deg past the fitted range, figures.aero_figure), not the sweep's
+    alpha = ds["alpha"].values
+    _, hi = figures._fit_range(ds)
+    amin, amax = float(alpha.min()), float(alpha[alpha <= hi + 15.0].max())
     sel = ds.attrs.get("selected_set", "")
     return (f"Lift, drag, lift-to-drag ratio and pitching moment at the CG against the angle of attack "
             f"({amin:g}° to {amax:g}°, disk-area reference): solid lines are the models (Polhamus eq. 1, "
@@ -240,6 +243,17 @@ def _marker_row(m: M.Marker) -> dict:
     return r
 
 
+def figure_checks(fig) -> dict:
+    """What a test can see of a drawn figure (issue 30): the texts whose boxes overlap in matplotlib's
+    renderer, the paper's markers drawn on each other, and every panel's abscissa range (a caption's
+    stated range is checked against it)."""
+    axes = [ax for ax in fig.axes if ax.get_visible() and ax.has_data()]
+    return {"text_overlaps": [list(p) for p in style.overlapping_texts(fig)],
+            "marker_overlaps": [list(p) for p in style.overlapping_markers(fig)],
+            "xlims": [[float(v) for v in sorted(ax.get_xlim())] for ax in axes],
+            "xlabels": [ax.get_xlabel() for ax in axes]}
+
+
 def draw_vehicle(vehicle: str, artifacts: Mapping[str, xr.Dataset | None],
                  validation: pd.DataFrame | None = None, sources: Mapping[str, str] | None = None) -> list[dict]:
     """Draw every figure of ``vehicle`` (``artifacts`` by short name, e.g. ``"trim"``).
@@ -284,6 +298,7 @@ def draw_vehicle(vehicle: str, artifacts: Mapping[str, xr.Dataset | None],
             raise FigureError(f"figure '{spec.title}' of {vehicle}: {e}") from e
         w, h = fig.canvas.get_width_height()
         fd.update(src="data:image/png;base64," + base64.b64encode(png).decode("ascii"), width=w, height=h)
+        fd["checks"] = figure_checks(fig)
         if table:
             fd["table"] = table
         drawn = getattr(fig, "claim_markers", [])

@@ -12,7 +12,12 @@ once the panel's axis units are known:
   with the tolerance band;
 - ``vline``: a place on the abscissa (the claim's unit is the x unit, e.g. the speed of a
   minimum): a vertical line with the tolerance band;
-- ``range``: a change of the curve ("variation", "change"): drawn from the curve's start;
+- ``span``: a total variation ("variation", "change": max - min of the curve): a bar of the published
+  length (its tolerance at the top) from the curve's minimum, beside the model's own span (min to max),
+  at the right end of the panel; never a point whose sign follows the model;
+- ``bracket``: a difference of two quantities ("difference between a and b"): at ``figure_x``, a bracket
+  from the panel's curve over the model's difference (reproduced) and the band where the paper puts the
+  other end (curve - published +- tolerance);
 - ``pole``: a published root on a pole map (real and imaginary rows paired by claim id:
   ``...RE`` / ``...IM``; a row without such suffix is a real root), error bars both ways;
 - ``listed``: anything else (a true/false claim, a quantity in another unit): not drawn,
@@ -29,8 +34,15 @@ import pandas as pd
 
 #: verdict colours of the markers (pass, fail, every other status)
 VERDICT_COLORS = {"pass": "#009E73", "fail": "#D55E00", "other": "#6B7280"}
-#: words of a claim's quantity that make it a change of the curve, not a level
+#: words of a claim's quantity that make it a change of the curve (a total variation), not a level
 RANGE_WORDS = ("variation", "change")
+#: words that make it a difference of two quantities
+DIFFERENCE_WORDS = ("difference between", "difference of")
+#: how each shape draws its kind of claim (the marker table's "drawn as" column)
+DRAWN_AS = {"point": "point (a value at a condition)", "hline": "level (a value over the sweep)",
+            "vline": "vertical line (a location on the abscissa)", "span": "span (a total variation)",
+            "bracket": "bracket (a difference)", "pole": "root (real and imaginary part)",
+            "listed": "listed (not drawn)"}
 _POLE_SUFFIX = re.compile(r"^(?P<stem>.*?)[-_]?(?P<part>RE|IM)$", re.IGNORECASE)
 _UNIT_ALIASES = {"deg": "degree", "degrees": "degree", "°": "degree", "m/s": "m s-1", "rad/s": "rad s-1",
                  "-": "1", "": "1"}
@@ -80,7 +92,7 @@ class Marker:
     def record(self) -> dict:
         """The drawn marker as plain data (for the figure manifest, the HTML and tests)."""
         return {"claim_id": self.claim_id, "claim_ids": list(self.claim_ids or (self.claim_id,)),
-                "panel": self.panel, "shape": self.shape, "x": self.x, "y": self.y, "xerr": self.xerr,
+                "panel": self.panel, "shape": self.shape, "drawn_as": DRAWN_AS.get(self.shape, self.shape), "x": self.x, "y": self.y, "xerr": self.xerr,
                 "yerr": self.yerr, "status": self.status, "verdict": self.verdict, "number": self.number,
                 "published": self.published, "tolerance": self.tolerance, "unit": self.unit,
                 "reproduced": self.reproduced if math.isfinite(self.reproduced) else None,
@@ -188,8 +200,11 @@ def shape(m: Marker, x_unit: str, y_unit: str) -> str:
     if u == xu and math.isfinite(m.figure_x) and math.isclose(m.figure_x, m.published, rel_tol=1e-9, abs_tol=1e-12):
         return "vline"   # the claim is a place on the abscissa (e.g. the speed of a minimum)
     if u == yu:
-        if any(w in m.quantity.lower() for w in RANGE_WORDS):
-            return "range"
+        q = m.quantity.lower()
+        if any(w in q for w in DIFFERENCE_WORDS):
+            return "bracket" if math.isfinite(m.figure_x) else "listed"
+        if any(w in q for w in RANGE_WORDS):
+            return "span"
         return "point" if math.isfinite(m.figure_x) else "hline"
     if u == xu:
         return "vline"

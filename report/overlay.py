@@ -41,7 +41,7 @@ def _label(ax, m, x, y, color, coords="data"):
 
 def draw(ax, markers, x_unit: str, y_unit: str, curve=None) -> list[M.Marker]:
     """Draw ``markers`` (one panel's) on ``ax``; ``curve`` = (x, y) of the model on this panel
-    (for ``range`` markers).  Returns the markers drawn; the others get shape ``listed``."""
+    (for ``span`` and ``bracket`` markers).  Returns the markers drawn; the others get shape ``listed``."""
     fig = ax.figure
     _start(fig)
     done = []
@@ -72,24 +72,21 @@ def draw(ax, markers, x_unit: str, y_unit: str, curve=None) -> list[M.Marker]:
                 ax.axvspan(m.x - m.xerr, m.x + m.xerr, color=color, alpha=0.14, linewidth=0, zorder=0)
             _label(ax, m, m.x, 0.92 - 0.07 * (len(done) % 4), color, coords=ax.get_xaxis_transform())
             fig._marker_anchors[m.claim_id] = (ax, "xaxis", (m.x, 0.9 - 0.07 * (len(done) % 4)))
-        elif m.shape == "range":
+        elif m.shape in ("span", "bracket"):
             if curve is None:
-                m.shape, m.reason = "listed", "a change of the curve, but the panel has no curve"
+                m.shape, m.reason = "listed", f"a {'difference' if m.shape == 'bracket' else 'variation'} " \
+                                              "of the curve, but the panel has no curve"
                 continue
             cx, cy = (np.asarray(c, dtype=float) for c in curve)
             ok = np.isfinite(cx) & np.isfinite(cy)
             if not ok.any():
                 m.shape, m.reason = "listed", "the panel's curve has no finite point"
                 continue
-            y0, y1, x1 = cy[ok][0], cy[ok][-1], cx[ok][-1]
-            sign = 1.0 if y1 >= y0 else -1.0
-            m.x, m.y, m.yerr = float(x1), float(y0 + sign * m.published), m.tolerance
-            m.extra["from_y"] = float(y0)
+            if m.shape == "span":
+                _span(ax, m, cx[ok], cy[ok], color, gid)
+            else:
+                _bracket(ax, m, cx[ok], cy[ok], color, gid)
             _number(fig, m)
-            ax.plot([m.x, m.x], [y0, m.y], color=color, linestyle=":", linewidth=1.2, zorder=5)
-            ax.axhline(y0, color=color, linestyle=":", linewidth=0.7, zorder=4)
-            ax.errorbar([m.x], [m.y], yerr=[m.yerr], fmt="D", color=color, markerfacecolor="white", gid=gid,
-                        **_MARKER_KW)
             _label(ax, m, m.x, m.y, color)
             fig._marker_anchors[m.claim_id] = (ax, "data", (m.x, m.y))
         else:
@@ -97,6 +94,42 @@ def draw(ax, markers, x_unit: str, y_unit: str, curve=None) -> list[M.Marker]:
             continue
         done.append(m)
     return done
+
+
+def _span(ax, m, cx, cy, color, gid):
+    """A total variation: the model's span (min to max, a thin grey bar) and the paper's (a bar of the
+    published length from the curve's minimum, its tolerance as an error bar at the top), side by side
+    right of the curve's last point; the sign of the model never decides where the paper's bar goes."""
+    lo, hi = float(cy.min()), float(cy.max())
+    x_end, width = float(cx.max()), float(cx.max() - cx.min()) or 1.0
+    xm, xp = x_end + 0.02 * width, x_end + 0.045 * width
+    ax.plot([xm, xm], [lo, hi], color="0.35", linewidth=2.2, solid_capstyle="butt", zorder=5)
+    ax.plot([xp, xp], [lo, lo + m.published], color=color, linewidth=2.2, solid_capstyle="butt", gid=gid, zorder=6)
+    ax.errorbar([xp], [lo + m.published], yerr=[m.tolerance] if m.tolerance else None, fmt="_", color=color,
+                gid=gid, **{**_MARKER_KW, "markersize": 7})
+    for y in (lo, hi):
+        ax.axhline(y, color="0.5", linestyle=":", linewidth=0.6, zorder=4)
+    ax.set_xlim(right=max(ax.get_xlim()[1], x_end + 0.07 * width))
+    m.x, m.y, m.yerr = xp, lo + m.published, m.tolerance
+    m.extra.update({"from_y": lo, "model_span": hi - lo})
+
+
+def _bracket(ax, m, cx, cy, color, gid):
+    """A difference (a - b, the panel showing a): at figure_x a bracket from the curve's value down
+    (or up) by the model's difference, and the band where the paper puts b (curve - published +- tol)."""
+    x = float(m.figure_x)
+    y_a = float(np.interp(x, cx, cy))
+    rep = m.reproduced if math.isfinite(m.reproduced) else 0.0
+    y_b = y_a - rep
+    width = float(cx.max() - cx.min()) or 1.0
+    arm = 0.012 * width
+    ax.plot([x - arm, x, x, x - arm], [y_a, y_a, y_b, y_b], color="0.3", linewidth=1.0, zorder=5)
+    target = y_a - m.published
+    ax.errorbar([x + arm], [target], yerr=[m.tolerance] if m.tolerance else None, fmt="_", color=color, gid=gid,
+                **{**_MARKER_KW, "markersize": 7})
+    ax.plot([x, x + arm], [y_a, y_a], color=color, linewidth=1.0, zorder=5)
+    m.x, m.y, m.yerr = x + arm, target, m.tolerance
+    m.extra.update({"from_y": y_a, "model_other": y_b})
 
 
 def draw_poles(axes, markers, shapes: dict[str, str] | None = None) -> list[M.Marker]:

@@ -573,7 +573,11 @@ def test_marker_shapes_follow_the_units():
     m.unit = "s"
     assert markers.shape(m, "m s-1", "W") == "listed"
     m.unit, m.quantity = "m", "total altitude variation"
-    assert markers.shape(m, "s", "m") == "range"
+    assert markers.shape(m, "s", "m") == "span"
+    m.unit, m.quantity, m.figure_x = "degree", "difference between alpha_w and the pitch", 13.0
+    assert markers.shape(m, "m s-1", "degree") == "bracket"
+    m.figure_x = float("nan")
+    assert markers.shape(m, "m s-1", "degree") == "listed"       # a difference needs its condition
     assert markers.verdict_of("fitted, missed (residual 1, tolerance 0.1)") == "fail"
     assert markers.verdict_of("shown") == "other" and markers.verdict_of("pass") == "pass"
 

@@ -1,0 +1,84 @@
+"""Figure defects a test can see (issue 30, item 3): texts overlapping in matplotlib's renderer, the
+paper's markers drawn on each other, a caption's stated axis range against the axes, axis labels in the
+one form.  On the synthetic study (always) and on the figures the study drew (results/report/figures_*.json,
+when built: .ci/run builds them first)."""
+import json
+import re
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+from test_report import synthetic_artifacts, synthetic_validation  # noqa: E402
+
+from report import figspecs, style  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+MANIFESTS = sorted((ROOT / "results" / "report").glob("figures_*.json"))
+RANGE = re.compile(r"\((-?\d+(?:\.\d+)?)° to (-?\d+(?:\.\d+)?)°")
+
+
+def caption_range_problems(fig: dict) -> list[str]:
+    """A caption's '(a° to b°' range of the abscissa against the panels' x limits."""
+    out = []
+    for a, b in RANGE.findall(fig.get("caption", "")):
+        a, b = float(a), float(b)
+        lims = [x for x, lab in zip(fig["checks"]["xlims"], fig["checks"]["xlabels"]) if "deg" in lab or "°" in lab
+                or "alpha" in lab.lower()] or fig["checks"]["xlims"]
+        for lo, hi in lims:
+            span = (b - a) or 1.0
+            if lo > a + 0.05 * span or hi < b - 0.05 * span or hi > b + 0.25 * span:
+                out.append(f"{fig['id']}: caption says {a:g}° to {b:g}°, an axis shows {lo:g} to {hi:g}")
+    return out
+
+
+def problems(figs: list[dict]) -> list[str]:
+    out = []
+    for f in figs:
+        if "checks" not in f:
+            continue
+        out += [f"{f['id']}: texts overlap: {a!r} / {b!r}" for a, b in f["checks"]["text_overlaps"]]
+        out += [f"{f['id']}: markers drawn on each other: {a} / {b}" for a, b in f["checks"]["marker_overlaps"]]
+        out += caption_range_problems(f)
+    return out
+
+
+def _vehicle(v):
+    arts = {k.split("/", 1)[1]: a for k, a in synthetic_artifacts().items() if k.startswith(v + "/")}
+    return figspecs.draw_vehicle(v, arts, synthetic_validation())
+
+
+@pytest.mark.parametrize("vehicle", ["vertigo", "ducted"])
+def test_synthetic_figures_have_no_visible_defect(vehicle):
+    assert problems(_vehicle(vehicle)) == []
+
+
+def test_the_checks_can_fail():
+    """Two texts at one place, two markers at one place, a caption wider than its axes: each is seen."""
+    from report import markers as M, overlay
+    fig, ax = style.figure(1, 1, height=2)
+    ax.plot([0, 30], [0, 1])
+    ax.set_title("a title")
+    ax.text(0.5, 1.02, "a note on the title", transform=ax.transAxes, ha="center", va="bottom")
+    ms = [M.Marker(c, "y", 0.5, 0.1, "1", "pass", "pass", figure_x=10.0) for c in ("A", "B")]
+    overlay.draw(ax, ms, "1", "1")
+    assert style.overlapping_texts(fig)
+    assert style.overlapping_markers(fig) == [("A", "B")]
+    f = {"id": "x", "caption": "(−10 to 90: no) (-10° to 90°, disk reference)", "checks": figspecs.figure_checks(fig)}
+    f["checks"]["xlabels"] = ["alpha [deg]"]
+    assert caption_range_problems(f)
+
+
+def test_axis_labels_one_form():
+    assert style.axis_label("airspeed V", "m s-1") == "airspeed V [m/s]"
+    assert style.axis_label("C_L", "1") == "C_L"
+    assert style.figure_label(6, 2) == "Figure 6.2"
+
+
+@pytest.mark.skipif(not MANIFESTS, reason="the study's figures are not built (run the study first)")
+def test_built_figures_have_no_visible_defect():
+    figs = [f for p in MANIFESTS for f in json.loads(p.read_text())]
+    if not any("checks" in f for f in figs):
+        pytest.skip("figures drawn before the checks were recorded")
+    assert problems(figs) == []
