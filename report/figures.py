@@ -508,7 +508,7 @@ def lift_law_figure(trim: xr.Dataset, alt: xr.Dataset):
             ax.plot(V[ok], ds[var].values[ok], color=style.COLORS[i], label=f"{lab} lift law"
                     + (" (main)" if i == 0 else ""), linestyle="-" if i == 0 else "--")
             ax.set_title(title)
-            ax.set_xlabel("V [m/s]")
+            ax.set_xlabel(style.axis_label("airspeed V", "m s-1"))
     axes.ravel()[0].legend(loc="best")
     return fig
 

@@ -109,7 +109,7 @@ def trim_bands_figure(prop: xr.Dataset, trim: xr.Dataset | None, validation: pd.
         if pts:
             ax.scatter([p[0] for p in pts], [p[1] for p in pts], marker="x", color="k", s=25, zorder=5,
                        label="published")
-        ax.set_xlabel("V (m/s)")
+        ax.set_xlabel(style.axis_label("airspeed V", "m s-1"))
         ax.set_ylabel(label)
         if ax is not np.ravel(axes)[0] and len(ax.get_legend_handles_labels()[0]) > 3:
             ax.legend(fontsize=6.5)
@@ -130,44 +130,50 @@ def pole_cloud_figure(prop: xr.Dataset, published: Mapping[str, list]):
             ax.scatter([p.real for p in pts], [p.imag for p in pts], marker="x", color=style.COLORS[1], s=30,
                        label="published")
         ax.set_title(title)
-        ax.set_xlabel("Re (rad/s)")
+        ax.set_xlabel(style.axis_label("real part", "rad s-1"))
         ax.axvline(0, color="0.5", linewidth=0.6)
-    axes[0].set_ylabel("Im (rad/s)")
+    axes[0].set_ylabel(style.axis_label("imaginary part", "rad s-1"))
     axes[0].legend()
     re, im = prop["cl_eig_real"].values.ravel(), prop["cl_eig_imag"].values.ravel()
     ax = axes[2]
     ax.scatter(re, im, s=1, alpha=0.1, color=style.COLORS[2], linewidths=0)
     ax.axvline(0, color="0.5", linewidth=0.6)
     ax.set_title("LQR closed loop, all V")
-    ax.set_xlabel("Re (rad/s)")
+    ax.set_xlabel(style.axis_label("real part", "rad s-1"))
     return fig
 
 
+#: factors shown in the Sobol chart: those whose total index reaches this for some output (at most SOBOL_FACTORS)
+SOBOL_MIN_ST = 0.02
+SOBOL_FACTORS = 12
+
+
 def sobol_figure(sob: xr.Dataset, validation: pd.DataFrame | None = None):
+    """One chart of every output's Sobol indices (issue 30: 15 panels of 3-pt type before): a row per
+    output, a column per factor that matters (total index >= :data:`SOBOL_MIN_ST` for some output), the
+    cell's colour the total index S_T, its text "S_T (S_1)"; an output without indices says so."""
     outs = [str(o) for o in sob["output"].values]
-    ncol = 3
-    nrow = int(np.ceil(len(outs) / ncol))
-    fig, axes = style.figure(nrows=nrow, ncols=ncol, height=1.45 * nrow)
     fac = np.array([str(f) for f in sob["factor"].values])
-    for ax, (k, out) in zip(np.ravel(axes), enumerate(outs)):
-        st, s1 = sob["ST"].values[k], sob["S1"].values[k]
-        if not np.all(np.isfinite(st)):
-            ax.set_title(f"{out}: no indices", fontsize=7)
-            ax.axis("off")
-            continue
-        top = np.argsort(-st)[:TOP_FACTORS][::-1]
-        y = np.arange(top.size)
-        ax.barh(y, st[top], xerr=sob["ST_conf"].values[k][top], color=style.COLORS[0], alpha=0.45,
-                label="total", error_kw={"elinewidth": 0.6})
-        ax.barh(y, s1[top], height=0.45, xerr=sob["S1_conf"].values[k][top], color=style.COLORS[1],
-                label="first order", error_kw={"elinewidth": 0.6})
-        ax.set_yticks(y, fac[top], fontsize=6.5)
-        ax.set_xlim(0, 1.05)
-        ax.set_title(output_label(out, validation), fontsize=7.5)
-        ax.tick_params(axis="x", labelsize=6.5)
-    for ax in np.ravel(axes)[len(outs):]:
-        ax.axis("off")
-    np.ravel(axes)[0].legend(fontsize=6)
+    ST = np.asarray(sob["ST"].values, dtype=float)
+    S1 = np.asarray(sob["S1"].values, dtype=float)
+    peak = np.nanmax(np.where(np.isfinite(ST), ST, np.nan), axis=0) if np.isfinite(ST).any() else np.zeros(fac.size)
+    peak = np.nan_to_num(peak, nan=0.0)
+    cols = [j for j in np.argsort(-peak) if peak[j] >= SOBOL_MIN_ST][:SOBOL_FACTORS] or list(np.argsort(-peak)[:3])
+    fig, ax = style.figure(1, 1, height=0.26 * len(outs) + 1.3)
+    data = ST[:, cols]
+    im = ax.imshow(np.clip(np.nan_to_num(data, nan=0.0), 0, 1), cmap="Blues", vmin=0, vmax=1, aspect="auto")
+    for i in range(len(outs)):
+        for k, j in enumerate(cols):
+            st, s1 = ST[i, j], S1[i, j]
+            txt = "n/a" if not np.isfinite(st) else f"{st:.2f} ({s1:.2f})"
+            ax.text(k, i, txt, ha="center", va="center", fontsize=6.5,
+                    color="white" if np.isfinite(st) and st > 0.6 else "#1d2430")
+    ax.set_xticks(range(len(cols)), [fac[j] for j in cols], rotation=30, ha="right")
+    ax.set_yticks(range(len(outs)), [output_label(o, validation, width=40) for o in outs])
+    ax.grid(False)
+    ax.set_xlabel("uncertain input (factor)")
+    cb = fig.colorbar(im, ax=ax, fraction=0.025, pad=0.01)
+    cb.set_label(style.axis_label("total-order index S_T", "1"))
     return fig
 
 
@@ -237,11 +243,12 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
             {"id": "fig-vertigo-uq-poles", "title": "Pole clouds over the samples (published roots as crosses)",
              "src": _png(pole_cloud_figure(prop, _published_roots(validation)))}]
     if sob is not None:
-        figs.append({"id": "fig-vertigo-uq-sobol", "title": "Sobol indices of the headline outputs (bars: total, "
-                     "inner bars: first order; whiskers: bootstrap 95 % intervals). For the true indices the first-order "
-                     "index never exceeds the total one (S1 ≤ ST); where an inner bar is longer, the difference lies "
-                     "within the bootstrap whiskers: estimation noise of the Saltelli design, not an interaction "
-                     "of negative size", "src": _png(sobol_figure(sob, validation))})
+        figs.append({"id": "fig-vertigo-uq-sobol", "title": "Sobol indices of the headline outputs: a row per output, a column per "
+                     f"uncertain input whose total index reaches {SOBOL_MIN_ST:g} for some output; the colour and the first "
+                     "number are the total index S_T, the number in brackets the first-order index S_1 (the bootstrap 95 % "
+                     "intervals are in results/vertigo/uq/sobol.nc). For the true indices S_1 ≤ S_T; where the printed S_1 "
+                     "is larger, the difference lies within the bootstrap interval: estimation noise of the Saltelli "
+                     "design, not an interaction of negative size", "src": _png(sobol_figure(sob, validation))})
     return {
         "calibration": calibration_rows(prop),
         "n_samples": int(prop.sizes["sample"]), "n_V": int(prop.sizes["V"]),

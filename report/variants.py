@@ -150,7 +150,7 @@ def overlay_figure(trims: dict, validation):
                 ax.axhline(y, color=col, linestyle=":", linewidth=1.2, zorder=4)
             elif x is not None:
                 ax.axvline(x, color=col, linestyle=":", linewidth=1.2, zorder=4)
-        ax.set_xlabel("V [m/s]")
+        ax.set_xlabel(style.axis_label("airspeed V", "m s-1"))
         ax.set_title(label)
     from matplotlib.lines import Line2D
     handles = [Line2D([], [], color=style.COLORS[j % len(style.COLORS)], linewidth=2.4 if j == 0 else 1.1,
@@ -174,7 +174,7 @@ def transition_figure(sims: dict):
             ax.plot(t, ds[var].values, color=style.COLORS[j % len(style.COLORS)], linewidth=2.0 if j == 0 else 0.9,
                     label=name, zorder=3 if j == 0 else 2)
     for ax, lab in zip(axes, ("θ [deg]", "q [deg/s]", "α_w [deg]", "δm [deg]")):
-        ax.set_xlabel("t [s]")
+        ax.set_xlabel(style.axis_label("time", "s"))
         ax.set_title(lab)
     axes[2].axhline(23.0, color="black", linestyle=":", linewidth=0.9)
     h, lab = axes[0].get_legend_handles_labels()
