@@ -354,22 +354,30 @@ def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "t
         raise ValueError(f"{artifact}: no variable over '{dim}' to plot (has {sorted(sim.data_vars)})")
     panels = [n for n in names if not (n in OVERLAY and OVERLAY[n] in names)]
     panels = sorted(panels, key=lambda n: (TH_ORDER.index(n) if n in TH_ORDER else len(TH_ORDER), n))
-    ncols = max(1, min(ncols, len(panels)))
-    nrows = math.ceil(len(panels) / ncols)
+    # a variable whose elements have different units (e.g. the pitch pulse's control: rad/s and rad inputs,
+    # "units_comment: input unit (input_unit)") gets one panel per unit, labelled with it (issue 30)
+    split = {n: _unit_groups(sim, n, dim) for n in panels}
+    entries = [(n, sel, unit) for n in panels for sel, unit in (split[n] or [(None, None)])]
+    ncols = max(1, min(ncols, len(entries)))
+    nrows = math.ceil(len(entries) / ncols)
     fig, axes = style.figure(nrows, ncols, height=1.8 * nrows + 0.45)
     axes = np.atleast_1d(axes).ravel()
     t = sim[dim].values
     switch = sim.attrs.get("switch_time")
-    for ax, n in zip(axes, panels):
-        series = [n] + [o for o, target in OVERLAY.items() if target == n and o in names]
+    first_ax = {}
+    for ax, (n, sel, unit) in zip(axes, entries):
+        first_ax.setdefault(n, ax)
+        series = [n] + ([o for o, target in OVERLAY.items() if target == n and o in names] if sel is None else [])
         k = 0
         for name in series:
             da = sim[name].transpose(dim, ...)
+            if sel is not None:
+                da = da.isel(sel)
             others = [d for d in da.dims if d != dim]
             combos = list(np.ndindex(*[da.sizes[d] for d in others])) if others else [()]
             for combo in combos[:max_lines]:
                 y = np.asarray(da.isel({d: c for d, c in zip(others, combo)}).values, dtype=float)
-                tag = ", ".join(str(sim[d].values[c]) if d in sim.coords else f"{d}={c}" for d, c in zip(others, combo))
+                tag = ", ".join(str(da[d].values[c]) if d in da.coords else f"{d}={c}" for d, c in zip(others, combo))
                 lab = name if not tag else (tag if len(series) == 1 else f"{name}: {tag}")
                 style_kw = dict(color=style.COLORS[k % len(style.COLORS)], linewidth=1.1 if k == 0 else 1.0,
                                 linestyle="-" if name == n else "--")
@@ -384,13 +392,13 @@ def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "t
             except (TypeError, ValueError):
                 pass
         ax.set_title(sim[n].attrs.get("long_name", n), fontsize=8)
-        ax.set_ylabel(short(sim[n], n))
+        ax.set_ylabel(short(sim[n], n) if unit is None else f"{n} [{pretty_units(unit)}]")
         ax.set_xlabel(f"{dim} [{sim[dim].attrs.get('units', 's')}]")
         if k > 1:
             ax.legend(loc="best", fontsize=6.5)
-    for ax in axes[len(panels):]:
+    for ax in axes[len(entries):]:
         ax.remove()
-    where = {n: (ax, sim[n].attrs.get("units", "")) for ax, n in zip(axes, panels)}
+    where = {n: (ax, sim[n].attrs.get("units", "")) for n, ax in first_ax.items()}
     curves = {n: (t, np.asarray(sim[n].values, dtype=float)) for n in panels if sim[n].ndim == 1}
     for p in {m.panel for m in (markers or [])}:
         alias = PANEL_ALIASES.get(p, p)
@@ -402,6 +410,21 @@ def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "t
     if drawn:
         _legend(axes[0], drawn)
     return fig
+
+
+def _unit_groups(sim: xr.Dataset, name: str, dim: str):
+    """``[({coord dim: [indices]}, unit)]`` when ``name`` has a dimension ``d`` whose coordinate
+    ``<d>_unit`` gives its elements more than one unit; None otherwise."""
+    da = sim[name]
+    for d in da.dims:
+        if d == dim:
+            continue
+        cu = f"{d}_unit"
+        if cu in sim.coords and sim[cu].dims == (d,):
+            units = [str(u) for u in sim[cu].values]
+            if len(set(units)) > 1:
+                return [({d: [i for i, x in enumerate(units) if x == u]}, u) for u in dict.fromkeys(units)]
+    return None
 
 
 @style.styled

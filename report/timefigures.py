@@ -99,5 +99,7 @@ def pitch_pulse_figure(sim: xr.Dataset, artifact: str = "sim_pitch_pulse.nc", pe
     y0 = float(y[k])
     ax.annotate("", xy=(t[k] + period, y0), xytext=(t[k], y0),
                 arrowprops=dict(arrowstyle="|-|", color="k", linewidth=0.9, shrinkA=0, shrinkB=0))
-    ax.text(t[k] + period / 2, y0, f"paper: period {period:g} s", ha="center", va="bottom", fontsize=7)
+    # below the bracket, inside the axes: above it the note met a tick label and the title (issue 30)
+    ax.annotate(f"paper: period {period:g} s", (t[k] + period, y0), xytext=(4, 0), textcoords="offset points",
+                ha="left", va="center", fontsize=7)
     return fig
