@@ -87,7 +87,8 @@ def _cl_caption(dim_label):
         ds = a["lqr"]
         dim = D.sweep_dim(ds["cl_eig_real"])
         return (f"Closed-loop poles (A - B K with the LQR gains) over {dim_label} "
-                f"({ds.sizes[dim]} points, colour = {dim}); grey: open-loop poles when modes.nc is present.")
+                f"({ds.sizes[dim]} points, colour = {dim})" + ("; grey: the open-loop poles." if a.get("modes") is not None
+                                                                else "; the open-loop poles are not drawn (no modes.nc)."))
     return cap
 
 

@@ -147,7 +147,7 @@ TUNNEL_PANELS = (
     ("power", ("power",), "electrical power (Fig. 12)"),
     ("forces", ("thrust", "N_p"), "propeller forces"),
     ("N_p_share", ("prop_vertical_share", "N_p_share"), "propellers' share of the vertical force (Fig. 13)"),
-    ("M_cg", ("M_cg",), "pitching moment at the CG, flaps at 0"),
+    ("M_cg", ("M_cg",), "pitching moment at the CG, flaps at 0°"),
     ("V_R", ("V_R",), "slipstream velocity $V_R$"),
 )
 #: marker panel -> variable of the artifact (when the names differ)
@@ -502,12 +502,25 @@ def bemt_figure(bemt: xr.Dataset, artifact: str = "bemt.nc"):
             val = float(bemt[hover].values[k])
             if np.isfinite(val):
                 ax.axvline(val, color=style.COLORS[1], linestyle="--", linewidth=0.9,
-                           label=f"hover ({hd} = {hv[k]:g}): {val:.4g} {bemt[hover].attrs.get('units', '')}")
+                           label=f"hover ({hd} = {hv[k]:g}): {val:,.0f} {bemt[hover].attrs.get('units', '')}".replace(",", " "))
         ax.set_xlabel(label(bemt[d], d) if d in bemt.coords else d)
         ax.set_ylabel(f"{n} [N]")
-        ax.set_title(da.attrs.get("long_name", n), fontsize=8)
+        ax.set_title(_mathtext(da.attrs.get("long_name", n)), fontsize=8)
         ax.legend(loc="best")
     return fig
+
+
+#: formulas of the artifacts' long names as matplotlib mathtext (issue 30: "rho A (Omega R)^2 C_T" printed raw)
+MATHTEXT = {"rho A (Omega R)^2 C_T": r"$\rho A (\Omega R)^2 C_T$", "eta (C_T,u + C_T,l)": r"$\eta\,(C_{T,u} + C_{T,l})$",
+            "eta C_T,rotor": r"$\eta\, C_{T,\mathrm{rotor}}$"}
+
+
+def _mathtext(text: str) -> str:
+    """A long name with its formula typeset (:data:`MATHTEXT`), the words as they are."""
+    out = str(text)
+    for raw, tex in MATHTEXT.items():
+        out = out.replace(raw, tex)
+    return out
 
 
 def matplotlib_cmap(name):
