@@ -80,12 +80,15 @@ def aero_figure(aero: xr.Dataset, markers=None):
         ax.set_xlabel(r"$\alpha$ [deg]")
         ax.set_ylabel(name.replace("_cg", "(CG)"))
         ax.axhline(0.0, color="0.5", linewidth=0.6)
-    axes.ravel()[0].legend(loc="best")
     where = {name: (ax, aero[name].attrs.get("units", "1") if name in aero else "1")
              for ax, (name, _) in zip(axes.ravel(), panels)}
     where["Cm"] = where["Cm_cg"]
     drawn = _overlay_panels(fig, where.get, markers, aero["alpha"].attrs.get("units", "degree"), None, {})
-    _legend(axes.ravel()[0], drawn)
+    # one legend under the panels (issue 30: in the lift panel it lay on the data), the paper's markers with it
+    handles, labels = axes.ravel()[0].get_legend_handles_labels()
+    hs = handles + overlay.legend_handles(drawn)
+    fig.legend(handles=hs, labels=labels + [h.get_label() for h in hs[len(handles):]], loc="outside lower center",
+               ncols=min(len(hs), 5), frameon=False)
     return fig
 
 
