@@ -243,8 +243,11 @@ def _errata_rows(errata) -> list[dict]:
     return rows
 
 
-def _artifact_meta(name, ds, optional):
-    d = {"name": name, "path": f"results/{name}.nc", "present": ds is not None, "optional": name in optional}
+def _artifact_meta(name, ds, optional, paths=None):
+    """An artifact's row of the provenance table; ``paths`` the file each name was read from (a variant's
+    trim for ``vertigo/trim_alt``: the table never names a file the study does not write)."""
+    d = {"name": name, "path": str((paths or {}).get(name, f"results/{name}.nc")), "present": ds is not None,
+         "optional": name in optional}
     if ds is not None:
         for k in ("title", "git_commit", "config_sha256", "history"):
             d[k] = str(ds.attrs.get(k, ""))
@@ -354,7 +357,8 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
             "audit_artifact": _audit_artifact_rows(a.get("audit")) if "audit" in a else None,
             "audit_missing": "audit" in a and a.get("audit") is None,
             "n_claims": int(len(rows)),
-            "artifacts": [_artifact_meta(f"{v}/{n}", a[n], optional) for n in sorted(a)],
+            "artifacts": [_artifact_meta(f"{v}/{n}", a[n], optional, provenance.get("artifact_paths"))
+                          for n in sorted(a)],
         })
     plain = json.loads(json.dumps(config, default=str))
     cfg_yaml = yaml.safe_dump(plain, sort_keys=False, allow_unicode=True, width=100)

@@ -55,3 +55,32 @@ def test_pyproject_declares_the_license_of_the_license_file():
     lic = meta.get("license")
     text = lic if isinstance(lic, str) else (lic or {}).get("text", "")
     assert text and text.split()[0] in (ROOT / "LICENSE").read_text().splitlines()[0]
+
+
+REPORT_HTML = ROOT / "report" / "report.html"
+
+
+def named_files(html: str) -> set[str]:
+    """Every project path the report names in <code> (results/, data/, benchmarks/, logs/, report/, tools/),
+    placeholders such as ``<name>`` left out."""
+    import html as htmllib
+    out = set()
+    for code in re.findall(r"<code>(.*?)</code>", html, re.S):
+        text = htmllib.unescape(re.sub(r"<[^>]+>", "", code)).strip()
+        for p in re.findall(r"(?<![\w./-])((?:results|data|benchmarks|logs|report|tools)/[\w./-]+)", text):
+            if "<" not in p and not p.endswith("/"):
+                out.add(p.rstrip(".,;:"))
+    return out
+
+
+def test_named_files_reads_paths_not_placeholders():
+    html = ("<code>results/vertigo/trim.nc</code> <code>results/vertigo/variants/&lt;name&gt;/trim.nc</code> "
+            "<code>python tools/compare_runs.py</code> <code>results/history/</code>")
+    assert named_files(html) == {"results/vertigo/trim.nc", "tools/compare_runs.py"}
+
+
+def test_every_file_the_built_report_names_exists():
+    if not REPORT_HTML.is_file():
+        pytest.skip("report/report.html is not built (run the study: the README's first command)")
+    missing = sorted(p for p in named_files(REPORT_HTML.read_text(encoding="utf-8")) if not (ROOT / p).exists())
+    assert missing == [], f"the report names files the study does not write: {missing}"

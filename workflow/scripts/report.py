@@ -73,6 +73,7 @@ def main(snakemake):
         "data_check": data_check,
         "input_sha256": {str(f): _common.sha256_file(f) for f in hashed},
         "versions": versions,
+        "artifact_paths": {n: str(f) for n, f in paths.items()},   # the file each artifact was read from
         # every stage's benchmark file except the report's own (written after these jobs)
         # (sub-folders included: a variant's jobs and the uncertainty chunks write there)
         "benchmarks": build.load_benchmarks(sorted(b for b in bench_dir.rglob("*.tsv")
