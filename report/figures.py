@@ -318,9 +318,23 @@ def pole_map_figure(ds: xr.Dataset, artifact: str = "modes.nc", re: str = "eig_r
         ax.set_xlabel("real part [rad/s]")
         ax.set_ylabel("imaginary part [rad/s]")
         if k == 1:
-            ax.set_xlim(-zoom, zoom)
-            ax.set_ylim(-zoom, zoom)
-            ax.set_title(f"{title}: zoom |λ| ≤ {zoom:.3g} rad/s")
+            # the box of the poles inside |λ| <= zoom (and the paper's roots there), never wider than the full
+            # view in either direction (issue 30: a square ±zoom window showed less than "all" in y)
+            re_in, im_in = _inside(R[finite], I[finite], zoom)
+            for m in roots:
+                if math.hypot(m.published, m.imag) <= zoom:
+                    re_in = np.append(re_in, [m.published - m.tolerance, m.published + m.tolerance])
+                    im_in = np.append(im_in, [abs(m.imag) + m.imag_tolerance])
+            if re_in.size:
+                lo, hi = min(float(re_in.min()), 0.0), max(float(re_in.max()), 0.0)
+                pad = 0.08 * ((hi - lo) or zoom)
+                ax.set_xlim(lo - pad, hi + pad)
+                top = float(np.abs(im_in).max())
+                ax.set_ylim(*((-1.15 * top, 1.15 * top) if top > 0 else (-0.1 * zoom, 0.1 * zoom)))
+            else:
+                ax.set_xlim(-zoom, zoom)
+                ax.set_ylim(-zoom, zoom)
+            ax.set_title(f"{title}: zoom on the poles with |λ| ≤ {zoom:.3g} rad/s")
         else:
             ax.set_title(f"{title}: all")
     drawn = overlay.draw_poles(axes, roots, shapes)
@@ -333,6 +347,13 @@ def pole_map_figure(ds: xr.Dataset, artifact: str = "modes.nc", re: str = "eig_r
     _legend(axes[0], drawn, shapes, labels)
     fig.colorbar(sc, ax=list(axes), label=f"{dim} [{pretty_units(units)}]", shrink=0.9)
     return fig
+
+
+def _inside(re, im, r):
+    """The poles (real, imaginary parts) inside the disk |λ| <= r."""
+    re, im = np.asarray(re, dtype=float).ravel(), np.asarray(im, dtype=float).ravel()
+    keep = np.isfinite(re) & np.isfinite(im) & (np.hypot(re, im) <= r)
+    return re[keep], im[keep]
 
 
 # ----------------------------------------------------------------- time histories and sweeps

@@ -35,8 +35,20 @@ def _number(fig, m: M.Marker) -> int:
 
 
 def _label(ax, m, x, y, color, coords="data"):
-    ax.annotate(str(m.number), (x, y), xycoords=coords, xytext=(4, 3), textcoords="offset points",
-                fontsize=6.5, color=color, fontweight="bold", zorder=7)
+    """The marker's number beside it; a marker at the place of an earlier one (two claims with the same
+    published value) joins that label ("1, 4") instead of printing on it (issue 30)."""
+    fig = ax.figure
+    labels = fig.__dict__.setdefault("_marker_labels", {})
+    key = (id(ax), coords if isinstance(coords, str) else id(coords), round(float(x), 9), round(float(y), 9))
+    if key in labels:
+        ann, numbers = labels[key]
+        numbers.append(m.number)
+        ann.set_text(", ".join(str(n) for n in numbers))
+        m.extra["label_with"] = numbers[0]
+        return
+    ann = ax.annotate(str(m.number), (x, y), xycoords=coords, xytext=(4, 3), textcoords="offset points",
+                      fontsize=6.5, color=color, fontweight="bold", zorder=7)
+    labels[key] = (ann, [m.number])
 
 
 def draw(ax, markers, x_unit: str, y_unit: str, curve=None) -> list[M.Marker]:

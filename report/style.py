@@ -192,10 +192,13 @@ def overlapping_markers(fig, min_px: float = 4.0) -> list[tuple[str, str]]:
         ax, kind, (x, y) = anchor
         tr = {"data": ax.transData, "yaxis": ax.get_yaxis_transform(), "xaxis": ax.get_xaxis_transform()}[kind]
         px, py = tr.transform((x, y))
-        pts.append((m.claim_id, ax, float(px), float(py)))
+        pts.append((m.claim_id, ax, float(px), float(py), (round(float(x), 9), round(float(y), 9)),
+                    "label_with" in m.extra))
     hits = []
-    for i, (ca, axa, xa, ya) in enumerate(pts):
-        for cb, axb, xb, yb in pts[i + 1:]:
+    for i, (ca, axa, xa, ya, da, _) in enumerate(pts):
+        for cb, axb, xb, yb, db, joined in pts[i + 1:]:
             if axa is axb and ((xa - xb) ** 2 + (ya - yb) ** 2) ** 0.5 < min_px:
+                if da == db and joined:
+                    continue      # the same published value: one marker, its label names both ("1, 4")
                 hits.append((ca, cb))
     return hits

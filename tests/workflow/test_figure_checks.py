@@ -61,10 +61,22 @@ def test_the_checks_can_fail():
     ax.plot([0, 30], [0, 1])
     ax.set_title("a title")
     ax.text(0.5, 1.02, "a note on the title", transform=ax.transAxes, ha="center", va="bottom")
-    ms = [M.Marker(c, "y", 0.5, 0.1, "1", "pass", "pass", figure_x=10.0) for c in ("A", "B")]
+    ms = [M.Marker(c, "y", v, 0.1, "1", "pass", "pass", figure_x=10.0) for c, v in (("A", 0.5), ("B", 0.502))]
     overlay.draw(ax, ms, "1", "1")
     assert style.overlapping_texts(fig)
     assert style.overlapping_markers(fig) == [("A", "B")]
+
+
+def test_markers_of_one_value_share_a_label():
+    """Two claims with the same published value are one marker whose label names both ("1, 2"), not two
+    numbers printed on each other (Fig. 2.3's markers before issue 30)."""
+    from report import markers as M, overlay
+    fig, ax = style.figure(1, 1, height=2)
+    ax.plot([0, 30], [0, 1])
+    ms = [M.Marker(c, "y", 0.5, 0.1, "1", "pass", "pass", figure_x=10.0) for c in ("A", "B")]
+    overlay.draw(ax, ms, "1", "1")
+    assert style.overlapping_markers(fig) == []
+    assert "1, 2" in [t.get_text() for t in ax.texts]
     f = {"id": "x", "caption": "(−10 to 90: no) (-10° to 90°, disk reference)", "checks": figspecs.figure_checks(fig)}
     f["checks"]["xlabels"] = ["alpha [deg]"]
     assert caption_range_problems(f)
