@@ -30,8 +30,8 @@ import yaml
 from report import data as D
 from report.claims import (FILTERS, NOTE_FOLD, STATUS_CLASS, _audit_artifact_rows, _claim_row,  # noqa: F401
                            _fold, _stage_key, all_claims, claim_filters, vehicle_tables)
-from report.inputs import (ReportError, artifact_name, data_check_rows, load_artifacts,  # noqa: F401
-                           load_benchmarks, read_figures, read_validation)
+from report.inputs import (ReportError, artifact_name, benchmark_totals, data_check_rows,  # noqa: F401
+                           load_artifacts, load_benchmarks, read_figures, read_validation)
 from report.text import fmt, paper_short, pct, slug  # noqa: F401 (re-exported)
 from report import uq as uq_section  # uncertainty stage (report/uq.py)
 from report import verdicts as verdict_table  # the verdict table per paper (issue 21)
@@ -406,6 +406,7 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
                                    if k not in {r["path"] for r in data_check_rows(provenance.get("data_check"))}),
             "versions": sorted((provenance.get("versions") or {}).items()),
             "benchmarks": [{**b, "s_s": fmt(b.get("s"), 4)} for b in provenance.get("benchmarks", [])],
+            "bench_totals": benchmark_totals(provenance.get("benchmarks", [])),
         },
     }
 
@@ -459,6 +460,37 @@ def breakable(ctx, text) -> markupsafe.Markup:
     return breakable_text(text) if ctx.get("mode") == "print" else markupsafe.escape(text)
 
 
+#: print scale of every figure: a figure of W inches is printed W * 25.4 * PRINT_SCALE mm wide, so the type of
+#: every figure has one size on paper (issue 30: short figures printed at full width had twice the type of
+#: tall ones shrunk to a maximum height); the tallest (5.3 in) stays under 90 mm
+PRINT_SCALE = 0.65
+#: the figures' resolution, report.style.DPI (not imported: this module does without matplotlib; a test
+#: keeps the two equal)
+FIGURE_DPI = 120
+
+
+def png_size(src: str) -> tuple[int, int] | None:
+    """(width, height) in pixels of a PNG data URI (from its IHDR chunk), None when it is not one."""
+    import base64
+    try:
+        head = base64.b64decode(str(src).split(",", 1)[1][:44])
+    except (IndexError, ValueError):
+        return None
+    if head[:8] != b"\x89PNG\r\n\x1a\n" or len(head) < 24:
+        return None
+    return int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+
+
+@jinja2.pass_context
+def print_size(ctx, src) -> str:
+    """The inline style of a figure's <img> in the print rendering: its width on paper at
+    :data:`PRINT_SCALE` (the figures are drawn at style.DPI); '' on screen or for an unknown image."""
+    size = png_size(src) if ctx.get("mode") == "print" else None
+    if not size:
+        return ""
+    return f"width: {size[0] / FIGURE_DPI * 25.4 * PRINT_SCALE:.1f}mm; max-height: none"
+
+
 def render_html(ctx: Mapping, mode: str = "screen") -> str:
     """The report as HTML: ``mode`` "screen" (interactive claims table, inline JS) or
     "print" (condensed tables, compact config appendix; the input of the PDF)."""
@@ -476,6 +508,7 @@ def environment() -> jinja2.Environment:
     env.filters["slug"] = slug
     env.filters["fold"] = _fold
     env.filters["breakable"] = breakable
+    env.filters["print_size"] = print_size
     return env
 
 

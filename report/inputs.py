@@ -123,3 +123,26 @@ def data_check_rows(data_check: Mapping | list | None) -> list[dict]:
     return sorted(rows, key=lambda r: r["path"])
 
 
+
+
+def benchmark_totals(rows: list[dict]) -> dict:
+    """Every job's benchmark rows (:func:`load_benchmarks`) summed per rule (the label's last part, a chunk's
+    number dropped: ``vertigo/variants/x/trim`` and ``vertigo/trim`` are both ``trim``), rules by wall time:
+    ``{"jobs", "s", "cpu", "rules": [{rule, jobs, s, cpu}]}`` (the print version's short form; the HTML lists
+    every job)."""
+    import re
+    acc: dict[str, dict] = {}
+    for r in rows:
+        rule = re.sub(r"_\d+$", "", str(r.get("rule", "?")).rsplit("/", 1)[-1])
+        d = acc.setdefault(rule, {"rule": rule, "jobs": 0, "s": 0.0, "cpu": 0.0})
+        d["jobs"] += 1
+        for k, src in (("s", "s"), ("cpu", "cpu_time")):
+            try:
+                v = float(r.get(src, math.nan))
+            except (TypeError, ValueError):
+                v = math.nan
+            if math.isfinite(v):
+                d[k] += v
+    rules = sorted(acc.values(), key=lambda d: (-d["s"], d["rule"]))
+    return {"jobs": sum(d["jobs"] for d in rules), "s": sum(d["s"] for d in rules),
+            "cpu": sum(d["cpu"] for d in rules), "rules": rules}

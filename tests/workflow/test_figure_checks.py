@@ -94,3 +94,20 @@ def test_built_figures_have_no_visible_defect():
     if not any("checks" in f for f in figs):
         pytest.skip("figures drawn before the checks were recorded")
     assert problems(figs) == []
+
+
+def test_every_figure_prints_at_one_scale():
+    """One type size on paper: each figure's print width is its drawn width at one scale (report.build)."""
+    from report import build
+    assert build.FIGURE_DPI == style.DPI
+    figs = _vehicle("vertigo")
+    widths = {}
+    for f in figs:
+        if "src" not in f:
+            continue
+        w_px, _ = build.png_size(f["src"])
+        assert (w_px, _) == (f["width"], f["height"])
+        css = build.print_size({"mode": "print"}, f["src"])
+        mm = float(css.split("width: ", 1)[1].split("mm", 1)[0])
+        widths[f["id"]] = mm / (w_px / style.DPI * 25.4)
+    assert len(set(round(v, 3) for v in widths.values())) == 1, widths

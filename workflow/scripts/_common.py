@@ -284,6 +284,8 @@ def setup_log(snakemake):
     (:func:`guard_inputs`: a corrupt artifact or a changed data file stops the job, named)."""
     set_job(snakemake)
     handlers = [logging.StreamHandler(sys.stderr)]
+    if len(snakemake.log) and os.environ.get("VTOLSTUDY_LOG", "").strip().lower() != "full":
+        handlers[0].setLevel(logging.WARNING)   # issue 30: a quiet terminal; the job's INFO lines are in its log
     if len(snakemake.log):
         try:
             Path(snakemake.log[0]).parent.mkdir(parents=True, exist_ok=True)
