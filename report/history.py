@@ -293,10 +293,13 @@ def change_box(c: H.Comparison, section: Mapping) -> dict | None:
     if c.first_run or c.unchanged:
         return None
     counted = c.flips[c.flips["role"].astype(str) == "validation"] if len(c.flips) else c.flips
-    claims = [f"{m['claim_id']} {m['old_value']} → {m['new_value']} {m['unit']} ({m['rel_change']})".replace("  ", " ")
+    def unit(u):
+        return f" {u}" if u and u not in ("1", "-") else ""
+
+    claims = [f"{m['claim_id']} {m['old_value']} → {m['new_value']}{unit(m['unit'])} ({m['rel_change']})"
               for m in section.get("moves", [])[:BOX_MOVES]]
     covered = {"validate", "variant_validate", "variants_ablation"}
-    stages = [f"{o['rule']}: {o['output']} {o['old']} → {o['new']} {o['unit']} ({o['rel_change']})".replace("  ", " ")
+    stages = [f"{o['rule']}: {o['output']} {o['old']} → {o['new']}{unit(o['unit'])} ({o['rel_change']})"
               for o in section.get("outputs", []) if o["rule"] not in covered][:BOX_MOVES]
     edits = [f"{r['key']} {r['old']} → {r['new']}{(' ' + r['unit']) if r['unit'] else ''}"
              for r in section.get("config", []) if not r["key"].endswith((".note", ".ref", ".source"))]

@@ -165,3 +165,34 @@ def test_values_hash_ignores_the_commit_not_the_values(tmp_path):
     assert RH.values_sha256(a) == RH.values_sha256(b) != RH.values_sha256(c)
     rec = RH.artifact_records([a, b], root=tmp_path)
     assert set(rec) == {"a.nc", "b.nc"} and rec["a.nc"]["rule"] == "lqr"
+
+
+def test_change_box_after_an_edit_names_the_edit_flips_and_moves():
+    """Issue 30: after an edit, one box at the top of the report: the key edited, the claims flipped, the
+    largest moves of the claims and of the stages' outputs no claim covers, a link to the section."""
+    import pandas as pd
+    from report import history as RH
+    from vtolstudy.claims import history as H
+    from vtolstudy.claims.verdict import VALIDATION_COLUMNS
+
+    def val(v, status):
+        row = {c: "" for c in VALIDATION_COLUMNS} | {
+            "claim_id": "V001-SIM-ALT-VAR", "reproduced": v, "status": status, "role": "validation",
+            "vehicle": "vertigo", "published": 6.0, "tolerance": 0.5, "unit": "m", "quantity": "altitude variation",
+            "variant": "default"}
+        return pd.DataFrame([row], columns=list(VALIDATION_COLUMNS))
+
+    outs = lambda k: {"results/vertigo/robustness.nc": {"rule": "robustness",  # noqa: E731
+                                                          "values": {"k_search min": [k, "1"]}}}
+    old = H.Snapshot("0001_" + "a" * 12, {"vertigo": {"lqr": {"Q_diag": {"u": 1.0}}}}, val(0.628, "fail"),
+                     outputs=outs(3.20))
+    new = H.Snapshot("0002_" + "b" * 12, {"vertigo": {"lqr": {"Q_diag": {"u": 0.1}}}}, val(6.1, "pass"),
+                     outputs=outs(2.92))
+    ctx = RH.section_context((old, new))
+    box = ctx["box"]
+    assert box["edits"] == ["vertigo.lqr.Q_diag.u 1 → 0.1"]
+    assert box["n_flips"] == 1 and box["n_counted_flips"] == 1
+    assert box["claims"][0].startswith("V001-SIM-ALT-VAR 0.628 → 6.1 m")
+    assert box["stages"] == ["robustness: k_search min 3.2 → 2.92 (-8.75 %)"]
+    assert box["anchor"] == "section-history"
+    assert RH.section_context((new, new))["box"] is None            # nothing changed: no box
