@@ -73,7 +73,7 @@ def _snapshot(folder: Path, config, commit="abc"):
 
 def _render(ctx) -> str:
     env = build.environment()
-    return env.get_template("_history.html.j2").render(section={"name": "history", "ctx": ctx}, number=3)
+    return env.get_template("_history.html.j2").render(section={"name": "history", "ctx": ctx}, number=3, mode="screen")
 
 
 @pytest.fixture
