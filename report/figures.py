@@ -236,6 +236,7 @@ def _legend(ax, drawn, shapes=None, labels=None):
         ax.figure.legend(handles=hs, loc="outside lower center", ncols=len(hs), frameon=False)
 
 
+@style.styled
 def trim_figure(trim: xr.Dataset, markers=None):
     """Equilibrium transition against the airspeed (paper Figs 12, 20-24): pitch, effective
     wing AoA, elevon, slipstream velocity, power and propeller forces; unconverged points
@@ -244,6 +245,7 @@ def trim_figure(trim: xr.Dataset, markers=None):
     return curves_figure(trim, "V", TRIM_PANELS, "trim.nc", markers=markers, ncols=3)
 
 
+@style.styled
 def tunnel_figure(tunnel: xr.Dataset, markers=None):
     """Tunnel-condition sweep (flaps held at 0, forces balanced, moment left unbalanced) against
     the airspeed, with the paper's section-3 values.  tunnel.nc (dim V)."""
@@ -553,6 +555,7 @@ def matplotlib_cmap(name):
 
 
 # ----------------------------------------------------------------- lift-law comparison and schedule check
+@style.styled
 def lift_law_figure(trim: xr.Dataset, alt: xr.Dataset):
     """The equilibrium with both lift laws (Fig. 19 linear vs Polhamus eq. 1) against V:
     pitch, effective wing AoA, elevon and power. trim.nc and trim_alt.nc contracts (dim V)."""
@@ -573,6 +576,7 @@ def lift_law_figure(trim: xr.Dataset, alt: xr.Dataset):
     return fig
 
 
+@style.styled
 def schedule_check_figure(sc: xr.Dataset):
     """Frozen-point closed loops between the design speeds (paper Fig. 29): largest real part
     and smallest damping ratio over the fine grid, design points marked. schedule_check.nc."""
@@ -581,13 +585,20 @@ def schedule_check_figure(sc: xr.Dataset):
     V = sc[dim].values
     on = sc["on_design_grid"].values.astype(bool)
     fig, axes = style.figure(1, 2, height=2.6)
-    for ax, var, title in ((axes[0], "fp_max_real", "largest real part [rad/s]"),
-                           (axes[1], "fp_min_zeta", "smallest damping ratio")):
+    for ax, var, title, unit in ((axes[0], "fp_max_real", "largest real part", "rad s-1"),
+                                 (axes[1], "fp_min_zeta", "smallest damping ratio", "1")):
         y = sc[var].values
         ax.plot(V, y, color=style.COLORS[0], label="interpolated gain, plant at V")
         ax.plot(V[on], y[on], "o", color="k", markersize=2.5, label="design points")
         ax.set_title(title)
-        ax.set_xlabel(f"{dim.replace('_fine', '')} [{sc[dim].attrs.get('units', '')}]")
+        ax.set_ylabel(style.axis_label(var, unit))
+        ax.set_xlabel(style.axis_label(f"airspeed {dim.replace('_fine', '')}", sc[dim].attrs.get("units", "")))
+        fin = np.asarray(y, dtype=float)[np.isfinite(y)]
+        if var == "fp_min_zeta" and fin.size and np.allclose(fin, 1.0, atol=1e-9):
+            # a flat line at 1 says only this (issue 30: after an LQR edit the panel was flat at 1.000)
+            ax.set_ylim(0.0, 1.1)
+            ax.text(0.5, 0.45, "every closed-loop pole is real at every speed (ζ = 1)", transform=ax.transAxes,
+                    ha="center", va="center", fontsize=7.5, color="0.25")
     axes[0].axhline(0.0, color=style.COLORS[1], linewidth=0.8)
     axes[0].legend(loc="best")
     return fig

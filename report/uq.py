@@ -80,6 +80,7 @@ def _published_points(validation: pd.DataFrame | None) -> dict:
     return out
 
 
+@style.styled
 def trim_bands_figure(prop: xr.Dataset, trim: xr.Dataset | None, validation: pd.DataFrame | None = None):
     fig, axes = style.figure(nrows=2, ncols=2, height=4.6)
     points = _published_points(validation)
@@ -117,6 +118,7 @@ def trim_bands_figure(prop: xr.Dataset, trim: xr.Dataset | None, validation: pd.
     return fig
 
 
+@style.styled
 def pole_cloud_figure(prop: xr.Dataset, published: Mapping[str, list]):
     fig, axes = style.figure(nrows=1, ncols=3, height=2.8)
     V = prop["V"].values
@@ -148,6 +150,7 @@ SOBOL_MIN_ST = 0.02
 SOBOL_FACTORS = 12
 
 
+@style.styled
 def sobol_figure(sob: xr.Dataset, validation: pd.DataFrame | None = None):
     """One chart of every output's Sobol indices (issue 30: 15 panels of 3-pt type before): a row per
     output, a column per factor that matters (total index >= :data:`SOBOL_MIN_ST` for some output), the

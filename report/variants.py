@@ -116,6 +116,7 @@ def _same(a, b) -> bool:
     return a.shape == b.shape and bool(np.allclose(a, b, rtol=1e-9, atol=1e-12, equal_nan=True))
 
 
+@style.styled
 def overlay_figure(trims: dict, validation):
     """Main trim curves of every variant (default first and thick, each variant its own colour and
     line style; a curve equal to the default's is named so in the legend, since it lies under it)
@@ -163,6 +164,7 @@ def overlay_figure(trims: dict, validation):
     return fig
 
 
+@style.styled
 def transition_figure(sims: dict):
     """Pitch, pitch rate, α_w and elevon of every variant's transition (default thick)."""
     fig, axes = style.figure(1, 4, height=2.9)

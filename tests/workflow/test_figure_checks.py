@@ -111,3 +111,14 @@ def test_every_figure_prints_at_one_scale():
         mm = float(css.split("width: ", 1)[1].split("mm", 1)[0])
         widths[f["id"]] = mm / (w_px / style.DPI * 25.4)
     assert len(set(round(v, 3) for v in widths.values())) == 1, widths
+
+
+def test_every_figure_function_draws_in_the_report_style():
+    """One type size (issue 30: the lift-law, schedule-check, variants and uncertainty figures were drawn
+    with matplotlib's defaults, twice the type of the others): every *_figure runs in style.applied()."""
+    from report import figures, timefigures, uq, variants
+    for mod in (figures, timefigures, uq, variants):
+        for name in dir(mod):
+            fn = getattr(mod, name)
+            if name.endswith("_figure") and callable(fn) and getattr(fn, "__module__", "") == mod.__name__:
+                assert hasattr(fn, "__wrapped__"), f"{mod.__name__}.{name} is not @style.styled"
