@@ -291,6 +291,7 @@ def draw_vehicle(vehicle: str, artifacts: Mapping[str, xr.Dataset | None],
                 fig = spec.draw(av, marks, published=pub)
             else:
                 fig = spec.draw(av, marks)
+            overlay.declutter(fig)          # the paper's marker numbers off each other
             png = style.png_bytes(fig)
             overlay.positions(fig)
             fd["caption"] = spec.caption(av) if callable(spec.caption) else spec.caption

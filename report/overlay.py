@@ -144,6 +144,31 @@ def _bracket(ax, m, cx, cy, color, gid):
     m.extra.update({"from_y": y_a, "model_other": y_b})
 
 
+def declutter(fig, rounds: int = 6) -> int:
+    """Move the markers' number labels off each other (issue 30: Fig. 1.4's numbers 1, 5, 6 printed on
+    each other): draw, and shift every label that overlaps an earlier one (or another text) up by its height,
+    until none overlaps.  Returns the number of moves.  Call after the figure is complete, before rendering."""
+    labels = [ann for ann, _ in getattr(fig, "_marker_labels", {}).values()]
+    if len(labels) < 2:
+        return 0
+    from report import style
+    moves = 0
+    for _ in range(rounds):
+        renderer = style._drawn(fig)
+        boxes = [(a, a.get_window_extent(renderer)) for a in labels if a.get_visible() and a._check_xy(renderer)]
+        moved = False
+        for i, (a, bb) in enumerate(boxes):
+            for b, other in boxes[:i]:
+                if a.axes is b.axes and bb.overlaps(other):
+                    x, y = a.xyann
+                    a.xyann = (x, y + 0.9 * bb.height * 72.0 / fig.dpi + 1.0)
+                    moved, moves = True, moves + 1
+                    break
+        if not moved:
+            break
+    return moves
+
+
 def draw_poles(axes, markers, shapes: dict[str, str] | None = None) -> list[M.Marker]:
     """Published roots on pole-map axes (every axis gets every root); conjugates mirrored."""
     axes = list(np.atleast_1d(axes))

@@ -154,6 +154,8 @@ def text_boxes(fig):
         try:
             if not t.get_visible() or not str(t.get_text()).strip():
                 continue
+            if hasattr(t, "_check_xy") and not t._check_xy(renderer):
+                continue      # an annotation whose point lies outside its axes is not drawn
             if t.axes is not None and not t.axes.get_visible():
                 continue
             bb = t.get_window_extent(renderer)
