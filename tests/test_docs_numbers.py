@@ -37,8 +37,17 @@ def test_quickstart_copies_no_job_count_or_timing():
 
 
 def pdf_pages(path: Path) -> int:
+    """Pages of a PDF: its /Type /Page objects, in the file and in its compressed object streams (WeasyPrint
+    writes those), counted without a PDF library."""
+    import zlib
     data = path.read_bytes()
-    return len(re.findall(rb"/Type\s*/Page(?![s\w])", data))
+    chunks = [data]
+    for m in re.finditer(rb"stream\r?\n(.*?)\r?\nendstream", data, re.S):
+        try:
+            chunks.append(zlib.decompress(m.group(1)))
+        except zlib.error:
+            pass
+    return sum(len(re.findall(rb"/Type\s*/Page(?![s\w])", c)) for c in chunks)
 
 
 def test_built_pdf_within_the_page_count_the_readme_states():
