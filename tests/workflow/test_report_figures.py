@@ -94,7 +94,8 @@ def test_a_unit_placeholder_is_replaced_by_the_coordinate_values():
     assert D.units_of(ds["control"].drop_vars("input_unit")) == "input units"
     assert D.units_of(ds["theta"]) == "degree"
     labels = texts(timefigures.pitch_pulse_figure(ds, period=7.0))
-    assert "control [N, degree]" in labels and not any(PLACEHOLDER.search(x) for x in labels)
+    # issue 30: a variable of several units gets one panel per unit (one spike no longer flattens the rest)
+    assert {"control [N]", "control [degree]"} <= set(labels) and not any(PLACEHOLDER.search(x) for x in labels)
 
 
 # ----------------------------------------------------------------- references to files that are not inputs
