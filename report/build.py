@@ -30,8 +30,8 @@ import yaml
 from report import data as D
 from report.claims import (FILTERS, NOTE_FOLD, STATUS_CLASS, _audit_artifact_rows, _claim_row,  # noqa: F401
                            _fold, _stage_key, all_claims, claim_filters, vehicle_tables)
-from report.inputs import (ReportError, artifact_name, data_check_rows, load_artifacts,  # noqa: F401
-                           load_benchmarks, read_figures, read_validation)
+from report.inputs import (ReportError, artifact_name, benchmark_totals, data_check_rows,  # noqa: F401
+                           load_artifacts, load_benchmarks, read_figures, read_validation)
 from report.text import fmt, paper_short, pct, slug  # noqa: F401 (re-exported)
 from report import uq as uq_section  # uncertainty stage (report/uq.py)
 from report import verdicts as verdict_table  # the verdict table per paper (issue 21)
@@ -243,8 +243,11 @@ def _errata_rows(errata) -> list[dict]:
     return rows
 
 
-def _artifact_meta(name, ds, optional):
-    d = {"name": name, "path": f"results/{name}.nc", "present": ds is not None, "optional": name in optional}
+def _artifact_meta(name, ds, optional, paths=None):
+    """An artifact's row of the provenance table; ``paths`` the file each name was read from (a variant's
+    trim for ``vertigo/trim_alt``: the table never names a file the study does not write)."""
+    d = {"name": name, "path": str((paths or {}).get(name, f"results/{name}.nc")), "present": ds is not None,
+         "optional": name in optional}
     if ds is not None:
         for k in ("title", "git_commit", "config_sha256", "history"):
             d[k] = str(ds.attrs.get(k, ""))
@@ -355,7 +358,8 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
             "audit_artifact": _audit_artifact_rows(a.get("audit")) if "audit" in a else None,
             "audit_missing": "audit" in a and a.get("audit") is None,
             "n_claims": int(len(rows)),
-            "artifacts": [_artifact_meta(f"{v}/{n}", a[n], optional) for n in sorted(a)],
+            "artifacts": [_artifact_meta(f"{v}/{n}", a[n], optional, provenance.get("artifact_paths"))
+                          for n in sorted(a)],
         })
     plain = json.loads(json.dumps(config, default=str))
     cfg_yaml = yaml.safe_dump(plain, sort_keys=False, allow_unicode=True, width=100)
@@ -370,8 +374,11 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
         for g in s["groups"] + [{"rows": s["audit"]}]:
             for r in g["rows"]:
                 r["vehicle_number"] = s["number"]
+    # issue 30: after an edit, one box at the top (page 1 of the PDF) says what changed since the previous run
+    change_box = next((x["ctx"].get("box") for x in extra if x["name"] == "history" and x.get("ctx")), None)
     return {
         "toc": toc, "num": {t["id"]: t["number"] for t in toc}, "verdict_ids": verdict_ids,
+        "change_box": change_box,
         "title": title or "vtolstudy: reproduction of two VTOL flight-dynamics studies",
         "sections": sections,
         "claims": all_claims(validation, sections),
@@ -397,9 +404,12 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
             "config_yaml": cfg_yaml,
             "config_compact": cfg_compact,
             "inputs": data_check_rows(provenance.get("data_check")),
-            "other_inputs": sorted((provenance.get("input_sha256") or {}).items()),
+            # listed once: a file of the data package (claims, errata tables) is in "inputs" already
+            "other_inputs": sorted((k, v) for k, v in (provenance.get("input_sha256") or {}).items()
+                                   if k not in {r["path"] for r in data_check_rows(provenance.get("data_check"))}),
             "versions": sorted((provenance.get("versions") or {}).items()),
             "benchmarks": [{**b, "s_s": fmt(b.get("s"), 4)} for b in provenance.get("benchmarks", [])],
+            "bench_totals": benchmark_totals(provenance.get("benchmarks", [])),
         },
     }
 
@@ -439,18 +449,70 @@ def link_errata(text, ids) -> markupsafe.Markup:
     return markupsafe.Markup(out)
 
 
+def breakable_text(text) -> markupsafe.Markup:
+    """Escape an identifier and let it break only after its dots, underscores, slashes and commas
+    (``<wbr>``), so a narrow cell wraps ``vertigo.lqr.Q_diag`` at its parts, never inside a word."""
+    out = str(markupsafe.escape(text))
+    return markupsafe.Markup(re.sub(r"([._/,])(?=\S)", r"\1<wbr>", out))
+
+
+@jinja2.pass_context
+def breakable(ctx, text) -> markupsafe.Markup:
+    """:func:`breakable_text` in the print rendering (the PDF's narrow cells); the screen rendering keeps
+    the identifier as one searchable string."""
+    return breakable_text(text) if ctx.get("mode") == "print" else markupsafe.escape(text)
+
+
+#: print scale of every figure: a figure of W inches is printed W * 25.4 * PRINT_SCALE mm wide, so the type of
+#: every figure has one size on paper (issue 30: short figures printed at full width had twice the type of
+#: tall ones shrunk to a maximum height); the tallest (5.3 in) stays under 90 mm
+PRINT_SCALE = 0.65
+#: the figures' resolution, report.style.DPI (not imported: this module does without matplotlib; a test
+#: keeps the two equal)
+FIGURE_DPI = 120
+
+
+def png_size(src: str) -> tuple[int, int] | None:
+    """(width, height) in pixels of a PNG data URI (from its IHDR chunk), None when it is not one."""
+    import base64
+    try:
+        head = base64.b64decode(str(src).split(",", 1)[1][:44])
+    except (IndexError, ValueError):
+        return None
+    if head[:8] != b"\x89PNG\r\n\x1a\n" or len(head) < 24:
+        return None
+    return int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+
+
+@jinja2.pass_context
+def print_size(ctx, src) -> str:
+    """The inline style of a figure's <img> in the print rendering: its width on paper at
+    :data:`PRINT_SCALE` (the figures are drawn at style.DPI); '' on screen or for an unknown image."""
+    size = png_size(src) if ctx.get("mode") == "print" else None
+    if not size:
+        return ""
+    return f"width: {size[0] / FIGURE_DPI * 25.4 * PRINT_SCALE:.1f}mm; max-height: none"
+
+
 def render_html(ctx: Mapping, mode: str = "screen") -> str:
     """The report as HTML: ``mode`` "screen" (interactive claims table, inline JS) or
     "print" (condensed tables, compact config appendix; the input of the PDF)."""
     if mode not in ("screen", "print"):
         raise ValueError(f"render mode '{mode}' unknown; allowed: screen, print")
+    return environment().get_template(TEMPLATE).render(**ctx, mode=mode)
+
+
+def environment() -> jinja2.Environment:
+    """The report's jinja2 environment with its filters (a partial rendered alone in a test uses it too)."""
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              autoescape=jinja2.select_autoescape(["html", "j2"]),
                              undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
     env.filters["link_errata"] = link_errata
     env.filters["slug"] = slug
     env.filters["fold"] = _fold
-    return env.get_template(TEMPLATE).render(**ctx, mode=mode)
+    env.filters["breakable"] = breakable
+    env.filters["print_size"] = print_size
+    return env
 
 
 def _atomic_write(path: Path, data: bytes) -> Path:

@@ -80,12 +80,15 @@ def aero_figure(aero: xr.Dataset, markers=None):
         ax.set_xlabel(r"$\alpha$ [deg]")
         ax.set_ylabel(name.replace("_cg", "(CG)"))
         ax.axhline(0.0, color="0.5", linewidth=0.6)
-    axes.ravel()[0].legend(loc="best")
     where = {name: (ax, aero[name].attrs.get("units", "1") if name in aero else "1")
              for ax, (name, _) in zip(axes.ravel(), panels)}
     where["Cm"] = where["Cm_cg"]
     drawn = _overlay_panels(fig, where.get, markers, aero["alpha"].attrs.get("units", "degree"), None, {})
-    _legend(axes.ravel()[0], drawn)
+    # one legend under the panels (issue 30: in the lift panel it lay on the data), the paper's markers with it
+    handles, labels = axes.ravel()[0].get_legend_handles_labels()
+    hs = handles + overlay.legend_handles(drawn)
+    fig.legend(handles=hs, labels=labels + [h.get_label() for h in hs[len(handles):]], loc="outside lower center",
+               ncols=min(len(hs), 5), frameon=False)
     return fig
 
 
@@ -147,7 +150,7 @@ TUNNEL_PANELS = (
     ("power", ("power",), "electrical power (Fig. 12)"),
     ("forces", ("thrust", "N_p"), "propeller forces"),
     ("N_p_share", ("prop_vertical_share", "N_p_share"), "propellers' share of the vertical force (Fig. 13)"),
-    ("M_cg", ("M_cg",), "pitching moment at the CG, flaps at 0"),
+    ("M_cg", ("M_cg",), "pitching moment at the CG, flaps at 0°"),
     ("V_R", ("V_R",), "slipstream velocity $V_R$"),
 )
 #: marker panel -> variable of the artifact (when the names differ)
@@ -233,6 +236,7 @@ def _legend(ax, drawn, shapes=None, labels=None):
         ax.figure.legend(handles=hs, loc="outside lower center", ncols=len(hs), frameon=False)
 
 
+@style.styled
 def trim_figure(trim: xr.Dataset, markers=None):
     """Equilibrium transition against the airspeed (paper Figs 12, 20-24): pitch, effective
     wing AoA, elevon, slipstream velocity, power and propeller forces; unconverged points
@@ -241,6 +245,7 @@ def trim_figure(trim: xr.Dataset, markers=None):
     return curves_figure(trim, "V", TRIM_PANELS, "trim.nc", markers=markers, ncols=3)
 
 
+@style.styled
 def tunnel_figure(tunnel: xr.Dataset, markers=None):
     """Tunnel-condition sweep (flaps held at 0, forces balanced, moment left unbalanced) against
     the airspeed, with the paper's section-3 values.  tunnel.nc (dim V)."""
@@ -315,9 +320,23 @@ def pole_map_figure(ds: xr.Dataset, artifact: str = "modes.nc", re: str = "eig_r
         ax.set_xlabel("real part [rad/s]")
         ax.set_ylabel("imaginary part [rad/s]")
         if k == 1:
-            ax.set_xlim(-zoom, zoom)
-            ax.set_ylim(-zoom, zoom)
-            ax.set_title(f"{title}: zoom |λ| ≤ {zoom:.3g} rad/s")
+            # the box of the poles inside |λ| <= zoom (and the paper's roots there), never wider than the full
+            # view in either direction (issue 30: a square ±zoom window showed less than "all" in y)
+            re_in, im_in = _inside(R[finite], I[finite], zoom)
+            for m in roots:
+                if math.hypot(m.published, m.imag) <= zoom:
+                    re_in = np.append(re_in, [m.published - m.tolerance, m.published + m.tolerance])
+                    im_in = np.append(im_in, [abs(m.imag) + m.imag_tolerance])
+            if re_in.size:
+                lo, hi = min(float(re_in.min()), 0.0), max(float(re_in.max()), 0.0)
+                pad = 0.08 * ((hi - lo) or zoom)
+                ax.set_xlim(lo - pad, hi + pad)
+                top = float(np.abs(im_in).max())
+                ax.set_ylim(*((-1.15 * top, 1.15 * top) if top > 0 else (-0.1 * zoom, 0.1 * zoom)))
+            else:
+                ax.set_xlim(-zoom, zoom)
+                ax.set_ylim(-zoom, zoom)
+            ax.set_title(f"{title}: zoom on the poles with |λ| ≤ {zoom:.3g} rad/s")
         else:
             ax.set_title(f"{title}: all")
     drawn = overlay.draw_poles(axes, roots, shapes)
@@ -330,6 +349,13 @@ def pole_map_figure(ds: xr.Dataset, artifact: str = "modes.nc", re: str = "eig_r
     _legend(axes[0], drawn, shapes, labels)
     fig.colorbar(sc, ax=list(axes), label=f"{dim} [{pretty_units(units)}]", shrink=0.9)
     return fig
+
+
+def _inside(re, im, r):
+    """The poles (real, imaginary parts) inside the disk |λ| <= r."""
+    re, im = np.asarray(re, dtype=float).ravel(), np.asarray(im, dtype=float).ravel()
+    keep = np.isfinite(re) & np.isfinite(im) & (np.hypot(re, im) <= r)
+    return re[keep], im[keep]
 
 
 # ----------------------------------------------------------------- time histories and sweeps
@@ -354,22 +380,30 @@ def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "t
         raise ValueError(f"{artifact}: no variable over '{dim}' to plot (has {sorted(sim.data_vars)})")
     panels = [n for n in names if not (n in OVERLAY and OVERLAY[n] in names)]
     panels = sorted(panels, key=lambda n: (TH_ORDER.index(n) if n in TH_ORDER else len(TH_ORDER), n))
-    ncols = max(1, min(ncols, len(panels)))
-    nrows = math.ceil(len(panels) / ncols)
+    # a variable whose elements have different units (e.g. the pitch pulse's control: rad/s and rad inputs,
+    # "units_comment: input unit (input_unit)") gets one panel per unit, labelled with it (issue 30)
+    split = {n: _unit_groups(sim, n, dim) for n in panels}
+    entries = [(n, sel, unit) for n in panels for sel, unit in (split[n] or [(None, None)])]
+    ncols = max(1, min(ncols, len(entries)))
+    nrows = math.ceil(len(entries) / ncols)
     fig, axes = style.figure(nrows, ncols, height=1.8 * nrows + 0.45)
     axes = np.atleast_1d(axes).ravel()
     t = sim[dim].values
     switch = sim.attrs.get("switch_time")
-    for ax, n in zip(axes, panels):
-        series = [n] + [o for o, target in OVERLAY.items() if target == n and o in names]
+    first_ax = {}
+    for ax, (n, sel, unit) in zip(axes, entries):
+        first_ax.setdefault(n, ax)
+        series = [n] + ([o for o, target in OVERLAY.items() if target == n and o in names] if sel is None else [])
         k = 0
         for name in series:
             da = sim[name].transpose(dim, ...)
+            if sel is not None:
+                da = da.isel(sel)
             others = [d for d in da.dims if d != dim]
             combos = list(np.ndindex(*[da.sizes[d] for d in others])) if others else [()]
             for combo in combos[:max_lines]:
                 y = np.asarray(da.isel({d: c for d, c in zip(others, combo)}).values, dtype=float)
-                tag = ", ".join(str(sim[d].values[c]) if d in sim.coords else f"{d}={c}" for d, c in zip(others, combo))
+                tag = ", ".join(str(da[d].values[c]) if d in da.coords else f"{d}={c}" for d, c in zip(others, combo))
                 lab = name if not tag else (tag if len(series) == 1 else f"{name}: {tag}")
                 style_kw = dict(color=style.COLORS[k % len(style.COLORS)], linewidth=1.1 if k == 0 else 1.0,
                                 linestyle="-" if name == n else "--")
@@ -384,13 +418,13 @@ def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "t
             except (TypeError, ValueError):
                 pass
         ax.set_title(sim[n].attrs.get("long_name", n), fontsize=8)
-        ax.set_ylabel(short(sim[n], n))
+        ax.set_ylabel(short(sim[n], n) if unit is None else f"{n} [{pretty_units(unit)}]")
         ax.set_xlabel(f"{dim} [{sim[dim].attrs.get('units', 's')}]")
         if k > 1:
             ax.legend(loc="best", fontsize=6.5)
-    for ax in axes[len(panels):]:
+    for ax in axes[len(entries):]:
         ax.remove()
-    where = {n: (ax, sim[n].attrs.get("units", "")) for ax, n in zip(axes, panels)}
+    where = {n: (ax, sim[n].attrs.get("units", "")) for n, ax in first_ax.items()}
     curves = {n: (t, np.asarray(sim[n].values, dtype=float)) for n in panels if sim[n].ndim == 1}
     for p in {m.panel for m in (markers or [])}:
         alias = PANEL_ALIASES.get(p, p)
@@ -402,6 +436,21 @@ def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "t
     if drawn:
         _legend(axes[0], drawn)
     return fig
+
+
+def _unit_groups(sim: xr.Dataset, name: str, dim: str):
+    """``[({coord dim: [indices]}, unit)]`` when ``name`` has a dimension ``d`` whose coordinate
+    ``<d>_unit`` gives its elements more than one unit; None otherwise."""
+    da = sim[name]
+    for d in da.dims:
+        if d == dim:
+            continue
+        cu = f"{d}_unit"
+        if cu in sim.coords and sim[cu].dims == (d,):
+            units = [str(u) for u in sim[cu].values]
+            if len(set(units)) > 1:
+                return [({d: [i for i, x in enumerate(units) if x == u]}, u) for u in dict.fromkeys(units)]
+    return None
 
 
 @style.styled
@@ -479,12 +528,25 @@ def bemt_figure(bemt: xr.Dataset, artifact: str = "bemt.nc"):
             val = float(bemt[hover].values[k])
             if np.isfinite(val):
                 ax.axvline(val, color=style.COLORS[1], linestyle="--", linewidth=0.9,
-                           label=f"hover ({hd} = {hv[k]:g}): {val:.4g} {bemt[hover].attrs.get('units', '')}")
+                           label=f"hover ({hd} = {hv[k]:g}): {val:,.0f} {bemt[hover].attrs.get('units', '')}".replace(",", " "))
         ax.set_xlabel(label(bemt[d], d) if d in bemt.coords else d)
         ax.set_ylabel(f"{n} [N]")
-        ax.set_title(da.attrs.get("long_name", n), fontsize=8)
+        ax.set_title(_mathtext(da.attrs.get("long_name", n)), fontsize=8)
         ax.legend(loc="best")
     return fig
+
+
+#: formulas of the artifacts' long names as matplotlib mathtext (issue 30: "rho A (Omega R)^2 C_T" printed raw)
+MATHTEXT = {"rho A (Omega R)^2 C_T": r"$\rho A (\Omega R)^2 C_T$", "eta (C_T,u + C_T,l)": r"$\eta\,(C_{T,u} + C_{T,l})$",
+            "eta C_T,rotor": r"$\eta\, C_{T,\mathrm{rotor}}$"}
+
+
+def _mathtext(text: str) -> str:
+    """A long name with its formula typeset (:data:`MATHTEXT`), the words as they are."""
+    out = str(text)
+    for raw, tex in MATHTEXT.items():
+        out = out.replace(raw, tex)
+    return out
 
 
 def matplotlib_cmap(name):
@@ -493,6 +555,7 @@ def matplotlib_cmap(name):
 
 
 # ----------------------------------------------------------------- lift-law comparison and schedule check
+@style.styled
 def lift_law_figure(trim: xr.Dataset, alt: xr.Dataset):
     """The equilibrium with both lift laws (Fig. 19 linear vs Polhamus eq. 1) against V:
     pitch, effective wing AoA, elevon and power. trim.nc and trim_alt.nc contracts (dim V)."""
@@ -508,11 +571,12 @@ def lift_law_figure(trim: xr.Dataset, alt: xr.Dataset):
             ax.plot(V[ok], ds[var].values[ok], color=style.COLORS[i], label=f"{lab} lift law"
                     + (" (main)" if i == 0 else ""), linestyle="-" if i == 0 else "--")
             ax.set_title(title)
-            ax.set_xlabel("V [m/s]")
+            ax.set_xlabel(style.axis_label("airspeed V", "m s-1"))
     axes.ravel()[0].legend(loc="best")
     return fig
 
 
+@style.styled
 def schedule_check_figure(sc: xr.Dataset):
     """Frozen-point closed loops between the design speeds (paper Fig. 29): largest real part
     and smallest damping ratio over the fine grid, design points marked. schedule_check.nc."""
@@ -521,13 +585,20 @@ def schedule_check_figure(sc: xr.Dataset):
     V = sc[dim].values
     on = sc["on_design_grid"].values.astype(bool)
     fig, axes = style.figure(1, 2, height=2.6)
-    for ax, var, title in ((axes[0], "fp_max_real", "largest real part [rad/s]"),
-                           (axes[1], "fp_min_zeta", "smallest damping ratio")):
+    for ax, var, title, unit in ((axes[0], "fp_max_real", "largest real part", "rad s-1"),
+                                 (axes[1], "fp_min_zeta", "smallest damping ratio", "1")):
         y = sc[var].values
         ax.plot(V, y, color=style.COLORS[0], label="interpolated gain, plant at V")
         ax.plot(V[on], y[on], "o", color="k", markersize=2.5, label="design points")
         ax.set_title(title)
-        ax.set_xlabel(f"{dim.replace('_fine', '')} [{sc[dim].attrs.get('units', '')}]")
+        ax.set_ylabel(style.axis_label(var, unit))
+        ax.set_xlabel(style.axis_label(f"airspeed {dim.replace('_fine', '')}", sc[dim].attrs.get("units", "")))
+        fin = np.asarray(y, dtype=float)[np.isfinite(y)]
+        if var == "fp_min_zeta" and fin.size and np.allclose(fin, 1.0, atol=1e-9):
+            # a flat line at 1 says only this (issue 30: after an LQR edit the panel was flat at 1.000)
+            ax.set_ylim(0.0, 1.1)
+            ax.text(0.5, 0.45, "every closed-loop pole is real at every speed (ζ = 1)", transform=ax.transAxes,
+                    ha="center", va="center", fontsize=7.5, color="0.25")
     axes[0].axhline(0.0, color=style.COLORS[1], linewidth=0.8)
     axes[0].legend(loc="best")
     return fig

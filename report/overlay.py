@@ -35,13 +35,25 @@ def _number(fig, m: M.Marker) -> int:
 
 
 def _label(ax, m, x, y, color, coords="data"):
-    ax.annotate(str(m.number), (x, y), xycoords=coords, xytext=(4, 3), textcoords="offset points",
-                fontsize=6.5, color=color, fontweight="bold", zorder=7)
+    """The marker's number beside it; a marker at the place of an earlier one (two claims with the same
+    published value) joins that label ("1, 4") instead of printing on it (issue 30)."""
+    fig = ax.figure
+    labels = fig.__dict__.setdefault("_marker_labels", {})
+    key = (id(ax), coords if isinstance(coords, str) else id(coords), round(float(x), 9), round(float(y), 9))
+    if key in labels:
+        ann, numbers = labels[key]
+        numbers.append(m.number)
+        ann.set_text(", ".join(str(n) for n in numbers))
+        m.extra["label_with"] = numbers[0]
+        return
+    ann = ax.annotate(str(m.number), (x, y), xycoords=coords, xytext=(4, 3), textcoords="offset points",
+                      fontsize=6.5, color=color, fontweight="bold", zorder=7)
+    labels[key] = (ann, [m.number])
 
 
 def draw(ax, markers, x_unit: str, y_unit: str, curve=None) -> list[M.Marker]:
     """Draw ``markers`` (one panel's) on ``ax``; ``curve`` = (x, y) of the model on this panel
-    (for ``range`` markers).  Returns the markers drawn; the others get shape ``listed``."""
+    (for ``span`` and ``bracket`` markers).  Returns the markers drawn; the others get shape ``listed``."""
     fig = ax.figure
     _start(fig)
     done = []
@@ -72,24 +84,21 @@ def draw(ax, markers, x_unit: str, y_unit: str, curve=None) -> list[M.Marker]:
                 ax.axvspan(m.x - m.xerr, m.x + m.xerr, color=color, alpha=0.14, linewidth=0, zorder=0)
             _label(ax, m, m.x, 0.92 - 0.07 * (len(done) % 4), color, coords=ax.get_xaxis_transform())
             fig._marker_anchors[m.claim_id] = (ax, "xaxis", (m.x, 0.9 - 0.07 * (len(done) % 4)))
-        elif m.shape == "range":
+        elif m.shape in ("span", "bracket"):
             if curve is None:
-                m.shape, m.reason = "listed", "a change of the curve, but the panel has no curve"
+                m.shape, m.reason = "listed", f"a {'difference' if m.shape == 'bracket' else 'variation'} " \
+                                              "of the curve, but the panel has no curve"
                 continue
             cx, cy = (np.asarray(c, dtype=float) for c in curve)
             ok = np.isfinite(cx) & np.isfinite(cy)
             if not ok.any():
                 m.shape, m.reason = "listed", "the panel's curve has no finite point"
                 continue
-            y0, y1, x1 = cy[ok][0], cy[ok][-1], cx[ok][-1]
-            sign = 1.0 if y1 >= y0 else -1.0
-            m.x, m.y, m.yerr = float(x1), float(y0 + sign * m.published), m.tolerance
-            m.extra["from_y"] = float(y0)
+            if m.shape == "span":
+                _span(ax, m, cx[ok], cy[ok], color, gid)
+            else:
+                _bracket(ax, m, cx[ok], cy[ok], color, gid)
             _number(fig, m)
-            ax.plot([m.x, m.x], [y0, m.y], color=color, linestyle=":", linewidth=1.2, zorder=5)
-            ax.axhline(y0, color=color, linestyle=":", linewidth=0.7, zorder=4)
-            ax.errorbar([m.x], [m.y], yerr=[m.yerr], fmt="D", color=color, markerfacecolor="white", gid=gid,
-                        **_MARKER_KW)
             _label(ax, m, m.x, m.y, color)
             fig._marker_anchors[m.claim_id] = (ax, "data", (m.x, m.y))
         else:
@@ -97,6 +106,67 @@ def draw(ax, markers, x_unit: str, y_unit: str, curve=None) -> list[M.Marker]:
             continue
         done.append(m)
     return done
+
+
+def _span(ax, m, cx, cy, color, gid):
+    """A total variation: the model's span (min to max, a thin grey bar) and the paper's (a bar of the
+    published length from the curve's minimum, its tolerance as an error bar at the top), side by side
+    right of the curve's last point; the sign of the model never decides where the paper's bar goes."""
+    lo, hi = float(cy.min()), float(cy.max())
+    x_end, width = float(cx.max()), float(cx.max() - cx.min()) or 1.0
+    xm, xp = x_end + 0.02 * width, x_end + 0.045 * width
+    ax.plot([xm, xm], [lo, hi], color="0.35", linewidth=2.2, solid_capstyle="butt", zorder=5)
+    ax.plot([xp, xp], [lo, lo + m.published], color=color, linewidth=2.2, solid_capstyle="butt", gid=gid, zorder=6)
+    ax.errorbar([xp], [lo + m.published], yerr=[m.tolerance] if m.tolerance else None, fmt="_", color=color,
+                gid=gid, **{**_MARKER_KW, "markersize": 7})
+    for y in (lo, hi):
+        ax.axhline(y, color="0.5", linestyle=":", linewidth=0.6, zorder=4)
+    ax.set_xlim(right=max(ax.get_xlim()[1], x_end + 0.07 * width))
+    m.x, m.y, m.yerr = xp, lo + m.published, m.tolerance
+    m.extra.update({"from_y": lo, "model_span": hi - lo})
+
+
+def _bracket(ax, m, cx, cy, color, gid):
+    """A difference (a - b, the panel showing a): at figure_x a bracket from the curve's value down
+    (or up) by the model's difference, and the band where the paper puts b (curve - published +- tol)."""
+    x = float(m.figure_x)
+    y_a = float(np.interp(x, cx, cy))
+    rep = m.reproduced if math.isfinite(m.reproduced) else 0.0
+    y_b = y_a - rep
+    width = float(cx.max() - cx.min()) or 1.0
+    arm = 0.012 * width
+    ax.plot([x - arm, x, x, x - arm], [y_a, y_a, y_b, y_b], color="0.3", linewidth=1.0, zorder=5)
+    target = y_a - m.published
+    ax.errorbar([x + arm], [target], yerr=[m.tolerance] if m.tolerance else None, fmt="_", color=color, gid=gid,
+                **{**_MARKER_KW, "markersize": 7})
+    ax.plot([x, x + arm], [y_a, y_a], color=color, linewidth=1.0, zorder=5)
+    m.x, m.y, m.yerr = x + arm, target, m.tolerance
+    m.extra.update({"from_y": y_a, "model_other": y_b})
+
+
+def declutter(fig, rounds: int = 6) -> int:
+    """Move the markers' number labels off each other (issue 30: Fig. 1.4's numbers 1, 5, 6 printed on
+    each other): draw, and shift every label that overlaps an earlier one (or another text) up by its height,
+    until none overlaps.  Returns the number of moves.  Call after the figure is complete, before rendering."""
+    labels = [ann for ann, _ in getattr(fig, "_marker_labels", {}).values()]
+    if len(labels) < 2:
+        return 0
+    from report import style
+    moves = 0
+    for _ in range(rounds):
+        renderer = style._drawn(fig)
+        boxes = [(a, a.get_window_extent(renderer)) for a in labels if a.get_visible() and a._check_xy(renderer)]
+        moved = False
+        for i, (a, bb) in enumerate(boxes):
+            for b, other in boxes[:i]:
+                if a.axes is b.axes and bb.overlaps(other):
+                    x, y = a.xyann
+                    a.xyann = (x, y + 0.9 * bb.height * 72.0 / fig.dpi + 1.0)
+                    moved, moves = True, moves + 1
+                    break
+        if not moved:
+            break
+    return moves
 
 
 def draw_poles(axes, markers, shapes: dict[str, str] | None = None) -> list[M.Marker]:

@@ -116,6 +116,7 @@ def _same(a, b) -> bool:
     return a.shape == b.shape and bool(np.allclose(a, b, rtol=1e-9, atol=1e-12, equal_nan=True))
 
 
+@style.styled
 def overlay_figure(trims: dict, validation):
     """Main trim curves of every variant (default first and thick, each variant its own colour and
     line style; a curve equal to the default's is named so in the legend, since it lies under it)
@@ -150,7 +151,7 @@ def overlay_figure(trims: dict, validation):
                 ax.axhline(y, color=col, linestyle=":", linewidth=1.2, zorder=4)
             elif x is not None:
                 ax.axvline(x, color=col, linestyle=":", linewidth=1.2, zorder=4)
-        ax.set_xlabel("V [m/s]")
+        ax.set_xlabel(style.axis_label("airspeed V", "m s-1"))
         ax.set_title(label)
     from matplotlib.lines import Line2D
     handles = [Line2D([], [], color=style.COLORS[j % len(style.COLORS)], linewidth=2.4 if j == 0 else 1.1,
@@ -163,6 +164,7 @@ def overlay_figure(trims: dict, validation):
     return fig
 
 
+@style.styled
 def transition_figure(sims: dict):
     """Pitch, pitch rate, α_w and elevon of every variant's transition (default thick)."""
     fig, axes = style.figure(1, 4, height=2.9)
@@ -174,7 +176,7 @@ def transition_figure(sims: dict):
             ax.plot(t, ds[var].values, color=style.COLORS[j % len(style.COLORS)], linewidth=2.0 if j == 0 else 0.9,
                     label=name, zorder=3 if j == 0 else 2)
     for ax, lab in zip(axes, ("θ [deg]", "q [deg/s]", "α_w [deg]", "δm [deg]")):
-        ax.set_xlabel("t [s]")
+        ax.set_xlabel(style.axis_label("time", "s"))
         ax.set_title(lab)
     axes[2].axhline(23.0, color="black", linestyle=":", linewidth=0.9)
     h, lab = axes[0].get_legend_handles_labels()
