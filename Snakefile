@@ -50,6 +50,7 @@ rule all:
     input:
         all_targets(),
         report_figure_dirs(),
+        bookkeeping_targets(),  # the history pointer, figure manifests, print.html (issue 31)
         provenance_hook,  # no file: every stale artifact is forced, with its reason (issue 22)
 
 

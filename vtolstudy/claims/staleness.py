@@ -10,14 +10,26 @@ sha256 of each input it read and of its stage's script. At parse time the Snakef
 (workflow/rules/provenance.smk) gives :func:`stale_reason` the sidecar and what the current
 config would give; a reason marks the artifact for rerun, with everything that depends on it.
 
-Cheap by design: the artifact's size, never its data, is compared (the data is hashed by every
-consumer's input guard and by ``verify``); an input's current hash is read from its own sidecar
-or from data/datapackage.json, never recomputed.
+Issue 31 added two fields, backward compatible (a record without them is compared as before):
+``modules`` ({project module path: sha256 of its bytes} of every project module the job had imported
+when it recorded: vtolstudy/, workflow/scripts/ helpers, report/) and ``mtime_ns`` (the artifact's
+mtime when recorded). :func:`changed_modules` names the modules whose bytes differ now; the parse-time
+check reruns exactly the jobs that imported one. An artifact's content is compared with its recorded
+sha256 (``content_sha256`` of :func:`stale_reason`) whenever its size or mtime differ from the record,
+and always for artifacts of a few MB or less (the Snakefile decides; hashing costs ~3 ms per MB).
+An input's current hash is read from its own sidecar or from data/datapackage.json.
+
+A comment-only edit of a module: its bytes change, so its digest changes; :func:`code_digest` (the
+module's AST, which has no comments and no layout) tells a comment or formatting edit from a change of
+the program. The parse-time check keeps the digests of the module versions it has seen
+(.snakemake/), so an edit of comments alone is recognised and does not rerun; without that memory
+(a copied study without .snakemake/) it reruns, erring on the side of recomputing.
 
 Pure functions: dicts and strings in, a one-line reason (or None) out.
 """
 from __future__ import annotations
 
+import ast
 import hashlib
 import json
 from typing import Any, Mapping
@@ -43,11 +55,52 @@ def sha256_text(text: str) -> str:
 
 
 def sidecar_record(file: str, sha256: str, nbytes: int, rule: str, params: Mapping | None,
-                   inputs: Mapping[str, str] | None, code_sha256: str | None) -> dict:
-    """The provenance record a producer writes beside its artifact (JSON-able)."""
-    return {"version": RECORD_VERSION, "file": str(file), "sha256": sha256, "bytes": int(nbytes), "rule": rule,
-            "params": params_record(params or {}), "inputs": dict(sorted((inputs or {}).items())),
-            "code_sha256": code_sha256}
+                   inputs: Mapping[str, str] | None, code_sha256: str | None, *,
+                   modules: Mapping[str, str] | None = None, mtime_ns: int | None = None) -> dict:
+    """The provenance record a producer writes beside its artifact (JSON-able). ``modules``:
+    {project module path: sha256 of its bytes} of the modules the job imported (issue 31);
+    ``mtime_ns``: the artifact's mtime when recorded (the parse-time check re-hashes a file whose
+    size or mtime moved)."""
+    rec = {"version": RECORD_VERSION, "file": str(file), "sha256": sha256, "bytes": int(nbytes), "rule": rule,
+           "params": params_record(params or {}), "inputs": dict(sorted((inputs or {}).items())),
+           "code_sha256": code_sha256}
+    if modules is not None:
+        rec["modules"] = dict(sorted(modules.items()))
+    if mtime_ns is not None:
+        rec["mtime_ns"] = int(mtime_ns)
+    return rec
+
+
+def code_digest(source: bytes | str) -> str | None:
+    """sha256 of a Python module's abstract syntax tree (no comments, no layout, no line numbers;
+    docstrings kept: they are string constants of the program). None when it does not parse."""
+    try:
+        tree = ast.parse(source)
+    except (SyntaxError, ValueError):
+        return None
+    return hashlib.sha256(ast.dump(tree, annotate_fields=False).encode("utf-8")).hexdigest()
+
+
+def changed_modules(record: Mapping | None, current: Mapping[str, str | None],
+                    same_program=None) -> list[str]:
+    """The project modules the job that wrote ``record`` imported whose bytes differ now, sorted.
+
+    ``current``: {module path: its sha256 now, or None when the file is gone}, for (at least) the
+    modules the record names. ``same_program(path, old_sha256, new_sha256)`` may say that two
+    versions differ in comments or layout only (:func:`code_digest` equal): such a module is not
+    counted. A record without ``modules`` (older producers) names none."""
+    mods = record.get("modules") if isinstance(record, Mapping) else None
+    if not isinstance(mods, Mapping):
+        return []
+    out = []
+    for m, old in sorted(mods.items()):
+        new = current.get(m)
+        if new == old:
+            continue
+        if new is not None and same_program is not None and same_program(m, old, new):
+            continue
+        out.append(m)
+    return out
 
 
 def _leaf_diff(old: Any, new: Any, path: tuple = ()) -> tuple[tuple, Any, Any] | None:
@@ -89,7 +142,8 @@ def describe_change(recorded: Mapping, current: Mapping, config_key=None) -> str
 
 
 def stale_reason(path: str, record: Mapping | None, *, size: int, producer: str, params: Mapping | None,
-                 input_hashes: Mapping[str, str | None], code_sha256: str | None, config_key=None) -> str | None:
+                 input_hashes: Mapping[str, str | None], code_sha256: str | None, config_key=None,
+                 content_sha256: str | None = None) -> str | None:
     """Why the existing artifact ``path`` is not what the current run would make, in one line; or None.
 
     Parameters
@@ -102,6 +156,8 @@ def stale_reason(path: str, record: Mapping | None, *, size: int, producer: str,
     input_hashes : {input path: its current sha256 (from its sidecar or the data package), or None
         when unknown} for the inputs the record names.
     code_sha256 : the sha256 of the stage's script now, or None when unknown.
+    content_sha256 : the artifact's sha256 now, or None when not computed (a large file whose size
+        and mtime are those recorded).
     """
     if not isinstance(record, Mapping) or record.get("version") != RECORD_VERSION:
         return f"{path} has no provenance record of this version ({path}.sha256 missing, unreadable or older)"
@@ -111,6 +167,9 @@ def stale_reason(path: str, record: Mapping | None, *, size: int, producer: str,
         return f"{path} was made by rule {record.get('rule')}, not {producer}"
     if record.get("bytes") != size:
         return f"{path} has {size:,} bytes, its producer wrote {record.get('bytes'):,} (truncated or replaced)"
+    if content_sha256 is not None and content_sha256 != record.get("sha256"):
+        return (f"{path} changed since rule {record.get('rule')} wrote it (sha256 {content_sha256[:12]}..., "
+                f"recorded {str(record.get('sha256'))[:12]}...; same size: replaced or edited)")
     if params is not None:
         # every param evaluated now is compared (one the producer did not have is a change, as for
         # Snakemake's own params trigger); a recorded one that could not be evaluated now is not

@@ -35,7 +35,21 @@ PLAUSIBLE = {
     "vertigo.params.prop_diameter": (0.05, 2.0, "m", "a propeller of a small UAV"),
     "vertigo.params.wing_area": (0.01, 5.0, "m2", "a small UAV's wing"),
     "vertigo.simulate.actuator_tau": (0.0, 2.0, "s", "a servo or motor lag"),
+    # issue 31, item 5: the physical constants and sizes no setting of these vehicles can exceed
+    "vertigo.params.g": (9.7, 9.9, "m s-2", "gravity at the Earth's surface (9.78 at the equator .. 9.83 at the poles)"),
+    "vertigo.params.rho": (0.3, 1.6, "kg m-3", "air from 12 km altitude (0.31) to cold sea level (1.45)"),
+    "vertigo.params.wingspan": (0.1, 5.0, "m", "a mini UAV (the paper's spans 0.65 m)"),
+    "vertigo.params.elevon_limit": (1.0, 90.0, "degree", "a control-surface deflection"),
+    "vertigo.simulate.max_power": (1.0, 5000.0, "W", "the electrical power of a mini UAV's motors (paper: 300 W)"),
+    "vertigo.trim.V_stop": (0.0, 60.0, "m s-1", "the cruise speed of a mini UAV (the paper's reaches 13 m/s)"),
+    "vertigo.trim.V_start": (0.0, 60.0, "m s-1", "the cruise speed of a mini UAV"),
+    "vertigo.simulate.V_start": (0.0, 60.0, "m s-1", "the cruise speed of a mini UAV"),
+    "ducted.params.g": (9.7, 9.9, "m s-2", "gravity at the Earth's surface"),
+    "ducted.params.rho": (0.3, 1.6, "kg m-3", "air from 12 km altitude to cold sea level"),
+    "ducted.hover.mass": (0.5, 100.0, "kg", "a ducted-fan VTOL drone (the paper's weighs about 9 kg)"),
 }
+#: the field of a tagged parameter that accepts a value outside its plausible range, with the reason
+OVERRIDE = "plausible_override"
 
 
 def _get(config, dotted):
@@ -102,12 +116,34 @@ def check_signs(config: Mapping) -> None:
             raise ConfigError(f"config {key}: {x:g} has the wrong sign (must be {'> 0' if sign > 0 else '< 0'}: {why})")
 
 
+def _overridden(node) -> bool:
+    why = node.get(OVERRIDE) if isinstance(node, Mapping) else None
+    return isinstance(why, str) and bool(why.strip())
+
+
+def _blocks(config: Mapping, key: str):
+    """(dotted key, node) of ``key`` and of the same key in every variant's override."""
+    yield key, _get(config, key)
+    vehicle, rest = key.split(".", 1)
+    variants = _get(config, f"{vehicle}.variants")
+    if isinstance(variants, Mapping):
+        for name, o in sorted(variants.items()):
+            if isinstance(o, Mapping):
+                node = _get(o, rest)
+                if node is not None:
+                    yield f"{vehicle}.variants.{name}.{rest}", node
+
+
 def check_magnitudes(config: Mapping) -> None:
     for key, (lo, hi, unit, why) in PLAUSIBLE.items():
-        x = _number(_get(config, key))
-        if x is not None and not lo <= x <= hi:
-            raise ConfigError(f"config {key}: {x:g} {unit} is implausible (expected {lo:g} .. {hi:g} {unit}, "
-                              f"{why}); is the unit right?")
+        for where, node in _blocks(config, key):
+            x = _number(node)
+            if x is not None and not lo <= x <= hi and not _overridden(node):
+                hint = (f"; if it is meant, add {OVERRIDE}: \"<why>\" to the key" if isinstance(node, Mapping)
+                        else "")
+                raise ConfigError(f"config {where}: {x:g} {unit} is implausible (expected {lo:g} .. {hi:g} {unit}, "
+                                  f"{why}); is the unit right?{hint}")
+    check_guesses_in_bounds(config)
     sim = _get(config, "vertigo.simulate")
     if isinstance(sim, Mapping) and isinstance(sim.get("handover"), Mapping):
         w = _number(sim["handover"].get("window"))
@@ -120,6 +156,29 @@ def check_magnitudes(config: Mapping) -> None:
         if w is not None and T is not None and w > T:
             raise ConfigError(f"config vertigo.simulate.handover.window: {w:g} s is longer than the whole run "
                               f"vertigo.simulate.duration ({T:g} s); is the unit right?")
+
+
+def _tagged(node, path=()):
+    if isinstance(node, Mapping):
+        if "value" in node and "source" in node:
+            yield ".".join(path), node
+            return
+        for k, v in sorted(node.items(), key=lambda kv: str(kv[0])):
+            yield from _tagged(v, (*path, str(k)))
+
+
+def check_guesses_in_bounds(config: Mapping) -> None:
+    """Every tagged parameter with ``bounds`` starts inside them (an identified parameter's initial
+    guess outside its own bounds: the fit would start where it may not end)."""
+    for key, node in _tagged(config):
+        b, x = node.get("bounds"), _number(node)
+        if isinstance(b, (list, tuple)) and len(b) == 2 and x is not None:
+            lo, hi = (float(v) for v in b)
+            if lo > hi:
+                raise ConfigError(f"config {key}.bounds: [{lo:g}, {hi:g}] is empty (low > high)")
+            if not lo <= x <= hi:
+                raise ConfigError(f"config {key}: the value {x:g} lies outside its bounds [{lo:g}, {hi:g}] "
+                                  f"(the fit's initial guess must be allowed)")
 
 
 def check_default_variant(config: Mapping) -> None:

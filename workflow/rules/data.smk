@@ -35,6 +35,6 @@ rule verify:
         mem_mb=1000,
         runtime=10,
     params:
-        files=lambda w: [f for f in all_targets()],
+        files=lambda w: [f for f in all_targets() + bookkeeping_targets() if not f.endswith(".sha256")],
     script:
         "../scripts/verify.py"

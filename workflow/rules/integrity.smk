@@ -127,18 +127,21 @@ def check_claims_content(resources):
     tolerance within its policy code: vtolstudy.claims.content), read with csv (no pandas at parse)."""
     import csv
 
-    from vtolstudy.claims.content import check_claim_rows
+    from vtolstudy.claims.content import check_claim_columns, check_claim_rows
 
     for r in resources:
         p = r["path"]
         if not (p.startswith("data/published/claims_") and p.endswith(".csv")):
             continue
         try:
-            with open(p, newline="", encoding="utf-8") as f:
-                rows = list(csv.DictReader(f))
+            with open(p, newline="", encoding="utf-8-sig") as f:
+                reader = csv.DictReader(f)
+                rows = list(reader)
+                columns = reader.fieldnames
         except (OSError, UnicodeDecodeError, csv.Error) as e:
             stop(f"{p} cannot be read as a claims table ({e.__class__.__name__}: {e})")
         try:
+            check_claim_columns(columns, p)
             check_claim_rows(rows, p)
         except (ValueError, KeyError) as e:
             stop(f"{e}" if isinstance(e, ValueError) else f"{p}: missing column {e}")

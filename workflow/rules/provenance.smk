@@ -1,12 +1,14 @@
-# Provenance checked on every run, before any job (issue 22, item 1). Included at the end of the
-# Snakefile, once every rule is defined. For each existing output of each rdef, the sidecar
-# <artifact>.sha256 (what its producer recorded: params, input hashes, script hash, size) is
-# compared with what the current config, inputs and code give that job
-# (vtolstudy.claims.staleness.stale_reason). A mismatch prints one line naming the file and why,
-# and the file is forced (as `-R FILE` would: Snakemake's DAG.forcefiles, filled while the DAG is
-# built), so its rule and everything that depends on it rerun, also without `.snakemake/` (a
-# copied study, a fresh CI cache) and in a dry run. Cheap: sidecars and sizes are read, data is
-# not hashed (the consumers' input guard and `verify` do that).
+# Provenance checked on every run, before any job (issue 22, item 1; issue 31, items 1-2). Included
+# at the end of the Snakefile, once every rule is defined. For each existing output of each rdef,
+# the sidecar <artifact>.sha256 (what its producer recorded: params, input hashes, script hash, the
+# hashes of every project module the job imported, size, mtime, sha256) is compared with what the
+# current config, inputs, code and bytes give that job (vtolstudy.claims.staleness). A mismatch
+# prints one line naming the file (or, for code, the module) and why, and the file is forced (as
+# `-R FILE` would: Snakemake's DAG.forcefiles, filled while the DAG is built), so its rule and
+# everything that depends on it rerun, also without `.snakemake/` (a copied study, a fresh CI
+# cache) and in a dry run. The artifact's bytes are hashed whenever its size or mtime differ from
+# the record, and always below PROVENANCE_HASH_ALWAYS_BYTES (all of results/ but the gathered
+# propagation: ~3 ms per MB); each module file is hashed once per run.
 import inspect as _pinspect
 import json as _pjson
 import os as _pos
@@ -18,6 +20,11 @@ PROVENANCE_SKIP_RULES = ("all", "verify", "snapshot")
 #: roots walked once for existing outputs
 PROVENANCE_ROOTS = ("results", "report")
 _PROV = {"stale": None, "printed": False}
+#: artifacts up to this size are re-hashed on every run; larger ones when size or mtime moved
+PROVENANCE_HASH_ALWAYS_BYTES = 4_000_000
+#: the digests (code_digest: the AST, no comments) of the module versions the jobs imported, one
+#: file per sha256 of their bytes (_common.remember_digest): a comment-only edit reruns nothing
+CODE_DIGESTS = ".snakemake/vtolstudy_code"
 #: the reasons reach every job (report_html lists them); "[]" until the check finds a stale artifact
 _pos.environ.setdefault("VTOLSTUDY_RERUN_REASONS", "[]")
 
@@ -61,6 +68,86 @@ def _prov_file_sha(path, cache):
         except OSError:
             cache[key] = None
     return cache[key]
+
+
+def _prov_special(root_files):
+    """Stop (one line) on a file under results/ or report/ that is not a regular file (a FIFO, a
+    socket, a device): reading it would block the DAG build forever (issue 31, case N43)."""
+    import stat
+
+    for p in root_files:
+        try:
+            mode = _pos.stat(p).st_mode
+        except OSError:
+            continue
+        if not (stat.S_ISREG(mode) or stat.S_ISDIR(mode)):
+            kind = "a FIFO (named pipe)" if stat.S_ISFIFO(mode) else "not a regular file"
+            stop(
+                f"{p} is {kind}, not a file the pipeline wrote; reading it would block: remove it "
+                f"(rm {p}) and rerun"
+            )
+
+
+def _prov_artifact_sha(path, rec, cache):
+    """The artifact's sha256 now: computed when its size or mtime differ from the record, or when
+    it is small; None for a large file whose size and mtime are those recorded."""
+    key = ("art", path)
+    if key not in cache:
+        st = _pos.stat(path)
+        same = isinstance(rec, dict) and rec.get("bytes") == st.st_size and rec.get("mtime_ns") == st.st_mtime_ns
+        if st.st_size > PROVENANCE_HASH_ALWAYS_BYTES and same:
+            cache[key] = None
+        else:
+            cache[key] = _prov_hash_bytes(path)
+    return cache[key]
+
+
+def _prov_hash_bytes(path):
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+_MODS = {}
+
+
+def _prov_module_sha(key):
+    """sha256 of a project module's bytes now (once per run), None when the file is gone."""
+    if key not in _MODS:
+        try:
+            _MODS[key] = _prov_hash_bytes(key) if _pos.path.isfile(key) else None
+        except OSError:
+            _MODS[key] = None
+    return _MODS[key]
+
+
+def _prov_digest_of(sha, path=None):
+    """The code_digest of a module version: the one its job stored (.snakemake/vtolstudy_code/<sha>,
+    _common.remember_digest), else, for the current file, parsed now."""
+    if ("digest", sha) not in _PROV:
+        d = None
+        try:
+            with open(_pos.path.join(CODE_DIGESTS, sha), encoding="utf-8") as f:
+                d = f.read().strip() or None
+        except OSError:
+            if path is not None and _pos.path.isfile(path):
+                from vtolstudy.claims.staleness import code_digest
+
+                with open(path, "rb") as f:
+                    d = code_digest(f.read())
+        _PROV[("digest", sha)] = d
+    return _PROV[("digest", sha)]
+
+
+def _prov_same_program(key, old, new):
+    """True when two versions of a module differ only in comments or layout (their ASTs are equal);
+    False when the old version's digest was never stored (a copy without .snakemake/)."""
+    a, b = _prov_digest_of(old), _prov_digest_of(new, key)
+    return a is not None and a == b
 
 
 def _prov_params(rdef, wildcards):
@@ -110,9 +197,13 @@ def provenance_stale(resources=None):
         return _PROV["stale"]
     from vtolstudy.claims.staleness import stale_reason
 
+    from vtolstudy.claims.staleness import changed_modules
+
     data = {r["path"]: r["sha256"] for r in (resources or DATA_RESOURCES)}
     files = _prov_files()
+    _prov_special([*files, *(f"{f}.sha256" for f in files)])
     cache, stale = {}, {}
+    code_stale = {}  # file -> (rule, [modules])
     producers = {}
     from snakemake.io import is_flagged
 
@@ -138,7 +229,8 @@ def provenance_stale(resources=None):
                 continue
         rdef, wc = cands[0]
         try:
-            params = _prov_params(rdef, wc)
+            per_file = globals().get("PROVENANCE_PARAMS_OF", {}).get(rdef.name)
+            params = per_file(f, wc) if per_file else _prov_params(rdef, wc)
         except Exception:  # noqa: BLE001 - an output the current config does not ask for (a removed variant)
             continue
         inputs = {}
@@ -161,10 +253,31 @@ def provenance_stale(resources=None):
             input_hashes=inputs,
             code_sha256=code,
             config_key=_prov_config_key(params),
+            content_sha256=_prov_artifact_sha(f, rec, cache),
         )
         if reason:
             stale[f] = (rdef.name, reason)
+        elif isinstance(rec, dict) and isinstance(rec.get("modules"), dict):
+            mods = rec["modules"]
+            now = {m: _prov_module_sha(m) for m in mods}
+            changed = changed_modules(rec, now, _prov_same_program)
+            if changed:
+                code_stale[f] = (rdef.name, changed)
+    # one line per changed module (the jobs that imported it rerun, and what depends on them)
+    seen = {m for _, (_, ms) in code_stale.items() for m in ms}
+    by_module = {}
+    for f, (r, ms) in code_stale.items():
+        by_module.setdefault(ms[0], []).append((f, r))
+    for m, items in sorted(by_module.items()):
+        rules = sorted({r for _, r in items})
+        line = (
+            f"{m} changed since {len(items)} artifact(s) were made with it (rule{'s' if len(rules) > 1 else ''} "
+            f"{', '.join(rules)})"
+        )
+        for f, r in items:
+            stale[f] = (r, line)
     _PROV["stale"] = stale
+    _PROV["code_modules"] = sorted(seen)
     return stale
 
 
@@ -178,7 +291,15 @@ def provenance_hook(wildcards=None):
         dag.forcefiles.update(stale)
     if stale and not _PROV["printed"]:
         _PROV["printed"] = True
-        lines = [f"{reason}: rerunning {rdef} and what depends on it" for f, (rdef, reason) in sorted(stale.items())]
+        lines = []
+        for f, (rdef, reason) in sorted(stale.items()):
+            line = (
+                f"{reason}: rerunning them and what depends on them"
+                if " artifact(s) were made with it " in reason
+                else f"{reason}: rerunning {rdef} and what depends on it"
+            )
+            if line not in lines:
+                lines.append(line)
         for line in lines:
             _psys.stderr.write(f"PROVENANCE: {line}\n")
         _pos.environ["VTOLSTUDY_RERUN_REASONS"] = _pjson.dumps(lines)  # the report lists them (report.py)
@@ -196,25 +317,57 @@ def _pid_alive(pid):
         return False
     except PermissionError:
         return True
+    except (OverflowError, ValueError):
+        return False
     return True
 
 
-def _other_run():
-    """The pid of another live run of this folder (its pid file), else None."""
+def _pid_start(pid):
+    """The process's start time (clock ticks since boot, /proc/<pid>/stat field 22), None if unknown."""
     try:
-        pid = int(open(RUN_PID_FILE).read().split()[0])
+        with open(f"/proc/{pid}/stat", encoding="utf-8") as f:
+            return f.read().rsplit(")", 1)[1].split()[19]
+    except (OSError, IndexError):
+        return None
+
+
+def _pid_is_snakemake(pid):
+    """Whether the process runs snakemake (True when it cannot be told: no /proc)."""
+    try:
+        with open(f"/proc/{pid}/cmdline", "rb") as f:
+            return b"snakemake" in f.read()
+    except FileNotFoundError:
+        return not _pos.path.isdir("/proc/self")
+    except OSError:
+        return True
+
+
+def _other_run():
+    """The pid of another live run of this folder (its pid file), else None. The file records the
+    pid and its start time: a pid reused by an unrelated process (after kill -9 or a reboot) has
+    another start time, and a file of the older form is trusted only if the process runs snakemake."""
+    try:
+        fields = open(RUN_PID_FILE).read().split()
+        pid = int(fields[0])
     except (OSError, ValueError, IndexError):
         return None
-    return pid if pid != _pos.getpid() and _pid_alive(pid) else None
+    if pid == _pos.getpid() or not _pid_alive(pid):
+        return None
+    start = fields[1] if len(fields) > 1 else None
+    now = _pid_start(pid)
+    if start is not None and now is not None:
+        return pid if start == now else None
+    return pid if _pid_is_snakemake(pid) else None
 
 
 def _claim_run():
-    """Write our pid (removed at exit); a stale file of a killed run is replaced."""
+    """Write our pid and start time (removed at exit); a stale file of a killed run is replaced."""
     import atexit
 
     _pos.makedirs(_pos.path.dirname(RUN_PID_FILE), exist_ok=True)
+    me = _pos.getpid()
     with open(RUN_PID_FILE, "w") as f:
-        f.write(f"{_pos.getpid()}\n")
+        f.write(f"{me} {_pid_start(me) or ''}".rstrip() + "\n")
 
     def release():
         try:
@@ -226,9 +379,51 @@ def _claim_run():
     atexit.register(release)
 
 
+#: the temporary names the pipeline's writers use: .<output name>.<mkstemp's 8 characters or a pid>.tmp
+#: (workflow/scripts/_common.py atomic_path, record_hash; report/build.py), and the snapshot's
+#: folder results/history/.<NNNN>_<12 hex>.<pid>.tmp (workflow/scripts/snapshot.py)
+_TMP_NAME = r"^\.(?P<name>.+)\.(?:[a-z0-9_]{8}|[0-9]+)\.tmp$"
+_SNAPSHOT_TMP = r"^\.[0-9]{4}_[0-9a-f]{12}\.[0-9]+\.tmp$"
+
+
+def _declared_output(path):
+    """Whether ``path`` is (the sidecar of) an output some rule of this workflow declares."""
+    from snakemake.io import is_flagged
+
+    if "outputs" not in _PROV:
+        fixed, patterns = set(), []
+        for rdef in workflow.rules:
+            for pattern in rdef.output:
+                if is_flagged(pattern, "directory"):
+                    continue
+                if pattern.get_wildcard_names():
+                    patterns.append(pattern)
+                else:
+                    fixed.add(str(pattern))
+        _PROV["outputs"] = (fixed, patterns)
+    fixed, patterns = _PROV["outputs"]
+    for p in (path, path[: -len(".sha256")] if path.endswith(".sha256") else None):
+        if p is not None and (p in fixed or any(pat.match(p) for pat in patterns)):
+            return True
+    return False
+
+
+def _pipeline_temp(folder, name):
+    """Whether ``folder/name`` is a temporary file one of the pipeline's writers left (a killed
+    job): its name is the writer's temp name of a declared output (never a user's own .tmp file)."""
+    import re
+
+    folder = folder.replace(_pos.sep, "/")
+    if folder == "results/history" and re.match(_SNAPSHOT_TMP, name):
+        return True
+    m = re.match(_TMP_NAME, name)
+    return bool(m) and _declared_output(f"{folder}/{m.group('name')}")
+
+
 def _clean_temp_files():
-    """Remove the temporary files (.<name>.<random>.tmp) that killed jobs left under results/ and
-    report/ (atomic writes: a finished job never leaves one). Only when no other run is active."""
+    """Remove the temporary files that killed jobs left under results/ and report/ (atomic writes:
+    a finished job never leaves one): only names the pipeline's writers make for a declared output
+    (_pipeline_temp), so a user's own `.notes.tmp` stays. Only when no other run is active."""
     import shutil
 
     n, size = 0, 0
@@ -237,6 +432,8 @@ def _clean_temp_files():
             for name in [*files, *dirs]:
                 if name.startswith(".") and name.endswith(".tmp"):
                     p = _pos.path.join(d, name)
+                    if not _pipeline_temp(d, name):
+                        continue
                     try:
                         if _pos.path.isdir(p):
                             size += sum(
@@ -249,7 +446,7 @@ def _clean_temp_files():
                         n += 1
                     except OSError:
                         pass
-            dirs[:] = [x for x in dirs if not (x.startswith(".") and x.endswith(".tmp"))]
+            dirs[:] = sorted(x for x in dirs if not (x.startswith(".") and x.endswith(".tmp")))
     if n:
         _psys.stderr.write(f"CLEANED: removed {n} temporary file(s) ({size / 1e6:.1f} MB) left by interrupted jobs\n")
 
@@ -264,8 +461,9 @@ def run_guard():
     dry = bool(getattr(workflow, "dryrun", False))
     if other is not None:
         msg = (
-            f"another run of this study (pid {other}) is active in this folder; wait for it to finish "
-            f"(its jobs are not 'incomplete': do not use --rerun-incomplete or --unlock while it runs)"
+            f"another run of this study (pid {other}, recorded in {RUN_PID_FILE}) is active in this folder; "
+            f"wait for it to finish (its jobs are not 'incomplete': do not use --rerun-incomplete or --unlock "
+            f"while it runs; if no run is active, delete {RUN_PID_FILE})"
         )
         if dry:
             _psys.stderr.write(f"WARNING: {msg}\n")
@@ -274,3 +472,19 @@ def run_guard():
     if not dry:
         _claim_run()
         _clean_temp_files()
+
+
+# ---- issue 31, item 6: every file the pipeline writes is a target (a deleted one is rebuilt)
+def bookkeeping_targets():
+    """The outputs that are only inputs of the report (the history pointer, the figure manifests,
+    the print rendering) and their sidecars: targets of `rule all` and covered by `verify`, so that
+    deleting one rebuilds it (Snakemake keeps a job whose intermediate input is merely missing)."""
+    out = []
+    names = {r.name for r in workflow.rules}
+    if "snapshot" in names:
+        out.append(HISTORY_POINTER)
+    if "report_figures" in names:
+        out += [f"results/report/figures_{v}.json" for v in report_vehicles()]
+    if "report_html" in names:
+        out.append("results/report/print.html")
+    return [x for f in out for x in (f, f"{f}.sha256")]

@@ -19,6 +19,7 @@ definitions:
         minItems: 2
         maxItems: 2
       converted_from: {type: string, description: "written by the config layer (vtolstudy.configcheck) when it converts a compatible unit to the key's own"}
+      plausible_override: {type: string, minLength: 1, description: "why a value outside the plausible range of vtolstudy.configcheck.plausible.PLAUSIBLE is meant (issue 31)"}
     additionalProperties: false
   positive_param:
     allOf:

@@ -145,8 +145,10 @@ def record_hash(path, digest: str | None = None) -> None:
     the Snakefile compares with the current config on every run (workflow/rules/provenance.smk)."""
     from vtolstudy.claims.staleness import sidecar_record
 
-    rec = sidecar_record(str(path), digest or sha256_file(path), Path(path).stat().st_size, RULE["name"],
-                         RULE.get("params"), RULE.get("inputs"), RULE.get("code_sha256"))
+    st = Path(path).stat()
+    rec = sidecar_record(str(path), digest or sha256_file(path), st.st_size, RULE["name"],
+                         RULE.get("params"), RULE.get("inputs"), RULE.get("code_sha256"),
+                         modules=project_modules(), mtime_ns=st.st_mtime_ns)
     side = hash_record_path(path)
     tmp = side.with_name(f".{side.name}.{os.getpid()}.tmp")
     try:
@@ -155,6 +157,76 @@ def record_hash(path, digest: str | None = None) -> None:
     except OSError as e:
         tmp.unlink(missing_ok=True)
         disk_fault(side, e)
+
+
+#: the project's folder (workflow/scripts/_common.py -> the checkout)
+PROJECT = Path(__file__).resolve().parents[2]
+#: folders whose modules are code the job ran (issue 31): the library, the report, the shared helpers
+CODE_DIRS = ("vtolstudy", "report", "workflow/scripts")
+
+
+def module_key(file) -> str | None:
+    """The key of a project module in a sidecar's ``modules``: its path relative to the project
+    ('vtolstudy/vertigo/aero.py'), or its absolute path for a vtolstudy imported from another
+    checkout (an editable install); None for any other file (site-packages, Snakemake's copy of
+    the script under .snakemake/: the script is ``code_sha256``)."""
+    try:
+        p = Path(file).resolve()
+    except (OSError, RuntimeError, TypeError):
+        return None
+    if p.suffix != ".py":
+        return None
+    try:
+        rel = p.relative_to(PROJECT).as_posix()
+    except ValueError:
+        rel = None
+    if rel is not None:
+        return rel if rel.startswith(tuple(d + "/" for d in CODE_DIRS)) else None
+    pkg = sys.modules.get("vtolstudy")
+    pkg_dir = Path(getattr(pkg, "__file__", "") or "").resolve().parent if pkg else None
+    if pkg_dir is not None and pkg_dir.name == "vtolstudy" and pkg_dir in p.parents:
+        return p.as_posix()
+    return None
+
+
+#: {sha256 of a module's bytes: its code_digest (AST)}, one small file per version seen, so that the
+#: parse-time check can tell an edit of comments alone (workflow/rules/provenance.smk)
+CODE_DIGESTS = Path(".snakemake") / "vtolstudy_code"
+
+
+def remember_digest(path, sha: str) -> None:
+    """Store the code_digest of this version of a module (parsed once per version and folder)."""
+    store = CODE_DIGESTS
+    if not store.parent.is_dir() or (store / sha).is_file():
+        return
+    from vtolstudy.claims.staleness import code_digest
+
+    try:
+        digest = code_digest(Path(path).read_bytes())
+        if digest is None:
+            return
+        store.mkdir(exist_ok=True)
+        tmp = store / f".{sha}.{os.getpid()}.tmp"
+        tmp.write_text(digest + "\n")
+        os.replace(tmp, store / sha)
+    except OSError:
+        pass
+
+
+def project_modules() -> dict:
+    """{module key: sha256 of its bytes} of every project module imported by this process so far
+    (sys.modules: module level and inside functions), for the sidecars (code is an input)."""
+    out = {}
+    for mod in list(sys.modules.values()):
+        f = getattr(mod, "__file__", None)
+        key = module_key(f) if f else None
+        if key is not None and key not in out:
+            try:
+                out[key] = sha256_file(f)
+            except OSError:
+                continue
+            remember_digest(f, out[key])
+    return dict(sorted(out.items()))
 
 
 def artifact_fault(path) -> str | None:
