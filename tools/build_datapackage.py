@@ -5,6 +5,7 @@ Table Schema inferred by frictionless (then checked by the check_data rule).
 Run from the repository root after adding or deliberately changing a data
 file: ``python tools/build_datapackage.py``. Commit both files.
 """
+import sys
 import csv
 import hashlib
 import json
@@ -46,6 +47,9 @@ def main():
     resources = []
     for entry in sorted(spec["resources"], key=lambda e: e["path"]):
         path = DATA / entry["path"]
+        if not path.is_file():
+            sys.exit(f"ERROR: data/sources.yaml lists {path.relative_to(DATA.parent)}, which is missing: restore it "
+                     f"with git, or drop its entry from data/sources.yaml, then rerun python tools/build_datapackage.py")
         res = {
             "name": name_of(entry["path"]),
             "path": entry["path"],

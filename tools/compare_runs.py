@@ -99,9 +99,10 @@ def main(argv=None) -> int:
     ap.add_argument("b", nargs="?", default="latest", help="newer run (default: latest)")
     ap.add_argument("--out", type=Path, help="write config.csv, rules.csv, headline.csv, flips.csv, moves.csv here")
     ap.add_argument("--top", type=int, default=15, help="value changes printed (default 15)")
-    ap.add_argument("--history", type=Path, default=Path("results/history"))
-    ap.add_argument("--results", type=Path, default=Path("results"))
-    ap.add_argument("--config", type=Path, default=Path("config/config.yaml"), help="config of 'current'")
+    # defaults: the project's folders, wherever the tool is started from (issue 31, case N26b)
+    ap.add_argument("--history", type=Path, default=ROOT / "results/history")
+    ap.add_argument("--results", type=Path, default=ROOT / "results")
+    ap.add_argument("--config", type=Path, default=ROOT / "config/config.yaml", help="config of 'current'")
     args = ap.parse_args(argv)
     try:
         if args.a == "current" and args.b != "current":

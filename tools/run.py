@@ -10,7 +10,10 @@ Same arguments as ``snakemake``; before handing over to ``python -m snakemake`` 
   check) runs: only a check before Snakemake starts keeps them from running. The file's size
   and YAML aliases are bounded by the same check (vtolstudy.configcheck.load_yaml);
 * ``--profile DIR`` / ``--executor NAME``: the executor plugin the profile names is installed,
-  else one line says which package to install (Snakemake prints its argparse usage instead).
+  else one line says which package to install (Snakemake prints its argparse usage instead);
+* ``--config KEY=VALUE``: a top-level key (a dotted one gives a traceback in Snakemake's parser).
+
+``vtolstudy run ARGS`` runs this launcher (vtolstudy_cli), so every entry point checks the same.
 
 Exit status 2 with one ``ERROR:`` line on a refusal; else Snakemake's own exit status.
 """
@@ -18,6 +21,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -78,6 +82,12 @@ def check(argv: list[str], environ=os.environ) -> str | None:
             check_no_yte(load_yaml(text, f), f, opted_in)
         except ConfigError as e:
             return str(e)
+    for item in option_values(argv, "--config", "-C"):
+        key = item.split("=", 1)[0]
+        if "=" not in item or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", key):
+            return (f"--config {item}: Snakemake's --config takes KEY=VALUE with a top-level key (e.g. "
+                    f"vehicles=[vertigo]); a nested key such as {key or 'a.b'} goes in a config file: "
+                    f"--configfile FILE holding it as YAML (vertigo: {{trim: {{V_step: 0.25}}}})")
     executors = option_values(argv, "--executor", "-e") + \
         [e for e in map(_profile_executor, option_values(argv, "--profile")) if e]
     for ex in executors:

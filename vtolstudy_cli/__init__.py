@@ -4,6 +4,7 @@
     vtolstudy report [--open] [--pdf]      the report's path (and open it in the browser)
     vtolstudy compare [A] [B] [OPTIONS]    two recorded runs compared (tools/compare_runs.py)
     vtolstudy verify                       every artifact re-hashed against its producer's record
+    vtolstudy verify --rebuild [TARGETS]   the artifacts recomputed in a scratch copy, compared value by value
     vtolstudy where ARTIFACT               the rule, inputs, commit and config hash an artifact records
 
 Every subcommand works on the project folder given by ``--directory`` (default: the current folder
@@ -39,11 +40,105 @@ def _snakemake(root: Path, args: list[str]) -> int:
 
 
 def cmd_run(root: Path, args) -> int:
-    return _snakemake(root, args.snakemake_args)
+    """The study through the project's launcher tools/run.py (issue 31, item 7): the same checks as
+    ``python tools/run.py`` (a --configfile's YTE code refused before Snakemake evaluates it, a
+    profile's missing executor plugin named, --config KEY=VALUE checked) before Snakemake starts."""
+    launcher = root / "tools" / "run.py"
+    if not launcher.is_file():
+        return _snakemake(root, args.snakemake_args)
+    return subprocess.call([sys.executable, str(launcher), *args.snakemake_args], cwd=root)
+
+
+#: what a scratch copy needs to recompute the study (never results/, report outputs or .snakemake/)
+REBUILD_ITEMS = ("Snakefile", "config", "data", "workflow", "report", "vtolstudy", "tools", "profiles")
+
+
+def _rebuild_targets(root: Path, targets: list[str]) -> list[str]:
+    """The artifacts to recompute: the ones named, else every artifact under results/ with a sidecar
+    (netCDF files and validation tables; the history is bookkeeping, not a result)."""
+    if targets:
+        out = []
+        for t in targets:
+            p = Path(t)
+            p = p if p.is_absolute() else Path.cwd() / p
+            try:
+                out.append(p.resolve().relative_to(root).as_posix())
+            except ValueError:
+                out.append(t)
+        return out
+    res = root / "results"
+    return sorted(p.relative_to(root).as_posix() for p in res.rglob("*") if p.suffix in (".nc", ".csv")
+                  and p.with_name(p.name + ".sha256").is_file() and "history" not in p.relative_to(res).parts)
+
+
+def _scratch_copy(root: Path, scratch: Path) -> None:
+    import shutil
+
+    ignore = shutil.ignore_patterns("report.html", "report.pdf", "report.html.sha256", "report.pdf.sha256",
+                                    "__pycache__", "screenshot*.png")
+    for item in REBUILD_ITEMS:
+        src = root / item
+        if src.is_dir():
+            shutil.copytree(src, scratch / item, ignore=ignore, symlinks=True)
+        elif src.is_file():
+            shutil.copy2(src, scratch / item)
+
+
+def cmd_rebuild(root: Path, args) -> int:
+    """``verify --rebuild [TARGETS]``: recompute the artifacts from the checkout's code, config and data
+    in a scratch copy, then compare them with results/ value by value (tools/compare_artifacts.py).
+    The one check a forged artifact with a matching sidecar cannot pass: the sidecars guard against
+    accident (truncation, a stale copy), not against someone who rewrites both."""
+    import os
+    import tempfile
+
+    targets = _rebuild_targets(root, args.targets)
+    missing = [t for t in targets if not (root / t).is_file()]
+    if not targets or missing:
+        print(f"vtolstudy: verify --rebuild: {'nothing to compare' if not targets else missing[0] + ' does not exist'}"
+              f" (build the study first: vtolstudy run --cores 2)", file=sys.stderr)
+        return 1
+    scratch = Path(args.scratch) if args.scratch else Path(tempfile.mkdtemp(prefix="vtolstudy-rebuild-"))
+    scratch.mkdir(parents=True, exist_ok=True)
+    _scratch_copy(root, scratch)
+    print(f"vtolstudy: verify --rebuild: recomputing {len(targets)} artifact(s) in {scratch}", file=sys.stderr)
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(scratch), os.environ.get("PYTHONPATH", "")]).rstrip(os.pathsep)}
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "--cores", str(args.cores), *targets], cwd=scratch,
+                          env=env, capture_output=True, text=True)
+    if proc.returncode != 0:
+        tail = (proc.stdout + proc.stderr).strip().splitlines()[-15:]
+        print("\n".join(tail), file=sys.stderr)
+        print(f"vtolstudy: verify --rebuild: the recomputation failed (scratch copy kept: {scratch})", file=sys.stderr)
+        return 1
+    old, new = scratch / ".compare" / "results_given", scratch / ".compare" / "recomputed"
+    for t in targets:
+        for base, view in ((root, old), (scratch, new)):
+            link = view / t
+            link.parent.mkdir(parents=True, exist_ok=True)
+            link.symlink_to((base / t).resolve())
+    cmp = subprocess.run([sys.executable, str(root / "tools" / "compare_artifacts.py"), str(old), str(new)],
+                         cwd=root, capture_output=True, text=True)
+    sys.stdout.write(cmp.stdout)
+    diffs = [ln[5:] for ln in cmp.stdout.splitlines() if ln.startswith("DIFF ")]
+    if not args.keep:
+        import shutil
+
+        shutil.rmtree(scratch, ignore_errors=True)
+    if cmp.returncode != 0:
+        print(f"ERROR: verify --rebuild: {len(diffs)} of {len(targets)} artifact(s) differ from their recomputation "
+              f"with this checkout's code, config and data ({'; '.join(diffs[:3])}{' ...' if len(diffs) > 3 else ''}):"
+              f" rebuild them with snakemake --cores 2 --forcerun {' '.join(t for t in targets[:3])}",
+              file=sys.stderr)
+        return 1
+    print(f"vtolstudy: verify --rebuild: all {len(targets)} artifact(s) equal their recomputation, value by value",
+          file=sys.stderr)
+    return 0
 
 
 def cmd_verify(root: Path, args) -> int:
-    return _snakemake(root, ["--cores", "1", "verify", *args.snakemake_args])
+    if args.rebuild:
+        return cmd_rebuild(root, args)
+    return _snakemake(root, ["--cores", "1", "verify", *args.targets])
 
 
 def cmd_report(root: Path, args) -> int:
@@ -88,15 +183,31 @@ def provenance_of(path: Path) -> dict:
     return out
 
 
+class _Locked(Exception):
+    pass
+
+
 def _producer(root: Path, rel: str) -> str | None:
-    """The rule that makes ``rel``, by Snakemake's own table of outputs (``snakemake --summary``)."""
-    proc = subprocess.run([sys.executable, "-m", "snakemake", "--summary", "--cores", "1"], cwd=root,
+    """The rule that makes ``rel``, by Snakemake's own table of outputs (``snakemake --summary``;
+    ``--nolock``: it only reads, so it also answers while a run holds the folder's lock)."""
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "--summary", "--cores", "1", "--nolock"], cwd=root,
                           capture_output=True, text=True)
     for line in proc.stdout.splitlines():
         cells = line.split("\t")
         if len(cells) > 2 and cells[0] == rel:
             return cells[2]
+    if proc.returncode != 0 and "cannot be locked" in proc.stdout + proc.stderr:
+        raise _Locked()
     return None
+
+
+def _recorded_rule(path: Path) -> str | None:
+    """The rule named in the artifact's sidecar (its producer's record), if any."""
+    try:
+        rec = json.loads(path.with_name(path.name + ".sha256").read_text())
+        return rec.get("rule") if isinstance(rec, dict) else None
+    except (OSError, ValueError):
+        return None
 
 
 def cmd_where(root: Path, args) -> int:
@@ -106,7 +217,14 @@ def cmd_where(root: Path, args) -> int:
         rel = str(path.resolve().relative_to(root))
     except ValueError:
         rel = str(path)
-    info = {"rule": _producer(root, rel)}
+    try:
+        info = {"rule": _producer(root, rel)}
+    except _Locked:
+        info = {"rule": _recorded_rule(path)}
+        print("vtolstudy: another run holds this folder's lock; the rule is the one the artifact's sidecar records",
+              file=sys.stderr)
+    if info["rule"] is None and path.is_file():
+        info["rule"] = _recorded_rule(path)
     if path.is_file():
         info.update(provenance_of(path), artifact=rel)
     elif info["rule"] is None:
@@ -141,8 +259,15 @@ def parser() -> argparse.ArgumentParser:
                        prefix_chars="\0")
     c.add_argument("compare_args", nargs=argparse.REMAINDER)
     c.set_defaults(fn=cmd_compare)
-    v = sub.add_parser("verify", help="re-hash every artifact against its producer's record", prefix_chars="\0")
-    v.add_argument("snakemake_args", nargs=argparse.REMAINDER)
+    v = sub.add_parser("verify", help="re-hash every artifact against its producer's record; --rebuild: recompute "
+                                      "them in a scratch copy and compare value by value")
+    v.add_argument("--rebuild", action="store_true",
+                   help="recompute TARGETS (default: every artifact of results/) in a scratch copy and compare them "
+                        "with results/ (tools/compare_artifacts.py)")
+    v.add_argument("--cores", type=int, default=2, help="cores of the recomputation (default 2)")
+    v.add_argument("--scratch", help="the scratch folder (default: a new temporary folder)")
+    v.add_argument("--keep", action="store_true", help="keep the scratch copy")
+    v.add_argument("targets", nargs="*", help="artifacts to recompute (--rebuild), or snakemake arguments")
     v.set_defaults(fn=cmd_verify)
     w = sub.add_parser("where", help="the rule, inputs, commit and config hash an artifact records")
     w.add_argument("artifact")

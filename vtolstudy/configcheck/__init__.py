@@ -154,6 +154,12 @@ def _schema_message(err) -> str:
         return f"config {key}: {inst!r} is out of range (must be {op} {err.validator_value})"
     if v == "type":
         want = err.validator_value if isinstance(err.validator_value, str) else " or ".join(err.validator_value)
+        if isinstance(inst, str) and re.fullmatch(r"[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+", inst.strip()) \
+                and any(t in str(want) for t in ("number", "integer")):
+            fixed = re.sub(r"[eE](\d)", r"e+\1", inst.strip())
+            fixed = fixed if "." in fixed.split("e")[0] else fixed.replace("e", ".0e", 1)
+            return (f"config {key}: {inst!r} was read as text, not a number: YAML 1.1 (PyYAML) needs a dot and a "
+                    f"signed exponent, e.g. {fixed}")
         return f"config {key}: {inst!r} is not allowed (must be {want})"
     if v == "pattern":
         return f"config {key}: {inst!r} is not allowed (must match {err.validator_value})"

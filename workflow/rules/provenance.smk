@@ -488,3 +488,83 @@ def bookkeeping_targets():
     if "report_html" in names:
         out.append("results/report/print.html")
     return [x for f in out for x in (f, f"{f}.sha256")]
+
+
+# ---- issue 31, item 6: a failed rerun keeps the last good outputs
+# Snakemake removes a job's existing outputs before the job starts; when the job then fails, the
+# last good artifact or report is gone (case N50). At the start of a real run every existing output
+# of the jobs about to run is hard-linked (no copy, no extra space until it is replaced) into
+# RUN_BACKUP; when the run fails, each of those files that is now missing is put back from there
+# (the old file with its old sidecar: the parse-time check reruns it next time, since its record
+# does not match the current config, code or inputs), and one line says so. A successful run
+# removes the backup at exit.
+RUN_BACKUP = ".snakemake/vtolstudy_last_good"
+_PREV_ONSTART = workflow._onstart
+
+
+def _backup_outputs():
+    import shutil
+
+    shutil.rmtree(RUN_BACKUP, ignore_errors=True)
+    n = 0
+    dag = getattr(workflow, "dag", None)
+    for job in dag.needrun_jobs() if dag is not None else ():
+        for f in job.output:
+            f = str(f)
+            if not _pos.path.isfile(f) or _pos.path.isabs(f) or f.startswith(".."):
+                continue
+            dst = _pos.path.join(RUN_BACKUP, f)
+            try:
+                _pos.makedirs(_pos.path.dirname(dst), exist_ok=True)
+                try:
+                    _pos.link(f, dst)
+                except OSError:  # another file system (results/ a symlink): a copy
+                    shutil.copy2(f, dst)
+                n += 1
+            except OSError:
+                continue
+    _PROV["backup_n"] = n
+    import atexit
+
+    atexit.register(_drop_backup)
+
+
+def _drop_backup():
+    if not _PROV.get("failed"):
+        import shutil
+
+        shutil.rmtree(RUN_BACKUP, ignore_errors=True)
+
+
+def _restore_outputs():
+    """Put back every backed-up output that the failed run removed; one line naming them."""
+    _PROV["failed"] = True
+    restored = []
+    for d, _, files in _pos.walk(RUN_BACKUP) if _pos.path.isdir(RUN_BACKUP) else ():
+        for name in sorted(files):
+            src = _pos.path.join(d, name)
+            f = _pos.path.relpath(src, RUN_BACKUP)
+            if _pos.path.lexists(f):
+                continue
+            try:
+                _pos.makedirs(_pos.path.dirname(f) or ".", exist_ok=True)
+                _pos.link(src, f)
+                restored.append(f)
+            except OSError:
+                continue
+    if restored:
+        shown = ", ".join(x for x in sorted(restored) if not x.endswith(".sha256"))
+        _psys.stderr.write(
+            f"RESTORED: the run failed; {len(restored)} output(s) its failed jobs had removed are back as they were "
+            f"before this run (the last good ones; the next run reruns each whose record no longer matches): {shown[:400]}"
+            f" (the backup stays in {RUN_BACKUP}/ until the next run)\n"
+        )
+
+
+onstart:
+    _PREV_ONSTART(log)
+    _backup_outputs()
+
+
+onerror:
+    _restore_outputs()

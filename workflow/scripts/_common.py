@@ -87,8 +87,10 @@ def atomic_path(path):
         tmp.unlink(missing_ok=True)
         disk_fault(path, e)
     except BaseException:
+        # a writer library may hide ENOSPC (e.g. "NetCDF: HDF error"): the disk is looked at before the
+        # temp file is removed (removing it frees the space that shows the disk was full: case N31)
+        state = _disk_state(path.parent)
         tmp.unlink(missing_ok=True)
-        state = _disk_state(path.parent)   # a writer library may hide ENOSPC (e.g. "NetCDF: HDF error")
         if state is not None:
             disk_fault(path, state)
         raise
@@ -117,7 +119,7 @@ def _disk_state(folder) -> OSError | None:
         return e
     if st.f_flag & os.ST_RDONLY:
         return OSError(errno.EROFS, os.strerror(errno.EROFS))
-    if st.f_bavail == 0:
+    if st.f_bavail * st.f_frsize < (1 << 20):   # under 1 MB left: a writer's block did not fit
         return OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
     if not os.access(folder, os.W_OK):
         return OSError(errno.EACCES, os.strerror(errno.EACCES))
