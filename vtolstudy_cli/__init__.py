@@ -44,6 +44,8 @@ def cmd_run(root: Path, args) -> int:
     ``python tools/run.py`` (a --configfile's YTE code refused before Snakemake evaluates it, a
     profile's missing executor plugin named, --config KEY=VALUE checked) before Snakemake starts."""
     launcher = root / "tools" / "run.py"
+    if not launcher.is_file():   # a copy of the study without tools/: the launcher of this command's checkout
+        launcher = Path(__file__).resolve().parents[1] / "tools" / "run.py"
     if not launcher.is_file():
         return _snakemake(root, args.snakemake_args)
     return subprocess.call([sys.executable, str(launcher), *args.snakemake_args], cwd=root)

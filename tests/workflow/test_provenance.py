@@ -167,7 +167,9 @@ def test_garbage_sidecar_verify_names_it_and_the_run_rebuilds(copy):
 
 def test_concurrent_run_is_named_as_such(copy):
     (copy / ".snakemake").mkdir(exist_ok=True)
-    (copy / ".snakemake/vtolstudy_run.pid").write_text(f"{os.getppid()}\n")   # a live process: "another run"
+    me = os.getpid()   # a live process recorded with its start time, as a run records itself: "another run"
+    start = open(f"/proc/{me}/stat").read().rsplit(")", 1)[1].split()[19]
+    (copy / ".snakemake/vtolstudy_run.pid").write_text(f"{me} {start}\n")
     proc = snakemake(copy, "results/data_check.json", check=False)
     text = proc.stdout + proc.stderr
     assert proc.returncode != 0 and "Traceback" not in text

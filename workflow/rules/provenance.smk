@@ -195,6 +195,9 @@ def provenance_stale(resources=None):
     """{artifact path: one-line reason} for every existing output whose provenance does not match."""
     if _PROV["stale"] is not None:
         return _PROV["stale"]
+    import time as _ptime
+
+    t0 = _ptime.perf_counter()
     from vtolstudy.claims.staleness import stale_reason
 
     from vtolstudy.claims.staleness import changed_modules
@@ -244,6 +247,8 @@ def provenance_stale(resources=None):
                 inputs[p] = _prov_file_sha(p, cache)
         script = _pos.path.normpath(_pos.path.join(_pos.path.dirname(rdef.snakefile), rdef.script))
         code = _prov_file_sha(script, cache) if _pos.path.isfile(script) else None
+        if isinstance(rec, dict) and _pos.path.relpath(script).replace(_pos.sep, "/") in (rec.get("modules") or {}):
+            code = None  # the script is one of the job's modules: compared below, a comment-only edit tolerated
         reason = stale_reason(
             f,
             rec,
@@ -278,6 +283,12 @@ def provenance_stale(resources=None):
             stale[f] = (r, line)
     _PROV["stale"] = stale
     _PROV["code_modules"] = sorted(seen)
+    if _pos.environ.get("VTOLSTUDY_PROVENANCE_TIMING"):  # benchmarks/: the check's own cost
+        _psys.stderr.write(
+            f"PROVENANCE-TIMING: {len(producers)} artifacts, {len(_MODS)} modules, "
+            f"{sum(1 for k, v in cache.items() if k[0] == 'art' and v is not None)} hashed: "
+            f"{_ptime.perf_counter() - t0:.3f} s\n"
+        )
     return stale
 
 
