@@ -861,12 +861,16 @@ def _(r):
     return expect_rerun(*r.sm("-n"), "workflow/scripts/_vertigo.py changed since", ["identify"])
 
 
+#: the report's own jobs (figures, HTML, PDF, the figure files of `snakemake --report`)
+REPORT_RULES = {"report_figures", "report_figure_files", "report_html", "report_pdf"}
+
+
 @case("N38b", "report-module edit reruns only the report")
 def _(r):
     r.text_edit("report/verdicts.py", 'return "model form"', 'return "model form "')
     rc, text = r.sm("-n")
     pl = planned(text)
-    if "report_html" in pl and pl <= {"report_html", "report_pdf"}:
+    if "report_html" in pl and pl <= REPORT_RULES:
         return "good", f"plans {sorted(pl)}"
     return ("silent" if not pl else "unclear"), f"plans {sorted(pl)}"
 

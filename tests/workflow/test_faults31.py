@@ -132,7 +132,8 @@ def test_report_module_edit_reruns_only_the_report(copy):
     text = _dry(copy)
     planned = _planned(text)
     assert any("report/verdicts.py changed since" in ln for ln in _prov(text)), _prov(text)
-    assert "report_html" in planned and planned <= {"report_html", "report_pdf"}, planned
+    assert "report_html" in planned and planned <= {"report_figures", "report_figure_files", "report_html",
+                                                    "report_pdf"}, planned
 
 
 def test_comment_only_edit_reruns_nothing_in_a_folder_that_saw_the_module(copy):
