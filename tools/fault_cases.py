@@ -200,13 +200,13 @@ def _(r):
 
 @case("C04", "key 'V_step '")
 def _(r):
-    r.cfg(lambda c: c["vertigo"]["trim"].update({"V_step ": 0.2}))
+    r.cfg(lambda c: c["vertigo"]["trim"].update({"V_step ": c["vertigo"]["trim"].pop("V_step")}))
     return expect_error(*r.sm("-n"), "trailing white space")
 
 
 @case("C05", "misspelt V_stpe")
 def _(r):
-    r.cfg(lambda c: c["vertigo"]["trim"].update({"V_stpe": 0.2}))
+    r.cfg(lambda c: c["vertigo"]["trim"].update({"V_stpe": c["vertigo"]["trim"].pop("V_step")}))
     return expect_error(*r.sm("-n"), "did you mean 'V_step'")
 
 
@@ -641,7 +641,7 @@ def _(r):
 
 @case("N17", "homoglyph key V_stеp (Cyrillic e)")
 def _(r):
-    r.cfg(lambda c: c["vertigo"]["trim"].update({"V_st\u0435p": 0.2}))
+    r.cfg(lambda c: c["vertigo"]["trim"].update({"V_st\u0435p": c["vertigo"]["trim"].pop("V_step")}))
     return expect_error(*r.sm("-n"), "did you mean 'V_step'")
 
 

@@ -393,3 +393,41 @@ def test_verify_rebuild_catches_a_forged_pair(copy):
     text = _text(proc)
     assert proc.returncode == 1 and "ERROR: verify --rebuild: 1 of 1 artifact(s) differ" in text, text[-3000:]
     assert "power" in text
+
+
+# ---------------------------------------------------------------- item 8: cluster-ready, tested
+SUBMIT = '''#!/usr/bin/env python3
+"""Local stand-in for a scheduler's submit command: start the job script as its own process (its own
+session, as a batch system would), log the submission, print the job id."""
+import subprocess, sys
+from pathlib import Path
+job = sys.argv[-1]
+here = Path(__file__).parent
+out = open(here / "cluster_logs" / (Path(job).name + ".out"), "w")
+p = subprocess.Popen(["bash", job], stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+with open(here / "submitted.log", "a") as f:
+    f.write(f"{p.pid} {Path(job).name}\\n")
+print(p.pid)
+'''
+
+
+def test_whole_study_through_the_cluster_generic_executor_equals_the_local_run(built, tmp_path):
+    """The small study (the module's local build is the reference) run again from scratch through
+    Snakemake's cluster-generic executor, every non-local job submitted as its own process by a local
+    submit script: every artifact and the validation table equal the local run's, value by value
+    (tools/compare_artifacts.py; provenance attributes such as the commit are not compared)."""
+    folder = tmp_path / "cluster"
+    _copy_project(folder)
+    _edit(folder, _small_config)
+    _edit(folder, _one_variant)
+    (folder / "cluster_logs").mkdir()
+    (folder / "submit.py").write_text(SUBMIT)
+    proc = sm(folder, "--executor", "cluster-generic", "--cluster-generic-submit-cmd", f"{sys.executable} submit.py",
+              "--jobs", "2", "--latency-wait", "30", timeout=3600)
+    assert proc.returncode == 0, _text(proc)[-3000:]
+    submitted = [ln for ln in (folder / "submitted.log").read_text().splitlines() if ln.strip()]
+    assert len({ln.split()[0] for ln in submitted}) == len(submitted) >= 20    # one process per job
+    cmp = subprocess.run([sys.executable, str(ROOT / "tools/compare_artifacts.py"), str(built / "results"),
+                          str(folder / "results")], capture_output=True, text=True)
+    assert cmp.returncode == 0, cmp.stdout[-3000:]
+    assert "identical" in cmp.stdout and (folder / "report/report.html").is_file()

@@ -42,7 +42,7 @@ VALUE_RTOL = 1e-9
 CONFIG_COLUMNS = ("key", "old", "new", "unit")
 RULE_COLUMNS = ("rule", "outputs", "why")
 FLIP_COLUMNS = ("claim_id", "vehicle", "role", "quantity", "condition", "unit", "published", "tolerance",
-                "old_status", "new_status", "old_value", "new_value")
+                "old_status", "new_status", "old_value", "new_value", "claims_edit")
 MOVE_COLUMNS = ("claim_id", "vehicle", "role", "quantity", "condition", "unit", "published", "tolerance",
                 "old_value", "new_value", "change", "rel_change", "old_status", "new_status")
 HEADLINE_COLUMNS = ("vehicle", "role", "count", "old", "new")
@@ -253,7 +253,9 @@ def _paired(old: pd.DataFrame, new: pd.DataFrame) -> pd.DataFrame:
     keys = _keys(old, new)
     info = [c for c in ("vehicle", "role", "quantity", "condition", "unit", "published", "tolerance")
             if c in new.columns]
-    a = old[keys + ["reproduced", "status"]].rename(columns={"reproduced": "old_value", "status": "old_status"})
+    prior = [c for c in ("published", "tolerance") if c in old.columns]   # issue 31: a claims-table edit
+    a = old[keys + prior + ["reproduced", "status"]].rename(
+        columns={"reproduced": "old_value", "status": "old_status", **{c: f"old_{c}" for c in prior}})
     b = new[keys + info + ["reproduced", "status"]].rename(columns={"reproduced": "new_value",
                                                                     "status": "new_status"})
     for df in (a, b):
@@ -261,7 +263,7 @@ def _paired(old: pd.DataFrame, new: pd.DataFrame) -> pd.DataFrame:
     m = b.merge(a, on=keys, how="outer", sort=False)
     m["old_status"] = m["old_status"].fillna(ABSENT)
     m["new_status"] = m["new_status"].fillna(ABSENT)
-    for c in ("old_value", "new_value", "published", "tolerance"):
+    for c in ("old_value", "new_value", "published", "tolerance", "old_published", "old_tolerance"):
         if c in m:
             m[c] = pd.to_numeric(m[c], errors="coerce")
     for c in ("vehicle", "role", "quantity", "condition", "unit"):
@@ -271,12 +273,25 @@ def _paired(old: pd.DataFrame, new: pd.DataFrame) -> pd.DataFrame:
     return m.sort_values(keys, kind="stable").reset_index(drop=True)
 
 
+def _claims_edit(r: Mapping) -> str:
+    """'claims table: tolerance 0.1 -> 0.5' when the claim's published value or tolerance differs
+    between the two tables (a flip caused by editing the claims table, not by the model), else ''."""
+    parts = []
+    for c in ("published", "tolerance"):
+        a, b = r.get(f"old_{c}"), r.get(c)
+        if a is not None and b is not None and a == a and b == b and not _same(a, b):
+            parts.append(f"{c} {a:g} -> {b:g}")
+    return f"claims table: {', '.join(parts)}" if parts else ""
+
+
 def status_flips(old: pd.DataFrame, new: pd.DataFrame) -> pd.DataFrame:
     """Claims whose status differs between two validation tables (a claim present in only one
     has status ``"(absent)"`` in the other), with both values; columns ``FLIP_COLUMNS`` (plus
-    ``variant`` when the tables have it), sorted by claim id."""
+    ``variant`` when the tables have it), sorted by claim id. ``claims_edit`` names a change of the
+    claim's published value or tolerance in the claims table (issue 31), '' for a flip of the model's."""
     m = _paired(old, new)
-    m = m[m["old_status"] != m["new_status"]]
+    m = m[m["old_status"] != m["new_status"]].copy()
+    m["claims_edit"] = [_claims_edit(r) for r in m.to_dict("records")]
     cols = list(FLIP_COLUMNS) + [c for c in ("variant",) if c in m.columns]
     return m.reindex(columns=cols).reset_index(drop=True)
 
