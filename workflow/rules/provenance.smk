@@ -16,7 +16,10 @@ import sys as _psys
 
 #: outputs never compared: the run's own bookkeeping (verify reads everything, snapshot folders
 #: record themselves)
-PROVENANCE_SKIP_RULES = ("all", "verify", "snapshot")
+PROVENANCE_SKIP_RULES = ("all", "verify")
+#: outputs compared for their bytes only (size and sha256 against the record), not params or code:
+#: the history pointer (its folders record themselves; a damaged pointer is rebuilt: case C18)
+PROVENANCE_CONTENT_ONLY = ("snapshot",)
 #: roots walked once for existing outputs
 PROVENANCE_ROOTS = ("results", "report")
 _PROV = {"stale": None, "printed": False}
@@ -37,7 +40,11 @@ def _prov_files():
     out = set()
     for root in PROVENANCE_ROOTS:
         for d, dirs, files in _pos.walk(root) if _pos.path.isdir(root) else ():
-            dirs[:] = sorted(x for x in dirs if x != "history")  # snapshot folders: not outputs of a job
+            # snapshot folders are not outputs of a job; the history pointer beside them is (case C18)
+            if _pos.path.basename(d) == "history":
+                dirs[:] = []
+            else:
+                dirs.sort()
             for f in files:
                 if not f.endswith((".sha256", ".tmp")) and not f.startswith("."):
                     out.add(_pos.path.join(d, f).replace(_pos.sep, "/"))
@@ -231,6 +238,12 @@ def provenance_stale(resources=None):
             if len(cands) != 1:
                 continue
         rdef, wc = cands[0]
+        if rdef.name in PROVENANCE_CONTENT_ONLY:
+            reason = stale_reason(f, rec, size=_pos.path.getsize(f), producer=rdef.name, params=None,
+                                  input_hashes={}, code_sha256=None, content_sha256=_prov_artifact_sha(f, rec, cache))
+            if reason:
+                stale[f] = (rdef.name, reason)
+            continue
         try:
             per_file = globals().get("PROVENANCE_PARAMS_OF", {}).get(rdef.name)
             params = per_file(f, wc) if per_file else _prov_params(rdef, wc)
@@ -292,6 +305,36 @@ def provenance_stale(resources=None):
     return stale
 
 
+#: where an artifact whose bytes no longer match its record is kept before it is rebuilt (Snakemake
+#: removes a job's outputs before it runs: the damaged file would be gone without a trace)
+DAMAGED_DIR = ".snakemake/vtolstudy_damaged"
+
+
+def _keep_damaged(stale):
+    kept = []
+    for f, (rule, reason) in sorted(stale.items()):
+        if "changed since rule" not in reason and "its producer wrote" not in reason:
+            continue
+        try:
+            dst = _pos.path.join(DAMAGED_DIR, f"{f}.{_prov_hash_bytes(f)[:12]}")
+            _pos.makedirs(_pos.path.dirname(dst), exist_ok=True)
+            if not _pos.path.exists(dst):
+                try:
+                    _pos.link(f, dst)
+                except OSError:
+                    import shutil
+
+                    shutil.copy2(f, dst)
+            kept.append(dst)
+        except OSError:
+            continue
+    if kept:
+        _psys.stderr.write(
+            f"PROVENANCE: {len(kept)} damaged or replaced file(s) kept as they were before the rebuild: "
+            f"{', '.join(kept[:3])}{' ...' if len(kept) > 3 else ''}\n"
+        )
+
+
 def provenance_hook(wildcards=None):
     """Input function of check_data and all (no input): while the DAG is built, force every stale
     artifact (DAG.forcefiles, what `-R FILE` fills) and print why, once."""
@@ -300,6 +343,9 @@ def provenance_hook(wildcards=None):
     dag = getattr(workflow, "dag", None)
     if stale and dag is not None:
         dag.forcefiles.update(stale)
+        if not getattr(workflow, "dryrun", False) and workflow.is_main_process and not _PROV.get("kept"):
+            _PROV["kept"] = True
+            _keep_damaged(stale)
     if stale and not _PROV["printed"]:
         _PROV["printed"] = True
         lines = []
