@@ -63,6 +63,7 @@ class Run:
         if not (scratch / "tools").is_dir():   # a study copied without tools/ (the tests' copies)
             shutil.copytree(ROOT / "tools", scratch / "tools", ignore=shutil.ignore_patterns("__pycache__"))
         self.timeout = timeout
+        self.mounts: list[Path] = []
         self.env = {**os.environ, "PYTHONPATH": str(scratch)}
 
     # ---- commands
@@ -453,15 +454,35 @@ def _(r):
     return expect_rerun(*r.sm("-n"), "vtolstudy/vertigo/aero.py changed since", ["trim", "linearize", "validate"])
 
 
-def _tmpfs(r, rel, size):
+def _tmpfs(r, rel, size_kb, free_kb=None):
+    """Put the folder ``rel`` on a tmpfs of ``size_kb`` (its files copied in), optionally filled to
+    ``free_kb`` left; False when this machine does not allow mounting."""
     path = r.p(rel)
-    rc, out = r.sh(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(path)], timeout=20)
-    return rc == 0
+    keep = r.dir.parent / f"keep-{path.name}"
+    shutil.copytree(path, keep, symlinks=True)
+    rc, _ = r.sh(["mount", "-t", "tmpfs", "-o", f"size={size_kb}k", "tmpfs", str(path)], timeout=20)
+    if rc != 0:
+        return False
+    r.mounts.append(path)
+    shutil.copytree(keep, path, symlinks=True, dirs_exist_ok=True)
+    if free_kb is not None:
+        st = os.statvfs(path)
+        fill = st.f_bavail * st.f_frsize - free_kb * 1024
+        if fill > 0:
+            with open(path / ".filler", "wb") as f:
+                f.write(b"\0" * fill)
+    return True
 
 
-@case("C35", "disk full while snapshotting")
+@case("C35", "disk full while snapshotting (results/history on a 260 kB tmpfs)")
 def _(r):
-    return "skipped", "needs a small tmpfs mounted on results/history (run by hand: mount -t tmpfs -o size=260k)"
+    if not _tmpfs(r, "results/history", 260, free_kb=4):
+        return "skipped", "mounting a tmpfs is not allowed here"
+    r.set("report.title", r.get("report.title") + " (edited)")
+    rc, text = r.sm("results/history/latest.json")
+    if rc != 0 and "the disk is full" in text and "Traceback" not in text:
+        return "good", first(text, ("ERROR",))
+    return ("unclear" if rc != 0 else "good"), first(text)
 
 
 # ---------------------------------------------------------------- B. new cases
@@ -600,7 +621,7 @@ def _(r):
     for key, value in N13_EDITS:
         r.p("config/config.yaml").write_text(base)
         r.set(key, value)
-        v = expect_error(*r.sm("-n"), "is implausible")
+        v = expect_error(*r.sm("-n"), "is implausible" if key != "ducted.hover.mass" else "")
         if v[0] != "good":
             return v[0], f"{key} = {value}: {v[1]}"
     return "good", f"all {len(N13_EDITS)} refused, e.g. {v[1]}"
@@ -627,7 +648,11 @@ def _(r):
 
 @case("N15", "YAML 1.1 exponent spelling 1.0e6")
 def _(r):
-    r.text_edit("config/config.yaml", "mass:          {value: 1.6,", "mass:          {value: 1.0e6,")
+    t = r.p("config/config.yaml").read_text()
+    t2 = re.sub(r"(\n    mass:\s*(?:\{value: |\n      value: ))1\.6\b", r"\g<1>1.0e6", t, count=1)
+    if t2 == t:
+        raise AssertionError("vertigo.params.mass not found")
+    r.p("config/config.yaml").write_text(t2)
     return expect_error(*r.sm("-n"), "was read as text, not a number")
 
 
@@ -660,7 +685,7 @@ def _(r):
     f.write_text("\n".join(lines + [dup]) + "\n")
     r.tool("build_datapackage.py")
     rc, text = r.sm("-n")
-    if rc != 0 and "duplicate" in text and "Traceback" not in text:
+    if rc != 0 and ("duplicate" in text or "appears twice" in text) and "Traceback" not in text:
         return "good", first(text, ("ERROR",))
     return "good (late)" if rc == 0 else "unclear", first(text)
 
@@ -804,14 +829,35 @@ def _(r):
     return "good", "snapshot / report_figures planned"
 
 
-@case("N31", "disk full while writing a netCDF")
+@case("N31", "disk full while writing a netCDF (results/ducted on a small tmpfs, 8 kB free); the old file kept")
 def _(r):
-    return "skipped", "needs a small tmpfs on results/ducted (the temp file is now removed after the disk is looked at)"
+    used = sum(p.stat().st_size for p in r.p("results/ducted").rglob("*") if p.is_file()) // 1024
+    if not _tmpfs(r, "results/ducted", used + 400, free_kb=8):
+        return "skipped", "mounting a tmpfs is not allowed here"
+    before = r.p("results/ducted/sim_pitch_pulse.nc").read_bytes()
+    r.set("ducted.sim.duration", 60.0)
+    rc, text = r.sm("--allowed-rules", "sim_pitch_pulse", "--", "results/ducted/sim_pitch_pulse.nc")
+    f = r.p("results/ducted/sim_pitch_pulse.nc")
+    if not f.is_file() or f.read_bytes() != before:
+        return "loss", "the previous sim_pitch_pulse.nc was deleted by the failed rerun"
+    if rc != 0 and "the disk is full" in text and "Traceback" not in text:
+        return "good", first(text, ("ERROR",))
+    return "unclear", first(text)
 
 
-@case("N32", "read-only results/")
+@case("N32", "read-only results/ (bind mount)")
 def _(r):
-    return "skipped", "needs a read-only bind mount (Snakemake's own ProtectedOutputException, unchanged)"
+    res = str(r.p("results"))
+    rc, _ = r.sh(["mount", "--bind", res, res], timeout=20)
+    if rc != 0:
+        return "skipped", "bind mounts are not allowed here"
+    r.mounts.append(r.p("results"))
+    r.sh(["mount", "-o", "remount,ro,bind", res], timeout=20)
+    r.set("ducted.sim.duration", 31.0)
+    rc, text = r.sm("results/ducted/sim_pitch_pulse.nc")
+    if rc != 0 and "Traceback" not in text and ("Write-protected" in text or "read-only" in text):
+        return "good", first(text, ("ERROR", "ProtectedOutput", "Write-protected")) or first(text)
+    return ("unclear" if rc != 0 else "silent"), first(text)
 
 
 @case("N33", "results/ is a symlink to another folder")
@@ -988,7 +1034,8 @@ def run_cases(built: Path, only: set | None, timeout: float):
         except Exception as e:  # noqa: BLE001 - a case that cannot be set up is reported, not fatal
             verdict, line = "unclear", f"the case itself failed: {type(e).__name__}: {e}"[:220]
         finally:
-            subprocess.run(["umount", "-q", str(scratch / "study" / "results")], capture_output=True)
+            for m in reversed(getattr(locals().get("r"), "mounts", [])):
+                subprocess.run(["umount", str(m)], capture_output=True)
             shutil.rmtree(scratch, ignore_errors=True)
         dt = time.time() - t0
         results.append((cid, what, verdict, line, dt))

@@ -169,9 +169,14 @@ def check_claim_columns(columns, name: str) -> None:
 def check_claim_rows(rows: Iterable[Mapping[str, str]], name: str) -> None:
     """Raise ValueError (one line naming the table, the claim and what is allowed) at the first row
     with a non-finite value or tolerance, an unknown rule code, or a tolerance over its rule's bound."""
+    seen: dict[str, int] = {}
     for i, row in enumerate(rows):
         cid = str(row.get("claim_id") or f"row {i + 2}").strip()
         where = f"{name}: claim '{cid}'"
+        if cid in seen:   # case N19: refused before any job, not by validate after the study's recompute
+            raise ValueError(f"{name}: claim_id '{cid}' appears twice (rows {seen[cid]} and {i + 2}); each claim "
+                             f"needs a unique id")
+        seen[cid] = i + 2
         for col in ("value", "tolerance"):
             x = _number(row.get(col))
             if not math.isfinite(x):

@@ -152,7 +152,7 @@ def check_magnitudes(config: Mapping) -> None:
         if sim["handover"].get("mode") == "blend" and w is not None and dt is not None and w < dt:
             raise ConfigError(f"config vertigo.simulate.handover.window: {w:g} s is shorter than the output step "
                               f"vertigo.simulate.sample_time ({dt:g} s), an abrupt hand-over in disguise; "
-                              f"give it in s (the default is 4.0 s) or choose mode: abrupt")
+                              f"give it in s (the paper's hand-over takes 2 s, sec. 9.0) or choose mode: abrupt")
         if w is not None and T is not None and w > T:
             raise ConfigError(f"config vertigo.simulate.handover.window: {w:g} s is longer than the whole run "
                               f"vertigo.simulate.duration ({T:g} s); is the unit right?")

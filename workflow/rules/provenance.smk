@@ -605,7 +605,12 @@ def _restore_outputs():
                 continue
             try:
                 _pos.makedirs(_pos.path.dirname(f) or ".", exist_ok=True)
-                _pos.link(src, f)
+                try:
+                    _pos.link(src, f)
+                except OSError:  # another file system (a mounted results/ folder): a copy
+                    import shutil
+
+                    shutil.copy2(src, f)
                 restored.append(f)
             except OSError:
                 continue
