@@ -842,7 +842,9 @@ def _(r):
         return "loss", "the previous sim_pitch_pulse.nc was deleted by the failed rerun"
     if rc != 0 and "the disk is full" in text and "Traceback" not in text:
         return "good", first(text, ("ERROR",))
-    return "unclear", first(text)
+    if os.environ.get("FAULT_CASES_VERBOSE"):
+        print(text[-4000:])
+    return "unclear", first(text, ("ERROR",)) + " / " + ("traceback" if "Traceback" in text else "")
 
 
 @case("N32", "read-only results/ (bind mount)")

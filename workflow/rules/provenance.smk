@@ -239,8 +239,16 @@ def provenance_stale(resources=None):
                 continue
         rdef, wc = cands[0]
         if rdef.name in PROVENANCE_CONTENT_ONLY:
-            reason = stale_reason(f, rec, size=_pos.path.getsize(f), producer=rdef.name, params=None,
-                                  input_hashes={}, code_sha256=None, content_sha256=_prov_artifact_sha(f, rec, cache))
+            reason = stale_reason(
+                f,
+                rec,
+                size=_pos.path.getsize(f),
+                producer=rdef.name,
+                params=None,
+                input_hashes={},
+                code_sha256=None,
+                content_sha256=_prov_artifact_sha(f, rec, cache),
+            )
             if reason:
                 stale[f] = (rdef.name, reason)
             continue
