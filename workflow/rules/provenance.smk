@@ -13,6 +13,7 @@ import inspect as _pinspect
 import json as _pjson
 import os as _pos
 import sys as _psys
+from pathlib import PurePath as _Path
 
 #: outputs never compared: the run's own bookkeeping (verify reads everything, snapshot folders
 #: record themselves)
@@ -268,7 +269,8 @@ def provenance_stale(resources=None):
                 inputs[p] = _prov_file_sha(p, cache)
         script = _pos.path.normpath(_pos.path.join(_pos.path.dirname(rdef.snakefile), rdef.script))
         code = _prov_file_sha(script, cache) if _pos.path.isfile(script) else None
-        if isinstance(rec, dict) and _pos.path.relpath(script).replace(_pos.sep, "/") in (rec.get("modules") or {}):
+        script_key = _Path(_pos.path.relpath(script)).as_posix()
+        if isinstance(rec, dict) and script_key in (rec.get("modules") or {}):
             code = None  # the script is one of the job's modules: compared below, a comment-only edit tolerated
         reason = stale_reason(
             f,
@@ -373,6 +375,7 @@ def provenance_hook(wildcards=None):
 
 # ---- issue 22, item 5: a concurrent run named as such; temp files of killed jobs cleaned
 RUN_PID_FILE = ".snakemake/vtolstudy_run.pid"
+_PROC = _pos.path.join(_pos.sep, "proc")  # Linux's process table (start time, command line of a pid)
 
 
 def _pid_alive(pid):
@@ -390,7 +393,7 @@ def _pid_alive(pid):
 def _pid_start(pid):
     """The process's start time (clock ticks since boot, /proc/<pid>/stat field 22), None if unknown."""
     try:
-        with open(f"/proc/{pid}/stat", encoding="utf-8") as f:
+        with open(_pos.path.join(_PROC, str(pid), "stat"), encoding="utf-8") as f:
             return f.read().rsplit(")", 1)[1].split()[19]
     except (OSError, IndexError):
         return None
@@ -399,10 +402,10 @@ def _pid_start(pid):
 def _pid_is_snakemake(pid):
     """Whether the process runs snakemake (True when it cannot be told: no /proc)."""
     try:
-        with open(f"/proc/{pid}/cmdline", "rb") as f:
+        with open(_pos.path.join(_PROC, str(pid), "cmdline"), "rb") as f:
             return b"snakemake" in f.read()
     except FileNotFoundError:
-        return not _pos.path.isdir("/proc/self")
+        return not _pos.path.isdir(_pos.path.join(_PROC, "self"))
     except OSError:
         return True
 
