@@ -17,7 +17,8 @@ PYTHONPATH (as the campaign ran them), and gets one verdict:
 
 The ids are those of the campaign (C01-C35: re-checks of issue 22's fixes; N01-N50: new cases).
 Prints one line per case and the count by verdict; --out writes the table as Markdown.
-Exit status 1 when any case is silent, a hang or a loss.
+Exit status 1 when any case is silent, a hang or a loss. The file is long by nature: one short
+function per case, in the campaign's order (docs/fault_cases.md).
 """
 from __future__ import annotations
 
