@@ -118,10 +118,15 @@ def cmd_rebuild(root: Path, args) -> int:
             link = view / t
             link.parent.mkdir(parents=True, exist_ok=True)
             link.symlink_to((base / t).resolve())
-    cmp = subprocess.run([sys.executable, str(root / "tools" / "compare_artifacts.py"), str(old), str(new)],
-                         cwd=root, capture_output=True, text=True)
+    tool = root / "tools" / "compare_artifacts.py"
+    if not tool.is_file():   # a copy of the study without tools/: this command's checkout's
+        tool = Path(__file__).resolve().parents[1] / "tools" / "compare_artifacts.py"
+    cmp = subprocess.run([sys.executable, str(tool), str(old), str(new)], cwd=root, capture_output=True, text=True)
     sys.stdout.write(cmp.stdout)
     diffs = [ln[5:] for ln in cmp.stdout.splitlines() if ln.startswith("DIFF ")]
+    if cmp.returncode != 0 and not diffs:
+        print(f"vtolstudy: verify --rebuild: the comparison failed: {cmp.stderr.strip()[-500:]}", file=sys.stderr)
+        return 2
     if not args.keep:
         import shutil
 
