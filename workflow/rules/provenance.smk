@@ -447,10 +447,10 @@ def _claim_run():
     atexit.register(release)
 
 
-#: the temporary names the pipeline's writers use: .<output name>.<mkstemp's 8 characters or a pid>.tmp
+#: the temporary names the pipeline's writers use: .<output name>.<mkstemp's random part or a pid>.tmp
 #: (workflow/scripts/_common.py atomic_path, record_hash; report/build.py), and the snapshot's
 #: folder results/history/.<NNNN>_<12 hex>.<pid>.tmp (workflow/scripts/snapshot.py)
-_TMP_NAME = r"^\.(?P<name>.+)\.(?:[a-z0-9_]{8}|[0-9]+)\.tmp$"
+_TMP_NAME = r"^\.(?P<name>.+)\.[A-Za-z0-9_]+\.tmp$"
 _SNAPSHOT_TMP = r"^\.[0-9]{4}_[0-9a-f]{12}\.[0-9]+\.tmp$"
 
 
