@@ -241,7 +241,8 @@ def _rows():
         rows.append({**base, "claim_id": cid, "status": status, "note": note, "in_band95": band,
                      "q025": 1.0 if band else None, "q975": 2.0 if band else None, "rel_error": rel,
                      "published": 1.0, "reproduced": 1.0 + rel if rel == rel else np.nan,
-                     "role": "calibration" if cid == "A-CAL" else "validation", "kind": "quantitative"})
+                     "role": "calibration" if cid == "A-CAL" else "validation", "kind": "quantitative",
+                     "disputed_by": "E1" if cid == "A-ERR" else ""})   # the errata table's own data (issue 28)
     return pd.DataFrame(rows)
 
 
@@ -253,13 +254,14 @@ def test_verdict_table_gives_each_miss_one_cause_and_lists_the_caveats():
     t = verdicts.table(rows, summ)
     got = {g["key"]: [c["claim_id"] for c in g["claims"]] for g in t["causes"]}
     assert got == {"no data": ["A-NR"], "erratum": ["A-ERR"], "controller": ["A-CTL"], "input": ["A-IN"],
-                   "model form": ["A-OUT", "A-NOBAND"]}                      # largest miss first
+                   "model form": ["A-OUT"], "no band": ["A-NOBAND"]}   # a miss without a band is not model form
     assert t["n_miss"] == sum(len(v) for v in got.values()) == summ["headline"]["fail"] + \
         summ["headline"]["not reproducible"]
     kinds = [c["kind"] for c in t["caveats"]]
-    assert kinds[0] == "parameter at a bound" and "Cm_q = -2.30e-21 ± 0.33 rad-1" in t["caveats"][0]["text"]
+    assert kinds[0] == "parameter at a bound" and "Cm_q at its bound" in t["caveats"][0]["text"]
+    assert "±" not in t["caveats"][0]["text"]                  # one-sided at a bound, never a symmetric ± (issue 28)
     assert "missed calibration" in kinds and any("A-CAL" in c["text"] for c in t["caveats"])
-    assert [k for k, _, _ in verdicts.CAUSES] == ["no data", "erratum", "controller", "input", "model form"]
+    assert [k for k, _, _ in verdicts.CAUSES] == ["no data", "erratum", "controller", "input", "model form", "no band"]
 
 
 def test_report_shows_the_verdict_table_once_and_numbers_every_section(tmp_path):
