@@ -55,6 +55,17 @@ def test_eta_closed_form():
     assert fit["value"] == pytest.approx(16.0 * 5.0 / 160.0)
 
 
+def test_eta_outside_its_configured_bounds_is_refused_naming_the_key():
+    """The closed-form eta (here 80/160 = 0.5) must lie in vertigo.propulsion.eta.bounds (issue 31):
+    inside, it is returned; outside, the fit says it hit a bound instead of returning it."""
+    z = np.array([16.0, np.radians(88), 0, 0, 5.0, 0, 0, 0, 0, 0])
+    assert fit_eta(160.0, 10.0, z, 0.0, (0.05, 1.0))["value"] == pytest.approx(0.5)
+    with pytest.raises(ValueError, match=r"vertigo\.propulsion\.eta\.bounds \[0\.6, 1\.0\]"):
+        fit_eta(160.0, 10.0, z, 0.0, (0.6, 1.0))
+    with pytest.raises(ValueError, match="eta = 0.0500"):
+        fit_eta(1600.0, 10.0, z, 0.0, (0.06, 1.0))
+
+
 def test_calibration_target_refuses_validation_claims():
     claims = pd.DataFrame({"claim_id": ["A", "B"], "role": ["calibration", "validation"],
                            "value": [1.0, 2.0], "tolerance": [0.1, 0.1]})

@@ -44,17 +44,24 @@ def fit_k_N(target_deg, sigma_deg, V_grid, p: VertigoParams, c: WingCoefficients
             "cost": 0.5 * float(f(k) / sigma_deg) ** 2, "sensitivity": float(slope)}
 
 
-def fit_eta(target_W, sigma_W, hover_point_z, V):
+def fit_eta(target_W, sigma_W, hover_point_z, V, bounds=(0.0, 1.0)):
     """eta such that the electrical power at the hover point equals target_W.
 
     P = T (V cos a + w) / eta is linear in 1/eta: eta = P_ideal / P_target,
-    stderr = eta sigma / P_target.
+    stderr = eta sigma / P_target. ``bounds`` (lo, hi), the configured range of eta
+    (``vertigo.propulsion.eta.bounds``, within (0, 1]): the fit is exact, so an eta outside it
+    cannot meet the target inside the range, and the fit refuses it naming the key (issue 31).
     """
+    lo, hi = (float(b) for b in bounds)
     T, a, w = hover_point_z[0], hover_point_z[1], hover_point_z[4]
     P_ideal = float(electrical_power(T, w, V, a, 1.0))
     eta = P_ideal / target_W
     if not 0 < eta <= 1:
         raise ValueError(f"hover power target {target_W} W implies eta = {eta:.3f}, outside (0, 1]")
+    if not lo <= eta <= hi:
+        raise ValueError(f"hover power target {target_W} W implies eta = {eta:.4f}, outside its configured bounds "
+                         f"vertigo.propulsion.eta.bounds [{lo}, {hi}]: the fit hit a bound (check the airframe "
+                         "parameters, e.g. rho and mass, or widen the bounds with a reason)")
     return {"value": eta, "stderr": eta * sigma_W / target_W, "ideal_power": P_ideal, "residual": 0.0, "cost": 0.0}
 
 

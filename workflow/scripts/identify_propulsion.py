@@ -45,7 +45,7 @@ def one(snakemake, log):
         hover = solve_point(grid[0], hover_guess(grid[0], p, coef), p, coef, trim["tol"])
         if not hover.converged:
             _common.fail(f"identify_propulsion: the hover point V = {grid[0]} m/s did not converge ({hover.message})")
-        efit = fit_eta(p_target, p_sigma, hover.z, grid[0])
+        efit = fit_eta(p_target, p_sigma, hover.z, grid[0], prop["eta"].get("bounds", (0.0, 1.0)))
         log.info("eta = %.4f +- %.4f (hover power target %s W)", efit["value"], efit["stderr"], p_target)
         mfit = None
         if p.power_model == "blade_element":
