@@ -321,14 +321,22 @@ def context(inputs, validation, config):
                     continue
                 d = rob[f"delta_found{suffix}"].values[j]
                 nl = float(rob[f"nl_max_real{suffix}"].values[j])
-                checks.append({"search": what, "V": _fmt(v), "k": _fmt(k),
+                checks.append({"search": what, "V": _fmt(v), "k": _fmt(k), "k_value": k,
                                "delta": ", ".join(f"{p} {x:+.3g}" for p, x in zip(rob["parameter"].values, d)),
                                "phys": ", ".join(f"{p} {_fmt(float(x))}" for p, x in zip(rob["parameter"].values, _physical_values(rob, j, d))),
                                "mode": str(rob[f"crossing_mode{suffix}"].values[j]),
                                "w": _fmt(float(rob[f"crossing_frequency{suffix}"].values[j])),
                                "nl": _fmt(nl), "nl_stable": "stable" if nl < 0 else ("unstable" if nl >= 0 else "n/a"),
                                "note": str(rob[f"nl_note{suffix}"].values[j])})
+        # on paper: the perturbation that sets each search's margin and every one the nonlinear model
+        # finds unstable; the HTML lists them all (the rest carry screen_only)
+        for what in sorted({c["search"] for c in checks}):
+            rows = [c for c in checks if c["search"] == what]
+            best = min(rows, key=lambda c: c["k_value"])
+            for c in rows:
+                c["screen_only"] = not (c is best or c["nl_stable"] == "unstable")
         ctx.update(smallest=smallest, ranges=ranges, lft=rob.attrs.get("lft", ""), robust_checks=checks,
+                   robust_checks_print=sum(not c["screen_only"] for c in checks),
                    guarantee=rob.attrs.get("guarantee", ""), physical_box=rob.attrs.get("physical_box", ""),
                    physical_sources=rob.attrs.get("physical_sources", ""),
                    mu_points=_fmt(float(np.nanmin(rob["mu_grid_points"].values))) if "mu_grid_points" in rob else "n/a",
