@@ -252,7 +252,8 @@ def section_context(pair: tuple[H.Snapshot | None, H.Snapshot] | None, top: int 
     out["flips"] = [{"claim_id": r.claim_id, "vehicle": r.vehicle, "role": r.role, "quantity": r.quantity,
                      "condition": r.condition, "unit": r.unit, "published": _fmt(r.published),
                      "tolerance": _fmt(r.tolerance), "old_status": r.old_status, "new_status": r.new_status,
-                     "old_value": _fmt(r.old_value), "new_value": _fmt(r.new_value)}
+                     "old_value": _fmt(r.old_value), "new_value": _fmt(r.new_value),
+                     "claims_edit": str(getattr(r, "claims_edit", "") or "")}  # a flip made by editing the table
                     for r in c.flips.itertuples()]
     out["n_moves"] = int(len(c.moves))
     out["moves"] = [{"claim_id": r.claim_id, "quantity": r.quantity, "condition": r.condition, "unit": r.unit,

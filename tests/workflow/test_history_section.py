@@ -111,6 +111,23 @@ def test_snapshot_only_when_config_or_results_change(study):
     assert "2 reproduced value(s) moved" in html and "First run" not in html
 
 
+def test_a_claims_table_edit_that_flips_a_claim_is_named(study):
+    """Issue 31 item 4: a tolerance raised in the claims table (1 -> 2 m) turns V-A (|11.5 - 10| = 1.5 m)
+    from fail to pass with the same model value: the section says the flip comes from the table."""
+    val = _validation(11.5, "fail")
+    _write_results(study, CONFIG, val)
+    _snapshot(study, CONFIG)
+    val2 = val.copy()
+    val2.loc[val2.claim_id == "V-A", ["tolerance", "status"]] = [2.0, "pass"]
+    _write_results(study, CONFIG, val2)
+    _snapshot(study, CONFIG)
+    ctx = RH.section_context(RH.load_pair(study / "results/history/latest.json"))
+    assert [(f["claim_id"], f["old_status"], f["new_status"], f["claims_edit"]) for f in ctx["flips"]] == [
+        ("V-A", "fail", "pass", "claims table: tolerance 1 -> 2")]
+    html = _render(ctx)
+    assert "claims table: tolerance 1 -&gt; 2: the flip comes from editing the claims table" in html
+
+
 def test_section_says_first_run_and_not_recorded(study):
     _write_results(study, CONFIG, _validation(9.5, "pass"))
     _snapshot(study, CONFIG)
