@@ -247,6 +247,18 @@ def test_output_summary_small_variables_by_element_large_by_min_max():
     assert not any(k.startswith(("@git", "@config", "label")) for k in out)   # provenance and text left out
 
 
+def test_output_changes_rank_against_the_larger_magnitude_and_skip_numerical_zeros():
+    """A quantity leaving zero (rel. change 3e4 %) is not ranked above one that doubles by a factor
+    10^4, and two rounding zeros that differ (-1.4e-15 -> -6.8e-15) are no move at all (issue 30's box)."""
+    old = {"a.nc": {"rule": "simulate", "values": {"u min": [-0.0003, "m s-1"], "x": [1.0, "m"],
+                                                   "crossing": [-1.4e-15, "rad s-1"]}}}
+    new = {"a.nc": {"rule": "simulate", "values": {"u min": [-0.087, "m s-1"], "x": [3.0, "m"],
+                                                   "crossing": [-6.8e-15, "rad s-1"]}}}
+    ch = H.output_changes(old, new)
+    assert list(ch["output"]) == ["u min", "x"]               # 0.997 before 0.667; the zeros left out
+    assert ch.iloc[0]["rel_change"] == pytest.approx(-289.0)   # the displayed change stays relative to old
+
+
 def test_output_changes_cover_stages_no_claim_covers():
     """A robustness or tracking result that moved is listed even though no claim covers it (issue 30:
     k_search 3.20 -> 2.92 and the tracked altitude variation 0.045 -> 0.158 m were left out)."""
@@ -258,7 +270,8 @@ def test_output_changes_cover_stages_no_claim_covers():
                                               "values": H.output_summary(_robustness(3.2, tracked=0.158))}}
     ch = H.output_changes(old, new)
     assert set(ch["rule"]) == {"robustness", "track_optimum"}
-    assert list(ch["rel_change"].abs()) == sorted(ch["rel_change"].abs(), reverse=True)
+    size = list(ch["change"].abs() / ch[["old", "new"]].abs().max(axis=1))
+    assert size == sorted(size, reverse=True)                 # against the larger magnitude, largest first
     top = H.largest_per_rule(ch)
     assert list(top["rule"]) == ["track_optimum", "robustness"]
     assert top.iloc[0]["output"] == "fig_altitude_variation[case=optimum]"

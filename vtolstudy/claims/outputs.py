@@ -14,6 +14,8 @@ import pandas as pd
 
 #: relative change below which a value counts as unchanged (validation.csv holds 10 digits)
 VALUE_RTOL = 1e-9
+#: magnitude below which an output is a numerical zero (in its own SI unit): its changes are not moves
+ZERO_FLOOR = 1e-12
 
 # ----------------------------------------------------------------- every stage's outputs (issue 30)
 OUTPUT_COLUMNS = ("rule", "artifact", "output", "unit", "old", "new", "change", "rel_change")
@@ -78,7 +80,8 @@ def output_summary(ds) -> dict[str, list]:
 
 def output_changes(old: Mapping | None, new: Mapping, rtol: float = VALUE_RTOL) -> pd.DataFrame:
     """Stage outputs (:func:`output_summary` of every artifact) that moved between two snapshots,
-    largest relative change first (ties by rule, artifact, output).  An output present in only one
+    largest change against the larger magnitude first (ties by rule, artifact, output); two numerical
+    zeros (both below :data:`ZERO_FLOOR`) are not a move.  An output present in only one
     snapshot is not listed (:func:`rules_rerun` names new outputs).  Columns ``OUTPUT_COLUMNS``."""
     rows = []
     old = old or {}
@@ -92,13 +95,17 @@ def output_changes(old: Mapping | None, new: Mapping, rtol: float = VALUE_RTOL) 
             ch = vb - va
             if not (math.isfinite(va) and math.isfinite(vb)) or abs(ch) <= rtol * max(abs(va), abs(vb)):
                 continue
+            if max(abs(va), abs(vb)) < ZERO_FLOOR:    # two numerical zeros (-1.4e-15 -> -6.8e-15): no move
+                continue
             rows.append({"rule": str(rec.get("rule") or "?"), "artifact": path, "output": key,
                          "unit": str(b[key][1] if len(b[key]) > 1 else ""), "old": va, "new": vb, "change": ch,
                          "rel_change": ch / abs(va) if va != 0 else math.copysign(math.inf, ch)})
     df = pd.DataFrame(rows, columns=list(OUTPUT_COLUMNS))
     if df.empty:
         return df
-    df["_size"] = df["rel_change"].abs()
+    # ranked by the change against the larger magnitude (at most 2): a quantity that leaves zero
+    # (-0.0003 -> -0.087) is not ranked 10^4 times above one that doubles
+    df["_size"] = df["change"].abs() / df[["old", "new"]].abs().max(axis=1)
     df = df.sort_values(["_size", "rule", "artifact", "output"], ascending=[False, True, True, True],
                         kind="stable")
     return df.drop(columns="_size").reset_index(drop=True)
