@@ -115,7 +115,9 @@ def test_library_edit_reruns_its_stage_and_what_follows(copy):
     assert len(lines) == 1, _prov(text)
     planned = _planned(text)
     assert {"trim", "linearize", "lqr", "validate", "report_html"} <= planned, planned
-    assert not {"bemt", "trim_hover", "sim_pitch_pulse"} & planned, planned      # the ducted fan does not import it
+    # the ducted fan's own stages do not import it (its pitch pulse reads the lqr job's output, which
+    # covers every vehicle since issue 27, so it is planned through that job, not through aero.py)
+    assert not {"bemt", "trim_hover", "hover_linear", "ducted_audit"} & planned, planned
 
 
 def test_workflow_helper_edit_reruns_the_dynamic_stages(copy):
@@ -128,7 +130,7 @@ def test_workflow_helper_edit_reruns_the_dynamic_stages(copy):
 
 
 def test_report_module_edit_reruns_only_the_report(copy):
-    _replace(copy / "report/verdicts.py", 'return "model form"', 'return "model form "')
+    _replace(copy / "report/verdicts.py", "    return V.label(row).cause", "    return str(V.label(row).cause)")
     text = _dry(copy)
     planned = _planned(text)
     assert any("report/verdicts.py changed since" in ln for ln in _prov(text)), _prov(text)
@@ -236,7 +238,10 @@ def test_failed_rerun_keeps_the_last_good_output(copy):
               "results/vertigo/schedule_check.nc")
     text = _text(proc)
     assert proc.returncode != 0 and "does not match the sha256 its producer recorded" in text, text[-3000:]
-    assert "RESTORED:" in text and "results/vertigo/schedule_check.nc" in text, text[-3000:]
+    # put back by the project's backup (RESTORED:) or, for the batched rules' update() outputs (issue 27),
+    # by Snakemake itself ("Restored previous version of ... (updating job failed)")
+    assert ("RESTORED:" in text or "Restored previous version of" in text) and \
+        "results/vertigo/schedule_check.nc" in text, text[-3000:]
     assert target.read_bytes() == before and (copy / "results/vertigo/schedule_check.nc.sha256").is_file()
 
 

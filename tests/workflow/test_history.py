@@ -129,7 +129,9 @@ def test_report_section_names_the_edit_the_rules_the_flips_and_the_moves(runs):
     meta = json.loads((runs[0] / "results/history" / second["snapshots"][1] / "meta.json").read_text())
     assert set(re.findall(r"<code>(\w+)</code>", rules)) == set(meta["rules_rerun"])
     flips = _direct_flips(first["validation"], second["validation"])
-    assert flips, "the edit was chosen to flip at least one claim; it no longer does"
+    # since issue 28 (SIM-OSC-DAMPED over the whole response, T-HOVER a setting) this edit flips no claim on
+    # the small config: the flips table is then absent, and its rendering is checked on hand-made snapshots
+    # (tests/workflow/test_history_section.py)
     assert set(_table_ids(sec, "history-flips-table", "data-history-claim")) == flips
     moves = _direct_moves(first["validation"], second["validation"])
     shown = _table_ids(sec, "history-moves-table", "data-history-claim")

@@ -39,7 +39,8 @@ def _error_lines(text):
 def test_tampered_claims_write_no_artifact(project):
     """The campaign's fault: a changed claims_ducted.csv; trim_hover used to run beside check_data."""
     f = project / "data/published/claims_ducted.csv"
-    f.write_text(f.read_text() + f.read_text().splitlines()[-1] + "\n")
+    head, _, tail = f.read_text().rpartition("the paper's own numbers")   # a changed cell of the last row
+    f.write_text(head + "the papers own numbers" + tail)                  # (a duplicated row is refused by its id first)
     _fails(project, "results/ducted/trim_hover.nc", expect="claims_ducted.csv changed: expected sha256")
     assert not (project / "results/ducted/trim_hover.nc").exists()
     assert not (project / "results/data_check.json").exists()

@@ -4,6 +4,7 @@ as a CI cache or a colleague's tarball keeps them), most without `.snakemake/` (
 metadata), and asserts the one-line reason and the jobs planned (`snakemake -n`), compared with
 Snakemake's own plan where it has its metadata."""
 import json
+import re
 import os
 import shutil
 import sys
@@ -223,8 +224,10 @@ def test_copy_without_metadata_edit_run_for_real_and_the_report_says_why(copy):
     _edit(copy, _set(key, old + 6.0))
     planned = planned_jobs(copy)
     proc = snakemake(copy)
-    ran = {ln.split()[1].rstrip(":") for ln in (proc.stdout + proc.stderr).splitlines()
-           if ln.startswith(("rule ", "localrule "))}
+    # Snakemake's "rule X:" blocks, or the quiet terminal's "[ k/n] X  outputs" lines (issue 30)
+    text = proc.stdout + proc.stderr
+    ran = {ln.split()[1].rstrip(":") for ln in text.splitlines() if ln.startswith(("rule ", "localrule "))}
+    ran |= set(re.findall(r"^\[\s*\d+/\d+\]\s+(\w+)", text, re.M))
     assert ran - {"all"} == planned - {"all"}, (ran, planned)
     html = (copy / "report/report.html").read_text()
     assert "rebuilt because" in html

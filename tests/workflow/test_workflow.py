@@ -1,4 +1,5 @@
 """Workflow tests: Snakemake on a small config in a temporary folder."""
+import json
 import os
 import re
 import shutil
@@ -242,8 +243,15 @@ def test_variant_override_reruns_that_variant_only(built):
 
 
 def _files(folder: Path) -> dict:
-    """The artifacts and tables (not the report, not the history) by path, as bytes."""
-    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted((folder / "results").rglob("*"))
+    """The artifacts and tables (not the report, not the history) by path, as bytes; a sidecar without its
+    ``mtime_ns`` (issue 31: the file's mtime when recorded, which a rewrite of the same bytes moves)."""
+    def content(p):
+        if p.suffix != ".sha256":
+            return p.read_bytes()
+        rec = json.loads(p.read_text())
+        rec.pop("mtime_ns", None)
+        return json.dumps(rec, sort_keys=True).encode()
+    return {str(p.relative_to(folder)): content(p) for p in sorted((folder / "results").rglob("*"))
             if p.is_file() and not {"history", "report"} & set(p.parts) and p.suffix in (".nc", ".csv", ".sha256")}
 
 
@@ -379,7 +387,7 @@ def test_run_ends_naming_the_report_files(built):
 
 def test_verify_rehashes_every_artifact_and_names_a_changed_one(built):
     proc = snakemake(built, "verify")
-    assert "match the hash their producer recorded" in proc.stdout + proc.stderr
+    assert "match the hash their producer recorded" in proc.stdout + proc.stderr   # the answer reaches the terminal
     f = built / "results/ducted/trim_hover.nc"
     data, st = f.read_bytes(), f.stat()
     try:
@@ -392,21 +400,15 @@ def test_verify_rehashes_every_artifact_and_names_a_changed_one(built):
         text = proc.stdout + proc.stderr
         assert proc.returncode != 0 and "Traceback" not in text
         assert "results/ducted/trim_hover.nc changed since rule trim_hover wrote it" in text
-        assert planned_jobs(built) == set()                        # Snakemake itself does not see it ...
-        proc = snakemake(built, "-R", "ducted_audit", "results/ducted/audit.nc", check=False)
-        text = proc.stdout + proc.stderr
-        assert proc.returncode != 0 and "Traceback" not in text     # ... but the consumer refuses it:
-        assert ("input results/ducted/trim_hover.nc does not match the sha256 its producer recorded" in text
-                and "made by rule trim_hover" in text
-                and "snakemake --cores 2 -R trim_hover" in text), text[-2000:]
-        assert "HDF error" not in text
+        # issue 31 item 2: the parse-time check compares the content of every artifact under a few MB,
+        # so the corrupted file is named and rebuilt (before, only verify and the consumer's guard saw it)
+        text = snakemake(built, "-n").stdout
+        assert "PROVENANCE: results/ducted/trim_hover.nc" in text, text[-2000:]
+        assert "trim_hover" in planned_jobs(built)
     finally:
         f.write_bytes(data)
         os.utime(f, ns=(st.st_atime_ns, st.st_mtime_ns))
-    assert not (built / "results/ducted/audit.nc").exists()      # the failed job wrote nothing
-    jobs = planned_jobs(built)
-    assert {"ducted_audit", "validate"} <= jobs <= {"ducted_audit", "validate", "variants_ablation", "report_figures",
-                                                 "report_figure_files", "report_html", "report_pdf", "snapshot"}
+    assert planned_jobs(built) == set()                              # the recorded bytes back: nothing stale
 
 
 def test_deleted_intermediate_is_rebuilt(built):

@@ -28,6 +28,8 @@ from typing import Mapping
 #: ``mixed: <text>`` marks an attribute whose unit depends on an element it summarises (written as
 #: ``<name>_units_comment``). Flags (0/1), counts, seeds and ratios are "1".
 ATTRIBUTE_UNITS = {
+    # robustness: the nominal point of the LFT (issue 29)
+    "nominal_Iy": "kg m2", "nominal_Cm_q": "rad-1", "nominal_k_N": "1", "nominal_x_prop": "m",
     # vehicle parameters and geometry
     "mass": "kg", "g": "m s-2", "rho": "kg m-3", "Iy": "kg m2", "arm_ratio": "1", "l_duct": "m", "l_fan": "m",
     "x_cg": "m", "x_prop": "m", "reference_length": "m", "reference_area": "m2", "disk_area": "m2",

@@ -443,7 +443,7 @@ def identification_record(system_of, targets, starts, bounds, fit, hover_system_
                                                     "over the subset refits that determine the parameters"}),
         "Cm_q_range": ("bound", np.array(rng["Cm_q"]), {"units": "rad-1", "long_name": "model-form range of Cm_q: min "
                                                         "and max over the subset refits that determine the parameters"}),
-    }, coords={"bound": ("bound", ["low", "high"]), S: (S, np.arange(len(rows)))})
+    }, coords={"bound": ("bound", ["low", "high"]), S: (S, np.arange(len(rows)), {"units": "1", "long_name": "index of the subset refit"})})
     if hover_system_of is not None:
         reach = root_reach(hover_system_of, rng["Iy"], rng["Cm_q"], n=n_grid)
         ids = [c[0] for c in HOVER_CLAIMS]

@@ -35,7 +35,10 @@ def main(snakemake):
         ok += 1
     for p in problems:
         log.error(p)
-    log.info("verify: %d of %d artifacts match the hash their producer recorded", ok, len(snakemake.params.files))
+    # the answer of `verify` is its output: on the terminal too (a job's INFO lines go to its log only)
+    msg = f"verify: {ok} of {len(snakemake.params.files)} artifacts match the hash their producer recorded"
+    log.info(msg)
+    print(msg, file=sys.stderr)
     if problems:
         _common.fail(f"verify: {len(problems)} artifact(s) fail: " + "; ".join(problems))
 
