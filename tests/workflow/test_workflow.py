@@ -402,7 +402,8 @@ def test_verify_rehashes_every_artifact_and_names_a_changed_one(built):
         assert "results/ducted/trim_hover.nc changed since rule trim_hover wrote it" in text
         # issue 31 item 2: the parse-time check compares the content of every artifact under a few MB,
         # so the corrupted file is named and rebuilt (before, only verify and the consumer's guard saw it)
-        text = snakemake(built, "-n").stdout
+        proc = snakemake(built, "-n")
+        text = proc.stdout + proc.stderr
         assert "PROVENANCE: results/ducted/trim_hover.nc" in text, text[-2000:]
         assert "trim_hover" in planned_jobs(built)
     finally:
