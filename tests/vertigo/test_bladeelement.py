@@ -312,3 +312,17 @@ def test_batched_kv_re_solve_equals_the_identification(params):
     # a power below the least this thrust can cost (the cubic has no positive root) is flagged, not solved
     kv, ok = solve_kv(np.array([100.0]), float(ld["omega"]), float(ld["Q"]), 0.12, 0.6, 2)
     assert not ok[0] and not np.isfinite(kv[0])
+
+
+def test_linearization_family_of_the_throttle_model_equals_linearize(params, coef):
+    """Issue 27: the identification's two-linearisation family is exact for the blade-element propeller
+    and the throttle input too (the model the two blade-element variants identify)."""
+    from vtolstudy.vertigo.dynamics import DynamicParams, linearization_family, linearize, trim_state
+
+    p = be_params(params)
+    pt = sweep(np.array([0.1, 3.0, 7.0]), p, coef)[-1]
+    x0, u0 = trim_state(pt.V, pt.z[1], pt.z[0], pt.z[8], p, DynamicParams(1.0, 0.0, "throttle"))
+    fam = linearization_family(x0, u0, p, coef, "throttle")
+    for Iy, Cmq in [(0.05, -0.3), (0.12, 0.0), (0.02, -2.5)]:
+        direct = linearize(x0, u0, p, coef, DynamicParams(Iy, Cmq, "throttle"))[0]
+        assert np.allclose(fam(Iy, Cmq), direct, rtol=1e-12, atol=1e-11)

@@ -180,3 +180,34 @@ def test_power_inflow_solves_the_power_balance_as_thrust_of(V, a, P):
     T_ref = thrust_of(np.array([u, V * math.sin(a), 0.0, 0.0, 0.0]), np.array([P, 0.0]), p,
                       DynamicParams(0.05, -0.3, "power"))
     assert abs(T - T_ref) <= 1e-12 * T_ref
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(i=st.integers(min_value=0, max_value=65), Iy=st.floats(min_value=0.005, max_value=2.0),
+       Cmq=st.floats(min_value=-5.0, max_value=0.0))
+def test_linearization_family_equals_a_direct_linearisation(trim_ds, i, Iy, Cmq):
+    """Issue 27: the identification's (Iy, Cm_q) -> A from two linearisations equals linearize() at any pair."""
+    from vtolstudy.vertigo.dynamics import linearization_family
+    ds, p, c = trim_ds
+    x0, u0 = _point(ds, i)
+    A = linearization_family(x0, u0, p, c, "thrust", check=False)(Iy, Cmq)
+    direct = linearize(x0, u0, p, c, DynamicParams(Iy, Cmq))[0]
+    assert np.allclose(A, direct, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(direct).max()))
+
+
+def test_linearization_family_refuses_a_model_not_affine_in_the_damping(trim_ds, monkeypatch):
+    """The family's own check: a pitch row that is not (r0 + Cm_q dr) / Iy is refused, not used."""
+    import vtolstudy.vertigo.dynamics as dyn_mod
+    ds, p, c = trim_ds
+    x0, u0 = _point(ds, 30)
+    real = dyn_mod.linearize
+
+    def quadratic_in_damping(x, u, p_, c_, dyn):
+        A, B = real(x, u, p_, c_, dyn)
+        A = A.copy()
+        A[2, 2] += dyn.Cm_q ** 2          # not affine in Cm_q
+        return A, B
+
+    monkeypatch.setattr(dyn_mod, "linearize", quadratic_in_damping)
+    with pytest.raises(ValueError, match="not affine"):
+        dyn_mod.linearization_family(x0, u0, p, c, "thrust")

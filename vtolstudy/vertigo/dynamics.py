@@ -334,6 +334,39 @@ def linearize(x0, u0, p, coef, dyn, h=1e-30):
     return A, B
 
 
+def linearization_family(x0, u0, p, coef, thrust_input: str = "thrust", check: bool = True):
+    """A callable (Iy, Cm_q) -> A (5x5) equal to ``linearize(x0, u0, p, coef, DynamicParams(Iy, Cm_q, thrust_input))[0]``,
+    from two complex-step linearisations instead of one per call.
+
+    The trim state does not depend on (Iy, Cm_q), and the pair enters :func:`state_derivative` only in the
+    pitch row: q' = (M_0(x, u) + Cm_q M_q(x)) / Iy with M_q = 1/4 rho A l^2 V_R q. So the Jacobian is
+    A(Iy, Cm_q) = A_1 with its q row replaced by (r_0 + Cm_q (r_0 - r_1)) / Iy, where r_0 and r_1 are the
+    q rows at (Iy, Cm_q) = (1, 0) and (1, -1). Exact up to rounding; with ``check`` the family is compared
+    once with a direct linearisation at (Iy, Cm_q) = (0.37, -0.61) and a ValueError is raised past 1e-9
+    (relative to the row's scale), so a model change that breaks the structure cannot pass silently.
+    Used by the identification's fits and grids (issue 27: 625+ linearisations of the blade-element
+    propeller per variant were the stage's cost)."""
+    iq = STATES.index("q")
+    A0 = linearize(x0, u0, p, coef, DynamicParams(1.0, 0.0, thrust_input))[0]
+    A1 = linearize(x0, u0, p, coef, DynamicParams(1.0, -1.0, thrust_input))[0]
+    r0, dr = A0[iq].copy(), A0[iq] - A1[iq]
+
+    def system_of(Iy, Cm_q):
+        A = A0.copy()
+        A[iq] = (r0 + Cm_q * dr) / Iy
+        return A
+
+    if check:
+        Iy_c, Cm_c = 0.37, -0.61
+        direct = linearize(x0, u0, p, coef, DynamicParams(Iy_c, Cm_c, thrust_input))[0]
+        err = np.max(np.abs(system_of(Iy_c, Cm_c) - direct))
+        scale = max(1.0, float(np.max(np.abs(direct))))
+        if not err <= 1e-9 * scale:
+            raise ValueError(f"linearization_family: the pitch row is not affine in Cm_q / Iy (max difference {err:.3g}); "
+                             "use linearize() per parameter value")
+    return system_of
+
+
 def linearize_fd(x0, u0, p, coef, dyn, rel=1e-6):
     """A, B by central finite differences (the check of :func:`linearize`)."""
     x0 = np.asarray(x0, dtype=float)

@@ -11,7 +11,7 @@ import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from vtolstudy.claims.table import eigen_targets  # noqa: E402
-from vtolstudy.vertigo.dynamics import DynamicParams, linearize, trim_state  # noqa: E402
+from vtolstudy.vertigo.dynamics import DynamicParams, linearization_family, trim_state  # noqa: E402
 from vtolstudy.vertigo.identify import EIG13_TARGETS, fit_dynamics, identification_record  # noqa: E402
 
 
@@ -43,14 +43,14 @@ def one(snakemake, log):
             raise ValueError(f"the trim point V = {V} m/s used for identification did not converge")
         x0, u0 = trim_state(V, np.radians(float(trim["alpha"][i])), float(trim["thrust"][i]),
                             np.radians(float(trim["delta_m"][i])), p, DynamicParams(1.0, 0.0, mode))
-        system_of = lambda Iy, Cmq: linearize(x0, u0, p, coef, DynamicParams(Iy, Cmq, mode))[0]
+        system_of = linearization_family(x0, u0, p, coef, mode)   # exact: two linearisations, not one per guess
         bounds = (tuple(dcfg["Iy"]["bounds"]), tuple(dcfg["Cm_q"]["bounds"]))
         fit = fit_dynamics(system_of, targets, [tuple(s) for s in dcfg["starts"]], bounds)
         # issue 28: scaled errors, the subset refits, the model-form range and the hover roots' reach over it
         h = int(np.argmin(np.abs(trim["V"].values - float(trim["V"].min()))))
         xh, uh = trim_state(float(trim["V"][h]), np.radians(float(trim["alpha"][h])), float(trim["thrust"][h]),
                             np.radians(float(trim["delta_m"][h])), p, DynamicParams(1.0, 0.0, mode))
-        hover_of = lambda Iy, Cmq: linearize(xh, uh, p, coef, DynamicParams(Iy, Cmq, mode))[0]
+        hover_of = linearization_family(xh, uh, p, coef, mode)
         record = identification_record(system_of, targets, [tuple(s) for s in dcfg["starts"]], bounds, fit,
                                        hover_of if bool(trim["converged"][h]) else None)
     except ValueError as exc:
