@@ -326,3 +326,24 @@ def test_linearization_family_of_the_throttle_model_equals_linearize(params, coe
     for Iy, Cmq in [(0.05, -0.3), (0.12, 0.0), (0.02, -2.5)]:
         direct = linearize(x0, u0, p, coef, DynamicParams(Iy, Cmq, "throttle"))[0]
         assert np.allclose(fam(Iy, Cmq), direct, rtol=1e-12, atol=1e-11)
+
+
+def test_warm_started_throttle_solves_equal_the_cold_ones_and_stay_in_their_block():
+    """Issue 27: inside warm_started() each solve starts from the previous one and converges to the same
+    root as a cold solve; outside the block the hint is gone (a cold start again)."""
+    import vtolstudy.vertigo.bladeelement as be
+    from vtolstudy.vertigo.bladeelement import rotor_speed, thrust_of_throttle, warm_started
+
+    p = prop()
+    ind = lambda T: np.sqrt(T / (2 * RHO * p.disk_area))     # complex-safe: both Jacobian branches run
+    points = [(0.60 + 0.02 * k, 5.0 * math.cos(0.3), 5.0 * math.sin(0.3), cs) for k in range(6) for cs in (True, False)]
+    solve = lambda thr, ua, vp, cs: thrust_of_throttle(p, MOTOR, thr, ua, vp, RHO, ind, induced_complex_safe=cs)
+    cold = [solve(*pt) for pt in points]
+    with warm_started():
+        warm = [solve(*pt) for pt in points]
+        assert be._WARM.get()[(p, MOTOR)] == pytest.approx(warm[-1])
+        om_warm = rotor_speed(p, 8.0, 1.0, 0.5, 3.0, RHO)
+    assert be._WARM.get() is None
+    for (Tc, oc), (Tw, ow) in zip(cold, warm):
+        assert Tw == pytest.approx(Tc, rel=1e-10) and ow == pytest.approx(oc, rel=1e-10)
+    assert om_warm == pytest.approx(rotor_speed(p, 8.0, 1.0, 0.5, 3.0, RHO), rel=1e-11)

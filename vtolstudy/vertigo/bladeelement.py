@@ -40,6 +40,8 @@ station in axial flow and shares no function with an azimuth-resolved element at
 """
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import math
 from dataclasses import dataclass
 from functools import lru_cache
@@ -142,8 +144,8 @@ def element_loads(prop: BladeElementPropeller, omega, u_axial, v_plane, w, rho):
     k = 0.5 * rho * prop.chord_ratio * prop.radius * U
     dT = k * (cl * UT - cd * UP)
     dF = k * (cl * UP + cd * UT)
-    nb = int(prop.n_blades)
-    mean = lambda f: nb * np.mean(f @ dr, axis=-1)
+    k_mean = int(prop.n_blades) / psi.size     # blades x the azimuth mean
+    mean = lambda f: k_mean * (f @ dr).sum(axis=-1)
     return mean(dT), mean(dF * r), mean(dF * s)
 
 
@@ -173,6 +175,9 @@ def rotor_speed(prop: BladeElementPropeller, T, u_axial, v_plane, w, rho, iters:
     om = static_speed_guess(prop, T, rho) + np.maximum(np.real(ua + w), 0.0) * 2.0 * np.pi / (
         prop.pitch_ratio * prop.diameter) + 0.0 * T
     real = not any(np.iscomplexobj(t) for t in (T, ua, vp, w))
+    hint = _WARM.get() if real and T.ndim == 0 else None     # warm_started(): the last speed of this propeller
+    if hint is not None and ("omega", prop) in hint:
+        om = np.asarray(hint[("omega", prop)])
     for _ in range(iters):
         if real:   # one complex-step evaluation gives the residual and its exact slope
             h = 1e-30 * om
@@ -187,6 +192,8 @@ def rotor_speed(prop: BladeElementPropeller, T, u_axial, v_plane, w, rho, iters:
         om = om - np.where(big, 0.5 * np.abs(om) * np.sign(np.real(step)), step)
         if np.all(np.abs(step) <= 1e-13 * np.abs(om)):
             break
+    if hint is not None:
+        hint[("omega", prop)] = float(om)
     return om
 
 
@@ -322,11 +329,30 @@ def power_outputs(T, w, V, alpha, p):
     return nan(r["P_el"]), extra
 
 
-def _throttle_residual(prop, motor, T, om, throttle, u_axial, v_plane, V, alpha, rho, induced):
-    w = induced(T)
+def _throttle_residual(prop, motor, T, om, throttle, u_axial, v_plane, V, alpha, rho, induced, w=None):
+    w = induced(T) if w is None else w
     Tb, Q, _ = element_loads(prop, om, u_axial, v_plane, w, rho)
     I = (throttle * motor.voltage - om / motor.kv) / motor.resistance
     return np.array([Tb - T, Q / motor.n_motors - (I - motor.no_load_current) / motor.kv])
+
+
+#: the warm start of :func:`thrust_of_throttle` inside :func:`warm_started` (None outside: every solve cold)
+_WARM: contextvars.ContextVar = contextvars.ContextVar("vtolstudy_throttle_warm_start", default=None)
+
+
+@contextlib.contextmanager
+def warm_started():
+    """Within the block, each :func:`thrust_of_throttle` without an explicit ``start`` begins from the
+    previous solve's (T, Omega) of the same propeller and motor (issue 27: a simulation's right-hand
+    side solves at nearby states, 2-3 Newton steps instead of 5 from the cold guess). The solve still
+    iterates to its 1e-12 relative step, so only rounding depends on the start; the hint is local to
+    the block (a context variable), so a solve outside it, or in another block, never sees it.
+    :func:`rotor_speed` of one real point starts from the last rotor speed of the propeller too."""
+    token = _WARM.set({})
+    try:
+        yield
+    finally:
+        _WARM.reset(token)
 
 
 def thrust_of_throttle(prop: BladeElementPropeller, motor: DCMotor, throttle, u_axial, v_plane, rho, induced,
@@ -346,6 +372,9 @@ def thrust_of_throttle(prop: BladeElementPropeller, motor: DCMotor, throttle, u_
     re = lambda t: float(np.real(t))
     thr, ua, vp = re(throttle), re(u_axial), re(v_plane)
     ind_r = lambda T: re(induced(T))
+    hint = _WARM.get()
+    if start is None and hint is not None and (prop, motor) in hint:
+        start = hint[(prop, motor)]
     if start is None:
         om = 0.8 * motor.kv * thr * motor.voltage
         T = max(re(element_loads(prop, om, ua, vp, ind_r(1.0), rho)[0]), 0.5)
@@ -357,11 +386,14 @@ def thrust_of_throttle(prop: BladeElementPropeller, motor: DCMotor, throttle, u_
     complex_args = any(np.iscomplexobj(t) for t in (throttle, u_axial, v_plane)) or np.iscomplexobj(induced(x[0]))
     use_cs = induced_complex_safe and not complex_args   # complex arguments: their own step comes last
     for _ in range(iters):
-        if use_cs:
+        if use_cs:   # both complex steps in one evaluation of the elements (arrays of 2)
             hT, hO = 1e-30 * max(x[0], 1e-3), 1e-30 * x[1]
-            c1, c2 = Fc(x[0] + 1j * hT, x[1]), Fc(x[0], x[1] + 1j * hO)
-            f = c1.real
-            J = np.column_stack([c1.imag / hT, c2.imag / hO])
+            wT = induced(x[0] + 1j * hT)          # one scalar induced solve carries dw/dT for both steps
+            Tc = np.array([x[0] + 1j * hT, x[0]])
+            c = _throttle_residual(prop, motor, Tc, np.array([x[1], x[1] + 1j * hO]), thr, ua, vp, None, None, rho,
+                                   induced, w=np.array([wT, wT.real]))
+            f = c[:, 0].real
+            J = np.column_stack([c[:, 0].imag / hT, c[:, 1].imag / hO])
         else:
             f = F(*x)
             hT, hO = 1e-6 * max(x[0], 1e-3), 1e-6 * x[1]
@@ -373,6 +405,9 @@ def thrust_of_throttle(prop: BladeElementPropeller, motor: DCMotor, throttle, u_
         x = x + scale * dx
         if abs(dx[0]) <= 1e-12 * abs(x[0]) and abs(dx[1]) <= 1e-12 * x[1]:
             break
+    if hint is not None:
+        hint[(prop, motor)] = (float(x[0]), float(x[1]))
+        hint[("omega", prop)] = float(x[1])
     if not complex_args:
         return x[0], x[1]
     f = _throttle_residual(prop, motor, x[0], x[1], throttle, u_axial, v_plane, None, None, rho, induced)

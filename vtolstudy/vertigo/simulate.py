@@ -134,7 +134,17 @@ def command_bounds(p, dyn: DynamicParams, thrust_min: float, max_power: float) -
 
 
 def simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg: SimConfig, progress=None):
-    """Integrate the closed-loop transition. Returns an xarray Dataset over ``time`` (s)."""
+    """Integrate the closed-loop transition. Returns an xarray Dataset over ``time`` (s).
+
+    The blade-element propeller's throttle solves are warm-started from the previous right-hand side's
+    (vtolstudy.vertigo.bladeelement.warm_started; issue 27), each still converged to 1e-12."""
+    from .bladeelement import warm_started
+
+    with warm_started():
+        return _simulate_transition(p, coef, dyn, schedule, cfg, progress)
+
+
+def _simulate_transition(p, coef, dyn: DynamicParams, schedule: GainSchedule, cfg: SimConfig, progress=None):
     check_range(cfg, schedule)
     n = len(STATES)
     lag = cfg.actuator_tau > 0
