@@ -63,7 +63,7 @@ vertigo:
     # power model (issue 19): actuator_disk (P = T (V cos a + w) / eta, eta fitted) | blade_element (the
     # fixed-pitch propeller below at the trim's thrust and inflow, the DC motor at 11.1 V: rpm, torque,
     # throttle, the physical power limit). Default and argument: config/README.md ("The propeller model")
-    propeller_model: actuator_disk
+    propeller_model: blade_element
     propeller:
       n_blades:    {value: 4,    unit: "1",   source: paper,    ref: "001 sec. 1.0: two-bladed contra-rotating propellers (2 x 2 blades on one 500 mm disk)"}
       chord_ratio: {value: 0.08, unit: "1",   source: external, note: "constant chord c/R; the mean c/R of small fixed-pitch propellers is 0.07-0.10 (UIUC propeller data, Brandt & Selig 2011, AIAA 2011-1255): solidity 4 x 0.08 / pi = 0.10"}
@@ -105,7 +105,7 @@ vertigo:
     # The stronger argument (issue 18): the printed hover set (sec. 7.0, lambda_0.1) has a single zero
     # root; a thrust command adds a second near-zero root at hover (the speed mode is neutral when the
     # thrust does not fall with the axial inflow), the power command does not
-    thrust_input: power
+    thrust_input: throttle
     starts: [[0.01, -0.1], [0.03, -1.0], [0.1, -5.0], [0.3, -20.0]]   # (Iy, Cm_q) multi-start, deterministic
 
   # uncertainty propagation and global sensitivity (rules uq_chunk, uq_gather, uq_sobol;
@@ -155,7 +155,7 @@ vertigo:
     # delta_x is the electrical power (thrust_input: power): dT = 5 N at hover is dP = 1.5 (P/T) dT
     # = 1.5 (170 W / 15.7 N) 5 N = 80 W, so R = 1/80^2 = 1.5e-4 W-2 (0.04 N-2 for the thrust command)
     Q_diag: {u: 1.0, w: 1.0, q: 4.0, theta: 100.0, z: 1.0e-4}
-    R_diag: {delta_x: 1.5e-4, delta_m: 4.0}
+    R_diag: {delta_x: 80.0, delta_m: 4.0}
     source: assumed
     note: "Bryson's rule weights; the paper gives no Q, R"
 
@@ -245,21 +245,17 @@ vertigo:
     external_coefficients:
       note: "the coefficient set fitted to the external inverse-Zimmerman wind-tunnel data"
       aero: {coefficient_set: external}
-    fixed_pitch:
-      note: "the propeller the paper flew (issue 19): fixed-pitch blade elements and DC motors at 11.1 V; power, rpm, throttle and the power limit from the model, kv fitted to V001-P-HOVER"
-      propulsion: {propeller_model: blade_element}
-      # delta_x is the throttle of both motors at 11.1 V (saturated at 1 in the simulation: the power
-      # limit); Bryson: dT = 5 N at hover is a throttle step of 0.11 (0.67 -> 0.78), R = 1/0.11^2 = 80
-      dynamics: {thrust_input: throttle}
-      lqr: {R_diag: {delta_x: 80.0}}
+    actuator_disk:
+      note: "the actuator-disk power model P = T (V cos a + w) / eta with eta fitted to V001-P-HOVER and delta_x the electrical power (the default before issue 29)"
+      propulsion: {propeller_model: actuator_disk}
+      # delta_x is the electrical power: dT = 5 N at hover is dP = 1.5 (P/T) dT = 80 W, R = 1/80^2
+      dynamics: {thrust_input: power}
+      lqr: {R_diag: {delta_x: 1.5e-4}}
     np_blade_element:
-      note: "N_p = k_N H, H the in-plane force of the fixed-pitch blade elements (with the fixed_pitch power model); k_N fitted to V001-DM-MAX like the other laws"
+      note: "N_p = k_N H, H the in-plane force of the fixed-pitch blade elements (of the default propeller); k_N fitted to V001-DM-MAX like the other laws"
       propulsion:
-        propeller_model: blade_element
         normal_force_law: blade_element
         k_N: {value: 10.0, unit: "1", source: identified, bounds: [0.0, 60.0], note: "initial guess; the scale of the blade-element H-force fitted to the maximum elevon deflection (claim V001-DM-MAX)"}
-      dynamics: {thrust_input: throttle}
-      lqr: {R_diag: {delta_x: 80.0}}
     abrupt_handover:
       note: "the hover controller takes over in one step at the switch (gain and reference): the behaviour before issue 10"
       simulate: {handover: {mode: abrupt}}

@@ -40,8 +40,8 @@ DEFAULTS = [
     {"assumption": "coefficient set", "key": "vertigo.aero.coefficient_set", "default": "paper", "changed": False,
      "variant": "external_coefficients", "quote": "the printed coefficients of eqs. 1-3 and sec. 2.1.4",
      "where": "sec. 2.1"},
-    {"assumption": "propeller and power model", "key": "vertigo.propulsion.propeller_model", "default": "actuator_disk",
-     "changed": False, "variant": "fixed_pitch (argued as the paper's; kept a variant for scope, config/README.md)",
+    {"assumption": "propeller and power model", "key": "vertigo.propulsion.propeller_model", "default": "blade_element",
+     "changed": True, "variant": "actuator_disk (the default before issue 29)",
      "quote": "“no steady state could be reached at 14 m s-1 and beyond, because of power limitation” (sec. 3.0); "
               "“the propeller small fixed pitch that was set to improve hover flight performance” (sec. 3.1); "
               "“Voltage was held constant at 11·1 V for both motors” (sec. 3.2)",

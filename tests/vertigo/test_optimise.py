@@ -122,3 +122,47 @@ def test_the_refined_mesh_meets_the_tolerance_the_coarse_one_misses(model, optim
         assert ds["fine_peak_q"].attrs["bound"] == pytest.approx(np.degrees(cfg.q_max))
     assert float(fine["max_integration_error_theta"]) < float(o["max_integration_error_theta"])
     assert "difference" in coarse.attrs["method"] and "L-BFGS" not in coarse.attrs["method"]
+
+
+def test_blade_element_optimum_gives_the_throttle_and_tracks_with_it(model):
+    """Issue 29 item 1: with the blade-element propeller (the default) the optimum carries the motors'
+    throttle at its nodes and the blade-element electrical power (not eta's), the NLP's own power row is
+    not used (see optimise), and the tracking stage flies the throttle to hover."""
+    from dataclasses import replace
+
+    from vtolstudy.vertigo.bladeelement import BladeElementPropeller, DCMotor, electrical_power_be
+    from vtolstudy.vertigo.dynamics import forces
+    from vtolstudy.vertigo.simulate import command_bounds
+
+    p, c, trim, lin, _ = model
+    prop = BladeElementPropeller(diameter=0.5, n_blades=4, chord_ratio=0.08, pitch_ratio=0.5, cl0=0.3, cl_alpha=5.5,
+                                 cd0=0.02, cd2=0.02, root_cutout=0.15)
+    pb = replace(p, power_model="blade_element", propeller=prop,
+                 motor=DCMotor(kv=45.0, resistance=0.12, no_load_current=0.6, voltage=11.1, n_motors=2))
+    cfg = OptimiseConfig(N=10, pareto_weights=(0.5,), acceleration_tf=0.0, max_iter=150, max_rounds=1)
+    ds = optimise(pb, c, DYN, trim, cfg)
+    o = ds.isel(solution=0)
+    assert bool(o["success"]), str(o["status"].values)
+    ok = np.isfinite(o["time"].values)
+    X = np.stack([o["u"].values[ok], o["w"].values[ok], np.radians(o["q"].values[ok]), np.radians(o["theta"].values[ok]),
+                  -o["altitude"].values[ok]])
+    U = np.stack([o["thrust"].values[ok], np.radians(o["delta_m"].values[ok])])
+    fl = forces(X, U, pb, c, DynamicParams(1.0, 0.0, "thrust"))
+    be = electrical_power_be(prop, pb.motor, fl["T"], fl["V"], fl["alpha"], fl["w_i"], pb.rho)
+    np.testing.assert_allclose(o["power"].values[ok], np.real(be["P_el"]), rtol=1e-10)
+    np.testing.assert_allclose(o["throttle"].values[ok], np.real(be["throttle"]), rtol=1e-10)
+    assert np.all((o["throttle"].values[ok] > 0) & (o["throttle"].values[ok] < 1.5))
+    ref = reference(ds, str(ds["solution"].values[0]), "throttle")
+    np.testing.assert_allclose(ref["C"][0], o["throttle"].values[ok])
+    with pytest.raises(ValueError, match="throttle"):
+        reference(ds.drop_vars("throttle"), str(ds["solution"].values[0]), "throttle")
+    # the throttle schedule of the same trim, then the tracked flight to hover with the throttle command
+    dyn = DynamicParams(DYN.Iy, DYN.Cm_q, "throttle")
+    lin_b = linear_dataset(sweep_dataset(sweep(speed_grid(0.1, 13.0, 1.0), pb, c), pb, c), pb, c, dyn)
+    sched = GainSchedule.from_dataset(lqr_sweep(lin_b, np.diag([1.0, 1.0, 4.0, 100.0, 1e-4]), np.diag([80.0, 4.0])), lin_b)
+    lo, hi = command_bounds(pb, dyn, 0.5, 300.0)
+    sim = track(pb, c, dyn, sched, ref, SimConfig(V_start=13.0, V_switch=3.0, ramp_duration=10.0,
+                                                  duration=float(o["tf"]) + 6.0, dx_min=lo, dx_max=hi))
+    assert sim.attrs["success"] and sim["delta_x"].attrs["units"] == "1"
+    f = figures(sim, pb, c, dyn, 0.5)
+    assert np.isfinite(f["t_hover"]) and abs(f["altitude_variation"] - float(o["altitude_variation"])) < 1.0

@@ -160,3 +160,38 @@ def test_erratum_cm_slope_half_the_maximum_is_at_half_the_zero_angle(coef):
             continue
         am = np.degrees(a[np.argmax(cm_cg(a, c, x_cg, 0.5))])
         assert am == pytest.approx(a0 / 2, abs=2e-3)
+
+
+def test_blade_element_hover_power_re_solves_k_v_per_sample_and_the_propagation_meets_it(params, coef):
+    """Issue 29 item 1: with the blade-element propeller the hover power calibrates the motor's K_v, not
+    eta. Each sample's K_v is re-solved from its drawn hover power (and its drawn mass, which moves the
+    hover thrust), equal to the scalar identification (fit_motor_kv), and the propagation, which runs
+    each sample with its own K_v, gives back the drawn power at hover."""
+    from vtolstudy.vertigo.bladeelement import BladeElementPropeller, DCMotor
+    from vtolstudy.vertigo.identify import fit_motor_kv
+    from vtolstudy.vertigo.propagate import propagate
+
+    prop = BladeElementPropeller(diameter=0.5, n_blades=4, chord_ratio=0.08, pitch_ratio=0.5, cl0=0.3, cl_alpha=5.5,
+                                 cd0=0.02, cd2=0.02, root_cutout=0.15)
+    motor = DCMotor(kv=45.0, resistance=0.12, no_load_current=0.6, voltage=11.1, n_motors=2)
+    propulsion = {"power_model": "blade_element", "propeller": prop, "motor": motor}
+    drawn = np.array([158.0, 172.0, 162.5])
+    mass = np.array([params.mass, 1.05 * params.mass, params.mass])
+    vals = {"V001-P-HOVER": drawn, "mass": mass, "Iy": np.full(3, 0.05), "Cm_q": np.full(3, -0.5)}
+    full, rec, sw = recalibrate(vals, _nominal(params, coef), GRID, TARGETS, SET, propulsion=propulsion)
+    assert rec["solved"] == ["chord", "k_N", "kv"] and rec["converged"].all()
+    assert rec["residual"][:, 2] == pytest.approx(0.0, abs=1e-8)          # W: each sample meets its own power
+    assert len(set(np.round(full["kv"], 9))) == 3                          # one K_v per sample
+    # sample 1 against the scalar identification at its own trim
+    p1 = replace(params, mass=float(mass[1]), k_N=float(full["k_N"][1]), power_model="blade_element",
+                 propeller=prop, motor=motor)
+    c1 = replace(coef, chord=float(full["chord"][1]))
+    hover = sweep(GRID, p1, c1)[0]
+    ref = fit_motor_kv(float(drawn[1]), 0.5, hover.z, GRID[0], p1, (10.0, 200.0))["value"]
+    assert full["kv"][1] == pytest.approx(ref, rel=1e-6)
+    Q = np.diag([1.0, 1.0, 4.0, 100.0, 1e-4])
+    R = np.diag([80.0, 4.0])
+    ds = propagate(full, _nominal(params, coef), GRID, Q, R, sweep=sw, thrust_input="throttle", propulsion=propulsion)
+    assert ds["power"].isel(V=0).values == pytest.approx(drawn, rel=1e-8)
+    assert ds["input_kv"].values == pytest.approx(full["kv"])
+    assert bool(ds["lqr_ok"].all())

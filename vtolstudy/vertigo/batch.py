@@ -30,7 +30,8 @@ from .trim import (NP_LAWS, UNKNOWNS, VertigoParams, balance_residuals, elevon_l
 
 PHYSICAL = ("mass", "g", "rho", "prop_diameter", "ref_length", "x_cg", "x_prop", "k_N", "eta")
 #: model options of VertigoParams (one value for all samples); the propeller model (issue 29): power_model
-#: "actuator_disk" | "blade_element" with its BladeElementPropeller and DCMotor (shared by the samples)
+#: "actuator_disk" | "blade_element" with its BladeElementPropeller (shared by the samples) and DCMotor
+#: (its kv, resistance, no_load_current scalars or arrays of the samples: the K_v re-solve, issue 29)
 OPTIONS = ("lift_law", "np_law", "np_hub", "elevon_lift", "power_model", "propeller", "motor")
 
 
@@ -90,8 +91,10 @@ class BatchParams:
 
     def take(self, idx) -> "BatchParams":
         """The samples ``idx`` (scalars broadcast stay scalars)."""
+        from .bladeelement import motor_take
         return BatchParams(**{f: (np.asarray(getattr(self, f))[idx] if np.ndim(getattr(self, f)) else getattr(self, f))
-                              for f in PHYSICAL}, **{k: getattr(self, k) for k in OPTIONS})
+                              for f in PHYSICAL}, **{k: getattr(self, k) for k in OPTIONS if k != "motor"},
+                           motor=motor_take(self.motor, idx))
 
 
 def take_coefficients(c: WingCoefficients, idx) -> WingCoefficients:

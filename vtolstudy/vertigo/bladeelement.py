@@ -242,15 +242,36 @@ class DCMotor:
     n_motors: int = 2
 
     def __post_init__(self):
+        # kv, resistance and no_load_current may be arrays (n,) of samples (the uncertainty propagation)
         for name in ("kv", "voltage"):
-            v = getattr(self, name)
-            if not (np.isfinite(v) and v > 0):
-                raise ValueError(f"vertigo.propulsion.motor.{name} must be a finite number > 0, got {v}")
+            v = np.asarray(getattr(self, name), dtype=float)
+            if not np.all(np.isfinite(v) & (v > 0)):
+                raise ValueError(f"vertigo.propulsion.motor.{name} must be a finite number > 0, got {getattr(self, name)}")
         for name in ("resistance", "no_load_current"):
-            if not getattr(self, name) >= 0:
+            if not np.all(np.asarray(getattr(self, name), dtype=float) >= 0):
                 raise ValueError(f"vertigo.propulsion.motor.{name} must be >= 0, got {getattr(self, name)}")
         if int(self.n_motors) < 1:
             raise ValueError(f"vertigo.propulsion.motor.n_motors must be >= 1, got {self.n_motors}")
+
+
+#: the motor constants that may be per-sample arrays
+MOTOR_ARRAYS = ("kv", "resistance", "no_load_current")
+
+
+def motor_take(motor: DCMotor | None, idx) -> DCMotor | None:
+    """The motor of the samples ``idx`` (array constants indexed, scalars kept)."""
+    if motor is None or not any(np.ndim(getattr(motor, k)) for k in MOTOR_ARRAYS):
+        return motor
+    from dataclasses import replace
+    return replace(motor, **{k: np.asarray(getattr(motor, k))[idx] for k in MOTOR_ARRAYS if np.ndim(getattr(motor, k))})
+
+
+def motor_tile(motor: DCMotor | None, reps: int) -> DCMotor | None:
+    """The motor of ``reps`` repetitions of the samples (np.tile of each array constant)."""
+    if motor is None or not any(np.ndim(getattr(motor, k)) for k in MOTOR_ARRAYS):
+        return motor
+    from dataclasses import replace
+    return replace(motor, **{k: np.tile(np.asarray(getattr(motor, k)), reps) for k in MOTOR_ARRAYS if np.ndim(getattr(motor, k))})
 
 
 def motor_state(motor: DCMotor, omega, Q):

@@ -47,7 +47,7 @@ import xarray as xr
 from vtolstudy.linear.collocation import Problem, fine_grid, interval_integration_error, solve
 
 from .dynamics import DynamicParams, forces, state_derivative, trim_state
-from .trim import electrical_power
+from .trim import power_of_forces as _power
 
 Y_NAMES = ("alpha_w", "power", "a_x", "a_z")
 
@@ -109,16 +109,18 @@ class OptimiseConfig:
             raise ValueError("vertigo.optimise needs theta_min < theta_max and q_max > 0")
 
 
-def vertigo_model(p, coef, dyn: DynamicParams):
+def vertigo_model(p, coef, dyn: DynamicParams, power: bool = True):
     """The collocation model (X (5, M), U (2, M) = (T N, delta_m rad)) -> (F (5, M), Y (4, M)):
     the state derivatives of the study's model with the thrust as the command, and the path outputs
-    alpha_w (rad), electrical power (W), inertial acceleration a_x, a_z (m s-2, body axes)."""
+    alpha_w (rad), electrical power (W), inertial acceleration a_x, a_z (m s-2, body axes).
+    ``power`` False: the power row is 0 (the NLP's model with the blade-element propeller, whose power
+    needs a rotor-speed solve inside every difference-Hessian evaluation; see :func:`optimise`)."""
     dyn_T = DynamicParams(dyn.Iy, dyn.Cm_q, "thrust")
 
     def model(X, U):
         F = state_derivative(X, U, p, coef, dyn_T)
         fl = forces(X, U, p, coef, dyn_T)
-        P = electrical_power(fl["T"], fl["w_i"], fl["V"], fl["alpha"], p.eta)
+        P = _power(fl, p) if power else 0.0 * fl["T"]
         return F, np.stack([fl["alpha_w"], P, F[0] + X[2] * X[1], F[1] - X[2] * X[0]])
 
     return model
@@ -202,7 +204,13 @@ def optimise(p, coef, dyn: DynamicParams, trim: xr.Dataset, cfg: OptimiseConfig,
     """Every case of :func:`cases`, each warm-started from the trim table. Returns optimal.nc: over
     (``solution``, ``node``) the trajectories (NaN past a solution's own node count), over ``solution``
     the solver status, success, constraint violation, mesh error, objective terms and figures."""
-    model = vertigo_model(p, coef, dyn)
+    # issue 29: with the blade-element propeller the power is not a constraint of the NLP (its rotor-speed
+    # solve in every evaluation of the difference Hessian cost minutes per solve); the motors' bound is the
+    # throttle 1, checked with the power on the fine grid of every solve (fine_peak_power against max_power)
+    # and saturated by the tracking simulation. The actuator disk keeps P <= max_power in the NLP.
+    be = getattr(p, "power_model", "actuator_disk") == "blade_element"
+    model = vertigo_model(p, coef, dyn, power=not be)
+    path_model = vertigo_model(p, coef, dyn) if be else model
     trim_guess = warm_start(trim, cfg)
     sols = []
     previous = None
@@ -216,12 +224,12 @@ def optimise(p, coef, dyn: DynamicParams, trim: xr.Dataset, cfg: OptimiseConfig,
             prob.extra_guess = dict(previous.extra)
         s = solve(prob, cfg.N, guess, tol=cfg.mesh_tol, max_rounds=cfg.max_rounds,
                   ipopt={"max_iter": cfg.max_iter, **cfg.ipopt}, refinement=cfg.refinement)
-        s.checks = checks(model, s, cfg)
+        s.checks = checks(model, s, cfg, path_model=path_model)
         previous = s if name.startswith("pareto") else previous
         sols.append((name, wt, wh, wa, s))
         if progress is not None:
             progress(name, s)
-    return _dataset(sols, p, cfg)
+    return _dataset(sols, p, cfg, coef)
 
 
 #: path constraints checked between the nodes: name -> (row of X or Y, 'X'|'Y', bound attribute of cfg, unit scale)
@@ -229,14 +237,15 @@ PATH = {"alpha_w": ("Y", 0, "alpha_w_max", np.degrees), "q": ("X", 2, "q_max", n
         "power": ("Y", 1, "max_power", lambda v: v), "theta_hi": ("X", 3, "theta_max", np.degrees)}
 
 
-def checks(model, s, cfg: OptimiseConfig, per_interval: int = 8) -> dict:
+def checks(model, s, cfg: OptimiseConfig, per_interval: int = 8, path_model=None) -> dict:
     """The checks of one solve where the NLP does not look: ``integration_error`` (5, N) the state
     error per interval (SI: m s-1, m s-1, rad s-1, rad, m) of the model integrated over the interval
     from the node state with the collocation's control; ``fine_peak`` {name: peak on a fine grid of
     ``per_interval`` points per interval (deg, deg s-1, W)} and ``bound`` {name: its bound, same unit};
-    ``altitude_resolution`` (m): the sum over the intervals of |integration error in altitude|."""
+    ``altitude_resolution`` (m): the sum over the intervals of |integration error in altitude|.
+    ``path_model``: the model whose outputs the fine grid checks (default ``model``)."""
     ie = interval_integration_error(model, s.t, s.X, s.U, len(Y_NAMES))
-    fg = fine_grid(model, s.t, s.X, s.U, s.F, len(Y_NAMES), per_interval)
+    fg = fine_grid(path_model or model, s.t, s.X, s.U, s.F, len(Y_NAMES), per_interval)
     peak, bound = {}, {}
     for name, (where, row, attr, unit) in PATH.items():
         v = (fg["X"] if where == "X" else fg["Y"])[row]
@@ -246,7 +255,7 @@ def checks(model, s, cfg: OptimiseConfig, per_interval: int = 8) -> dict:
             "altitude_resolution": float(np.nansum(np.abs(ie[4]))) if np.isfinite(ie).any() else float("nan")}
 
 
-def _dataset(sols, p, cfg: OptimiseConfig | None = None) -> xr.Dataset:
+def _dataset(sols, p, cfg: OptimiseConfig | None = None, coef=None) -> xr.Dataset:
     M = max(s.t.size for *_, s in sols)
     ns = len(sols)
 
@@ -254,8 +263,10 @@ def _dataset(sols, p, cfg: OptimiseConfig | None = None) -> xr.Dataset:
         a = np.asarray(a, dtype=float)
         return np.concatenate([a, np.full(M - a.size, np.nan)])
 
+    be = getattr(p, "power_model", "actuator_disk") == "blade_element" and coef is not None
     node = {k: np.full((ns, M), np.nan) for k in ("time", "u", "w", "q", "theta", "altitude", "airspeed", "alpha",
-                                                  "alpha_w", "thrust", "power", "delta_m", "a_x", "a_z")}
+                                                  "alpha_w", "thrust", "power", "delta_m", "a_x", "a_z")
+            + (("throttle",) if be else ())}
     merr = np.full((ns, M - 1), np.nan)
     ierr = np.full((ns, 5, M - 1), np.nan)
     peaks = {k: np.full(ns, np.nan) for k in PATH}
@@ -275,6 +286,10 @@ def _dataset(sols, p, cfg: OptimiseConfig | None = None) -> xr.Dataset:
         vals = {"time": t, "u": X[0], "w": X[1], "q": np.degrees(X[2]), "theta": np.degrees(X[3]), "altitude": alt,
                 "airspeed": V, "alpha": np.degrees(np.arctan2(X[1], X[0])), "alpha_w": np.degrees(Y[0]),
                 "thrust": U[0], "power": Y[1], "delta_m": np.degrees(U[1]), "a_x": Y[2], "a_z": Y[3]}
+        if be:   # the command of the tracking stage (thrust_input throttle): the motors' throttle at the nodes
+            fl = forces(X, U, p, coef, DynamicParams(1.0, 0.0, "thrust"))
+            vals["throttle"] = np.real(_power(fl, p, "throttle"))
+            vals["power"] = np.real(_power(fl, p))      # the NLP's model has no power row (see optimise)
         for k, v in vals.items():
             node[k][i] = pad(v)
         merr[i, :s.mesh_error.size] = s.mesh_error
@@ -295,7 +310,7 @@ def _dataset(sols, p, cfg: OptimiseConfig | None = None) -> xr.Dataset:
         scal_i = {"tf": s.tf, "objective": s.objective, "constraint_violation": s.constraint_violation,
                   "max_mesh_error": s.max_mesh_error, "iterations": s.iterations,
                   "altitude_variation": float(alt.max() - alt.min()), "acceleration_integral": float(np.trapezoid(a2, t)),
-                  "energy": float(np.trapezoid(Y[1], t)), "alpha_w_max": float(np.degrees(Y[0]).max()),
+                  "energy": float(np.trapezoid(vals["power"], t)), "alpha_w_max": float(np.degrees(Y[0]).max()),
                   "elevon_max": float(np.degrees(np.abs(U[1])).max()),
                   "t_hover": float(t[above[-1] + 1]) if above.size and above[-1] < t.size - 1 else float("nan"),
                   "weight_time": wt, "weight_altitude": wh, "weight_acceleration": wa, "mesh_intervals": t.size - 1}
@@ -306,10 +321,11 @@ def _dataset(sols, p, cfg: OptimiseConfig | None = None) -> xr.Dataset:
         rounds.append("; ".join(f"N={n}: {st}, max mesh error {e:.3g}" for n, st, e in s.rounds))
     units = {"time": "s", "u": "m s-1", "w": "m s-1", "q": "degree s-1", "theta": "degree", "altitude": "m",
              "airspeed": "m s-1", "alpha": "degree", "alpha_w": "degree", "thrust": "N", "power": "W",
-             "delta_m": "degree", "a_x": "m s-2", "a_z": "m s-2"}
+             "delta_m": "degree", "a_x": "m s-2", "a_z": "m s-2", "throttle": "1"}
     longs = {"time": "time of the collocation node", "altitude": "altitude change from the start (up positive)",
              "alpha_w": "effective wing angle of attack", "power": "electrical power", "delta_m": "elevon deflection",
-             "a_x": "inertial acceleration, body x", "a_z": "inertial acceleration, body z", "alpha": "angle of attack"}
+             "a_x": "inertial acceleration, body x", "a_z": "inertial acceleration, body z", "alpha": "angle of attack",
+             "throttle": "motor throttle U_m / U_bat of the blade-element propeller at the node (> 1: beyond the power limit)"}
     sunits = {"tf": "s", "objective": "1", "constraint_violation": "SI (largest violation of any NLP constraint)",
               "max_mesh_error": "1", "iterations": "1", "altitude_variation": "m", "acceleration_integral": "m2 s-3",
               "energy": "J", "alpha_w_max": "degree", "elevon_max": "degree", "t_hover": "s", "weight_time": "1",
@@ -352,10 +368,13 @@ def _dataset(sols, p, cfg: OptimiseConfig | None = None) -> xr.Dataset:
 
 def reference(opt: xr.Dataset, solution: str, thrust_input: str) -> dict:
     """The tracking reference of one solution: t (K,), X (5, K) SI, C (2, K) in the study's command
-    form (thrust N or power W, elevon rad)."""
+    form (thrust N, power W or throttle 1, elevon rad)."""
     s = opt.sel(solution=solution)
     ok = np.isfinite(s["time"].values)
     g = lambda k: s[k].values[ok]  # noqa: E731
     X = np.stack([g("u"), g("w"), np.radians(g("q")), np.radians(g("theta")), -g("altitude")])
-    cmd = g("power") if thrust_input == "power" else g("thrust")
+    if thrust_input == "throttle" and "throttle" not in s:
+        raise ValueError("thrust_input throttle: optimal.nc has no throttle (the optimisation ran the actuator disk)")
+    cmd = {"power": "power", "throttle": "throttle"}.get(thrust_input, "thrust")
+    cmd = g(cmd)
     return {"t": g("time"), "X": X, "C": np.stack([cmd, np.radians(g("delta_m"))])}

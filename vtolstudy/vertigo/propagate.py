@@ -34,7 +34,9 @@ PARAMETERS = PHYSICAL + COEFFS + DYNAMIC
 PARAMETER_UNITS = {"mass": "kg", "g": "m s-2", "rho": "kg m-3", "prop_diameter": "m", "ref_length": "m", "x_cg": "m",
                    "x_prop": "m", "k_N": "1", "eta": "1", "Kp": "rad-1", "Kv": "rad-1", "CD0": "1", "Ki": "1",
                    "xp": "1", "xe": "1", "chord": "m", "CL_dm": "rad-1", "Cm_dm": "rad-1", "Iy": "kg m2",
-                   "Cm_q": "rad-1"}
+                   "Cm_q": "rad-1", "kv": "rad s-1 V-1", "motor_resistance": "ohm", "motor_no_load_current": "A"}
+#: per-sample motor constants a ``values`` dict may carry (the K_v re-solve; issue 29) -> DCMotor field
+MOTOR_INPUTS = {"kv": "kv", "motor_resistance": "resistance", "motor_no_load_current": "no_load_current"}
 TRIM_VARS = ("alpha", "alpha_w", "delta_m", "thrust", "power", "V_R", "N_p")
 @dataclass(frozen=True)
 class BatchDynamics:
@@ -62,7 +64,15 @@ def models(values: dict, nominal: dict, n: int, lift_law: str, model: dict | Non
     if missing:
         raise ValueError(f"nominal values missing for {missing}")
     full = {k: np.broadcast_to(np.asarray(values.get(k, nominal[k]), dtype=float), (n,)).copy() for k in PARAMETERS}
-    p = BatchParams(**{k: full[k] for k in PHYSICAL}, lift_law=lift_law, **opts, **dict(propulsion or {}))
+    propulsion = dict(propulsion or {})
+    motor_vals = {field: np.broadcast_to(np.asarray(values[k], dtype=float), (n,)).copy()
+                  for k, field in MOTOR_INPUTS.items() if k in values}
+    if motor_vals:
+        if propulsion.get("motor") is None:
+            raise ValueError(f"inputs {sorted(motor_vals)} are motor constants: they need propeller_model blade_element")
+        from dataclasses import replace
+        propulsion["motor"] = replace(propulsion["motor"], **motor_vals)
+    p = BatchParams(**{k: full[k] for k in PHYSICAL}, lift_law=lift_law, **opts, **propulsion)
     c = WingCoefficients(**{k: full[k] for k in COEFFS})
     if np.any(full["Iy"] <= 0):
         raise ValueError("pitch inertia Iy must be > 0 kg m2 in every sample; the law of "
@@ -174,6 +184,9 @@ def _linearize_thrust(x0, u0, p, c, dyn, h):
 
 def _tile(obj, cls, names, nV):
     opts = {k: getattr(obj, k) for k in OPTIONS} if cls is BatchParams else {}
+    if cls is BatchParams:
+        from .bladeelement import motor_tile
+        opts["motor"] = motor_tile(obj.motor, nV)
     return cls(**{k: np.tile(np.asarray(getattr(obj, k)), nV) for k in names}, **opts)
 
 
@@ -253,7 +266,7 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
         coords={"V": ("V", V_grid, {"units": "m s-1", "long_name": "airspeed"}),
                 "mode": ("mode", np.arange(5), {"units": "1", "long_name": "eigenvalue index (sorted by real part)"})},
     )
-    for k in PARAMETERS:
+    for k in PARAMETERS + tuple(MOTOR_INPUTS):
         if k in values:
             ds[f"input_{k}"] = ("sample", np.asarray(values[k], dtype=float), {"units": PARAMETER_UNITS[k], "long_name": f"value of {k} in the sample (drawn, or re-solved: see solved)"})
     for name in ("mass", "g"):

@@ -41,7 +41,7 @@ from .batch import BatchParams, solve_batch, sweep_batch, take_coefficients
 from .trim import electrical_power
 
 #: calibrated parameter -> the calibration claims that determine it
-SOLVES = {"chord": ("V001-CM-ZERO",), "k_N": ("V001-DM-MAX",), "eta": ("V001-P-HOVER",),
+SOLVES = {"chord": ("V001-CM-ZERO",), "k_N": ("V001-DM-MAX",), "eta": ("V001-P-HOVER",), "kv": ("V001-P-HOVER",),
           "Iy": ("V001-EIG13-1", "V001-EIG13-2", "V001-EIG13-3RE", "V001-EIG13-3IM"),
           "Cm_q": ("V001-EIG13-1", "V001-EIG13-2", "V001-EIG13-3RE", "V001-EIG13-3IM")}
 #: the eigenvalue targets of (Iy, Cm_q) (as vtolstudy.vertigo.identify.EIG13_TARGETS)
@@ -69,6 +69,7 @@ class FitSettings:
     window: int = 3
     max_secant: int = 12
     max_lm: int = 60
+    kv_bounds: tuple = (10.0, 200.0)
 
 
 # ----------------------------------------------------------------------------- chord
@@ -324,7 +325,8 @@ def cm_zero_batch(c: WingCoefficients, x_cg, ref_length, n, lo_deg=1.0, hi_deg=6
 
 # ----------------------------------------------------------------------------- orchestration
 def recalibrate(values: dict, nominal: dict, V_grid, targets: dict, s: FitSettings, lift_law="linear", tol=1e-10,
-                max_iter=50, model: dict | None = None, thrust_input: str = "thrust", dyn_start=None):
+                max_iter=50, model: dict | None = None, thrust_input: str = "thrust", dyn_start=None,
+                propulsion: dict | None = None):
     """Re-solve the calibrated parameters of every sample.
 
     values: {name: (n,)} the drawn inputs: model parameters and calibration targets (keyed by claim
@@ -342,7 +344,9 @@ def recalibrate(values: dict, nominal: dict, V_grid, targets: dict, s: FitSettin
 
     n = int(np.size(next(iter(values.values()))))
     V_grid = np.asarray(V_grid, dtype=float)
-    solve = [k for k in ("chord", "k_N", "eta", "Iy", "Cm_q") if k not in values]
+    # the hover power calibrates eta (actuator disk) or the motor's K_v (blade-element propeller, issue 29)
+    power_param = "kv" if (propulsion or {}).get("power_model") == "blade_element" else "eta"
+    solve = [k for k in ("chord", "k_N", power_param, "Iy", "Cm_q") if k not in values]
     if ("Iy" in solve) != ("Cm_q" in solve):
         raise ValueError("vertigo.uncertainty.inputs: Iy and Cm_q are fitted jointly; draw both or re-solve both")
     missing = sorted({cid for k in solve for cid in SOLVES[k]} - set(targets))
@@ -350,7 +354,7 @@ def recalibrate(values: dict, nominal: dict, V_grid, targets: dict, s: FitSettin
         raise ValueError(f"calibration targets {missing} are not in the claims table as calibration claims")
     tgt = lambda cid: np.broadcast_to(np.asarray(values.get(cid, targets[cid][0]), dtype=float), (n,)).copy()
     params = {k: np.asarray(v, dtype=float) for k, v in values.items() if k in nominal}
-    p, c, _ = models(params, nominal, n, lift_law, model, thrust_input)
+    p, c, _ = models(params, nominal, n, lift_law, model, thrust_input, propulsion)
     out_val, out_ok, out_res, units = {}, {}, {}, {}
     if "chord" in solve:
         ch = solve_chord(tgt("V001-CM-ZERO"), c, p.x_cg)
@@ -378,6 +382,25 @@ def recalibrate(values: dict, nominal: dict, V_grid, targets: dict, s: FitSettin
         P_model = electrical_power(Zh[0], Zh[4], V_grid[0], Zh[1], eta)
         out_val["eta"], out_ok["eta"], out_res["eta"] = eta, ok, P_model - target
         units["eta"] = "W (hover power - target)"
+    if "kv" in solve:
+        from .bladeelement import electrical_power_be, loads_at_thrust
+        target = tgt("V001-P-HOVER")
+        Zh, V0 = sw["Z"][0], V_grid[0]
+        T, a, w = Zh[0], Zh[1], Zh[4]
+        hov_ok = sw["converged"][0] & np.isfinite(T) & (T > 0)
+        Ts, as_, ws = np.where(hov_ok, T, 1.0), np.where(hov_ok, a, 0.0), np.where(hov_ok, w, 1.0)
+        with np.errstate(all="ignore"):
+            ld = loads_at_thrust(p.propeller, Ts, V0 * np.cos(as_), V0 * np.sin(as_), ws, p.rho)
+        m = p.motor
+        kv, ok = solve_kv(target, np.real(ld["omega"]), np.real(ld["Q"]), m.resistance, m.no_load_current,
+                          m.n_motors, s.kv_bounds)
+        ok &= hov_ok
+        kv = np.where(ok, kv, float(np.mean(np.asarray(m.kv))))
+        p = replace(p, motor=replace(m, kv=kv))
+        with np.errstate(all="ignore"):
+            P_model = np.real(electrical_power_be(p.propeller, p.motor, Ts, V0, as_, ws, p.rho)["P_el"])
+        out_val["kv"], out_ok["kv"], out_res["kv"] = kv, ok, np.where(hov_ok, P_model, np.nan) - target
+        units["kv"] = "W (hover power - target)"
     chi2 = np.full(n, np.nan)
     at_bound = np.zeros(n, dtype=bool)
     if "Iy" in solve:
@@ -407,7 +430,7 @@ def recalibrate(values: dict, nominal: dict, V_grid, targets: dict, s: FitSettin
             out_ok[k], out_res[k] = ok, chi2 / dof
             units[k] = "1 (reduced chi-square of the 13 m/s eigenvalue fit: the misfit)"
     full = {**params, **out_val}
-    names = [k for k in ("chord", "k_N", "eta", "Iy", "Cm_q") if k in out_val]
+    names = [k for k in ("chord", "k_N", "eta", "kv", "Iy", "Cm_q") if k in out_val]
     rec = {"solved": names,
            "value": np.stack([out_val[k] for k in names], axis=1) if names else np.zeros((n, 0)),
            "converged": np.stack([out_ok[k] for k in names], axis=1) if names else np.zeros((n, 0), bool),

@@ -336,15 +336,15 @@ def robustness(p, coef, dyn, linear: xr.Dataset, schedule, ranges: dict, omega, 
 
 
 def sample_matrices(prop: xr.Dataset, nominal: dict, lift_law: str, model: dict | None, thrust_input: str,
-                    V_keep, max_samples: int) -> dict:
+                    V_keep, max_samples: int, propulsion: dict | None = None) -> dict:
     """A, B (n_V, S, 5, 5 / 5, 2) of the first ``max_samples`` uncertainty samples linearised at their own
     trim points of propagation.nc (NaN where the sample's trim did not converge), for the speeds of
     the propagation grid closest to ``V_keep``."""
-    from .propagate import PARAMETERS as PP, linearize_batch, models
+    from .propagate import MOTOR_INPUTS, PARAMETERS as PP, linearize_batch, models
 
     S = min(int(prop.sizes["sample"]), int(max_samples))
-    values = {k: prop[f"input_{k}"].values[:S] for k in PP if f"input_{k}" in prop}
-    pb, cb, db = models(values, nominal, S, lift_law, model, thrust_input)
+    values = {k: prop[f"input_{k}"].values[:S] for k in PP + tuple(MOTOR_INPUTS) if f"input_{k}" in prop}
+    pb, cb, db = models(values, nominal, S, lift_law, model, thrust_input, propulsion)
     Vp = prop["V"].values.astype(float)
     idx = sorted({int(np.argmin(np.abs(Vp - v))) for v in np.atleast_1d(V_keep)})
     As, Bs = [], []

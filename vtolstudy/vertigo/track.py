@@ -23,12 +23,20 @@ from vtolstudy.linear.schedule import GainSchedule
 
 from .dynamics import STATES, DynamicParams, forces, state_derivative
 from .simulate import SimConfig, transition_metrics
-from .trim import electrical_power
+from .trim import power_of_forces as _power   # the power model of p (actuator disk or blade elements)
 
 
 def track(p, coef, dyn: DynamicParams, schedule: GainSchedule, ref: dict, cfg: SimConfig) -> xr.Dataset:
     """Integrate the closed loop tracking ``ref`` = {"t" (K,), "X" (5, K), "C" (2, K)} over
-    [0, cfg.duration] s. Returns a Dataset over ``time`` (s), sim_transition.nc variables."""
+    [0, cfg.duration] s. Returns a Dataset over ``time`` (s), sim_transition.nc variables.
+    Blade-element throttle solves warm-started, as in the simulation (bladeelement.warm_started)."""
+    from .bladeelement import warm_started
+
+    with warm_started():
+        return _track(p, coef, dyn, schedule, ref, cfg)
+
+
+def _track(p, coef, dyn: DynamicParams, schedule: GainSchedule, ref: dict, cfg: SimConfig) -> xr.Dataset:
     t_ref = np.asarray(ref["t"], dtype=float)
     Xr, Cr = np.asarray(ref["X"], dtype=float), np.asarray(ref["C"], dtype=float)
     if t_ref.size < 2 or Xr.shape != (5, t_ref.size) or Cr.shape != (2, t_ref.size):
@@ -105,9 +113,9 @@ def track(p, coef, dyn: DynamicParams, schedule: GainSchedule, ref: dict, cfg: S
             "delta_m": var(np.degrees(U[:, 1]), "degree", "elevon deflection applied"),
             "delta_m_demand": var(np.degrees(D[:, 1]), "degree", "elevon deflection demanded (before the limit)"),
             "thrust": var([f["T"] for f in flow], "N", "thrust applied"),
-            "power": var([electrical_power(f["T"], f["w_i"], f["V"], f["alpha"], p.eta) for f in flow], "W",
-                         "electrical power"),
-            "delta_x": var(U[:, 0], "W" if dyn.thrust_input == "power" else "N", f"command delta_x applied ({dyn.thrust_input})"),
+            "power": var([float(np.real(_power(f, p))) for f in flow], "W", "electrical power"),
+            "delta_x": var(U[:, 0], {"power": "W", "throttle": "1"}.get(dyn.thrust_input, "N"),
+                           f"command delta_x applied ({dyn.thrust_input})"),
             "controller_mode": ("time", mode, {"units": "1", "long_name": "0 tracking the optimum, 1 hover LQR after it",
                                                "flag_values": "0 1", "flag_meanings": "tracking hover_lqr"}),
         },
@@ -137,7 +145,7 @@ def figures(ds: xr.Dataset, p, coef, dyn: DynamicParams, hover_speed: float) -> 
         X = np.stack([ds["u"].values, ds["w"].values, np.radians(ds["q"].values), np.radians(ds["theta"].values),
                       -ds["altitude"].values], axis=1)
         fl = [forces(x, u, p, coef, dyn) for x, u in zip(X, U)]
-        P = np.array([electrical_power(f["T"], f["w_i"], f["V"], f["alpha"], p.eta) for f in fl])
+        P = np.array([float(np.real(_power(f, p))) for f in fl])
     V = np.abs(ds["airspeed"].values.astype(float))
     above = np.flatnonzero(V >= hover_speed)
     if above.size == 0:

@@ -390,3 +390,15 @@ def sweep_dataset(points, p: VertigoParams, c: WingCoefficients) -> xr.Dataset:
         "solver": "scipy.optimize.root(method='hybr') + Newton polish, continuation in V",
     })
     return ds
+
+
+def power_of_forces(fl: dict, p, key: str = "P_el"):
+    """Electrical power (W) of the forces ``fl`` of :func:`vtolstudy.vertigo.dynamics.forces`: the
+    actuator disk's T (V cos a + w)/eta, or the blade-element propeller and DC motors of ``p``
+    (issue 29; ``key`` "throttle" gives their throttle). Complex-safe."""
+    if p.power_model != "blade_element":
+        if key != "P_el":
+            raise ValueError("the throttle needs vertigo.propulsion.propeller_model: blade_element")
+        return electrical_power(fl["T"], fl["w_i"], fl["V"], fl["alpha"], p.eta)
+    from .bladeelement import electrical_power_be
+    return electrical_power_be(p.propeller, p.motor, fl["T"], fl["V"], fl["alpha"], fl["w_i"], p.rho)[key]

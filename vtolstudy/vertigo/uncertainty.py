@@ -290,6 +290,9 @@ def model_inputs(params_cfg: dict, aero, propulsion, identified, coefficient_set
     for k in ("k_N", "eta"):
         nominal[k] = float(propulsion[k])
         blocks.append(((k,), np.array([nominal[k]]), np.array([[float(propulsion[f"{k}_stderr"]) ** 2]])))
+    if propulsion.attrs.get("propeller_model") == "blade_element":   # issue 29: the hover power calibrates K_v
+        nominal["kv"] = float(propulsion["motor_kv"])
+        blocks.append((("kv",), np.array([nominal["kv"]]), np.array([[float(propulsion["motor_kv_stderr"]) ** 2]])))
     if "covariance_log" not in identified:
         raise ValueError("identified.nc has no 'covariance_log' of (log Iy, log(-Cm_q)): rerun the identify rule")
     nominal["Iy"], nominal["Cm_q"] = float(identified["Iy"]), float(identified["Cm_q"])

@@ -5,6 +5,7 @@ import xarray as xr
 from vtolstudy.claims.table import fit_target
 from vtolstudy.linear.lqr import weights_from_spec
 from vtolstudy.vertigo.dynamics import INPUTS, STATES
+from vtolstudy.vertigo.params import propulsion_fields_from_artifact
 from vtolstudy.vertigo.recalibrate import SOLVES, FitSettings
 from vtolstudy.vertigo.trim import speed_grid
 from vtolstudy.vertigo.uncertainty import build_groups, model_form_ranges, model_inputs
@@ -19,11 +20,13 @@ def load(inp, P):
             xr.open_dataset(inp.identified, engine="netcdf4") as idf:
         thrust_input = idf.attrs.get("thrust_input", "thrust")
         nominal, printed, blocks = model_inputs(P.params, aero.load(), prop.load(), idf.load(), P.coefficient_set)
+        propulsion = propulsion_fields_from_artifact(prop)   # the propeller model (issue 29: blade elements)
         ranges = model_form_ranges(idf)  # issue 28: Iy, Cm_q over the identification's model-form range
     groups = build_groups(P.uncertainty["inputs"], nominal, printed, blocks, targets(inp), model_form=ranges)
     grid = speed_grid(P.trim["V_start"], P.trim["V_stop"], P.trim["V_step"])
     Q, R = weights_from_spec(P.lqr, STATES, INPUTS, where="vertigo.lqr")
-    return groups, nominal, grid, Q, R, {"model": getattr(P, "model", None), "thrust_input": thrust_input}
+    return groups, nominal, grid, Q, R, {"model": getattr(P, "model", None), "thrust_input": thrust_input,
+                                         "propulsion": propulsion}
 
 
 def targets(inp):
@@ -35,7 +38,9 @@ def targets(inp):
 def settings(P):
     """The re-solve settings (vtolstudy.vertigo.recalibrate.FitSettings) from the calibration rules' config."""
     d = P.dynamics
+    kv = (P.propulsion.get("motor") or {}).get("kv") or {}
     return FitSettings(chord_bounds=tuple(P.chord["bounds"]), k_N_bounds=tuple(P.propulsion["k_N"]["bounds"]),
+                       kv_bounds=tuple(kv.get("bounds", (10.0, 200.0))),
                        Iy_bounds=tuple(d["Iy"]["bounds"]), Cm_q_bounds=tuple(d["Cm_q"]["bounds"]),
                        fit_speed=float(d["fit_speed"]))
 
@@ -45,7 +50,8 @@ def recalibrated(inp, P, values, nominal, grid, opts):
     the dynamic fit starts at the nominal identification."""
     from vtolstudy.vertigo.recalibrate import recalibrate
     return recalibrate(values, nominal, grid, targets(inp), settings(P), P.lift_law, P.trim["tol"],
-                       model=opts["model"], thrust_input=opts["thrust_input"], dyn_start=(nominal["Iy"], nominal["Cm_q"]))
+                       model=opts["model"], thrust_input=opts["thrust_input"], dyn_start=(nominal["Iy"], nominal["Cm_q"]),
+                       propulsion=opts["propulsion"])
 
 
 def add_record(ds, rec, values, calibration, claims):

@@ -49,7 +49,7 @@ def main(snakemake):
     V_eval, design = evaluation_grid(schedule.grid, int(r["every"]))
     try:
         samples = sample_matrices(pg, nominal, P.lift_law, opts["model"], opts["thrust_input"], V_eval[design],
-                                  int(r["max_samples"]))
+                                  int(r["max_samples"]), opts["propulsion"])
     except ValueError as exc:
         _common.fail(str(exc))
     ds = robustness(p, coef, dyn, lin, schedule, ranges, omega, every=int(r["every"]), samples=samples,
