@@ -108,7 +108,21 @@ def _pulse_caption(a):
     return (f"Response of the hover linear model to a {f'{float(pulse):g}° ' if pulse is not None else ''}pitch "
             f"disturbance ({t.min():g} to {t.max():g} s" + (f"; {'; '.join(parts)}" if parts else "")
             + "); the bracket on the pitch panel spans the period the paper measured in its tethered hover test "
-            "(claim D000-EXP-PERIOD), drawn from the first pitch peak.")
+            "(claim D000-EXP-PERIOD), drawn from the first pitch peak." + _jump_note(ds))
+
+
+def _jump_note(ds) -> str:
+    """The caption's word on a control panel clipped at t = 0 (figures.clip_initial_jumps, issue 30)."""
+    jumps = figures.jumps_of(ds, "control")
+    if not jumps:
+        return ""
+    vals = "; ".join(f"{name} {v:.4g} {style.unit_text(u)}" for name, v, u in jumps)
+    return (f" The control at t = 0 is −K x(0), the LQR feedback on the initial pitch deviation: the state "
+            f"starts displaced and the linear model has no actuator lag, so the control jumps there and decays "
+            f"with the closed loop (a transient of the simulation, not a plotting artefact). Its largest jump "
+            f"({vals}) is more than {figures.JUMP_RATIO:g} times every other line of its panel, so that panel "
+            f"is clipped to the other lines and the jump's value is written at its edge; the artifact holds "
+            f"the whole record.")
 
 
 PAPER_MARKS = ("Diamonds with error bars: the paper's values at their abscissa (tolerance as the bar); dashed "
@@ -246,11 +260,15 @@ def _marker_row(m: M.Marker) -> dict:
 
 def figure_checks(fig) -> dict:
     """What a test can see of a drawn figure (issue 30): the texts whose boxes overlap in matplotlib's
-    renderer, the paper's markers drawn on each other, and every panel's abscissa range (a caption's
-    stated range is checked against it)."""
+    renderer, the paper's markers drawn on each other, the markers' numbers printed on data points, the
+    markers whose place is outside their axes without a note at the edge, and every panel's abscissa
+    range (a caption's stated range is checked against it)."""
     axes = [ax for ax in fig.axes if ax.get_visible() and ax.has_data()]
     return {"text_overlaps": [list(p) for p in style.overlapping_texts(fig)],
             "marker_overlaps": [list(p) for p in style.overlapping_markers(fig)],
+            "labels_on_data": [list(p) for p in overlay.label_hits(fig)],
+            "markers_unseen": [m.claim_id for m in getattr(fig, "claim_markers", [])
+                               if m.extra.get("inside") is False and not m.extra.get("off_axis")],
             "xlims": [[float(v) for v in sorted(ax.get_xlim())] for ax in axes],
             "xlabels": [ax.get_xlabel() for ax in axes]}
 
@@ -291,7 +309,8 @@ def draw_vehicle(vehicle: str, artifacts: Mapping[str, xr.Dataset | None],
                 fig = spec.draw(av, marks, published=pub)
             else:
                 fig = spec.draw(av, marks)
-            overlay.declutter(fig)          # the paper's marker numbers off each other
+            overlay.edge_notes(fig)         # a marker beyond the axes' limits: noted at their edge
+            overlay.declutter(fig)          # the paper's marker numbers off each other and off the data
             png = style.png_bytes(fig)
             overlay.positions(fig)
             fd["caption"] = spec.caption(av) if callable(spec.caption) else spec.caption

@@ -394,7 +394,7 @@ def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "t
     for ax, (n, sel, unit) in zip(axes, entries):
         first_ax.setdefault(n, ax)
         series = [n] + ([o for o, target in OVERLAY.items() if target == n and o in names] if sel is None else [])
-        k = 0
+        k, drawn_lines = 0, []
         for name in series:
             da = sim[name].transpose(dim, ...)
             if sel is not None:
@@ -411,7 +411,9 @@ def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "t
                     ax.step(t, y, where="post", label=lab, **style_kw)
                 else:
                     ax.plot(t, y, label=lab, **style_kw)
+                drawn_lines.append((lab, y, style_kw["color"]))
                 k += 1
+        clip_initial_jumps(ax, t, drawn_lines, unit if unit is not None else sim[n].attrs.get("units", ""))
         if switch is not None:
             try:
                 ax.axvline(float(switch), color="0.4", linestyle=":", linewidth=0.9)
@@ -436,6 +438,75 @@ def time_history_figure(sim: xr.Dataset, artifact: str = "sim.nc", dim: str = "t
     if drawn:
         _legend(axes[0], drawn)
     return fig
+
+
+#: a line whose largest magnitude is its first sample and exceeds this many times every other line's of its
+#: panel is a jump at t = 0 that would flatten the others (issue 30: the pitch pulse's Omega_duct, -K x(0))
+JUMP_RATIO = 5.0
+
+
+def initial_jumps(ys, ratio: float = JUMP_RATIO) -> tuple[list[int], tuple[float, float] | None]:
+    """Which lines of a panel jump at the first sample far beyond the others: ``(indices, (lo, hi))`` with
+    the y range of the other lines, or ``([], None)``.  A line qualifies when its largest |y| is its first
+    sample and exceeds ``ratio`` times the largest |y| of every line that does not qualify."""
+    peaks = [float(np.nanmax(np.abs(y))) if np.isfinite(y).any() else 0.0 for y in ys]
+    at_start = [bool(np.isfinite(y).any() and abs(float(y[0])) >= p - 1e-12 * max(p, 1.0)) for y, p in zip(ys, peaks)]
+    order = sorted(range(len(ys)), key=lambda i: -peaks[i])
+    for cut in range(1, len(order)):
+        big, rest = order[:cut], order[cut:]
+        top_rest = max(peaks[i] for i in rest)
+        if all(at_start[i] for i in big) and top_rest > 0 and peaks[order[cut - 1]] > ratio * top_rest:
+            lo = min(float(np.min([np.nanmin(ys[i]) for i in rest])), 0.0)
+            hi = max(float(np.max([np.nanmax(ys[i]) for i in rest])), 0.0)
+            pad = 0.12 * (hi - lo or 1.0)
+            return sorted(big), (lo - pad, hi + pad)
+    return [], None
+
+
+def clip_initial_jumps(ax, t, lines, unit: str = "") -> list[str]:
+    """Clip ``ax`` to the range of its other lines when some jump at t = 0 (:func:`initial_jumps`) and
+    write each clipped peak's value at the edge it leaves by; ``lines`` = [(label, y, colour)].  The data
+    are drawn whole; only the view is clipped.  Returns the notes written."""
+    big, lim = initial_jumps([y for _, y, _ in lines])
+    if not big or lim is None:
+        return []
+    ax.set_ylim(*lim)
+    notes, seen = [], set()
+    for i in big:
+        lab, y, color = lines[i]
+        v = float(y[0])
+        text = f"{lab.split(', ')[-1]}: {v:.4g} {style.unit_text(unit)} at t = {float(t[0]):g}, off the axis".replace(" :", ":")
+        if text in seen:
+            continue
+        seen.add(text)
+        up = v > 0
+        ax.annotate(text, (float(t[0]), lim[1] if up else lim[0]), xytext=(6, -2 - 9 * len(notes) if up else 2 + 9 * len(notes)),
+                    textcoords="offset points", ha="left", va="top" if up else "bottom", fontsize=6.5, color=color,
+                    arrowprops=dict(arrowstyle="-|>", color=color, linewidth=0.8, shrinkA=0, shrinkB=0) if not notes else None,
+                    annotation_clip=False, zorder=8)
+        notes.append(text)
+    ax.figure.__dict__.setdefault("clipped_peaks", []).extend(notes)
+    return notes
+
+
+def jumps_of(sim: xr.Dataset, name: str, dim: str = "time") -> list[tuple[str, float, str]]:
+    """``[(element, value at t0, unit)]`` of the lines of ``name`` that :func:`time_history_figure` clips
+    (:func:`initial_jumps`, per panel of one unit), for a caption that says so."""
+    if name not in sim or dim not in sim[name].dims:
+        return []
+    out = []
+    for sel, unit in (_unit_groups(sim, name, dim) or [(None, sim[name].attrs.get("units", ""))]):
+        da = sim[name].transpose(dim, ...)
+        da = da.isel(sel) if sel is not None else da
+        others = [d for d in da.dims if d != dim]
+        combos = list(np.ndindex(*[da.sizes[d] for d in others])) if others else [()]
+        ys = [np.asarray(da.isel({d: c for d, c in zip(others, combo)}).values, dtype=float) for combo in combos]
+        big, _ = initial_jumps(ys)
+        for i in big:
+            tag = str(da[others[-1]].values[combos[i][-1]]) if others and others[-1] in da.coords else name
+            if tag not in [o[0] for o in out]:
+                out.append((tag, float(ys[i][0]), str(unit)))
+    return out
 
 
 def _unit_groups(sim: xr.Dataset, name: str, dim: str):

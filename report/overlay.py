@@ -9,6 +9,7 @@ rendered, :func:`positions` converts each marker's anchor to fractions of the im
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 from matplotlib.lines import Line2D
@@ -48,7 +49,21 @@ def _label(ax, m, x, y, color, coords="data"):
         return
     ann = ax.annotate(str(m.number), (x, y), xycoords=coords, xytext=(4, 3), textcoords="offset points",
                       fontsize=6.5, color=color, fontweight="bold", zorder=7)
+    ann._claim_gid = f"claim:{m.claim_id}"
     labels[key] = (ann, [m.number])
+    fig.__dict__.setdefault("_label_of", {})[m.claim_id] = ann
+
+
+def _coincident(ax, kind: str, at: float, line) -> None:
+    """Lines of two claims at one place (Fig. 1.1: V001-CM-SLOPE-NEG and V001-CM-ZERO both at 15°) would
+    hide the first under the second (issue 30): every line at that place gets the same dash pattern, each
+    shifted by one dash, so their colours alternate along it."""
+    same = ax.figure.__dict__.setdefault("_marker_lines", {}).setdefault((id(ax), kind, round(float(at), 9)), [])
+    same.append(line)
+    if len(same) > 1:
+        n = len(same)
+        for k, ln in enumerate(same):
+            ln.set_linestyle((4.0 * k, (4.0, 4.0 * (n - 1))))
 
 
 def draw(ax, markers, x_unit: str, y_unit: str, curve=None) -> list[M.Marker]:
@@ -71,7 +86,7 @@ def draw(ax, markers, x_unit: str, y_unit: str, curve=None) -> list[M.Marker]:
         elif m.shape == "hline":
             m.y, m.yerr = m.published, m.tolerance
             _number(fig, m)
-            ax.axhline(m.y, color=color, linestyle="--", linewidth=1.0, gid=gid, zorder=5)
+            _coincident(ax, "h", m.y, ax.axhline(m.y, color=color, linestyle="--", linewidth=1.0, gid=gid, zorder=5))
             if m.yerr > 0:
                 ax.axhspan(m.y - m.yerr, m.y + m.yerr, color=color, alpha=0.14, linewidth=0, zorder=0)
             _label(ax, m, 0.01 + 0.05 * (len(done) % 3), m.y, color, coords=ax.get_yaxis_transform())
@@ -79,7 +94,7 @@ def draw(ax, markers, x_unit: str, y_unit: str, curve=None) -> list[M.Marker]:
         elif m.shape == "vline":
             m.x, m.xerr = m.published, m.tolerance
             _number(fig, m)
-            ax.axvline(m.x, color=color, linestyle="--", linewidth=1.0, gid=gid, zorder=5)
+            _coincident(ax, "v", m.x, ax.axvline(m.x, color=color, linestyle="--", linewidth=1.0, gid=gid, zorder=5))
             if m.xerr > 0:
                 ax.axvspan(m.x - m.xerr, m.x + m.xerr, color=color, alpha=0.14, linewidth=0, zorder=0)
             _label(ax, m, m.x, 0.92 - 0.07 * (len(done) % 4), color, coords=ax.get_xaxis_transform())
@@ -144,29 +159,145 @@ def _bracket(ax, m, cx, cy, color, gid):
     m.extra.update({"from_y": y_a, "model_other": y_b})
 
 
-def declutter(fig, rounds: int = 6) -> int:
-    """Move the markers' number labels off each other (issue 30: Fig. 1.4's numbers 1, 5, 6 printed on
-    each other): draw, and shift every label that overlaps an earlier one (or another text) up by its height,
-    until none overlaps.  Returns the number of moves.  Call after the figure is complete, before rendering."""
-    labels = [ann for ann, _ in getattr(fig, "_marker_labels", {}).values()]
-    if len(labels) < 2:
+#: where a marker's number may go, in points from its anchor (first free one wins): right above, right
+#: below, left above, left below, then further out; "left" places the label's right edge at -4 pt
+_LABEL_PLACES = ((4, 3), (4, -10), ("left", 3), ("left", -10), (4, 11), ("left", 11), (4, -18), ("left", -18),
+                 (12, 3), (12, -10), (4, 19), (4, -26))
+
+
+def _obstacles(ax, renderer, own_gid: str):
+    """Display coordinates of the points a marker's number must not cover on ``ax``: the data points
+    drawn as markers without a line (e.g. the digitized wind-tunnel points) and the other claims' markers."""
+    pts = []
+    for ln in ax.get_lines():
+        if not ln.get_visible() or str(ln.get_marker()) in ("None", "none", "", " "):
+            continue
+        gid = ln.get_gid() or ""
+        if gid == own_gid:
+            continue
+        if not gid.startswith("claim:") and str(ln.get_linestyle()) not in ("None", "none", "", " "):
+            continue      # a curve drawn with dots: its line is the data, not the dots
+        xy = np.asarray(ln.get_xydata(), dtype=float)
+        if xy.size:
+            xy = xy[np.isfinite(xy).all(axis=1)]
+            pts.append(ax.transData.transform(xy))
+    return np.concatenate(pts) if pts else np.zeros((0, 2))
+
+
+def label_hits(fig, renderer=None, pad: float = 1.5) -> list[tuple[str, str]]:
+    """Marker numbers printed on a data point or on another claim's marker (Fig. 1.1's numbers 1 and 5 on
+    the wind-tunnel points before issue 30): ``[(label text, what it covers)]``."""
+    from report import style
+    renderer = renderer or style._drawn(fig)
+    out = []
+    for ann, _ in getattr(fig, "_marker_labels", {}).values():
+        if not ann.get_visible() or not ann._check_xy(renderer):
+            continue
+        bb = ann.get_window_extent(renderer)
+        pts = _obstacles(ann.axes, renderer, getattr(ann, "_claim_gid", ""))
+        inside = ((pts[:, 0] > bb.x0 - pad) & (pts[:, 0] < bb.x1 + pad) & (pts[:, 1] > bb.y0 - pad)
+                  & (pts[:, 1] < bb.y1 + pad)) if len(pts) else np.zeros(0, bool)
+        if inside.any():
+            out.append((ann.get_text(), f"{int(inside.sum())} point(s)"))
+    return out
+
+
+def declutter(fig, rounds: int = 2) -> int:
+    """Place the markers' number labels where they cover nothing (issue 30: Fig. 1.4's numbers 1, 5, 6
+    printed on each other; Fig. 1.1's numbers 1 and 5 on the wind-tunnel points): each label takes the
+    first place of :data:`_LABEL_PLACES` where it overlaps no label placed before it, no data point and no
+    other claim's marker, inside its axes.  Returns the number of labels moved from their first place.
+    Call after the figure is complete, before rendering."""
+    labels = [ann for ann, _ in getattr(fig, "_marker_labels", {}).values() if ann.get_visible()]
+    if not labels:
         return 0
     from report import style
     moves = 0
     for _ in range(rounds):
         renderer = style._drawn(fig)
-        boxes = [(a, a.get_window_extent(renderer)) for a in labels if a.get_visible() and a._check_xy(renderer)]
-        moved = False
-        for i, (a, bb) in enumerate(boxes):
-            for b, other in boxes[:i]:
-                if a.axes is b.axes and bb.overlaps(other):
-                    x, y = a.xyann
-                    a.xyann = (x, y + 0.9 * bb.height * 72.0 / fig.dpi + 1.0)
-                    moved, moves = True, moves + 1
+        placed, changed = [], False
+        for a in labels:
+            if not a._check_xy(renderer):
+                continue
+            pts = _obstacles(a.axes, renderer, getattr(a, "_claim_gid", ""))
+            first = a.xyann
+            width_pt = a.get_window_extent(renderer).width * 72.0 / fig.dpi
+            best, best_cost = None, None
+            for dx, dy in _LABEL_PLACES:
+                a.xyann = (-4.0 - width_pt if dx == "left" else dx, dy)
+                bb = a.get_window_extent(renderer)
+                cost = sum(bb.overlaps(o) for o in placed) * 10
+                if len(pts):
+                    cost += int(((pts[:, 0] > bb.x0 - 1.5) & (pts[:, 0] < bb.x1 + 1.5) & (pts[:, 1] > bb.y0 - 1.5)
+                                 & (pts[:, 1] < bb.y1 + 1.5)).sum())
+                ab = a.axes.bbox
+                if bb.x0 < ab.x0 - 1 or bb.x1 > ab.x1 + 1 or bb.y0 < ab.y0 - 1 or bb.y1 > ab.y1 + 1:
+                    cost += 5       # out of its axes: on a tick label or the title
+                if best_cost is None or cost < best_cost:
+                    best, best_cost = a.xyann, cost
+                if cost == 0:
                     break
-        if not moved:
+            a.xyann = best
+            placed.append(a.get_window_extent(renderer))
+            if best != first:
+                changed = True
+                moves += 1
+        if not changed:
             break
     return moves
+
+
+def _contains(ax, x, y) -> bool:
+    (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
+    return x0 <= x <= x1 and y0 <= y <= y1
+
+
+def edge_notes(fig) -> list[M.Marker]:
+    """A drawn marker whose place lies outside its axes' limits (Fig. 1.1's V001-CL-90 at 90° on axes that
+    end at 30°, issue 30) is shown at the axes' edge instead: an arrow pointing the way to it, with its
+    number and its coordinate, and the marker table says so (``reason``, ``off_axis``).  Call once the
+    limits are final (after the figure is drawn, before :func:`declutter`).  Returns those markers."""
+    out = []
+    for m in getattr(fig, "claim_markers", []):
+        anchor = getattr(fig, "_marker_anchors", {}).get(m.claim_id)
+        if anchor is None:
+            continue
+        ax, kind, (x, y) = anchor
+        if m.shape == "pole":      # drawn on every pole-map axis: noted only when no axis shows it
+            shown = [a for a in fig.axes if _contains(a, x, y) and any(
+                (c.get_gid() or "") == f"claim:{m.claim_id}" for c in a.get_children())]
+            if shown:
+                fig._marker_anchors[m.claim_id] = (shown[-1], "data", (x, y))
+                continue
+        (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
+        fx = (x - x0) / (x1 - x0) if kind in ("data", "xaxis") else x
+        fy = (y - y0) / (y1 - y0) if kind in ("data", "yaxis") else y
+        if 0.0 <= fx <= 1.0 and 0.0 <= fy <= 1.0:
+            continue
+        ex, ey = min(max(fx, 0.01), 0.99), min(max(fy, 0.04), 0.96)
+        color = M.VERDICT_COLORS[m.verdict]
+        xlab = re.sub(r"\s*\[.*\]\s*$", "", ax.get_xlabel()).strip()
+        xunit = re.search(r"\[(.*)\]", ax.get_xlabel())
+        where = []
+        if not 0.0 <= fx <= 1.0:
+            where.append(f"{xlab + ' = ' if xlab else 'x = '}{x:g}{' ' + xunit.group(1) if xunit else ''}")
+        if not 0.0 <= fy <= 1.0:
+            where.append(f"y = {y:g}")
+        arrow = "→" if fx > 1 else ("←" if fx < 0 else ("↑" if fy > 1 else "↓"))
+        right = fx > 1 or (0.0 <= fx <= 1.0 and ex > 0.5)
+        text = (f"{m.number}: {', '.join(where)} {arrow}" if right else f"{arrow} {m.number}: {', '.join(where)}")
+        ax.annotate(text, (ex, ey), xycoords="axes fraction", xytext=(-2 if right else 2, 0),
+                    textcoords="offset points", ha="right" if right else "left", va="center", fontsize=6.5,
+                    color=color, fontweight="bold", zorder=8, gid=f"claim:{m.claim_id}",
+                    bbox=dict(boxstyle="round,pad=0.15", facecolor="white", edgecolor=color, linewidth=0.6))
+        lab = getattr(fig, "_label_of", {}).get(m.claim_id)
+        if lab is not None:
+            lab.set_visible(False)
+        m.extra["off_axis"] = f"at {', '.join(where)}, outside the axes: noted at their edge"
+        m.reason = m.reason or m.extra["off_axis"]
+        fig._marker_anchors[m.claim_id] = (ax, "axes", (ex, ey))
+        out.append(m)
+    return out
 
 
 def draw_poles(axes, markers, shapes: dict[str, str] | None = None) -> list[M.Marker]:
@@ -224,7 +355,8 @@ def positions(fig) -> None:
     w, h = fig.canvas.get_width_height()
     for m in getattr(fig, "claim_markers", []):
         ax, kind, (x, y) = fig._marker_anchors[m.claim_id]
-        tr = {"data": ax.transData, "yaxis": ax.get_yaxis_transform(), "xaxis": ax.get_xaxis_transform()}[kind]
+        tr = {"data": ax.transData, "yaxis": ax.get_yaxis_transform(), "xaxis": ax.get_xaxis_transform(),
+              "axes": ax.transAxes}[kind]
         px, py = tr.transform((x, y))
         if not (math.isfinite(px) and math.isfinite(py)):
             continue

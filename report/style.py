@@ -192,7 +192,8 @@ def overlapping_markers(fig, min_px: float = 4.0) -> list[tuple[str, str]]:
         if anchor is None:
             continue
         ax, kind, (x, y) = anchor
-        tr = {"data": ax.transData, "yaxis": ax.get_yaxis_transform(), "xaxis": ax.get_xaxis_transform()}[kind]
+        tr = {"data": ax.transData, "yaxis": ax.get_yaxis_transform(), "xaxis": ax.get_xaxis_transform(),
+              "axes": ax.transAxes}[kind]
         px, py = tr.transform((x, y))
         pts.append((m.claim_id, ax, float(px), float(py), (round(float(x), 9), round(float(y), 9)),
                     "label_with" in m.extra))

@@ -49,7 +49,7 @@ def output_label(name: str, validation: pd.DataFrame | None = None, width: int =
         r = validation[validation["claim_id"].astype(str) == name]
         if len(r):
             q = str(r["quantity"].iloc[0])
-            q = q if len(q) <= width else q[:width - 1].rstrip() + "…"
+            q = q if len(q) <= width else q[:width].rsplit(" ", 1)[0].rstrip(" ,;:(") + "…"   # at a word
             return f"{name}: {q}"
     return name.replace("_", " ")
 
@@ -149,6 +149,20 @@ def pole_cloud_figure(prop: xr.Dataset, published: Mapping[str, list]):
 #: factors shown in the Sobol chart: those whose total index reaches this for some output (at most SOBOL_FACTORS)
 SOBOL_MIN_ST = 0.02
 SOBOL_FACTORS = 12
+#: type size of the chart's cell numbers: 10 pt drawn is 6.5 pt on paper at report.build.PRINT_SCALE 0.65
+#: (issue 30: 6.5 pt drawn printed at about 4 pt)
+SOBOL_CELL_PT = 10.0
+
+
+def sobol_cell(st: float, s1: float) -> str:
+    """A Sobol cell's text: S_T and, in brackets, S_1, in percent of the output's variance, whole numbers
+    (the two-decimal fractions "0.60 (0.60)" did not fit a cell at a readable size); "n/a" without an index."""
+    if not np.isfinite(st):
+        return "n/a"
+    def pct(x):
+        v = int(round(100 * float(x)))
+        return "0" if v == 0 else f"{v:d}".replace("-", "−")
+    return f"{pct(st)} ({pct(s1) if np.isfinite(s1) else 'n/a'})"
 
 
 @style.styled
@@ -163,21 +177,21 @@ def sobol_figure(sob: xr.Dataset, validation: pd.DataFrame | None = None):
     peak = np.nanmax(np.where(np.isfinite(ST), ST, np.nan), axis=0) if np.isfinite(ST).any() else np.zeros(fac.size)
     peak = np.nan_to_num(peak, nan=0.0)
     cols = [j for j in np.argsort(-peak) if peak[j] >= SOBOL_MIN_ST][:SOBOL_FACTORS] or list(np.argsort(-peak)[:3])
-    fig, ax = style.figure(1, 1, height=0.26 * len(outs) + 1.3)
+    fig, ax = style.figure(1, 1, height=0.3 * len(outs) + 1.3)
     data = ST[:, cols]
     im = ax.imshow(np.clip(np.nan_to_num(data, nan=0.0), 0, 1), cmap="Blues", vmin=0, vmax=1, aspect="auto")
     for i in range(len(outs)):
         for k, j in enumerate(cols):
             st, s1 = ST[i, j], S1[i, j]
-            txt = "n/a" if not np.isfinite(st) else f"{st:.2f} ({s1:.2f})"
-            ax.text(k, i, txt, ha="center", va="center", fontsize=6.5,
+            ax.text(k, i, sobol_cell(st, s1), ha="center", va="center", fontsize=SOBOL_CELL_PT,
                     color="white" if np.isfinite(st) and st > 0.6 else "#1d2430")
     ax.set_xticks(range(len(cols)), [fac[j] for j in cols], rotation=30, ha="right")
-    ax.set_yticks(range(len(outs)), [output_label(o, validation, width=40) for o in outs])
+    ax.set_yticks(range(len(outs)), [output_label(o, validation, width=28) for o in outs])
     ax.grid(False)
     ax.set_xlabel("uncertain input (factor)")
     cb = fig.colorbar(im, ax=ax, fraction=0.025, pad=0.01)
-    cb.set_label(style.axis_label("total-order index S_T", "1"))
+    cb.set_ticks([0, 0.2, 0.4, 0.6, 0.8, 1.0], labels=["0", "20", "40", "60", "80", "100"])
+    cb.set_label("total-order index S_T [% of the variance]")
     return fig
 
 
@@ -267,8 +281,9 @@ def context(artifacts: Mapping[str, xr.Dataset | None], validation: pd.DataFrame
              "src": _png(pole_cloud_figure(prop, _published_roots(validation)))}]
     if sob is not None:
         figs.append({"id": "fig-vertigo-uq-sobol", "title": "Sobol indices of the headline outputs: a row per output, a column per "
-                     f"uncertain input whose total index reaches {SOBOL_MIN_ST:g} for some output; the colour and the first "
-                     "number are the total index S_T, the number in brackets the first-order index S_1 (the bootstrap 95 % "
+                     f"uncertain input whose total index reaches {100 * SOBOL_MIN_ST:g} % for some output; the colour and the first "
+                     "number are the total index S_T, the number in brackets the first-order index S_1, both in percent of "
+                     "the output's variance, rounded to whole percent (the bootstrap 95 % "
                      "intervals are in results/vertigo/uq/sobol.nc). For the true indices S_1 ≤ S_T; where the printed S_1 "
                      "is larger, the difference lies within the bootstrap interval: estimation noise of the Saltelli "
                      "design, not an interaction of negative size", "src": _png(sobol_figure(sob, validation))})
