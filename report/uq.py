@@ -17,8 +17,8 @@ from report import style
 from vtolstudy.claims import verdict as V
 
 PROP, SOBOL = "vertigo/uq/propagation", "vertigo/uq/sobol"
-TRIM_PANELS = (("alpha", "alpha (deg)"), ("alpha_w", "alpha_w (deg)"), ("delta_m", "delta_m (deg)"),
-               ("power", "power (W)"))
+TRIM_PANELS = (("alpha", "alpha [deg]"), ("alpha_w", "alpha_w [deg]"), ("delta_m", "delta_m [deg]"),
+               ("power", "power [W]"))
 TOP_FACTORS = 6
 #: published points drawn on the band panels: claim -> (panel, speed in m/s or the claim giving it)
 #: (only claims judged at the trimmed condition that the bands show; the section-3 tunnel claims are
@@ -83,7 +83,8 @@ def _published_points(validation: pd.DataFrame | None) -> dict:
 
 @style.styled
 def trim_bands_figure(prop: xr.Dataset, trim: xr.Dataset | None, validation: pd.DataFrame | None = None):
-    fig, axes = style.figure(nrows=2, ncols=2, height=4.6)
+    fig, axes = style.figure(nrows=1, ncols=4, height=2.9)   # one row, one legend under it (issue 30: 2 x 2
+    #                                                            panels printed 75 mm tall with four legends)
     points = _published_points(validation)
     V = prop["V"].values
     for ax, (var, label) in zip(np.ravel(axes), TRIM_PANELS):
@@ -113,9 +114,14 @@ def trim_bands_figure(prop: xr.Dataset, trim: xr.Dataset | None, validation: pd.
                        label="published")
         ax.set_xlabel(style.axis_label("airspeed V", "m s-1"))
         ax.set_ylabel(label)
-        if ax is not np.ravel(axes)[0] and len(ax.get_legend_handles_labels()[0]) > 3:
-            ax.legend(fontsize=6.5)
-    np.ravel(axes)[0].legend()
+    handles, labels = {}, []
+    for ax in np.ravel(axes):
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in handles:
+                handles[lab] = h
+                labels.append(lab)
+    fig.legend([handles[lab] for lab in labels], labels, loc="outside lower center", ncols=min(len(labels), 5),
+               frameon=False)
     return fig
 
 
@@ -177,7 +183,7 @@ def sobol_figure(sob: xr.Dataset, validation: pd.DataFrame | None = None):
     peak = np.nanmax(np.where(np.isfinite(ST), ST, np.nan), axis=0) if np.isfinite(ST).any() else np.zeros(fac.size)
     peak = np.nan_to_num(peak, nan=0.0)
     cols = [j for j in np.argsort(-peak) if peak[j] >= SOBOL_MIN_ST][:SOBOL_FACTORS] or list(np.argsort(-peak)[:3])
-    fig, ax = style.figure(1, 1, height=0.3 * len(outs) + 1.3)
+    fig, ax = style.figure(1, 1, height=0.23 * len(outs) + 1.15)
     data = ST[:, cols]
     im = ax.imshow(np.clip(np.nan_to_num(data, nan=0.0), 0, 1), cmap="Blues", vmin=0, vmax=1, aspect="auto")
     for i in range(len(outs)):

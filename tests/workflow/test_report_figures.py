@@ -159,7 +159,7 @@ def test_uq_bands_show_every_level_claim_they_name():
     fig = uq.trim_bands_figure(prop, None, val)
     aw = fig.axes[1]
     assert any(abs(float(np.atleast_1d(ln.get_ydata())[0]) - 20.0) < 1e-12 for ln in aw.get_lines())
-    assert "V001-AW-MAX: model's 95 % band" in [t.get_text() for t in aw.get_legend().get_texts()]
+    assert "V001-AW-MAX: model's 95 % band" in [t.get_text() for lg in fig.legends for t in lg.get_texts()]
 
 
 def test_sobol_titles_are_readable():
