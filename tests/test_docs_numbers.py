@@ -59,6 +59,58 @@ def test_built_pdf_within_the_page_count_the_readme_states():
     assert 0 < n <= int(m.group(1)), f"report.pdf has {n} pages; the README says at most {m.group(1)}"
 
 
+PRINT_HTML = ROOT / "results" / "report" / "print.html"
+LATEST = ROOT / "results" / "history" / "latest.json"
+
+
+def _after_an_edit(new: H.Snapshot) -> H.Snapshot:
+    """A previous run that differs from ``new`` as much as an edit does, and more: one config key, every
+    artifact, every reproduced value and every stage output 10 % off, three claims of another status."""
+    import copy
+    import dataclasses
+    config = copy.deepcopy(dict(new.config))
+    config.setdefault("vertigo", {}).setdefault("lqr", {}).setdefault("Q_diag", {})["u"] = 0.5
+    val = new.validation.copy()
+    val["reproduced"] = pd.to_numeric(val["reproduced"], errors="coerce") * 1.1
+    flip = val.index[val["status"].astype(str).isin(["pass", "fail"])][:3]
+    val.loc[flip, "status"] = val.loc[flip, "status"].map({"pass": "fail", "fail": "pass"})
+    outputs = {path: {**o, "values": {k: ([v[0] * 1.1, *v[1:]] if isinstance(v[0], (int, float)) and not
+                                          isinstance(v[0], bool) else v) for k, v in o.get("values", {}).items()}}
+               for path, o in new.outputs.items()}
+    artifacts = {path: {**a, "sha256": "0" * 64, "values_sha256": "0" * 64} for path, a in new.artifacts.items()}
+    return dataclasses.replace(new, id="0000_previous000", config=config, validation=val, outputs=outputs,
+                               artifacts=artifacts, config_sha256="")
+
+
+def test_the_print_after_an_edit_stays_within_the_page_count_the_readme_states():
+    """The README's page count holds after an edit too (issue 30: 30 pages on the default config, 31 after the
+    LQR-weight edit): the built print version with the box on page 1 and the section "Since the previous run"
+    of an edit that moves every value and flips three claims, laid out by WeasyPrint."""
+    m = re.search(r"at most (\d+) A4 landscape pages", README)
+    assert m
+    if not PRINT_HTML.is_file() or not LATEST.is_file():
+        pytest.skip("the study is not built (run the study: the README's first command)")
+    from report import build, pdf
+    from report import history as RH
+    _, new = RH.load_pair(LATEST)
+    ctx = RH.section_context((_after_an_edit(new), new))
+    assert ctx["box"] and ctx["flips"] and ctx["moves"]
+    html = PRINT_HTML.read_text(encoding="utf-8")
+    sec = re.search(r'(<section id="section-history" class="extra">)(.*?)(</section>)', html, re.S)
+    assert sec, "the print version has no history section"
+    number = int(re.search(r"<h2>(\d+)\. ", sec.group(2)).group(1))
+    env = build.environment()
+    part = env.get_template("_history.html.j2").render(section={"name": "history", "ctx": ctx}, number=number,
+                                                       mode="print")
+    box = env.get_template("_change_box.html.j2").render(b=ctx["box"], num={"section-history": number},
+                                                         mode="print")
+    html = html[:sec.start(2)] + part + html[sec.end(2):]
+    html = re.sub(r'<aside class="changes" id="changes-box">.*?</aside>', "", html, flags=re.S)
+    html = html.replace('<nav class="toc" id="contents">', box + '\n<nav class="toc" id="contents">', 1)
+    n = len(pdf.document(html).pages)
+    assert n <= int(m.group(1)), f"after an edit the PDF has {n} pages; the README says at most {m.group(1)}"
+
+
 def test_pyproject_declares_the_license_of_the_license_file():
     meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     lic = meta.get("license")
