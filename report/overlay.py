@@ -247,6 +247,16 @@ def declutter(fig, rounds: int = 2) -> int:
     return moves
 
 
+_TEX = {r"\alpha": "α", r"\theta": "θ", r"\delta": "δ", r"\omega": "ω", r"\Omega": "Ω", r"\beta": "β"}
+
+
+def _plain(text: str) -> str:
+    """An axis label's mathtext as plain text for the marker table (``$\\alpha$`` -> ``α``)."""
+    for k, v in _TEX.items():
+        text = text.replace(k, v)
+    return re.sub(r"[${}]", "", text).replace("_", " ")
+
+
 def _contains(ax, x, y) -> bool:
     (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
     return x0 <= x <= x1 and y0 <= y <= y1
@@ -293,7 +303,7 @@ def edge_notes(fig) -> list[M.Marker]:
         lab = getattr(fig, "_label_of", {}).get(m.claim_id)
         if lab is not None:
             lab.set_visible(False)
-        m.extra["off_axis"] = f"at {', '.join(where)}, outside the axes: noted at their edge"
+        m.extra["off_axis"] = f"at {_plain(', '.join(where))}, outside the axes: noted at their edge"
         m.reason = m.reason or m.extra["off_axis"]
         fig._marker_anchors[m.claim_id] = (ax, "axes", (ex, ey))
         out.append(m)

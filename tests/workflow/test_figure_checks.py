@@ -136,7 +136,7 @@ def test_a_marker_beyond_the_axes_is_noted_at_their_edge():
     fig, ax = style.figure(1, 1, height=2)
     ax.plot([-10, 30], [-0.5, 1.5])
     ax.set_xlim(-10, 30)
-    ax.set_xlabel("alpha [deg]")
+    ax.set_xlabel(r"$\alpha$ [deg]")
     ms = [M.Marker("IN", "y", 0.5, 0.1, "1", "pass", "pass", figure_x=10.0),
           M.Marker("OUT", "y", 0.0, 0.01, "1", "other", "other", figure_x=90.0)]
     overlay.draw(ax, ms, "1", "1")
@@ -146,8 +146,8 @@ def test_a_marker_beyond_the_axes_is_noted_at_their_edge():
     checks = figspecs.figure_checks(fig)
     assert checks["markers_unseen"] == []
     out = ms[1]
-    assert out.extra["inside"] and "outside the axes" in out.extra["off_axis"] and out.reason
-    assert any("2: alpha = 90 deg" in t.get_text() for t in ax.texts)
+    assert out.extra["inside"] and out.extra["off_axis"].startswith("at α = 90 deg, outside the axes") and out.reason
+    assert any(t.get_text().startswith("2: $\\alpha$ = 90 deg") for t in ax.texts)
     assert not ms[0].extra.get("off_axis")
 
 
