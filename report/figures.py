@@ -665,6 +665,10 @@ def schedule_check_figure(sc: xr.Dataset):
         ax.set_ylabel(style.axis_label(var, unit))
         ax.set_xlabel(style.axis_label(f"airspeed {dim.replace('_fine', '')}", sc[dim].attrs.get("units", "")))
         fin = np.asarray(y, dtype=float)[np.isfinite(y)]
+        if var == "fp_min_zeta":   # a damping near 1: three ticks of three decimals (long tick labels ran into the label)
+            from matplotlib.ticker import FormatStrFormatter, MaxNLocator
+            ax.yaxis.set_major_locator(MaxNLocator(3))
+            ax.yaxis.set_major_formatter(FormatStrFormatter("%.3f"))
         if var == "fp_min_zeta" and fin.size and np.allclose(fin, 1.0, atol=1e-9):
             # a flat line at 1 says only this (issue 30: after an LQR edit the panel was flat at 1.000)
             ax.set_ylim(0.0, 1.1)
