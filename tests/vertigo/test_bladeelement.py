@@ -347,3 +347,28 @@ def test_warm_started_throttle_solves_equal_the_cold_ones_and_stay_in_their_bloc
     for (Tc, oc), (Tw, ow) in zip(cold, warm):
         assert Tw == pytest.approx(Tc, rel=1e-10) and ow == pytest.approx(oc, rel=1e-10)
     assert om_warm == pytest.approx(rotor_speed(p, 8.0, 1.0, 0.5, 3.0, RHO), rel=1e-11)
+
+
+def test_power_13_finding_inverts_the_model_at_a_printed_power():
+    """Issue 29 item 4: the thrust a printed power buys, beside the model's: made from a known pair (the
+    power of 4.0 N at the point, the model at 3.0 N), the finding names 4.0 N, the model's 3.0 N and 33 %."""
+    import xarray as xr
+
+    from vtolstudy.vertigo.extract import dynamic_causes
+    from vtolstudy.vertigo.params import MOTOR_KEYS, PROPELLER_KEYS
+
+    pr = prop()
+    V, a = 13.0, math.radians(11.0)
+    w = float(induced_velocity(4.0, V, a, RHO, pr.disk_area))
+    P = float(np.real(electrical_power_be(pr, MOTOR, 4.0, V, a, w, RHO)["P_el"]))
+    tun = xr.Dataset({"V": ("V", [12.0, 13.0]), "thrust": ("V", [2.9, 3.0]), "alpha": ("V", [12.0, 11.0]),
+                      "converged": ("V", [True, True])}, attrs={"propeller_model": "blade_element", "rho": RHO})
+    pd_ = xr.Dataset({**{f"prop_{k}": getattr(pr, k) for k in PROPELLER_KEYS}, "prop_diameter": pr.diameter,
+                      **{f"motor_{k}": getattr(MOTOR, k) for k in MOTOR_KEYS}}, attrs={"propeller_model": "blade_element"})
+    import pandas as pd
+    claims = pd.DataFrame({"claim_id": ["V001-P-13"], "value": [P]})
+    text = dynamic_causes({"vertigo/tunnel": tun, "vertigo/propulsion": pd_}, claims)["V001-P-13"]
+    assert "buys 4 N" in text and "model's 3 N" in text and "33 %" in text
+    # the actuator disk has no such finding
+    assert dynamic_causes({"vertigo/tunnel": tun.assign_attrs(propeller_model="actuator_disk"),
+                           "vertigo/propulsion": pd_}, claims) == {}

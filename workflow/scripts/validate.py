@@ -87,9 +87,12 @@ def one(snakemake, log):
             log.warning("%s: extractor(s) %s match no claim of %s", vehicle, orphans, cpath)
         try:
             extracted = V.run_extractors({k: f for k, f in extractors.items() if k not in orphans}, artifacts)
+            causes = dict(getattr(module, "CAUSES", None) or {})
+            dyn = getattr(module, "dynamic_causes", None)   # causes computed from this run's artifacts
+            for cid, text in (dyn(artifacts, claims) if dyn else {}).items():
+                causes[cid] = f"{causes[cid]}; {text}" if cid in causes else text
             table = V.join(claims, extracted, errata=errata,
-                           vehicle_of={str(c): vehicle for c in claims["claim_id"]},
-                           causes=getattr(module, "CAUSES", None))
+                           vehicle_of={str(c): vehicle for c in claims["claim_id"]}, causes=causes or None)
         except (ValueError, RuntimeError) as e:
             _common.fail(f"{cpath}: {e}")
         counts = V.summary(table)

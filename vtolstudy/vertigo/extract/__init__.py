@@ -179,12 +179,10 @@ _LOW_ALPHA = ("the equilibrium pitch is lower than the paper's at every speed: t
               "alpha is needed; the N_p law is ours (the paper's empirical formula is not printed) and its "
               "coefficient k_N is fitted to the 14 deg elevon maximum (see the lift-law figure, model variant lift_polhamus, and "
               "vertigo.propulsion.k_N)")
-_POWER = ("actuator disk (default): one constant efficiency eta (fitted at hover) times the ideal actuator-disk "
-          "power; the paper's fixed small-pitch propeller loses efficiency at high advance ratio (sec. 3.1: 'power "
-          "increases sharply toward fast flight'), which that model does not have. Blade-element propeller "
-          "(variant fixed_pitch, issue 19): the power rises faster toward 13 m/s but still less than measured; its "
-          "geometry and section polar are published small-propeller values, not Vertigo's (the paper gives only "
-          "500 mm and 'small fixed pitch'), and only kv is fitted (to the hover power)")
+_POWER = ("blade-element propeller (default since issue 29): its geometry and section polar are published "
+          "small-propeller values, not Vertigo's (the paper gives only 500 mm and 'small fixed pitch'), and only kv "
+          "is fitted (to the hover power); the actuator disk (variant actuator_disk) has one constant efficiency eta "
+          "and no loss of efficiency at high advance ratio (sec. 3.1: 'power increases sharply toward fast flight')")
 _HOVER_EIG = ("erratum E001-EIG01-HOVER: the printed set -5.38, 1.2 +- 2.03i, -1.46, 0 is not the spectrum "
               "of any hover model with Z_w <= 0, M_q <= 0 and Z_q ~ u* ~ 0 (it implies Z_w M_q - Z_q M_w = -7.35, "
               "i.e. a positive damping derivative or Z_q >= 2.4 m/s, audit V001-EIG01-SIGN), so no physically "
@@ -206,6 +204,21 @@ _EIG13 = ("two parameters (Iy, Cm_q) cannot place four numbers: the other 13 m/s
           "trimmed model (the N_p law is ours, the paper's is not printed), and the least-squares compromise misses "
           "them by many tolerances (cost, reduced chi-square and the flagged parameters in the summary's fit "
           "quality, from identified.nc); the paper's inertia and damping are not printed")
+def dynamic_causes(artifacts, claims) -> dict:
+    """{claim id: cause text} computed from the artifacts at validation time (appended to the static
+    :data:`CAUSES` of a claim that does not pass): V001-P-13's thrust that the printed power implies
+    (issue 29 item 4, :func:`vtolstudy.vertigo.extract.tunnel.power_13_finding`)."""
+    from .tunnel import power_13_finding
+
+    out = {}
+    row = claims[claims["claim_id"].astype(str) == "V001-P-13"]
+    if len(row):
+        text = power_13_finding(artifacts, float(row["value"].iloc[0]))
+        if text:
+            out["V001-P-13"] = text
+    return out
+
+
 CAUSES = {
     "V001-KV-GT-PI": "the printed K_v = 1.25 is smaller than pi (erratum E001-KV-PI)",
     "V001-KV-WINGREF": "on the wing area K_v is 1.02, smaller still, so the reference area cannot explain the "

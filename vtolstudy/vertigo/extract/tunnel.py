@@ -119,10 +119,42 @@ def tunnel_vmax(artifacts):
     ds = need(artifacts, TUNNEL)
     if ds.attrs.get("propeller_model", "actuator_disk") != "blade_element" or "V_power_limit" not in ds:
         raise Unavailable("the actuator-disk propeller has no motor power limit (its power is an unbounded output); "
-                          "the blade-element propeller with DC motors at 11.1 V (variant fixed_pitch) has one")
+                          "the blade-element propeller with DC motors at 11.1 V (the default) has one")
     Vl = float(ds["V_power_limit"])
     reason = ds["V_power_limit"].attrs.get("reason", "")
     if not np.isfinite(Vl):
         raise Unavailable(f"no power limit found: {reason}")
     return float(ds["V_max_powered"]), (f"{reason}: the highest whole speed with throttle <= 1 is "
                                         f"{float(ds['V_max_powered']):g} m s-1 (tunnel condition, flaps 0)")
+
+
+def power_13_finding(artifacts, published_W: float, V: float = 13.0) -> str | None:
+    """Issue 29 item 4: the thrust that a printed electrical power ``published_W`` (W) buys at the tunnel
+    point of airspeed V (m s-1) with the study's blade-element propeller and DC motors (propulsion.nc),
+    beside the model's tunnel-condition thrust there (tunnel.nc): in the tunnel condition the thrust
+    balances the airframe's drag along the flow, so their ratio is the drag the printed power implies
+    over the drag the polar (eq. 2) gives. A finding that inverts the model at a printed value
+    (bladeelement.thrust_at_power), never a fit: nothing is tuned to it. None with the actuator disk or
+    when the point or the artifacts are missing."""
+    from vtolstudy.vertigo.bladeelement import thrust_at_power
+    from vtolstudy.vertigo.params import propulsion_fields_from_artifact
+
+    tun, prop = artifacts.get(TUNNEL), artifacts.get("vertigo/propulsion")
+    if tun is None or prop is None or tun.attrs.get("propeller_model", "actuator_disk") != "blade_element":
+        return None
+    ok = tun["converged"].values.astype(bool) & (np.abs(tun["V"].values - V) < 1e-9)
+    if not ok.any() or not np.isfinite(published_W):
+        return None
+    i = int(np.flatnonzero(ok)[0])
+    T_model = float(tun["thrust"].values[i])
+    alpha = np.radians(float(tun["alpha"].values[i]))
+    fields = propulsion_fields_from_artifact(prop)
+    try:
+        r = thrust_at_power(fields["propeller"], fields["motor"], float(published_W), V, alpha, float(tun.attrs["rho"]))
+    except ValueError:
+        return None
+    return (f"finding (issue 29): with this propeller and these motors the printed {published_W:g} W at {V:g} m/s "
+            f"buys {r['T']:.3g} N of thrust (throttle {r['throttle']:.2f}) against the model's {T_model:.3g} N at the "
+            f"same incidence ({np.degrees(alpha):.3g} deg): {100 * (r['T'] / T_model - 1):.0f} % more thrust, so that much "
+            f"more airframe drag than the polar gives (the miss is the drag's, not the propeller's); a diagnostic, "
+            f"nothing is fitted to it")
