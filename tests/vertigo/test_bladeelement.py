@@ -285,7 +285,7 @@ def test_batched_throttle_linearization_and_power_equal_the_scalar_model(params,
         np.testing.assert_allclose(B[k], Bs, rtol=1e-6, atol=1e-8)
     w = np.array([pt.z[4] for pt in pts])
     P_scalar, _ = power_outputs(T, w, V, a, p)
-    np.testing.assert_allclose(_power(T[:, None], w[:, None], V[:, None], a[:, None], BatchParams.from_scalar(p, 1))[:, 0],
+    np.testing.assert_allclose(_power(T[:, None], w[:, None], V[:, None], a[:, None], BatchParams.from_scalar(p, 1))[0][:, 0],
                                P_scalar, rtol=1e-10)
 
 

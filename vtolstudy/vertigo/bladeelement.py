@@ -178,6 +178,27 @@ def rotor_speed(prop: BladeElementPropeller, T, u_axial, v_plane, w, rho, iters:
     hint = _WARM.get() if real and T.ndim == 0 else None     # warm_started(): the last speed of this propeller
     if hint is not None and ("omega", prop) in hint:
         om = np.asarray(hint[("omega", prop)])
+    if real and om.ndim and om.size > 1:   # arrays of points: Newton on the points not yet converged only
+        om = np.array(om, dtype=float)
+        rho_a = np.broadcast_to(np.asarray(rho, dtype=float), om.shape) if np.ndim(rho) else rho
+        active = np.ones(om.shape, dtype=bool)
+        for _ in range(iters):
+            idx = np.nonzero(active)
+            if not idx[0].size:
+                break
+            oa = om[idx]
+            h = 1e-30 * oa
+            fc = _thrust_residual(prop, oa + 1j * h, T[idx], ua[idx], vp[idx], w[idx],
+                                  rho_a[idx] if np.ndim(rho_a) else rho_a)
+            step = fc.real / (fc.imag / h)
+            big = np.abs(step) > 0.5 * np.abs(oa)
+            on = oa - np.where(big, 0.5 * np.abs(oa) * np.sign(step), step)
+            om[idx] = on
+            # a point stops at its own convergence, as the scalar path does, so its root does not depend
+            # on which other points share the array
+            done = ~(np.abs(step) > 1e-13 * np.abs(on))
+            active[tuple(i[done] for i in idx)] = False
+        return om
     for _ in range(iters):
         if real:   # one complex-step evaluation gives the residual and its exact slope
             h = 1e-30 * om

@@ -84,7 +84,7 @@ def models(values: dict, nominal: dict, n: int, lift_law: str, model: dict | Non
     return p, c, BatchDynamics(full["Iy"], full["Cm_q"], thrust_input)
 
 
-def linearize_batch(x0, u0, p, c, dyn, h=1e-30):
+def linearize_batch(x0, u0, p, c, dyn, h=1e-30, be_state=None):
     """A (N, 5, 5), B (N, 5, 2) by complex steps; x0 (5, N), u0 (2, N) = (thrust N, elevon rad) at the
     trim, parameters of shape (N,). With dyn.thrust_input = "power" the returned A, B are those of the
     power command (W): A_P = A_T + B_T[:, 0] dT/dx, B_P[:, 0] = B_T[:, 0] dT/dP, with T(u, w, P) the
@@ -93,7 +93,7 @@ def linearize_batch(x0, u0, p, c, dyn, h=1e-30):
     if dyn.thrust_input == "thrust":
         return A, B
     if dyn.thrust_input == "throttle":
-        return _throttle_chain(A, B, x0, u0, p, h)
+        return _throttle_chain(A, B, x0, u0, p, h, be_state)
     T = u0[0]
     u, w = x0[0], x0[1]
 
@@ -131,7 +131,7 @@ def _throttle_residual_batch(T, om, u, w, thr, p):
     return np.stack([Tb - T, Q / m.n_motors - (I - m.no_load_current) / m.kv])
 
 
-def _throttle_chain(A, B, x0, u0, p, h):
+def _throttle_chain(A, B, x0, u0, p, h, be_state=None):
     """A, B of the throttle command from those of the thrust command: the thrust T(u, w, throttle) of
     the steady motor-propeller pair is implicit in G(T, Omega; u, w, throttle) = 0
     (:func:`_throttle_residual_batch`); dT/d(u, w, throttle) = -[G_y^-1 G_p]_T with y = (T, Omega),
@@ -144,15 +144,22 @@ def _throttle_chain(A, B, x0, u0, p, h):
     from .dynamics import _induced_ratio_cs
     w0 = np.sqrt(T / (2 * p.rho * p.disk_area))
     wi = w0 * _induced_ratio_cs(V / w0, alpha)
-    st = electrical_power_be(p.propeller, p.motor, T, V, alpha, wi, p.rho)
-    om, thr = np.real(st["omega"]), np.real(st["throttle"])
+    if be_state is None:
+        st = electrical_power_be(p.propeller, p.motor, T, V, alpha, wi, p.rho)
+        om, thr = np.real(st["omega"]), np.real(st["throttle"])
+    else:   # the operating points already solved by the caller (propagate: one rotor-speed solve per point)
+        om, thr = (np.asarray(be_state[k], dtype=float) for k in ("omega", "throttle"))
     args = [T, om, u, w, thr]
     cols = []
-    for j in range(5):
+    for j in range(4):
         a = [x.astype(complex) for x in args]
         step = h * np.maximum(np.abs(args[j]), 1.0)
         a[j] = a[j] + 1j * step
         cols.append(np.imag(_throttle_residual_batch(*a, p)) / step)   # (2, N)
+    # the throttle enters the motor's current only, I = (thr U_bat - Omega/K_v)/R: dG/dthr in closed form
+    # (G = (T_b - T, Q/n - (I - I_0)/K_v)), no element evaluation
+    m = p.motor
+    cols.append(np.stack([np.zeros_like(T), -np.broadcast_to(m.voltage / (m.resistance * m.kv), T.shape)]))
     Gy = np.stack([cols[0], cols[1]], axis=-1).transpose(1, 0, 2)   # (N, 2, 2)
     Gp = np.stack([cols[2], cols[3], cols[4]], axis=-1).transpose(1, 0, 2)   # (N, 2, 3)
     dy = -np.linalg.solve(Gy, Gp)   # (N, 2, 3): d(T, Omega)/d(u, w, throttle)
@@ -220,12 +227,14 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
     idx = np.flatnonzero(flat)
     A = np.full((nV * n, 5, 5), np.nan)
     B = np.full((nV * n, 5, 2), np.nan)
+    power, be = _power(T, w, Vm, a, p)   # the blade-element operating points once (power and the throttle chain)
     if idx.size:
         Vf, af, Tf, dmf = Vm.ravel()[idx], a.ravel()[idx], T.ravel()[idx], dm.ravel()[idx]
         x0 = np.stack([Vf * np.cos(af), Vf * np.sin(af), 0 * Vf, af, 0 * Vf])
         u0 = np.stack([Tf, dmf])
+        st = None if be is None else {k: be[k].ravel()[idx] for k in ("omega", "throttle")}
         A[idx], B[idx] = linearize_batch(x0, u0, pt.take(idx), _take(ct, idx),
-                                         BatchDynamics(dt.Iy[idx], dt.Cm_q[idx], dyn.thrust_input))
+                                         BatchDynamics(dt.Iy[idx], dt.Cm_q[idx], dyn.thrust_input), be_state=st)
     # a converged point whose linearization is not finite is flagged (linear_ok False), never dropped
     lin_ok = flat & np.all(np.isfinite(A), axis=(1, 2)) & np.all(np.isfinite(B), axis=(1, 2))
     A[~lin_ok], B[~lin_ok] = np.nan, np.nan
@@ -250,7 +259,7 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
             "alpha_w": var(deg(aw), "degree", "trim effective wing angle of attack"),
             "delta_m": var(deg(dm), "degree", "trim elevon deflection"),
             "thrust": var(T, "N", "trim thrust"),
-            "power": var(_power(T, w, Vm, a, p), "W", "trim electrical power"),
+            "power": var(power, "W", "trim electrical power"),
             "V_R": var(VR, "m s-1", "slipstream velocity"),
             "N_p": var(normal_force_of(T, w, Vm, a, _row(p)), "N", "propeller normal force"),
             "residual": var(sw["residual"], "1", "2-norm of the Fig. 19 residual vector"),
@@ -278,17 +287,19 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
 
 
 def _power(T, w, Vm, a, p: BatchParams):
-    """Electrical power (W) of the trim points (n_V, n): the actuator disk's T (V cos a + w)/eta, or the
-    blade-element propeller and DC motors (vtolstudy.vertigo.bladeelement.electrical_power_be on the
-    arrays; issue 29); NaN where the trim failed."""
+    """(power, state): the electrical power (W) of the trim points (n_V, n), the actuator disk's
+    T (V cos a + w)/eta (state None), or the blade-element propeller and DC motors
+    (vtolstudy.vertigo.bladeelement.electrical_power_be on the arrays; issue 29; state: its dict of
+    (n_V, n) real arrays, omega and throttle among them); NaN where the trim failed."""
     if p.power_model != "blade_element":
-        return electrical_power(T, w, Vm, a, np.asarray(p.eta)[None, :])
+        return electrical_power(T, w, Vm, a, np.asarray(p.eta)[None, :]), None
     from .bladeelement import electrical_power_be
     ok = np.isfinite(T) & np.isfinite(w) & (T > 0) & (w > 0)
     with np.errstate(all="ignore"):
-        P = np.real(electrical_power_be(p.propeller, p.motor, np.where(ok, T, 1.0), Vm, np.where(ok, a, 1.0),
-                                        np.where(ok, w, 1.0), np.asarray(p.rho)[None, :])["P_el"])
-    return np.where(ok, P, np.nan)
+        st = electrical_power_be(p.propeller, p.motor, np.where(ok, T, 1.0), Vm, np.where(ok, a, 1.0),
+                                 np.where(ok, w, 1.0), np.asarray(p.rho)[None, :])
+    st = {k: np.where(ok, np.real(v), np.nan) for k, v in st.items()}
+    return st["P_el"], st
 
 
 def _row(p: BatchParams) -> BatchParams:
