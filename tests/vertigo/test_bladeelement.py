@@ -372,3 +372,31 @@ def test_power_13_finding_inverts_the_model_at_a_printed_power():
     # the actuator disk has no such finding
     assert dynamic_causes({"vertigo/tunnel": tun.assign_attrs(propeller_model="actuator_disk"),
                            "vertigo/propulsion": pd_}, claims) == {}
+
+
+def test_batched_tunnel_sweep_and_its_power_limit_equal_the_tunnel_stage(params, coef):
+    """Issue 29 item 3: the propagation's wind-tunnel sweep (batch.sweep_batch, tunnel mode) equals the
+    scalar tunnel sweep point by point, and its throttle-1 crossing (uq_claims.power_limit_speed, linear
+    between 0.5 m/s points) equals the tunnel stage's brentq limit within the interpolation's error."""
+    from vtolstudy.vertigo.batch import BatchParams
+    from vtolstudy.vertigo.propagate import tunnel_batch
+    from vtolstudy.vertigo.uq_claims import power_limit_speed
+
+    p = be_params(params)
+    grid = speed_grid(0.1, 13.0, 0.5)
+    pts = tunnel_sweep(grid, p, coef)
+    n = 2
+    pb = BatchParams.from_scalar(p, n)
+    cb = type(coef)(**{k: np.full(n, getattr(coef, k)) for k in coef.__dataclass_fields__})
+    V_ext = np.round(np.concatenate([grid, np.arange(13.5, 40.0 + 1e-9, 0.5)]), 9)
+    ds = tunnel_batch(pb, cb, V_ext, n, 0.0)
+    k = len(grid)
+    np.testing.assert_allclose(ds["tunnel_alpha"].values[0, :k], np.degrees([pt.z[1] for pt in pts]), atol=1e-9)
+    np.testing.assert_allclose(ds["tunnel_thrust"].values[1, :k], [pt.z[0] for pt in pts], rtol=1e-10)
+    solve = lambda V, g: solve_tunnel_point(V, np.delete(g, 8), p, coef, 0.0)
+    Vl = continue_to_limit(solve, pts[-1].V, pts[-1].z, p, 0.5, 40.0)["V_limit"]
+    Vb = power_limit_speed(ds["V_tunnel"].values, ds["tunnel_throttle"].values)
+    assert Vb == pytest.approx([Vl, Vl], abs=0.01)
+    # a row never reaching 1, and one whose bracket holds an unconverged point, have no limit
+    t = np.array([[0.5, 0.7, 0.9], [0.5, np.nan, 1.2]])
+    assert np.isnan(power_limit_speed(np.array([1.0, 2.0, 3.0]), t)).all()

@@ -82,14 +82,18 @@ def test_unconverged_sample_goes_through_the_extractor(prop):
 
 
 def test_no_band_for_a_claim_at_another_condition():
-    """The propagation solves the trimmed equilibrium: no claim judged at the wind-tunnel condition
-    (an extractor that reads vertigo/tunnel) is among the propagated claims."""
+    """Every propagated claim is computed at its own condition: a claim whose extractor reads the
+    wind-tunnel artifact is one of the tunnel claims, computed from the propagation's tunnel sweep
+    (issue 29), and no trimmed-condition definition serves a tunnel claim."""
     import inspect
     for cid in uq_claims.CLAIMS:
         if cid in EXTRACTORS:
             src = inspect.getsource(EXTRACTORS[cid].__wrapped__ if hasattr(EXTRACTORS[cid], "__wrapped__")
                                     else EXTRACTORS[cid])
-            assert "TUNNEL" not in src and "tunnel" not in getattr(EXTRACTORS[cid], "__name__", ""), cid
+            reads_tunnel = "TUNNEL" in src or "tunnel" in getattr(EXTRACTORS[cid], "__name__", "")
+            assert reads_tunnel == (cid in uq_claims.TUNNEL_CLAIMS), cid
+    fast_src = inspect.getsource(uq_claims._fast)
+    assert not any(c in fast_src for c in uq_claims.TUNNEL_CLAIMS)
 
 
 def test_chunked_and_unchunked_propagations_are_identical(nominal):
@@ -126,3 +130,24 @@ def test_claim_units_are_udunits_and_those_of_the_claims_table():
     for cid, unit in CLAIM_UNITS.items():
         if cid in table.index:
             assert table.loc[cid, "unit"] == unit, cid
+
+
+def test_tunnel_claims_equal_the_tunnel_extractors(nominal):
+    """Issue 29 item 3: the propagation's wind-tunnel claims (P-13, P-MIN, P-MIN-V) equal the tunnel
+    extractors on each sample's pseudo tunnel artifact, for a fully converged sample (vectorised path)
+    and for one with an unconverged point (the extractor itself)."""
+    rng = np.random.default_rng(5)
+    n = 3
+    values = {"mass": 1.6 + rng.uniform(-0.05, 0.05, n), "Kp": 2.6 + rng.uniform(-0.05, 0.05, n)}
+    V_t = np.round(np.concatenate([GRID, [13.6, 14.2]]), 9)
+    ds = PR.propagate(values, nominal, GRID, Q, R, tunnel={"V": V_t, "delta_m": 0.0})
+    assert "tunnel_throttle" not in ds    # the actuator disk: no throttle, no power limit
+    conv = ds["tunnel_converged"].values.copy()
+    conv[2, 4] = False                    # sample 2 takes the extractor path
+    ds["tunnel_converged"] = (("sample", "V_tunnel"), conv)
+    got = uq_claims.tunnel_claims(ds, EXTRACTORS)
+    for j in range(n):
+        arts = uq_claims._tunnel_pseudo(ds, j, 13.0)
+        for cid in ("V001-P-13", "V001-P-MIN", "V001-P-MIN-V"):
+            assert got[cid][j] == pytest.approx(EXTRACTORS[cid](arts)[0], rel=1e-12), (cid, j)
+    assert np.isnan(got["V001-TUNNEL-VMAX"]).all()

@@ -134,23 +134,25 @@ def full_residuals(Z, V, p: BatchParams, c: WingCoefficients):
     return residuals(Z, V, p, c)
 
 
-def _jacobian(y, V, p, c, h=1e-30):
-    """F(y) (3, n) and dF/dy (n, 3, 3) by complex steps along T, alpha, dm."""
+def _jacobian(y, V, p, c, h=1e-30, k=3):
+    """F(y) (k, n) and dF/dy (n, k, k) by complex steps along T, alpha[, dm]: k = 3 the trim (residuals
+    1, 2, 9 in T, alpha, dm), k = 2 the wind-tunnel condition (residuals 1, 2 in T, alpha; dm fixed)."""
     n = y.shape[1]
-    J = np.empty((n, 3, 3))
+    J = np.empty((n, k, k))
     F = None
-    for j in range(3):
+    for j in range(k):
         yc = y.astype(complex)
         yc[j] += 1j * h
-        Fc = reduced_residuals(yc, V, p, c)
+        Fc = reduced_residuals(yc, V, p, c)[:k]
         J[:, :, j] = (Fc.imag / h).T
         if F is None:
             F = Fc.real
     return F, J
 
 
-def newton(y0, V, p: BatchParams, c: WingCoefficients, max_iter=50, xtol=1e-14):
+def newton(y0, V, p: BatchParams, c: WingCoefficients, max_iter=50, xtol=1e-14, k=3):
     """Damped Newton on the reduced system for every sample; y0 (3, n) -> (y (3, n), iterations (n,)).
+    k = 2: the wind-tunnel condition, Newton in (T, alpha) on residuals 1, 2 with dm = y0[2] fixed.
 
     A step is cut so that T stays > 0, |d alpha| <= 0.3 rad and alpha stays in [0, pi/2].
     Iterates until the step is below xtol (relative) for every active sample.
@@ -166,11 +168,13 @@ def newton(y0, V, p: BatchParams, c: WingCoefficients, max_iter=50, xtol=1e-14):
         ya = y[:, idx]
         pa, ca = p.take(idx), take_coefficients(c, idx)
         with np.errstate(all="ignore"):
-            F, J = _jacobian(ya, V, pa, ca)
+            F, J = _jacobian(ya, V, pa, ca, k=k)
             ok = np.isfinite(F).all(axis=0) & np.isfinite(J).all(axis=(1, 2))
-            ok &= np.abs(np.linalg.det(np.where(ok[:, None, None], J, np.eye(3)))) > 0
-            Jg = np.where(ok[:, None, None], J, np.eye(3))
+            ok &= np.abs(np.linalg.det(np.where(ok[:, None, None], J, np.eye(k)))) > 0
+            Jg = np.where(ok[:, None, None], J, np.eye(k))
             dy = -np.linalg.solve(Jg, np.where(ok, F, 0.0).T[:, :, None])[:, :, 0].T
+            if k < 3:
+                dy = np.concatenate([dy, np.zeros((3 - k, dy.shape[1]))])
         scale = np.minimum(1.0, 0.3 / np.maximum(np.abs(dy[1]), 1e-300))
         scale = np.minimum(scale, np.where(dy[0] < 0, 0.5 * ya[0] / np.maximum(-dy[0], 1e-300), 1.0))
         yn = ya + scale * dy
@@ -188,35 +192,50 @@ def hover_guess_batch(V, p: BatchParams, n: int):
     return np.stack([np.broadcast_to(p.mass * p.g, (n,)).astype(float), np.full(n, np.radians(89.0)), np.zeros(n)])
 
 
-def solve_batch(V, y0, p: BatchParams, c: WingCoefficients, tol=1e-10, max_iter=50):
-    """Equilibrium at airspeed V (m s-1) for every sample from guesses y0 (3, n).
+def solve_batch(V, y0, p: BatchParams, c: WingCoefficients, tol=1e-10, max_iter=50, tunnel: bool = False):
+    """Equilibrium at airspeed V (m s-1) for every sample from guesses y0 (3, n). ``tunnel``: the
+    wind-tunnel condition (vtolstudy.vertigo.tunnel: dm = y0[2] fixed, the moment equation not imposed,
+    the residual the 2-norm of the other nine).
 
     Returns (Z (10, n), residual (n,) 2-norm of the 10 Fig. 19 residuals, converged (n,),
     iterations (n,)). converged means residual <= tol and a physical root (T > 0, w > 0,
     0 <= alpha <= 90 deg), the scalar solver's criterion.
     """
-    y, it = newton(y0, V, p, c, max_iter)
+    y, it = newton(y0, V, p, c, max_iter, k=2 if tunnel else 3)
     with np.errstate(all="ignore"):
         Z = explicit_state(y[0], y[1], y[2], V, p, c).real
-        r = np.linalg.norm(full_residuals(Z, V, p, c), axis=0)
+        R = full_residuals(Z, V, p, c)
+        r = np.linalg.norm(np.delete(R, 8, axis=0) if tunnel else R, axis=0)
     r = np.where(np.isfinite(r), r, np.inf)
     physical = np.all(np.isfinite(Z), axis=0) & (Z[0] > 0) & (Z[4] > 0) & (Z[1] >= 0) & (Z[1] <= np.pi / 2 + 1e-9)
     return Z, r, (r <= tol) & physical, it
 
 
-def sweep_batch(V_grid, p: BatchParams, c: WingCoefficients, n: int, tol=1e-10, max_iter=50):
+def sweep_batch(V_grid, p: BatchParams, c: WingCoefficients, n: int, tol=1e-10, max_iter=50, delta_m=None):
     """Continuation over V_grid (strictly increasing, m s-1) for n samples: the loop of
     :func:`vtolstudy.vertigo.continuation.speed_continuation` (the scalar sweeps' loop), iterating
-    in (T, alpha, dm); the iterations of the retries of a point are added to its count.
+    in (T, alpha, dm); the iterations of the retries of a point are added to its count. ``delta_m``
+    (rad): the wind-tunnel condition instead (elevon fixed, moment not imposed; vtolstudy.vertigo.tunnel).
 
     Returns dict of arrays: Z (n_V, 10, n), residual (n_V, n), converged (n_V, n), iterations (n_V, n).
     """
+    tunnel = delta_m is not None   # the wind-tunnel condition with the elevon fixed at delta_m (rad)
+
     def solve(V, guess, idx):
         pp, cc = (p, c) if idx is None else (p.take(idx), take_coefficients(c, idx))
-        z, r, ok, it = solve_batch(V, guess, pp, cc, tol, max_iter)
+        if tunnel:
+            guess = np.array(guess, dtype=float)
+            guess[2] = delta_m
+        z, r, ok, it = solve_batch(V, guess, pp, cc, tol, max_iter, tunnel)
         return {"y": z[[0, 1, 8]], "Z": z, "residual": r, "converged": ok, "iterations": it}
 
-    out = speed_continuation(V_grid, solve, lambda V: hover_guess_batch(V, p, n), n, summed=("iterations",))
+    def hover(V):
+        g = hover_guess_batch(V, p, n)
+        if tunnel:
+            g[2] = delta_m
+        return g
+
+    out = speed_continuation(V_grid, solve, hover, n, summed=("iterations",))
     return {"Z": np.array([o["Z"] for o in out]).reshape(len(out), 10, n),
             "residual": np.array([o["residual"] for o in out]).reshape(len(out), n),
             "converged": np.array([o["converged"] for o in out], dtype=bool).reshape(len(out), n),

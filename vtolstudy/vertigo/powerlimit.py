@@ -16,6 +16,9 @@ import math
 
 import numpy as np
 
+#: m s-1, how far the power-limit search continues a sweep beyond its grid (tunnel stage, propagation)
+V_MAX_SEARCH = 40.0
+
 
 def _throttle(z, V, p):
     from .bladeelement import electrical_power_be

@@ -199,7 +199,7 @@ def _tile(obj, cls, names, nV):
 
 def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=1e-10, max_iter=50,
               model: dict | None = None, thrust_input: str = "thrust", sweep: dict | None = None,
-              propulsion: dict | None = None) -> xr.Dataset:
+              propulsion: dict | None = None, tunnel: dict | None = None) -> xr.Dataset:
     """Trim, linearization, modes and LQR closed loops of every sample.
 
     values: {input name: (n,)} drawn inputs; nominal: {parameter: float} for the rest.
@@ -210,6 +210,10 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
     eigenvalues, lqr_ok; a failed point is NaN and flagged, never dropped.
     sweep: the batched trim sweep of exactly these parameters when it is already solved (the
     calibration-consistent re-solve of vtolstudy.vertigo.recalibrate ends with it), else solved here.
+    tunnel: {"V": (n_T,) m s-1, "delta_m": rad} adds the wind-tunnel condition of every sample (sec. 3.0,
+    vtolstudy.vertigo.tunnel; issue 29 item 3) over its own grid ``V_tunnel`` (the trim grid continued
+    beyond its end, for the power limit): tunnel_converged, tunnel_alpha (degree), tunnel_thrust (N),
+    tunnel_power (W) and, with the blade-element propeller, tunnel_throttle (1).
     """
     V_grid = np.asarray(V_grid, dtype=float)
     n = int(np.size(next(iter(values.values())))) if values else 1
@@ -283,7 +287,32 @@ def propagate(values: dict, nominal: dict, V_grid, Q, R, lift_law="linear", tol=
     ds.attrs["lift_law"] = lift_law
     ds.attrs["thrust_input"] = thrust_input
     ds.attrs["model_options"] = json.dumps(dict(sorted((model or {}).items())), sort_keys=True, default=str)
+    if tunnel is not None:
+        ds = ds.merge(tunnel_batch(p, c, tunnel["V"], n, float(tunnel["delta_m"]), tol, max_iter))
     return ds
+
+
+def tunnel_batch(p: BatchParams, c: WingCoefficients, V_grid, n: int, delta_m: float, tol=1e-10, max_iter=50) -> xr.Dataset:
+    """The wind-tunnel condition of n samples over V_grid (m s-1, increasing) with the elevon fixed at
+    delta_m (rad): vtolstudy.vertigo.batch.sweep_batch in its tunnel mode (residuals 1, 2 in T, alpha;
+    the moment left unbalanced, as vtolstudy.vertigo.tunnel), the electrical power and, for the
+    blade-element propeller, the motors' throttle of every point. Dataset over (sample, V_tunnel)."""
+    V_grid = np.asarray(V_grid, dtype=float)
+    sw = sweep_batch(V_grid, p, c, n, tol, max_iter, delta_m=delta_m)
+    Z, conv = sw["Z"], sw["converged"]
+    T, a, w = Z[:, 0, :], Z[:, 1, :], Z[:, 4, :]
+    Vm = V_grid[:, None] * np.ones((1, n))
+    power, be = _power(np.where(conv, T, np.nan), w, Vm, a, p)
+    dims = ("sample", "V_tunnel")
+    out = {"tunnel_converged": (dims, conv.T, {"units": "1", "long_name": "wind-tunnel point converged (forces balanced, flaps fixed)"}),
+           "tunnel_alpha": (dims, np.degrees(np.where(conv, a, np.nan)).T, {"units": "degree", "long_name": "wind-tunnel angle of attack"}),
+           "tunnel_thrust": (dims, np.where(conv, T, np.nan).T, {"units": "N", "long_name": "wind-tunnel thrust"}),
+           "tunnel_power": (dims, np.where(conv, power, np.nan).T, {"units": "W", "long_name": "wind-tunnel electrical power"})}
+    if be is not None:
+        out["tunnel_throttle"] = (dims, np.where(conv, be["throttle"], np.nan).T, {
+            "units": "1", "long_name": "motor throttle the wind-tunnel point needs (> 1: beyond the power limit)"})
+    return xr.Dataset(out, coords={"V_tunnel": ("V_tunnel", V_grid, {"units": "m s-1", "long_name": "airspeed of the wind-tunnel sweep"})},
+                      attrs={"tunnel_delta_m_deg": float(np.degrees(delta_m))})
 
 
 def _power(T, w, Vm, a, p: BatchParams):

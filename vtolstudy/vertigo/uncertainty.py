@@ -292,6 +292,9 @@ def model_inputs(params_cfg: dict, aero, propulsion, identified, coefficient_set
         blocks.append(((k,), np.array([nominal[k]]), np.array([[float(propulsion[f"{k}_stderr"]) ** 2]])))
     if propulsion.attrs.get("propeller_model") == "blade_element":   # issue 29: the hover power calibrates K_v
         nominal["kv"] = float(propulsion["motor_kv"])
+        # the motor constants an input may draw (vtolstudy.vertigo.propagate.MOTOR_INPUTS; issue 29 item 3)
+        nominal["motor_resistance"] = float(propulsion["motor_resistance"])
+        nominal["motor_no_load_current"] = float(propulsion["motor_no_load_current"])
         blocks.append((("kv",), np.array([nominal["kv"]]), np.array([[float(propulsion["motor_kv_stderr"]) ** 2]])))
     if "covariance_log" not in identified:
         raise ValueError("identified.nc has no 'covariance_log' of (log Iy, log(-Cm_q)): rerun the identify rule")

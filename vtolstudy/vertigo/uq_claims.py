@@ -7,11 +7,16 @@ converged; any other sample goes through the extractor itself on its pseudo-arti
 (vtolstudy.vertigo.propagate.pseudo_artifacts), so every value is the extractor's
 (tested: tests/vertigo/test_uq_claims.py). Units are the claims' (degree, W, m s-1, rad s-1).
 
-The propagation solves the trimmed equilibrium (Fig. 19) only. The section-3 claims (alpha at 13, 9,
-4 m/s, the power curve) are judged at the wind-tunnel condition (tunnel.nc: flaps fixed at 0 deg,
-moment unbalanced), which the propagation does not cover: their trimmed-condition counterparts are
+The section-3 claims (alpha at 13, 9, 4 m/s, the power curve) are judged at the wind-tunnel condition
+(tunnel.nc: flaps fixed at 0 deg, moment unbalanced); their trimmed-condition counterparts are
 propagated as model outputs named ``trim:...`` (never as those claims), so no band is attached to a
-claim at a condition other than its own.
+claim at a condition other than its own. Since issue 29 the propagation also solves the wind-tunnel
+condition (``tunnel_*`` variables over ``V_tunnel``, the trim grid continued to the power limit), and
+the power claims V001-P-13, V001-P-MIN, V001-P-MIN-V and the power limit V001-TUNNEL-VMAX get their
+bands at their own condition (:data:`TUNNEL_CLAIMS`): the first three by the tunnel extractors'
+definitions on the tunnel grid up to the trim grid's end, TUNNEL-VMAX as the floor of the first
+throttle-1 crossing, located by linear interpolation of the throttle between the 0.2 m/s grid points
+(the tunnel stage solves the crossing by brentq: the two agree to the interpolation's error, tested).
 """
 from __future__ import annotations
 
@@ -158,6 +163,76 @@ CLAIM_UNITS = {
 }
 
 
+#: the wind-tunnel claims of the propagation's tunnel sweep (issue 29 item 3)
+TUNNEL_CLAIMS = ("V001-P-13", "V001-P-MIN", "V001-P-MIN-V", "V001-TUNNEL-VMAX")
+CLAIMS = CLAIMS + TUNNEL_CLAIMS
+CLAIM_UNITS.update({"V001-P-13": "W", "V001-P-MIN": "W", "V001-P-MIN-V": "m s-1", "V001-TUNNEL-VMAX": "m s-1"})
+
+
+def power_limit_speed(V, throttle):
+    """(n,) airspeed (m s-1) of the first throttle-1 crossing of each row of throttle (n, n_V) over V
+    (n_V,): linear interpolation between the last point at or below 1 and the first above; NaN when
+    the throttle never reaches 1 on V, when the crossing's bracket holds an unconverged (NaN) point,
+    or when the first point already needs more than 1."""
+    V = np.asarray(V, dtype=float)
+    t = np.asarray(throttle, dtype=float)
+    n = t.shape[0]
+    out = np.full(n, np.nan)
+    above = np.nan_to_num(t, nan=-np.inf) >= 1.0
+    has = above.any(axis=1)
+    k = np.argmax(above, axis=1)
+    for i in np.flatnonzero(has & (k > 0)):
+        j = int(k[i])
+        ta, tb = t[i, j - 1], t[i, j]
+        if np.isfinite(ta) and ta <= 1.0:
+            out[i] = V[j - 1] + (1.0 - ta) * (V[j] - V[j - 1]) / (tb - ta) if tb != ta else V[j]
+    return out
+
+
+def _tunnel_pseudo(ds: xr.Dataset, j: int, V_end: float) -> dict:
+    """{"vertigo/tunnel": tunnel.nc-like dataset} of sample j on the tunnel grid up to V_end."""
+    s = ds.isel(sample=j)
+    m = s["V_tunnel"].values <= V_end + 1e-9
+    t = xr.Dataset({"power": ("V", s["tunnel_power"].values[m]), "alpha": ("V", s["tunnel_alpha"].values[m]),
+                    "converged": ("V", s["tunnel_converged"].values[m].astype(bool))},
+                   coords={"V": ("V", s["V_tunnel"].values[m])})
+    return {"vertigo/tunnel": t}
+
+
+def tunnel_claims(ds: xr.Dataset, extractors: dict) -> dict:
+    """{claim id: (n_sample,)} of :data:`TUNNEL_CLAIMS` from the propagation's tunnel variables (NaN
+    for every sample without them). Samples whose tunnel sweep converged at every point up to the trim
+    grid's end take the vectorised definitions, the others the extractors themselves on their
+    pseudo tunnel artifact; TUNNEL-VMAX is :func:`power_limit_speed` floored (NaN without a throttle)."""
+    n = ds.sizes["sample"]
+    out = {c: np.full(n, np.nan) for c in TUNNEL_CLAIMS}
+    if "tunnel_power" not in ds:
+        return out
+    V_end = float(ds["V"].values.max())
+    Vt = ds["V_tunnel"].values.astype(float)
+    m = Vt <= V_end + 1e-9
+    conv = ds["tunnel_converged"].values.astype(bool)
+    full = conv[:, m].all(axis=1)
+    P, a = ds["tunnel_power"].values[:, m].astype(float), ds["tunnel_alpha"].values[:, m].astype(float)
+    if full.any():
+        out["V001-P-13"][full] = _at(Vt[m], P[full], 13.0)
+        Vs, ys, _ = _argext(Vt[m], P[full], a[full], "min")
+        out["V001-P-MIN"][full], out["V001-P-MIN-V"][full] = ys, Vs
+    from vtolstudy.claims.extract import Unavailable
+    for j in np.flatnonzero(~full & conv[:, m].any(axis=1)):
+        arts = _tunnel_pseudo(ds, int(j), V_end)
+        for cid in ("V001-P-13", "V001-P-MIN", "V001-P-MIN-V"):
+            try:
+                v, _ = extractors[cid](arts)
+            except Unavailable:
+                v = None
+            out[cid][j] = np.nan if v is None else float(v)
+    if "tunnel_throttle" in ds:
+        Vl = power_limit_speed(Vt, np.where(conv, ds["tunnel_throttle"].values, np.nan))
+        out["V001-TUNNEL-VMAX"] = np.where(np.isfinite(Vl), np.floor(Vl + 1e-9), np.nan)
+    return out
+
+
 def sample_claims(ds: xr.Dataset, extractors: dict, claim_ids=CLAIMS) -> np.ndarray:
     """(n_sample, n_claim) value of each claim in each sample; NaN where not reproducible.
 
@@ -167,13 +242,21 @@ def sample_claims(ds: xr.Dataset, extractors: dict, claim_ids=CLAIMS) -> np.ndar
     n = ds.sizes["sample"]
     full = ds["converged"].values.astype(bool).all(axis=1) & ds["lqr_ok"].values.astype(bool).all(axis=1)
     out = np.full((n, len(claim_ids)), np.nan)
+    tun = [c for c in claim_ids if c in TUNNEL_CLAIMS]
+    if tun:
+        tv = tunnel_claims(ds, extractors)
+        for c in tun:
+            out[:, list(claim_ids).index(c)] = tv[c]
     if full.any():
         fast = _fast(ds.isel(sample=np.flatnonzero(full)))
         for k, cid in enumerate(claim_ids):
-            out[full, k] = fast[cid]
+            if cid not in TUNNEL_CLAIMS:
+                out[full, k] = fast[cid]
     for j in np.flatnonzero(~full):
         arts = pseudo_artifacts(ds, int(j))
         for k, cid in enumerate(claim_ids):
+            if cid in TUNNEL_CLAIMS:
+                continue
             if cid == "cl_worst_real":
                 out[j, k] = float(np.nanmax(arts["vertigo/lqr"]["cl_eig_real"].values)) \
                     if np.isfinite(arts["vertigo/lqr"]["cl_eig_real"].values).any() else np.nan

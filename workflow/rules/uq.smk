@@ -39,6 +39,7 @@ rule uq_chunk:
         chord=lambda w: slice_of("vertigo", "aero", "chord"),
         propulsion=lambda w: slice_of("vertigo", "propulsion"),
         dynamics=lambda w: slice_of("vertigo", "dynamics"),
+        tunnel=lambda w: slice_of("vertigo", "tunnel"),
     script:
         "../scripts/uq_chunk.py"
 
@@ -77,6 +78,7 @@ rule uq_gather:
         chord=lambda w: slice_of("vertigo", "aero", "chord"),
         propulsion=lambda w: slice_of("vertigo", "propulsion"),
         dynamics=lambda w: slice_of("vertigo", "dynamics"),
+        tunnel=lambda w: slice_of("vertigo", "tunnel"),
     script:
         "../scripts/uq_gather.py"
 

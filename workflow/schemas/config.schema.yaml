@@ -341,6 +341,7 @@ properties:
             minProperties: 1
             propertyNames: {enum: [mass, g, rho, prop_diameter, ref_length, x_cg, x_prop, k_N, eta,
                                    Kp, Kv, CD0, Ki, xp, xe, chord, CL_dm, Cm_dm, Iy, Cm_q,
+                                   kv, motor_resistance, motor_no_load_current,
                                    V001-CM-ZERO, V001-DM-MAX, V001-P-HOVER, V001-EIG13-1, V001-EIG13-2,
                                    V001-EIG13-3RE, V001-EIG13-3IM]}
             additionalProperties:

@@ -29,6 +29,21 @@ def load(inp, P):
                                          "propulsion": propulsion}
 
 
+def tunnel_spec(P, grid):
+    """The propagation's wind-tunnel sweep (issue 29 item 3): {"V": the trim grid continued by its own step
+    to the power-limit search's end, "delta_m": the tunnel's fixed elevon (rad)}; None without a
+    ``tunnel`` slice in the rule's params."""
+    import numpy as np
+    from vtolstudy.vertigo.powerlimit import V_MAX_SEARCH
+
+    t = getattr(P, "tunnel", None)
+    if t is None:
+        return None
+    step = float(P.trim["V_step"])
+    beyond = np.arange(grid[-1] + step, V_MAX_SEARCH + 1e-9, step)
+    return {"V": np.round(np.concatenate([grid, beyond]), 9), "delta_m": float(np.radians(t["delta_m"]["value"]))}
+
+
 def targets(inp):
     """{claim id: (value, tolerance)} of the calibration claims the re-solved parameters are fitted to."""
     claims = pd.read_csv(inp.claims)

@@ -15,7 +15,7 @@ from vtolstudy.vertigo.powerlimit import find_power_limit, limit_variables  # no
 
 
 #: highest airspeed (m s-1) the continuation towards the power limit tries (a search bound, not a result)
-V_MAX_SEARCH = 40.0
+from vtolstudy.vertigo.powerlimit import V_MAX_SEARCH  # noqa: E402
 
 
 def main(snakemake):

@@ -45,7 +45,8 @@ def compute(inp, P, i, log):
         params, rec, sweep = _uq.recalibrated(inp, P, values, nominal, grid, opts)
     except ValueError as exc:
         _common.fail(str(exc))
-    ds = propagate(params, nominal, grid, Q, R, P.lift_law, P.trim["tol"], sweep=sweep, **opts)
+    ds = propagate(params, nominal, grid, Q, R, P.lift_law, P.trim["tol"], sweep=sweep, **opts,
+                   tunnel=_uq.tunnel_spec(P, grid))
     ds = ds.assign_coords(sample=("sample", np.arange(sl[i].start, sl[i].stop),
                                   {"units": "1", "long_name": "sample index (global)"}))
     ds["claim_value"] = (("sample", "claim"), sample_claims(ds, EXTRACTORS), {

@@ -220,6 +220,12 @@ def dynamic_causes(artifacts, claims) -> dict:
 
 
 CAUSES = {
+    "V001-TUNNEL-VMAX": ("the power limit is set by assumed constants the paper does not give: the motor's R and I_0 "
+                         "and the propeller's pitch ratio (external values, config vertigo.propulsion). The "
+                         "propagation's band covers the printed and calibration inputs, with K_v re-solved per "
+                         "sample to the drawn hover power, not those constants: over R 0.05-0.2 ohm, I_0 0.4-1.2 A "
+                         "and P/D 0.4-0.6 the limit spans 12.2-37.4 m/s at the corners that can hover (a corner check), and two corners cannot hover at "
+                         "170 W at all, so the box is not a joint range the hover power admits (issue 29)"),
     "V001-KV-GT-PI": "the printed K_v = 1.25 is smaller than pi (erratum E001-KV-PI)",
     "V001-KV-WINGREF": "on the wing area K_v is 1.02, smaller still, so the reference area cannot explain the "
                        "departure from pi (erratum E001-KV-PI)",
