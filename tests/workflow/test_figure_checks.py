@@ -14,6 +14,9 @@ from test_report import synthetic_artifacts, synthetic_validation  # noqa: E402
 
 from report import figspecs, style  # noqa: E402
 
+#: the same synthetic figures are drawn once per session, not once per test (tests/workflow/conftest.py)
+pytestmark = pytest.mark.usefixtures("figures_drawn_once")
+
 ROOT = Path(__file__).resolve().parents[2]
 MANIFESTS = sorted((ROOT / "results" / "report").glob("figures_*.json"))
 RANGE = re.compile(r"\((-?\d+(?:\.\d+)?)° to (-?\d+(?:\.\d+)?)°")
@@ -122,3 +125,23 @@ def test_every_figure_function_draws_in_the_report_style():
             fn = getattr(mod, name)
             if name.endswith("_figure") and callable(fn) and getattr(fn, "__module__", "") == mod.__name__:
                 assert hasattr(fn, "__wrapped__"), f"{mod.__name__}.{name} is not @style.styled"
+
+
+def test_the_figure_memo_keys_on_content():
+    """The session memo of draw_vehicle (tests/workflow/conftest.py) hands a test a drawn manifest only
+    for inputs of equal content: any changed value, attribute, validation row, source or vehicle draws
+    anew; the artifacts' order and fresh copies of equal data do not."""
+    from tests.workflow.conftest import _key
+    a = {k.split("/", 1)[1]: x for k, x in synthetic_artifacts().items() if k.startswith("vertigo/")}
+    val = synthetic_validation()
+    k = _key("vertigo", a, val, None)
+    fresh = {k_.split("/", 1)[1]: x for k_, x in synthetic_artifacts().items() if k_.startswith("vertigo/")}
+    assert _key("vertigo", dict(reversed(list(fresh.items()))), synthetic_validation(), {}) == k
+    moved = a["trim"].copy(deep=True)
+    moved["alpha"].values[3] += 1e-12
+    assert _key("vertigo", {**a, "trim": moved}, val, None) != k
+    assert _key("vertigo", {**a, "trim": a["trim"].assign_attrs(note="x")}, val, None) != k
+    assert _key("vertigo", {**a, "trim": None}, val, None) != k
+    assert _key("vertigo", a, val.iloc[:-1], None) != k and _key("vertigo", a, None, None) != k
+    assert _key("vertigo", a, val, {"trim": "results/vertigo/trim.nc"}) != k
+    assert _key("ducted", a, val, None) != k

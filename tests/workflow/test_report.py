@@ -12,6 +12,9 @@ from report import build as build_mod
 from report import figures, style
 from vtolstudy.claims import verdict as V
 
+#: the same synthetic figures are drawn once per session, not once per test (tests/workflow/conftest.py)
+pytestmark = pytest.mark.usefixtures("figures_drawn_once")
+
 VERTIGO = ["aero", "propulsion", "trim", "identified", "linear", "modes", "lqr", "sim_transition"]
 DUCTED = ["bemt", "trim_hover", "linear", "modes", "lqr", "audit", "sim_pitch_pulse"]
 EXPECTED = [f"vertigo/{n}" for n in VERTIGO] + [f"ducted/{n}" for n in DUCTED]

@@ -18,6 +18,9 @@ from report import figspecs, figures, style, timefigures, uq, variants, verdicts
 from vtolstudy.claims import fits as F  # noqa: E402
 from vtolstudy.claims import verdict as V  # noqa: E402
 
+#: the same synthetic figures are drawn once per session, not once per test (tests/workflow/conftest.py)
+pytestmark = pytest.mark.usefixtures("figures_drawn_once")
+
 #: a unit placeholder naming a coordinate or variable, e.g. "input unit (input_unit)"
 PLACEHOLDER = re.compile(r"\(\w+_\w+\)|\binput unit\b")
 #: CF-style exponents break across lines in the PDF ("rad s-/1"): the figures write "rad/s", "m/s"
