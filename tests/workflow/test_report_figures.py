@@ -174,11 +174,15 @@ def test_sobol_titles_are_readable():
 
 # ----------------------------------------------------------------- captions name the right paper's figure
 def test_captions_name_the_right_papers_figure():
+    # a caption is a function of the figure's artifacts only (figspecs.draw_vehicle: spec.caption(av)),
+    # so the figures are drawn as the report draws them, with the validation table (the session's
+    # drawing of them is reused: conftest.py, figures_drawn_once)
     a = synthetic_artifacts()
     caps = {}
     for vehicle in ("vertigo", "ducted"):
         short = {n.split("/", 1)[1]: ds for n, ds in a.items() if n.startswith(vehicle + "/")}
-        caps[vehicle] = {f["key"]: f.get("caption", "") for f in figspecs.draw_vehicle(vehicle, short)}
+        caps[vehicle] = {f["key"]: f.get("caption", "")
+                         for f in figspecs.draw_vehicle(vehicle, short, synthetic_validation())}
     assert "Fig. 25" in caps["vertigo"]["modes"]
     assert not any(re.search(r"Figs?\.? ?(2[0-9]|3[0-3])\b", c) for c in caps["ducted"].values()), caps["ducted"]
     assert "Figs 30-33" in caps["vertigo"]["sim_transition"]
