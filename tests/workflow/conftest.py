@@ -1,5 +1,12 @@
 """Shared fixtures of the workflow-folder tests.
 
+``small_study``: the small study with one variant besides the default (test_workflow._small_config
+and _one_variant), built once per session and shared by test_provenance, test_faults31 and
+test_history, which built the same study each on its own before. It is built as test_faults31 ran
+it, with the folder's own package first on PYTHONPATH (the jobs import the copy's vtolstudy). Each
+module takes its own copy of it (test_workflow._copy_study: mtimes kept, .snakemake/ with it), so no
+module sees another's edits; a test that edits files works on a copy of that copy, as before.
+
 ``figures_drawn_once``: the report modules on the synthetic artifacts draw the same figures many
 times (build_report, context() and the figure checks each call report.figspecs.draw_vehicle on the
 same datasets and validation table: 2-3 s of matplotlib per vehicle per call). A module that asks
@@ -12,7 +19,11 @@ so a test that changes an artifact still draws (and fails) on its own.
 """
 import copy
 import hashlib
+import os
 import pickle
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -70,3 +81,21 @@ def figures_drawn_once():
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(figspecs, "draw_vehicle", draw_vehicle)
         yield _DRAWN
+
+
+@pytest.fixture(scope="session")
+def small_study(tmp_path_factory) -> Path:
+    """The built small one-variant study (read only: copy it, see the module doc)."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_workflow import _copy_project, _edit, _one_variant, _small_config
+
+    folder = tmp_path_factory.mktemp("small_study")
+    _copy_project(folder)
+    _edit(folder, _small_config)
+    _edit(folder, _one_variant)
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "2"], cwd=folder,
+                          env={**os.environ, "PYTHONPATH": str(folder)}, capture_output=True, text=True,
+                          timeout=1800)
+    if proc.returncode != 0:
+        raise AssertionError(f"the small study failed to build:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+    return folder

@@ -19,7 +19,7 @@ import pytest
 import yaml
 
 sys.path.insert(0, str(Path(__file__).parent))   # sibling test modules (pytest runs with --import-mode=importlib)
-from test_workflow import ROOT, _copy_project, _edit, _small_config  # noqa: E402
+from test_workflow import ROOT, _copy_project, _copy_study, _edit, _one_variant, _small_config  # noqa: E402
 
 pytestmark = pytest.mark.workflow
 
@@ -33,23 +33,14 @@ def sm(folder, *args, timeout=900, check=False):
     return proc
 
 
-def _one_variant(cfg):
-    cfg["vertigo"]["variants"] = {k: v for k, v in cfg["vertigo"]["variants"].items()
-                                  if k in ("default", "lift_polhamus")}
-
-
 @pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    """The small study, built once with the copy's own package (VTOLSTUDY_TEST_BUILT31: reuse one)."""
+def built(request, tmp_path_factory):
+    """The small one-variant study built with the copy's own package: this module's own copy of the
+    session's build (conftest.py: small_study; VTOLSTUDY_TEST_BUILT31: reuse one)."""
     pre = os.environ.get("VTOLSTUDY_TEST_BUILT31")
     if pre:
         return Path(pre)
-    folder = tmp_path_factory.mktemp("f31")
-    _copy_project(folder)
-    _edit(folder, _small_config)
-    _edit(folder, _one_variant)
-    sm(folder, check=True)
-    return folder
+    return _copy_study(request.getfixturevalue("small_study"), tmp_path_factory.mktemp("f31") / "study")
 
 
 def _copy(built, dst, metadata=True):

@@ -20,7 +20,7 @@ import pandas as pd
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
-from test_workflow import ROOT, _copy_project, _edit, _small_config, planned_jobs, snakemake  # noqa: E402
+from test_workflow import ROOT, _copy_study, _edit, planned_jobs, snakemake  # noqa: E402
 
 pytestmark = pytest.mark.workflow
 
@@ -30,11 +30,6 @@ OLD, NEW = 16.0, 22.0
 
 def _set(value):
     return lambda c: c["vertigo"]["simulate"].__setitem__("duration", value)
-
-
-def _one_variant(cfg):
-    cfg["vertigo"]["variants"] = {k: v for k, v in cfg["vertigo"]["variants"].items()
-                                  if k in ("default", "lift_polhamus")}
 
 
 def _snapshots(folder):
@@ -61,16 +56,16 @@ def _compare(folder, *args):
 
 
 @pytest.fixture(scope="module")
-def runs(tmp_path_factory):
-    """A small study run once, then again after the edit; validation tables of both runs."""
-    folder = tmp_path_factory.mktemp("history")
-    _copy_project(folder)
+def runs(small_study, tmp_path_factory):
+    """A small study run once, then again after the edit; validation tables of both runs. The first
+    run is the session's build of the small one-variant study (conftest.py: small_study), whose
+    duration is OLD, copied with its .snakemake/ (mtimes kept) into this module's own folder."""
+    import yaml
+
+    folder = _copy_study(small_study, tmp_path_factory.mktemp("history") / "study")
+    assert yaml.safe_load((folder / "config/config.yaml").read_text())["vertigo"]["simulate"]["duration"] == OLD
     (folder / "tools").mkdir()
     (folder / "tools/compare_runs.py").write_text((ROOT / "tools/compare_runs.py").read_text())
-    _edit(folder, _small_config)
-    _edit(folder, _one_variant)
-    _edit(folder, _set(OLD))
-    snakemake(folder)
     first = {"snapshots": _snapshots(folder), "section": _section(folder),
              "validation": pd.read_csv(folder / "results/validation.csv", dtype={"claim_id": str})}
     _edit(folder, _set(NEW))

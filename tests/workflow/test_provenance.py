@@ -14,28 +14,19 @@ import pytest
 import yaml
 
 sys.path.insert(0, str(Path(__file__).parent))   # sibling test modules (pytest runs with --import-mode=importlib)
-from test_workflow import _copy_project, _edit, _small_config, planned_jobs, snakemake  # noqa: E402
+from test_workflow import _copy_study, _edit, planned_jobs, snakemake  # noqa: E402
 
 pytestmark = pytest.mark.workflow
 
 
-def _one_variant(cfg):
-    cfg["vertigo"]["variants"] = {k: v for k, v in cfg["vertigo"]["variants"].items()
-                                  if k in ("default", "lift_polhamus")}
-
-
 @pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    """The small study, built once (VTOLSTUDY_TEST_BUILT: reuse a built copy while developing)."""
+def built(request, tmp_path_factory):
+    """The small one-variant study, this module's own copy of the session's build (conftest.py:
+    small_study; VTOLSTUDY_TEST_BUILT: reuse a built copy while developing)."""
     pre = os.environ.get("VTOLSTUDY_TEST_BUILT")
     if pre:
         return Path(pre)
-    folder = tmp_path_factory.mktemp("prov")
-    _copy_project(folder)
-    _edit(folder, _small_config)
-    _edit(folder, _one_variant)
-    snakemake(folder)
-    return folder
+    return _copy_study(request.getfixturevalue("small_study"), tmp_path_factory.mktemp("prov") / "study")
 
 
 def _copy(built, dst, metadata=False):

@@ -43,6 +43,21 @@ def _small_config(cfg: dict) -> dict:
     return cfg
 
 
+def _one_variant(cfg: dict) -> dict:
+    """The small config's variants cut to the default and lift_polhamus (the report's lift-law figure
+    needs it): the study of test_provenance, test_faults31 and test_history, built once per session
+    (tests/workflow/conftest.py: small_study)."""
+    cfg["vertigo"]["variants"] = {k: v for k, v in cfg["vertigo"]["variants"].items()
+                                  if k in ("default", "lift_polhamus")}
+    return cfg
+
+
+def _copy_study(built: Path, dst: Path, metadata: bool = True) -> Path:
+    """A built study copied (mtimes kept, symlinks as links), with Snakemake's .snakemake/ or without."""
+    shutil.copytree(built, dst, symlinks=True, ignore=None if metadata else shutil.ignore_patterns(".snakemake"))
+    return dst
+
+
 def _edit(folder: Path, fn):
     path = folder / "config" / "config.yaml"
     cfg = yaml.safe_load(path.read_text())
