@@ -48,6 +48,13 @@ def _project(folder: Path, chunks: int):
     path.write_text(yaml.safe_dump(cfg, sort_keys=False))
 
 
+def _set_chunks(folder: Path, chunks: int):
+    path = folder / "config" / "config.yaml"
+    cfg = yaml.safe_load(path.read_text())
+    cfg["vertigo"]["uncertainty"]["chunks"] = chunks
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+
+
 def _run(folder, *args, env=None):
     proc = subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=folder, capture_output=True, text=True,
                           env=env)
@@ -70,11 +77,14 @@ def test_cluster_generic_equals_local(tmp_path):
            "PATH": str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", "")}
     local, cluster, other = tmp_path / "local", tmp_path / "cluster", tmp_path / "chunks1"
     _project(local, chunks=3)
-    _project(cluster, chunks=3)
-    _project(other, chunks=1)
+    # the upstream artifacts built once, locally; the three folders start from copies of that build
+    # (mtimes and .snakemake/ kept), so each runs only the uncertainty stage (the seven processes below)
+    _run(local, "--cores", "2", "results/vertigo/identified.nc", env=env)
+    shutil.copytree(local, cluster, symlinks=True)
+    shutil.copytree(local, other, symlinks=True)
+    _set_chunks(other, 1)
     _run(local, "--cores", "2", *UQ, env=env)
-    # upstream artifacts locally, then only the uncertainty stage through the cluster executor
-    _run(cluster, "--cores", "2", "results/vertigo/identified.nc", env=env)
+    # only the uncertainty stage through the cluster executor
     (cluster / "cluster_logs").mkdir()
     (cluster / "submit.py").write_text(SUBMIT)
     _run(cluster, "--executor", "cluster-generic", "--cluster-generic-submit-cmd", f"{sys.executable} submit.py",
