@@ -11,9 +11,9 @@ module sees another's edits; a test that edits files works on a copy of that cop
 times (build_report, context() and the figure checks each call report.figspecs.draw_vehicle on the
 same datasets and validation table: 2-3 s of matplotlib per vehicle per call). A module that asks
 for it (``pytestmark = pytest.mark.usefixtures("figures_drawn_once")``) gets draw_vehicle memoised
-for the session: the first call with given inputs draws for real, a later call with byte-identical
-inputs (vehicle, artifacts, validation table and sources: their content's digest, _key)
-gets a deep copy of that manifest, which is what drawing again returns (the figures are
+while it runs (the drawings are kept for the session): the first call with given inputs draws for
+real, a later call with inputs of equal content (vehicle, artifacts, validation table and sources:
+their digest, _key) gets a deep copy of that manifest, which is what drawing again returns (the figures are
 deterministic: test_report.py::test_figures_are_deterministic). Any other input draws for real,
 so a test that changes an artifact still draws (and fails) on its own.
 """
