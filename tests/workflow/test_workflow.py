@@ -157,16 +157,19 @@ def test_tunnel_sweep_feeds_the_section3_claims(built):
     assert val.loc["V001-AW-MAX", "stage"].startswith("trim")
 
 
-def test_tunnel_edit_reruns_only_the_tunnel_and_validation(built):
+def test_tunnel_edit_reruns_only_the_tunnel_its_propagation_and_validation(built):
     _edit(built, lambda c: c["vertigo"]["tunnel"]["delta_m"].__setitem__("value", 1.0))
     try:
         jobs = planned_jobs(built)
     finally:
         _edit(built, lambda c: c["vertigo"]["tunnel"]["delta_m"].__setitem__("value", 0.0))
-    # the variants whose upstream differs from the default rerun their own tunnel sweep; nothing upstream reruns
-    assert {"tunnel", "validate", "report_html"} <= jobs
+    # the variants whose upstream differs from the default rerun their own tunnel sweep; nothing upstream reruns.
+    # Since issue 29 the propagation solves the wind-tunnel condition too (the bands of the power claims), so
+    # its jobs and robustness (which reads propagation.nc) rerun; the Sobol design (no tunnel) does not
+    assert {"tunnel", "validate", "report_html", "uq_chunk", "uq_gather"} <= jobs
     assert jobs <= {"tunnel", "variants_ablation", "validate", "snapshot", "report_figures", "report_figure_files",
-                    "report_html", "report_pdf"}
+                    "report_html", "report_pdf", "uq_chunk", "uq_gather", "robustness"}
+    assert not jobs & {"uq_sobol", "uq_sobol_chunk", "trim", "identify", "lqr", "simulate"}
 
 
 def test_rerun_without_edit_does_nothing(built):
