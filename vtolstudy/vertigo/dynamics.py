@@ -334,6 +334,18 @@ def linearize(x0, u0, p, coef, dyn, h=1e-30):
     return A, B
 
 
+def pitch_row_matrix(A0, A1, Iy, Cm_q):
+    """A (..., 5, 5) at (Iy, Cm_q) (scalars or arrays of the leading shape) from A0 = A(1, 0) and
+    A1 = A(1, -1) (..., 5, 5): the pitch row is (A0 - Cm_q (A1 - A0))_q / Iy, every other row A0's.
+    One formula for the identification (:func:`linearization_family`) and the batched re-solve
+    (vtolstudy.vertigo.recalibrate.state_matrix)."""
+    iq = STATES.index("q")
+    A = np.array(A0, dtype=float, copy=True)
+    Iy, Cm_q = np.asarray(Iy, dtype=float)[..., None], np.asarray(Cm_q, dtype=float)[..., None]
+    A[..., iq, :] = (A0[..., iq, :] - Cm_q * (A1[..., iq, :] - A0[..., iq, :])) / Iy
+    return A
+
+
 def linearization_family(x0, u0, p, coef, thrust_input: str = "thrust", check: bool = True):
     """A callable (Iy, Cm_q) -> A (5x5) equal to ``linearize(x0, u0, p, coef, DynamicParams(Iy, Cm_q, thrust_input))[0]``,
     from two complex-step linearisations instead of one per call.
@@ -346,15 +358,11 @@ def linearization_family(x0, u0, p, coef, thrust_input: str = "thrust", check: b
     (relative to the row's scale), so a model change that breaks the structure cannot pass silently.
     Used by the identification's fits and grids (issue 27: 625+ linearisations of the blade-element
     propeller per variant were the stage's cost)."""
-    iq = STATES.index("q")
     A0 = linearize(x0, u0, p, coef, DynamicParams(1.0, 0.0, thrust_input))[0]
     A1 = linearize(x0, u0, p, coef, DynamicParams(1.0, -1.0, thrust_input))[0]
-    r0, dr = A0[iq].copy(), A0[iq] - A1[iq]
 
     def system_of(Iy, Cm_q):
-        A = A0.copy()
-        A[iq] = (r0 + Cm_q * dr) / Iy
-        return A
+        return pitch_row_matrix(A0, A1, Iy, Cm_q)
 
     if check:
         Iy_c, Cm_c = 0.37, -0.61

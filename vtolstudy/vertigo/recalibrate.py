@@ -47,7 +47,6 @@ SOLVES = {"chord": ("V001-CM-ZERO",), "k_N": ("V001-DM-MAX",), "eta": ("V001-P-H
 #: the eigenvalue targets of (Iy, Cm_q) (as vtolstudy.vertigo.identify.EIG13_TARGETS)
 EIG_SPEC = (("real", "V001-EIG13-1", None), ("real", "V001-EIG13-2", None),
             ("complex", "V001-EIG13-3RE", "V001-EIG13-3IM"))
-Q_ROW = 2  # the pitch-rate row of the state (u, w, q, theta, z)
 
 
 @dataclass(frozen=True)
@@ -215,9 +214,8 @@ def eigen_residuals_batch(eigs, values, sigmas, kinds):
 def state_matrix(A0, A1, Iy, Cm_q):
     """A (n, 5, 5) for (Iy, Cm_q) (n,) from A0 = A(1, 0), A1 = A(1, -1): the pitch row is
     (A0 - Cm_q (A1 - A0))_q / Iy, every other row is A0's."""
-    A = A0.copy()
-    A[:, Q_ROW, :] = (A0[:, Q_ROW, :] - Cm_q[:, None] * (A1[:, Q_ROW, :] - A0[:, Q_ROW, :])) / Iy[:, None]
-    return A
+    from .dynamics import pitch_row_matrix
+    return pitch_row_matrix(A0, A1, Iy, Cm_q)
 
 
 def fit_dynamics_batch(A0, A1, values, sigmas, kinds, x0, s: FitSettings):
